@@ -1,0 +1,17 @@
+add_library(kine_kine
+  biped.cc
+  collision_world.cc
+  fk.cc
+  ik.cc
+  obb.cc
+  rotation.cc
+  scene.cc
+  skeleton.cc
+)
+add_library(kine::kine ALIAS kine_kine)
+set_target_properties(kine_kine PROPERTIES EXPORT_NAME kine OUTPUT_NAME kine)
+target_include_directories(kine_kine PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(kine_kine PUBLIC cxx_std_20)
+target_link_libraries(kine_kine PUBLIC glm::glm PRIVATE Eigen3::Eigen $<BUILD_INTERFACE:kine_warnings>)

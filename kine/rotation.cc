@@ -1,0 +1,71 @@
+#include "kine/rotation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+namespace kine {
+
+glm::quat axisAngle(const glm::vec3& axis, float radians) {
+  const float h = 0.5f * radians;
+  const float s = std::sin(h);
+  return glm::quat(std::cos(h), axis.x * s, axis.y * s, axis.z * s);
+}
+
+double wrapAngle(double radians) {
+  constexpr double kPi = std::numbers::pi;
+  double a = std::remainder(radians, 2.0 * kPi);  // in [-pi, pi]
+  if (a <= -kPi) a += 2.0 * kPi;
+  return a;
+}
+
+namespace {
+glm::dmat3 rotationMatrix(const glm::dvec3& u, double a) {
+  // Rodrigues: I + sin a [u]x + (1 - cos a) [u]x^2
+  const double s = std::sin(a), c = std::cos(a), k = 1.0 - c;
+  glm::dmat3 m;
+  m[0] = glm::dvec3(c + u.x * u.x * k, u.y * u.x * k + u.z * s, u.z * u.x * k - u.y * s);
+  m[1] = glm::dvec3(u.x * u.y * k - u.z * s, c + u.y * u.y * k, u.z * u.y * k + u.x * s);
+  m[2] = glm::dvec3(u.x * u.z * k + u.y * s, u.y * u.z * k - u.x * s, c + u.z * u.z * k);
+  return m;
+}
+}  // namespace
+
+glm::dmat3 composeRotation(const glm::dvec3& angles, const glm::dvec3& u0, const glm::dvec3& u1,
+                           const glm::dvec3& u2) {
+  return rotationMatrix(u0, angles[0]) * rotationMatrix(u1, angles[1]) * rotationMatrix(u2, angles[2]);
+}
+
+EulerAngles decomposeRotation(const glm::dmat3& rotation, const glm::dvec3& u0,
+                              const glm::dvec3& u1, const glm::dvec3& u2) {
+  // With P = [u0 u1 u2] orthogonal, P^T R(u,a) P = R(P^T u, det(P) a), so P^T R P is a plain
+  // X-Y-Z product of angles det(P) * a_i. Decompose that one.
+  const glm::dmat3 P(u0, u1, u2);
+  const double det = glm::determinant(P) < 0.0 ? -1.0 : 1.0;
+  const glm::dmat3 Rp = glm::transpose(P) * rotation * P;
+  auto r = [&](int row, int col) { return Rp[col][row]; };
+  // Rx(a) Ry(b) Rz(c) = [ cb cc, -cb sc, sb ; ..., ..., -sa cb ; ..., ..., ca cb ]
+  // Rx(a) Ry(b) Rz(c) = [ cb cc, -cb sc, sb ; ..., ..., -sa cb ; ..., ..., ca cb ].
+  // a from the last column; then c from entries that stay well conditioned near gimbal lock
+  // (ca r10 + sa r20 = sc, ca r11 + sa r21 = cc), so a and c always rebuild R together
+  // (after Day, "Extracting Euler angles from a rotation matrix").
+  const double a = std::atan2(-r(1, 2), r(2, 2));
+  const double b = std::atan2(std::clamp(r(0, 2), -1.0, 1.0), std::hypot(r(0, 0), r(0, 1)));
+  const double sa = std::sin(a), ca = std::cos(a);
+  const double c = std::atan2(ca * r(1, 0) + sa * r(2, 0), ca * r(1, 1) + sa * r(2, 1));
+  EulerAngles out;
+  out.first = glm::dvec3(a, b, c);
+  out.second = glm::dvec3(a + std::numbers::pi, std::numbers::pi - b, c + std::numbers::pi);
+  out.first *= det;
+  out.second *= det;
+  for (int i = 0; i < 3; ++i) {
+    out.first[i] = wrapAngle(out.first[i]);
+    out.second[i] = wrapAngle(out.second[i]);
+  }
+  return out;
+}
+
+}  // namespace kine

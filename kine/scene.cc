@@ -1,0 +1,112 @@
+#include "kine/scene.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat3x3.hpp>
+
+#include "kine/rotation.h"
+
+namespace kine {
+
+int Scene::findObject(std::string_view name) const {
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    if (objects[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int Scene::findHinge(std::string_view name) const {
+  for (std::size_t i = 0; i < hinges.size(); ++i) {
+    if (hinges[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+Obb worldBox(const Scene& scene, int object, std::span<const float> hinge_angles) {
+  const SceneObject& o = scene.objects[object];
+  if (o.hinge < 0) return o.box;
+  const SceneHinge& h = scene.hinges[o.hinge];
+  const glm::mat3 r = glm::mat3_cast(axisAngle(h.axis, hinge_angles[o.hinge]));
+  Obb b = o.box;
+  b.center = h.pivot + r * (o.box.center - h.pivot);
+  b.axes = r * o.box.axes;
+  return b;
+}
+
+namespace {
+Obb boxFromBounds(glm::vec3 lo, glm::vec3 hi) {
+  Obb b;
+  b.center = 0.5f * (lo + hi);
+  b.half_extents = 0.5f * (hi - lo);
+  return b;
+}
+void positive(const char* option, float value) {
+  if (!(value > 0.0f) || !std::isfinite(value)) {
+    throw std::invalid_argument(std::string("door scene ") + option + ": expected a positive size in metres, got " +
+                                std::to_string(value));
+  }
+}
+}  // namespace
+
+Scene makeDoorScene(const DoorSceneOptions& o) {
+  positive("wall_distance", o.wall_distance);
+  positive("wall_thickness", o.wall_thickness);
+  positive("wall_width", o.wall_width);
+  positive("wall_height", o.wall_height);
+  positive("door_width", o.door_width);
+  positive("door_height", o.door_height);
+  positive("door_thickness", o.door_thickness);
+  positive("knob_size", o.knob_size);
+  if (!(o.door_clearance >= 0.0f)) throw std::invalid_argument("door scene door_clearance: expected >= 0 metres");
+  if (!(o.door_thickness <= o.wall_thickness)) {
+    throw std::invalid_argument("door scene door_thickness: expected at most the wall thickness " + std::to_string(o.wall_thickness));
+  }
+  const float openingWidth = o.door_width + 2.0f * o.door_clearance;
+  const float openingHeight = o.door_height + o.door_clearance;
+  if (!(openingWidth < o.wall_width) || !(openingHeight < o.wall_height)) {
+    throw std::invalid_argument("door scene: expected the doorway (" + std::to_string(openingWidth) + " x " +
+                                std::to_string(openingHeight) + " m) to fit inside the wall");
+  }
+  if (!(o.knob_inset - 0.5f * o.knob_size >= 0.0f && o.knob_inset + 0.5f * o.knob_size <= o.door_width)) {
+    throw std::invalid_argument("door scene knob_inset: expected the knob on the panel, got " + std::to_string(o.knob_inset));
+  }
+  if (!(o.knob_height - 0.5f * o.knob_size >= 0.0f && o.knob_height + 0.5f * o.knob_size <= o.door_height)) {
+    throw std::invalid_argument("door scene knob_height: expected the knob on the panel, got " + std::to_string(o.knob_height));
+  }
+  if (!(o.max_open_degrees > 0.0f && o.max_open_degrees <= 180.0f)) {
+    throw std::invalid_argument("door scene max_open_degrees: expected (0, 180], got " + std::to_string(o.max_open_degrees));
+  }
+
+  const float zNear = o.wall_distance, zFar = o.wall_distance + o.wall_thickness;
+  const float halfOpening = 0.5f * openingWidth, halfWall = 0.5f * o.wall_width;
+  Scene s;
+  s.objects.push_back({"wall left", boxFromBounds({halfOpening, 0, zNear}, {halfWall, o.wall_height, zFar}), -1});
+  s.objects.push_back({"wall right", boxFromBounds({-halfWall, 0, zNear}, {-halfOpening, o.wall_height, zFar}), -1});
+  s.objects.push_back({"lintel", boxFromBounds({-halfOpening, openingHeight, zNear}, {halfOpening, o.wall_height, zFar}), -1});
+
+  // Closed panel: x in [-w/2, w/2], flush with the far face. The hinge edge is at +X when the
+  // hinge is on the character's left; the free edge (and the knob) at the other side.
+  const float hingeSign = o.hinge_on_left ? 1.0f : -1.0f;
+  const float halfDoor = 0.5f * o.door_width;
+  SceneHinge hinge;
+  hinge.name = "door hinge";
+  hinge.pivot = glm::vec3(hingeSign * halfDoor, 0.0f, zFar);
+  // Turning about +Y moves a point at -X (relative to the pivot) toward +Z: opening away.
+  hinge.axis = glm::vec3(0.0f, hingeSign, 0.0f);
+  hinge.min_radians = 0.0f;
+  hinge.max_radians = o.max_open_degrees * 3.14159265358979323846f / 180.0f;
+  s.hinges.push_back(hinge);
+  const float panelBottom = o.door_clearance;
+  s.objects.push_back({"door", boxFromBounds({-halfDoor, panelBottom, zFar - o.door_thickness},
+                                             {halfDoor, panelBottom + o.door_height, zFar}), 0});
+  const float knobX = -hingeSign * (halfDoor - o.knob_inset);
+  const float knobFace = zFar - o.door_thickness;
+  const float k = 0.5f * o.knob_size;
+  s.objects.push_back({"knob", boxFromBounds({knobX - k, o.knob_height - k, knobFace - o.knob_size},
+                                             {knobX + k, o.knob_height + k, knobFace}), 0});
+  return s;
+}
+
+}  // namespace kine

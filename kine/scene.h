@@ -1,0 +1,68 @@
+// Scene objects the character collides with and touches: boxes fixed in the world or carried
+// by a hinge (a door). The Scene is the model; hinge angles are data (CollisionState).
+// The default scene is the paper's: a wall with a doorway, a door panel on a hinge, a knob.
+#pragma once
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "kine/obb.h"
+
+namespace kine {
+
+struct SceneHinge {
+  std::string name;
+  glm::vec3 pivot{0.0f};             // a point on the hinge line, world, metres
+  glm::vec3 axis{0.0f, 1.0f, 0.0f};  // unit direction of the hinge line; positive angles turn about it
+  float min_radians = 0.0f;
+  float max_radians = 0.0f;
+};
+
+struct SceneObject {
+  std::string name;
+  Obb box;         // world box when its hinge (if any) is at angle 0
+  int hinge = -1;  // index into Scene::hinges, or -1 for an object fixed in the world
+};
+
+struct Scene {
+  std::vector<SceneObject> objects;
+  std::vector<SceneHinge> hinges;
+
+  int findObject(std::string_view name) const;  // -1 if none
+  int findHinge(std::string_view name) const;   // -1 if none
+};
+
+// The object's world box with the hinges at the given angles (one per hinge, radians).
+Obb worldBox(const Scene& scene, int object, std::span<const float> hinge_angles);
+
+// The paper's scene. The character stands at the origin facing +Z; the wall's near face is
+// the plane z = wall_distance. The door panel sits in the doorway flush with the wall's far
+// face and hinges on its far edge, so positive angles swing it away from the character (+Z).
+// The knob is on the character's side of the panel, its centre knob_height above the floor
+// and knob_inset from the panel's free edge. Objects: "wall left", "wall right", "lintel",
+// "door", "knob"; hinge: "door hinge" (0 closed, up to max_open_degrees).
+struct DoorSceneOptions {
+  float wall_distance = 1.0f;
+  float wall_thickness = 0.15f;
+  float wall_width = 4.0f;
+  float wall_height = 2.5f;
+  float door_width = 0.90f;
+  float door_height = 2.00f;
+  float door_thickness = 0.04f;
+  float door_clearance = 0.01f;   // gap between the panel and the frame on each side and at the floor
+  float knob_height = 1.0f;
+  float knob_inset = 0.07f;       // knob centre to the panel's free edge
+  float knob_size = 0.06f;        // the knob is a cube of this side standing out of the panel
+  bool hinge_on_left = true;      // on the character's left (+X), so the knob is on its right
+  float max_open_degrees = 100.0f;
+};
+
+// Throws std::invalid_argument naming the option when sizes are not positive, the knob is
+// off the panel, or the door does not fit the wall.
+Scene makeDoorScene(const DoorSceneOptions& options = {});
+
+}  // namespace kine

@@ -1,0 +1,25 @@
+include(GoogleTest)
+
+add_executable(kine_tests
+  kine/biped_test.cc
+  kine/collision_world_test.cc
+  kine/fk_test.cc
+  kine/ik_test.cc
+  kine/obb_test.cc
+  kine/rotation_test.cc
+  kine/skeleton_test.cc
+)
+target_link_libraries(kine_tests PRIVATE kine::kine GTest::gtest_main kine_warnings)
+gtest_discover_tests(kine_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(formats_tests formats/skeleton_json_test.cc)
+target_link_libraries(formats_tests PRIVATE kine::formats GTest::gtest_main kine_warnings)
+gtest_discover_tests(formats_tests DISCOVERY_TIMEOUT 60)
+
+if(KINE_BUILD_TOOLS)
+  add_executable(tools_tests tools/cli_test.cc)
+  target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main kine_warnings)
+  target_compile_definitions(tools_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_VERSION="${PROJECT_VERSION}")
+  add_dependencies(tools_tests kine_cli)
+  gtest_discover_tests(tools_tests DISCOVERY_TIMEOUT 60)
+endif()
