@@ -10,6 +10,8 @@
 #include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>
 
+#include "kine/detail/obb_portable.h"
+
 namespace kine {
 namespace {
 
@@ -153,6 +155,8 @@ TEST(Overlaps, NamedCasesInBothOrders) {
   for (const NamedCase& c : namedCases()) {
     EXPECT_EQ(overlaps(c.a, c.b), c.overlap) << c.name;
     EXPECT_EQ(overlaps(c.b, c.a), c.overlap) << c.name << " (swapped)";
+    EXPECT_EQ(detail::overlapsPortable(c.a, c.b), c.overlap) << c.name << " (portable)";
+    EXPECT_EQ(detail::overlapsPortable(c.b, c.a), c.overlap) << c.name << " (portable, swapped)";
     // The oracle agrees, so the table itself is right.
     EXPECT_EQ(oracle(c.a, c.b), c.overlap) << c.name << " (oracle)";
     if (c.classes != 0) {
@@ -194,6 +198,7 @@ TEST(Overlaps, AgreesWithSlowOracleOnRandomPairs) {
     const Obb b = box({pos(rng), pos(rng), pos(rng)}, {ext(rng), ext(rng), ext(rng)}, randomRotation(rng));
     const bool fast = overlaps(a, b);
     ASSERT_EQ(fast, overlaps(b, a)) << "pair " << i << ", seed " << seed;
+    ASSERT_EQ(fast, detail::overlapsPortable(a, b)) << "pair " << i << ", seed " << seed;
     const bool slow = oracle(a, b);
     overlapping += slow;
     if (fast == slow) continue;

@@ -2,6 +2,7 @@
 #include <benchmark/benchmark.h>
 #include <fcl/math/bv/OBB.h>
 
+#include "kine/detail/obb_portable.h"
 #include "tools/bench/bench_pairs.h"
 
 namespace kine::bench {
@@ -68,4 +69,26 @@ static void BM_FclObbOverlap(benchmark::State& state) {
 }
 BENCHMARK(BM_FclObbOverlap);
 
+}  // namespace kine::bench
+namespace kine::bench {
+// One pair over and over: the branch predictor learns it, so this is the cost of each exit
+// path on its own (pair 4 separates on a's face axes, pair 0 overlaps and runs all 15 tests).
+static void BM_KineOverlapsRepeatedPair(benchmark::State& state) {
+  const BoxPair& p = pairs()[static_cast<std::size_t>(state.range(0))];
+  for (auto _ : state) benchmark::DoNotOptimize(overlaps(p.a, p.b));
+  state.SetLabel(overlaps(p.a, p.b) ? "overlapping" : "separated");
+}
+BENCHMARK(BM_KineOverlapsRepeatedPair)->Arg(0)->Arg(4);
+
+// The scalar fallback used where SSE is not available.
+static void BM_KineOverlapsPortable(benchmark::State& state) {
+  const std::vector<BoxPair>& p = pairs();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(detail::overlapsPortable(p[i].a, p[i].b));
+    i = (i + 1) & (kPairs - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_KineOverlapsPortable);
 }  // namespace kine::bench
