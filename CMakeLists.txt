@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.20)
+cmake_minimum_required(VERSION 3.21)
 project(kine VERSION 0.1.0 LANGUAGES CXX)
 
 # kine: learned character actions on a Biped-compatible skeleton (see README.md).

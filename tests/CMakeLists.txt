@@ -23,3 +23,8 @@ if(KINE_BUILD_TOOLS)
   add_dependencies(tools_tests kine_cli)
   gtest_discover_tests(tools_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# find_package(kine CONFIG) after cmake --install, from a separate project.
+add_test(NAME Install.FindPackageConsumerBuildsAndRuns
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.FindPackageConsumerBuildsAndRuns PROPERTIES TIMEOUT 300)

@@ -21,6 +21,12 @@ std::string fixed(float v, int digits = 3) {
   return buf;
 }
 
+// Degrees as a user reads them: whole when whole, else one decimal (22.5).
+std::string degreesText(float radians) {
+  const float d = radians * 180.0f / 3.14159265f;
+  return std::fabs(d - std::round(d)) < 0.05f ? fixed(std::round(d), 0) : fixed(d, 1);
+}
+
 // Prints the hierarchy with box-drawing branches, each joint's offset and DOF limits.
 void printTree(const Skeleton& s, const BipedOptions& o) {
   int boxes = 0;
@@ -49,8 +55,7 @@ void printTree(const Skeleton& s, const BipedOptions& o) {
     std::string dofs;
     for (const Dof& d : s.dofs(j)) {
       if (!dofs.empty()) dofs += ", ";
-      dofs += d.name + " " + fixed(d.min_radians * 180.0f / 3.14159265f, 0) + ".." +
-              fixed(d.max_radians * 180.0f / 3.14159265f, 0);
+      dofs += d.name + " " + degreesText(d.min_radians) + ".." + degreesText(d.max_radians);
     }
     if (!dofs.empty()) line += "  " + dofs;
     std::cout << line << "\n";
