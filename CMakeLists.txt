@@ -29,6 +29,7 @@ target_compile_options(kine_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 add_subdirectory(kine modules/kine)  # build/kine is the executable
+add_subdirectory(learn modules/learn)
 add_subdirectory(formats modules/formats)
 
 if(KINE_BUILD_TOOLS)
@@ -51,11 +52,11 @@ endif()
 # Installation and find_package(kine CONFIG).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS kine_kine kine_formats EXPORT kineTargets
+install(TARGETS kine_kine kine_learn kine_formats EXPORT kineTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY kine formats DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+install(DIRECTORY kine learn formats DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.h" PATTERN "detail" EXCLUDE)
 install(EXPORT kineTargets NAMESPACE kine:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kine)
 configure_package_config_file(cmake/kineConfig.cmake.in

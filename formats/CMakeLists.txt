@@ -6,5 +6,5 @@ set_target_properties(kine_formats PROPERTIES EXPORT_NAME formats OUTPUT_NAME ki
 target_include_directories(kine_formats PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(kine_formats PUBLIC kine_kine nlohmann_json::nlohmann_json
+target_link_libraries(kine_formats PUBLIC kine_learn kine_kine nlohmann_json::nlohmann_json
   PRIVATE $<BUILD_INTERFACE:kine_warnings>)

@@ -46,7 +46,7 @@ Obb worldBox(const Scene& scene, int object, std::span<const float> hinge_angles
 // and knob_inset from the panel's free edge. Objects: "wall left", "wall right", "lintel",
 // "door", "knob"; hinge: "door hinge" (0 closed, up to max_open_degrees).
 struct DoorSceneOptions {
-  float wall_distance = 1.0f;
+  float wall_distance = 0.44f;  // the start is within reach of the knob for a 1.75 m Biped
   float wall_thickness = 0.15f;
   float wall_width = 4.0f;
   float wall_height = 2.5f;

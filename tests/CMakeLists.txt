@@ -12,6 +12,15 @@ add_executable(kine_tests
 target_link_libraries(kine_tests PRIVATE kine::kine GTest::gtest_main kine_warnings)
 gtest_discover_tests(kine_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(learn_tests
+  learn/door_task_test.cc
+  learn/q_table_test.cc
+  learn/state_space_test.cc
+  learn/trainer_test.cc
+)
+target_link_libraries(learn_tests PRIVATE kine::learn GTest::gtest_main kine_warnings)
+gtest_discover_tests(learn_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(formats_tests formats/skeleton_json_test.cc)
 target_link_libraries(formats_tests PRIVATE kine::formats GTest::gtest_main kine_warnings)
 gtest_discover_tests(formats_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,225 @@
+#include "learn/trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <deque>
+#include <stdexcept>
+
+namespace kine::learn {
+
+void validate(const TrainingOptions& o) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
+  if (o.max_epochs <= 0) fail("epochs: expected a positive number of epochs, got " + std::to_string(o.max_epochs));
+  if (o.step_cap <= 0) fail("step_cap: expected a positive number of steps, got " + std::to_string(o.step_cap));
+  if (!(o.gamma >= 0.0f && o.gamma < 1.0f)) fail("gamma: expected [0, 1), got " + std::to_string(o.gamma));
+  if (!(o.alpha > 0.0f && o.alpha <= 1.0f)) fail("alpha: expected (0, 1], got " + std::to_string(o.alpha));
+  if (!(o.exploration.start >= 0.0 && o.exploration.start <= 1.0 && o.exploration.end >= 0.0 && o.exploration.end <= 1.0)) {
+    fail("epsilon: expected values in [0, 1]");
+  }
+  if (!(o.exploration.decay_epochs > 0.0)) fail("epsilon decay: expected a positive number of epochs");
+  if (o.stable_epochs <= 0) fail("stable_epochs: expected a positive number, got " + std::to_string(o.stable_epochs));
+  if (o.average_window <= 0) fail("average_window: expected a positive number, got " + std::to_string(o.average_window));
+}
+
+Solution greedyRollout(const DoorTask& task, TaskData& data, const QTable& q, int stepCap) {
+  Solution sol;
+  int s = reset(task, data, task.startState());
+  sol.states.push_back(s);
+  sol.door_open.push_back(0);
+  for (int k = 0; k < stepCap; ++k) {
+    const int a = greedyAction(q, s, nullptr);
+    const StepResult r = step(task, data, s, a);
+    sol.actions.push_back(a);
+    sol.states.push_back(r.next);
+    sol.door_open.push_back(data.door_open ? 1 : 0);
+    s = r.next;
+    if (r.terminal) {
+      sol.reaches_goal = r.outcome == Outcome::kGoal;
+      break;
+    }
+  }
+  return sol;
+}
+
+TrainingResult train(const DoorTask& task, const TrainingOptions& options) {
+  validate(options);
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point begin = Clock::now();
+  TrainingResult result;
+  QTable q(task.stateCount(), task.actionCount());
+  TaskData data(task);
+  std::mt19937_64 rng(options.seed);
+  const int randomStarts = options.random_start_epochs >= 0 ? options.random_start_epochs
+                                                             : (task.options().control == Control::kFk6 ? 500 : 0);
+  std::deque<int> window;
+  long windowSum = 0;
+  int stableLength = -1, stableSince = -1;
+  result.curve.reserve(std::min(options.max_epochs, 100000));
+  for (int epoch = 1; epoch <= options.max_epochs; ++epoch) {
+    const double epsilon = options.exploration.at(epoch - 1);
+    int s = reset(task, data, epoch <= randomStarts ? randomStartState(task, data, rng) : task.startState());
+    int actions = 0;
+    for (; actions < options.step_cap;) {
+      const int a = selectAction(q, s, epsilon, rng);
+      const StepResult r = step(task, data, s, a);
+      updateQ(q, s, a, r.reward, r.next, r.terminal, options.gamma, options.alpha);
+      ++actions;
+      s = r.next;
+      if (r.terminal) break;
+    }
+    window.push_back(actions);
+    windowSum += actions;
+    if (static_cast<int>(window.size()) > options.average_window) {
+      windowSum -= window.front();
+      window.pop_front();
+    }
+    const Solution greedy = greedyRollout(task, data, q, options.step_cap);
+    const int greedyLength = greedy.reaches_goal ? static_cast<int>(greedy.actions.size()) : -1;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - begin).count();
+    result.curve.push_back({epoch, actions, static_cast<double>(windowSum) / static_cast<double>(window.size()),
+                            greedyLength, elapsed});
+    result.epochs_run = epoch;
+    result.solution = greedy;
+    if (greedyLength > 0 && greedyLength == stableLength) {
+      if (epoch - stableSince + 1 >= options.stable_epochs) {
+        result.solved = true;
+        result.epochs_to_solution = stableSince;
+        break;
+      }
+    } else {
+      stableLength = greedyLength;
+      stableSince = epoch;
+    }
+    if (options.progress && epoch % 16 == 0) {
+      std::size_t visited = 0;
+      for (Outcome o : data.memo) visited += o != Outcome::kUnknown;
+      options.progress({epoch, visited, greedyLength, elapsed});
+    }
+  }
+  result.solution_length = result.solution.reaches_goal ? static_cast<int>(result.solution.actions.size()) : -1;
+  result.wall_seconds = std::chrono::duration<double>(Clock::now() - begin).count();
+  result.q_hash = q.hash();
+  result.q_bytes = q.bytes();
+  for (Outcome o : data.memo) result.states_visited += o != Outcome::kUnknown;
+  return result;
+}
+
+Solution shortestSolution(const DoorTask& task, int maxLength) {
+  TaskData data(task);
+  const int n = task.stateCount();
+  // Node = state + door * n; parent links rebuild the path.
+  std::vector<int> parent(static_cast<std::size_t>(2) * n, -2), via(static_cast<std::size_t>(2) * n, -1);
+  std::vector<int> depth(static_cast<std::size_t>(2) * n, 0);
+  std::deque<int> queue;
+  const int start = reset(task, data, task.startState());
+  parent[start] = -1;
+  queue.push_back(start);
+  int goalNode = -1, goalParent = -1, goalAction = -1;
+  while (!queue.empty() && goalNode < 0) {
+    const int node = queue.front();
+    queue.pop_front();
+    if (depth[node] >= maxLength) continue;
+    const int s = node % n;
+    const bool door = node >= n;
+    for (int a = 0; a < task.actionCount() && goalNode < 0; ++a) {
+      data.door_open = door;
+      const StepResult r = step(task, data, s, a);
+      if (r.terminal) {
+        if (r.outcome == Outcome::kGoal) {
+          goalNode = r.next + (data.door_open ? n : 0);
+          goalParent = node;
+          goalAction = a;
+        }
+        continue;
+      }
+      const int next = r.next + (data.door_open ? n : 0);
+      if (parent[next] != -2) continue;
+      parent[next] = node;
+      via[next] = a;
+      depth[next] = depth[node] + 1;
+      queue.push_back(next);
+    }
+  }
+  Solution sol;
+  if (goalNode < 0) return sol;
+  std::vector<int> nodes{goalNode}, actions{goalAction};
+  for (int v = goalParent; v >= 0; v = parent[v]) {
+    nodes.push_back(v);
+    if (parent[v] >= 0) actions.push_back(via[v]);
+  }
+  std::reverse(nodes.begin(), nodes.end());
+  std::reverse(actions.begin(), actions.end());
+  sol.actions = actions;
+  for (int v : nodes) {
+    sol.states.push_back(v % n);
+    sol.door_open.push_back(v >= n ? 1 : 0);
+  }
+  sol.reaches_goal = true;
+  return sol;
+}
+
+bool validateSolution(const DoorTask& task, const std::vector<int>& actions, std::string* why) {
+  TaskData data(task);
+  const StateSpace& space = task.space();
+  int s = reset(task, data, task.startState());
+  bool door = false;
+  auto say = [&](const std::string& text) {
+    if (why) *why = text;
+    return false;
+  };
+  if (evaluateState(task, data, s, false) == Outcome::kCollision) return say("the start state collides");
+  for (std::size_t k = 0; k < actions.size(); ++k) {
+    if (actions[k] < 0 || actions[k] >= task.actionCount()) return say("action " + std::to_string(k) + " is not an action");
+    const TaskAction& a = task.action(actions[k]);
+    const int c = space.coordinate(s, a.dimension) + a.delta;
+    if (c < 0 || c >= space.dimension(a.dimension).count) return say("action " + std::to_string(k) + " leaves the state space");
+    s = space.moved(s, a.dimension, a.delta);
+    Outcome o = evaluateState(task, data, s, door);
+    if (o == Outcome::kTouch && !door) {
+      door = true;
+      if (task.doorDimension() >= 0) s = space.moved(s, task.doorDimension(), +1);
+      o = evaluateState(task, data, s, true);
+    }
+    if (o == Outcome::kForbidden) return say("action " + std::to_string(k) + " (" + a.name + ") enters a forbidden state");
+    if (o == Outcome::kCollision) return say("action " + std::to_string(k) + " (" + a.name + ") collides");
+    if (o == Outcome::kGoal) {
+      if (k + 1 != actions.size()) return say("the goal is reached before the last action");
+      return true;
+    }
+  }
+  return say("the sequence ends before the character is through the door");
+}
+
+int editDistance(const std::vector<int>& a, const std::vector<int>& b) {
+  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = static_cast<int>(i);
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::vector<TrainingResult> learnVariants(const DoorTask& task, const TrainingOptions& options, int variants) {
+  if (variants < 1) throw std::invalid_argument("variants: expected at least 1, got " + std::to_string(variants));
+  std::vector<TrainingResult> found;
+  TrainingOptions o = options;
+  for (int run = 0; run < 8 * variants && static_cast<int>(found.size()) < variants; ++run) {
+    o.seed = options.seed + static_cast<std::uint64_t>(run);
+    TrainingResult r = train(task, o);
+    if (run == 0) {
+      found.push_back(std::move(r));  // the first run is kept whatever happened: it is the main result
+      continue;
+    }
+    if (!r.solved || !validateSolution(task, r.solution.actions)) continue;
+    const bool duplicate = std::any_of(found.begin(), found.end(),
+                                       [&](const TrainingResult& f) { return f.solution.actions == r.solution.actions; });
+    if (!duplicate) found.push_back(std::move(r));
+  }
+  return found;
+}
+
+}  // namespace kine::learn

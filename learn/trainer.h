@@ -1,0 +1,90 @@
+// The training loop: epochs of exploration and Q updates until the greedy rollout from the
+// start reaches the goal with an unchanged length for `stable_epochs` epochs in a row, or
+// until max_epochs. Also the greedy rollout, a breadth-first shortest solution (the oracle
+// the tests compare with) and re-simulation of a solution from scratch.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "learn/door_task.h"
+#include "learn/exploration.h"
+#include "learn/q_table.h"
+
+namespace kine::learn {
+
+struct TrainingProgress {
+  int epoch = 0;
+  std::size_t states_visited = 0;
+  int best_length = -1;  // current greedy solution length, -1 if none
+  double elapsed_seconds = 0.0;
+};
+
+struct TrainingOptions {
+  int max_epochs = 20000;
+  int step_cap = 200;            // low-level actions per epoch before it is cut off
+  float gamma = 0.95f;           // discount (paper: 0.95)
+  float alpha = 1.0f;            // 1: the deterministic update; < 1: the stochastic one
+  EpsilonGreedy exploration;
+  int random_start_epochs = -1;  // epochs started in random states; -1: 500 for fk6, else 0
+  int stable_epochs = 20;        // solved once the greedy length is unchanged this long
+  int average_window = 50;       // moving average of actions per epoch, for the curve
+  std::uint64_t seed = 1;
+  std::function<void(const TrainingProgress&)> progress;  // called every 16 epochs, if set
+};
+// Throws std::invalid_argument naming the option when out of range.
+void validate(const TrainingOptions& options);
+
+struct CurvePoint {
+  int epoch = 0;
+  int actions = 0;              // low-level actions in this epoch
+  double average = 0.0;         // moving average over average_window epochs
+  int greedy_length = -1;       // greedy solution length after this epoch, -1 if none
+  double elapsed_seconds = 0.0;
+};
+
+// A sequence of actions from the start and the states it passes through.
+struct Solution {
+  std::vector<int> actions;
+  std::vector<int> states;             // actions.size() + 1 states, the start first
+  std::vector<unsigned char> door_open;  // per state
+  bool reaches_goal = false;
+};
+
+struct TrainingResult {
+  bool solved = false;
+  int epochs_to_solution = -1;  // first epoch of the stable run
+  int epochs_run = 0;
+  int solution_length = -1;
+  double wall_seconds = 0.0;
+  std::vector<CurvePoint> curve;
+  Solution solution;            // the greedy solution (or the best attempt when unsolved)
+  std::uint64_t q_hash = 0;
+  std::size_t states_visited = 0;  // distinct (state, door) pairs the task evaluated
+  std::size_t q_bytes = 0;
+};
+
+TrainingResult train(const DoorTask& task, const TrainingOptions& options);
+
+// Follows the greedy policy (lowest-index ties) from the start for at most step_cap steps.
+Solution greedyRollout(const DoorTask& task, TaskData& data, const QTable& q, int step_cap);
+
+// The shortest solution by breadth-first search over (state, door); empty with
+// reaches_goal false if none within max_length.
+Solution shortestSolution(const DoorTask& task, int max_length = 64);
+
+// Re-simulates `actions` from the start with fresh data and no memo, checking every state:
+// true when it ends at the goal with no illegal move before; else `why` says what happened.
+bool validateSolution(const DoorTask& task, const std::vector<int>& actions, std::string* why = nullptr);
+
+// Levenshtein distance between two action sequences.
+int editDistance(const std::vector<int>& a, const std::vector<int>& b);
+
+// K distinct valid solutions from seeds seed, seed + 1, ... (at most 8 K runs). Each is
+// validated by re-simulation. Results in the order found; fewer than K if no more distinct
+// solutions turned up.
+std::vector<TrainingResult> learnVariants(const DoorTask& task, const TrainingOptions& options, int variants);
+
+}  // namespace kine::learn

@@ -1,0 +1,170 @@
+// The door task: state counts, scripted sequences, illegal moves, and the memo against a
+// fresh evaluation.
+#include "learn/door_task.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "kine/biped.h"
+#include "learn/trainer.h"
+
+namespace kine::learn {
+namespace {
+
+DoorTask makeTask(Control control, DoorModel door = DoorModel::kExternal) {
+  DoorTaskOptions o;
+  o.control = control;
+  o.door = door;
+  return DoorTask(makeBiped(), o);
+}
+
+int actionNamed(const DoorTask& task, const std::string& name) {
+  for (int a = 0; a < task.actionCount(); ++a) {
+    if (task.action(a).name == name) return a;
+  }
+  ADD_FAILURE() << "no action " << name;
+  return 0;
+}
+
+TEST(DoorTask, StateAndActionCountsAreThePapers) {
+  const DoorTask fk = makeTask(Control::kFk), ik = makeTask(Control::kIk), fk6 = makeTask(Control::kFk6);
+  EXPECT_GE(fk.stateCount(), 10000);
+  EXPECT_LE(fk.stateCount(), 14000);
+  EXPECT_GE(ik.stateCount(), 30000);
+  EXPECT_LE(ik.stateCount(), 50000);
+  EXPECT_GE(fk6.stateCount(), 2000000);
+  EXPECT_EQ(fk.actionCount(), 8);
+  EXPECT_EQ(ik.actionCount(), 8);
+  EXPECT_EQ(fk6.actionCount(), 12);
+  // The door bit doubles the states in the Markov model.
+  EXPECT_EQ(makeTask(Control::kFk, DoorModel::kMarkov).stateCount(), 2 * fk.stateCount());
+  // The forearm dimension: 0..140 degrees in 20 degree steps, forbidden -20 and 160.
+  const Dimension& forearm = fk.space().dimension(2);
+  EXPECT_EQ(forearm.name, "forearm");
+  EXPECT_DOUBLE_EQ(forearm.value(0), -20.0);
+  EXPECT_DOUBLE_EQ(forearm.value(forearm.count - 1), 160.0);
+}
+
+TEST(DoorTask, ScriptedSequenceOpensTheDoorAndPasses) {
+  for (const DoorModel model : {DoorModel::kExternal, DoorModel::kMarkov}) {
+    const DoorTask task = makeTask(Control::kFk, model);
+    TaskData data(task);
+    int s = reset(task, data, task.startState());
+    const char* script[] = {"arm up", "arm forward", "arm forward", "walk forward", "walk forward"};
+    std::vector<StepResult> results;
+    for (const char* name : script) {
+      results.push_back(step(task, data, s, actionNamed(task, name)));
+      s = results.back().next;
+    }
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_FALSE(results[k].terminal) << k;
+      EXPECT_FALSE(results[k].door_opened) << k;
+      EXPECT_EQ(results[k].reward, 0.0f);
+    }
+    EXPECT_TRUE(results[2].door_opened);  // the palm reaches the knob
+    EXPECT_FALSE(results[2].terminal);
+    EXPECT_TRUE(data.door_open);
+    EXPECT_FALSE(results[3].terminal);    // in the doorway
+    EXPECT_TRUE(results[4].terminal);
+    EXPECT_EQ(results[4].outcome, Outcome::kGoal);
+    EXPECT_EQ(results[4].reward, task.options().goal_reward);
+    std::vector<int> actions;
+    for (const char* name : script) actions.push_back(actionNamed(task, name));
+    std::string why;
+    EXPECT_TRUE(validateSolution(task, actions, &why)) << why;
+  }
+}
+
+TEST(DoorTask, CollisionsAndForbiddenStatesEndEpochsNegatively) {
+  const DoorTask task = makeTask(Control::kFk);
+  TaskData data(task);
+  const float illegal = task.options().illegal_reward;
+  // Into the closed door.
+  int s = reset(task, data, task.startState());
+  StepResult r = step(task, data, s, actionNamed(task, "walk forward"));
+  EXPECT_TRUE(r.terminal);
+  EXPECT_EQ(r.outcome, Outcome::kCollision);
+  EXPECT_EQ(r.reward, illegal);
+  // The arm hangs at its lower limit: one more step down is a forbidden state.
+  s = reset(task, data, task.startState());
+  r = step(task, data, s, actionNamed(task, "arm down"));
+  EXPECT_TRUE(r.terminal);
+  EXPECT_EQ(r.outcome, Outcome::kForbidden);
+  EXPECT_EQ(r.reward, illegal);
+  EXPECT_TRUE(task.space().forbidden(r.next));
+  // Off the back of the route.
+  s = task.startState();
+  for (int k = 0; k < 10 && !r.terminal; ++k) {
+    r = step(task, data, s, actionNamed(task, "walk backward"));
+    s = r.next;
+  }
+  EXPECT_TRUE(r.terminal);
+  EXPECT_EQ(r.reward, illegal);
+  std::string why;
+  EXPECT_FALSE(validateSolution(task, {actionNamed(task, "walk forward")}, &why));
+  EXPECT_NE(why.find("collides"), std::string::npos) << why;
+}
+
+TEST(DoorTask, MemoMatchesAFreshEvaluation) {
+  const DoorTask task = makeTask(Control::kIk);
+  TaskData data(task), fresh(task);
+  std::mt19937_64 rng(9);
+  std::uniform_int_distribution<int> any(0, task.stateCount() - 1), action(0, task.actionCount() - 1);
+  int touches = 0;
+  for (int k = 0; k < 20000; ++k) {
+    int s = reset(task, data, any(rng));
+    const StepResult r = step(task, data, s, action(rng));
+    if (r.outcome == Outcome::kForbidden && r.next == s) continue;  // off the grid: no state
+    Outcome expected = evaluateState(task, fresh, r.next, data.door_open);
+    if (r.door_opened) {
+      ++touches;
+      expected = evaluateState(task, fresh, r.next, true);
+    }
+    ASSERT_EQ(r.outcome, expected) << "sample " << k;
+  }
+  (void)touches;
+}
+
+TEST(DoorTask, ShortestSolutionsAreAsInThePaper) {
+  const Solution fk = shortestSolution(makeTask(Control::kFk));
+  ASSERT_TRUE(fk.reaches_goal);
+  EXPECT_GE(fk.actions.size(), 4u);
+  EXPECT_LE(fk.actions.size(), 6u);
+  const Solution ik = shortestSolution(makeTask(Control::kIk));
+  ASSERT_TRUE(ik.reaches_goal);
+  EXPECT_GE(ik.actions.size(), 6u);
+  EXPECT_LE(ik.actions.size(), 8u);
+}
+
+TEST(DoorTask, IkGridPlacesThePalmOnReachablePoints) {
+  const DoorTask task = makeTask(Control::kIk);
+  TaskData data(task);
+  std::mt19937_64 rng(2);
+  std::uniform_int_distribution<int> any(0, task.stateCount() - 1);
+  int reachable = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const int s = any(rng);
+    if (!task.poseFor(s, data.pose)) continue;
+    ++reachable;
+    const glm::vec3 wrist = data.pose.world[task.arm().end].translation;
+    ASSERT_LT(glm::distance(wrist, task.palmTarget(s)), 1e-4f) << "state " << s;
+  }
+  EXPECT_GT(reachable, 400);
+}
+
+TEST(DoorTask, BadOptionsAreRejected) {
+  DoorTaskOptions o;
+  o.step_degrees = 0;
+  EXPECT_THROW(DoorTask(makeBiped(), o), std::invalid_argument);
+  o = {};
+  o.walk_positions = 3;
+  EXPECT_THROW(DoorTask(makeBiped(), o), std::invalid_argument);
+  EXPECT_THROW(parseControl("fk7"), std::invalid_argument);
+  o = {};
+  o.root_name = "Bip001";
+  EXPECT_THROW(DoorTask(makeBiped(), o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace kine::learn
