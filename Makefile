@@ -22,7 +22,7 @@ test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
 demo: build
-	@./$(BUILD_DIR)/kine skeleton
+	@./$(BUILD_DIR)/kine demo
 
 bench: build
 	@./$(BUILD_DIR)/kine_bench

@@ -1,4 +1,8 @@
 add_library(kine_formats
+  action_json.cc
+  atomic_file.cc
+  curve.cc
+  options_json.cc
   skeleton_json.cc
 )
 add_library(kine::formats ALIAS kine_formats)

@@ -263,43 +263,59 @@ glm::vec3 DoorTask::palmTarget(int state) const {
   return root_start_ + local + glm::vec3(0, 0, static_cast<float>(space_.dimension(walk_dim_).value(space_.coordinate(state, walk_dim_))));
 }
 
+void DoorTask::armAngles(int state, float (&upper)[3], float& middle, float (&hand)[3]) const {
+  // The arm hangs by default: abduction at its lower limit, everything else at zero.
+  upper[0] = upper[1] = upper[2] = 0.0f;
+  hand[0] = hand[1] = hand[2] = 0.0f;
+  middle = 0.0f;
+  const int abduction = dofIndex(skeleton_, arm_.upper, "abduction");
+  upper[abduction] = skeleton_.dofs(arm_.upper)[abduction].min_radians;
+  if (state < 0) return;
+  for (int d = 0; d < space_.dimensionCount(); ++d) {
+    const Dimension& dim = space_.dimension(d);
+    if (dim.kind != DimensionKind::kJoint) continue;
+    const float a = radians(dim.value(space_.coordinate(state, d)));
+    const int joint = dim_joint_[d];
+    if (joint == arm_.upper) upper[dim_dof_[d]] = a;
+    else if (joint == arm_.middle) middle = a;
+    else hand[dim_dof_[d]] = a;
+  }
+  if (palm_dim_ >= 0) {
+    const int n = options_.palm_grid;
+    const int p = space_.coordinate(state, palm_dim_) +
+                  n * (space_.coordinate(state, palm_dim_ + 1) + n * space_.coordinate(state, palm_dim_ + 2));
+    const float* cached = &ik_angles_[static_cast<std::size_t>(p) * 4];
+    std::copy(cached, cached + 3, upper);
+    middle = cached[3];
+  }
+}
+
+glm::vec3 DoorTask::rootPosition(int state) const {
+  if (state < 0) return root_start_;
+  return root_start_ + glm::vec3(0.0f, 0.0f, static_cast<float>(space_.dimension(walk_dim_).value(space_.coordinate(state, walk_dim_))));
+}
+
 bool DoorTask::poseFor(int state, Pose& pose) const {
   setRestPose(skeleton_, pose);
-  // Both arms hang by default; the acting arm's DOFs are then set from the state.
-  float upper[3] = {0, 0, 0}, middle[1] = {0}, hand[3] = {0, 0, 0};
-  const int abductionActing = dofIndex(skeleton_, arm_.upper, "abduction");
-  upper[abductionActing] = skeleton_.dofs(arm_.upper)[abductionActing].min_radians;
+  // The other arm hangs relaxed.
   float otherUpper[3] = {0, 0, 0};
   const int abductionOther = dofIndex(skeleton_, other_upper_arm_, "abduction");
   otherUpper[abductionOther] = skeleton_.dofs(other_upper_arm_)[abductionOther].min_radians;
   pose.local_rotations[other_upper_arm_] =
       dofRotation(skeleton_, other_upper_arm_, std::span<const float>(otherUpper, skeleton_.dofs(other_upper_arm_).size()));
+  float upper[3], middle, hand[3];
+  armAngles(state, upper, middle, hand);
   bool legal = true;
-  float walk = 0.0f;
-  if (state >= 0) {
-    for (int d = 0; d < space_.dimensionCount(); ++d) {
-      const Dimension& dim = space_.dimension(d);
-      const int c = space_.coordinate(state, d);
-      if (dim.kind == DimensionKind::kJoint) {
-        const float a = radians(dim.value(c));
-        const int joint = dim_joint_[d];
-        (joint == arm_.upper ? upper : joint == arm_.middle ? middle : hand)[dim_dof_[d]] = a;
-      } else if (dim.kind == DimensionKind::kWalk) {
-        walk = static_cast<float>(dim.value(c));
-      }
-    }
-    if (palm_dim_ >= 0) {
-      const int n = options_.palm_grid;
-      const int p = space_.coordinate(state, palm_dim_) + n * (space_.coordinate(state, palm_dim_ + 1) + n * space_.coordinate(state, palm_dim_ + 2));
-      legal = ik_reachable_[p] != 0;
-      std::copy(&ik_angles_[static_cast<std::size_t>(p) * 4], &ik_angles_[static_cast<std::size_t>(p) * 4] + 3, upper);
-      middle[0] = ik_angles_[static_cast<std::size_t>(p) * 4 + 3];
-    }
+  if (state >= 0 && palm_dim_ >= 0) {
+    const int n = options_.palm_grid;
+    const int p = space_.coordinate(state, palm_dim_) +
+                  n * (space_.coordinate(state, palm_dim_ + 1) + n * space_.coordinate(state, palm_dim_ + 2));
+    legal = ik_reachable_[p] != 0;
   }
   pose.local_rotations[arm_.upper] = dofRotation(skeleton_, arm_.upper, std::span<const float>(upper, skeleton_.dofs(arm_.upper).size()));
-  pose.local_rotations[arm_.middle] = dofRotation(skeleton_, arm_.middle, std::span<const float>(middle, 1));
+  pose.local_rotations[arm_.middle] = dofRotation(skeleton_, arm_.middle, std::span<const float>(&middle, 1));
   pose.local_rotations[arm_.end] = dofRotation(skeleton_, arm_.end, std::span<const float>(hand, skeleton_.dofs(arm_.end).size()));
-  pose.root_translation = root_start_ + glm::vec3(0.0f, 0.0f, walk);
+  pose.root_translation = rootPosition(state);
   forwardKinematics(skeleton_, pose);
   return legal;
 }

@@ -98,6 +98,11 @@ class DoorTask {
   // state's coordinates (or the IK grid), the other arm hanging, the root on the route.
   // Returns false for an IK grid point the arm cannot reach (a forbidden state).
   bool poseFor(int state, Pose& pose) const;
+  // The DOF angles (radians) poseFor gives the acting arm's upper arm, forearm and hand in
+  // `state` (three, one and three angles, in the skeleton's DOF order).
+  void armAngles(int state, float (&upper)[3], float& middle, float (&hand)[3]) const;
+  // The root's world position in `state`.
+  glm::vec3 rootPosition(int state) const;
   // The palm (IK end joint) target in the world for an IK state.
   glm::vec3 palmTarget(int state) const;
 

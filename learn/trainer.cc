@@ -46,6 +46,7 @@ TrainingResult train(const DoorTask& task, const TrainingOptions& options) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point begin = Clock::now();
   TrainingResult result;
+  result.seed = options.seed;
   QTable q(task.stateCount(), task.actionCount());
   TaskData data(task);
   std::mt19937_64 rng(options.seed);

@@ -30,7 +30,7 @@ struct TrainingOptions {
   EpsilonGreedy exploration;
   int random_start_epochs = -1;  // epochs started in random states; -1: 500 for fk6, else 0
   int stable_epochs = 20;        // solved once the greedy length is unchanged this long
-  int average_window = 50;       // moving average of actions per epoch, for the curve
+  int average_window = 20;       // moving average of actions per epoch, for the curve
   std::uint64_t seed = 1;
   std::function<void(const TrainingProgress&)> progress;  // called every 16 epochs, if set
 };
@@ -54,6 +54,7 @@ struct Solution {
 };
 
 struct TrainingResult {
+  std::uint64_t seed = 0;       // the seed this run used
   bool solved = false;
   int epochs_to_solution = -1;  // first epoch of the stable run
   int epochs_run = 0;

@@ -21,7 +21,12 @@ add_executable(learn_tests
 target_link_libraries(learn_tests PRIVATE kine::learn GTest::gtest_main kine_warnings)
 gtest_discover_tests(learn_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(formats_tests formats/skeleton_json_test.cc)
+add_executable(formats_tests
+  formats/action_json_test.cc
+  formats/curve_test.cc
+  formats/options_json_test.cc
+  formats/skeleton_json_test.cc
+)
 target_link_libraries(formats_tests PRIVATE kine::formats GTest::gtest_main kine_warnings)
 gtest_discover_tests(formats_tests DISCOVERY_TIMEOUT 60)
 

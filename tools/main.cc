@@ -3,13 +3,19 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "formats/options_json.h"
 #include "tools/commands.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"kine: learned character actions on a Biped-compatible skeleton", "kine"};
   app.set_version_flag("--version", std::string("kine ") + KINE_VERSION);
   app.require_subcommand(1);
-  const kine::cli::Runner skeleton = kine::cli::addSkeletonCommand(app);
+  const std::vector<std::pair<std::string, kine::cli::Runner>> commands = {
+      {"skeleton", kine::cli::addSkeletonCommand(app)},
+      {"learn", kine::cli::addLearnCommand(app)},
+      {"reproduce", kine::cli::addReproduceCommand(app)},
+      {"demo", kine::cli::addDemoCommand(app)},
+  };
 
   std::string known;
   bool isKnown = false;
@@ -21,6 +27,7 @@ int main(int argc, char** argv) {
     std::cerr << "kine: unknown command '" << argv[1] << "': expected one of " << known << " (see kine --help)\n";
     return kine::cli::kExitBadInput;
   }
+  std::string where = "kine";
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -30,18 +37,28 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::string where = "kine";
     for (const CLI::App* sub : app.get_subcommands()) where += " " + sub->get_name();
     std::cerr << where << ": " << e.what() << " (see " << where << " --help)\n";
     return kine::cli::kExitBadInput;
   }
   try {
-    if (app.got_subcommand("skeleton")) return skeleton();
+    for (const auto& [name, run] : commands) {
+      if (app.got_subcommand(name)) {
+        where = "kine " + name;
+        return run();
+      }
+    }
   } catch (const std::invalid_argument& e) {
-    std::cerr << "kine: " << e.what() << "\n";
+    std::cerr << where << ": " << e.what() << "\n";
+    return kine::cli::kExitBadInput;
+  } catch (const kine::formats::InputError& e) {
+    std::cerr << where << ": " << e.what() << "\n";
+    return kine::cli::kExitBadInput;
+  } catch (const kine::cli::OutputError& e) {
+    std::cerr << where << ": " << e.what() << "\n";
     return kine::cli::kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "kine: " << e.what() << "\n";
+    std::cerr << where << ": " << e.what() << "\n";
     return kine::cli::kExitFailed;
   }
   return kine::cli::kExitBadInput;

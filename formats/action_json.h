@@ -1,0 +1,32 @@
+// action.json, the learned action as a file ("format": "kine-action", "version": 1): what was
+// learned (control, character, scene with the knob's world position, seed, options) and the
+// actions in order, each with the joint values it leads to. No elapsed times, so the same
+// inputs and seed give the same bytes. Documented field by field in docs/action-json.md.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "kine/biped.h"
+#include "kine/scene.h"
+#include "learn/door_task.h"
+#include "learn/trainer.h"
+
+namespace kine::formats {
+
+inline constexpr int kActionFormatVersion = 1;
+
+struct ActionRecord {
+  const learn::DoorTask* task = nullptr;
+  const BipedOptions* character = nullptr;
+  const DoorSceneOptions* scene = nullptr;
+  const learn::TrainingOptions* training = nullptr;
+  const learn::TrainingResult* result = nullptr;
+  int variant = 1;          // 1 for action.json, 2 for action-2.json, ...
+  int shortest_length = -1; // the breadth-first optimum, when known
+};
+
+nlohmann::ordered_json actionToJson(const ActionRecord& record);
+
+}  // namespace kine::formats

@@ -1,0 +1,13 @@
+// Writing output files so that nothing is ever half-written: the text goes to a temporary
+// file beside the target, which is renamed over it once complete.
+#pragma once
+
+#include <string>
+
+namespace kine::formats {
+
+// Throws std::runtime_error("cannot write PATH: reason") on failure; the target is then
+// untouched and no temporary file is left behind.
+void writeFileAtomically(const std::string& path, const std::string& contents);
+
+}  // namespace kine::formats

@@ -1,0 +1,144 @@
+#include "formats/options_json.h"
+
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace kine::formats {
+
+namespace {
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// "line:column" of a byte offset (1-based).
+std::string position(const std::string& text, std::size_t offset) {
+  int line = 1, column = 1;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return std::to_string(line) + ":" + std::to_string(column);
+}
+
+// Where a key is written, for messages about it (its first occurrence as a quoted string).
+std::string keyPosition(const std::string& text, const std::string& key) {
+  const std::size_t at = text.find("\"" + key + "\"");
+  return position(text, at == std::string::npos ? 0 : at);
+}
+
+std::string typeName(const nlohmann::json& v) { return v.type_name(); }
+
+using Setter = std::function<void(const nlohmann::json&, const std::string& where)>;
+
+void readObject(const std::string& path, const std::string& what, const std::map<std::string, Setter>& fields) {
+  const std::string text = readText(path);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    std::string detail = e.what();
+    const std::size_t cut = detail.find(": ", detail.find("parse error"));
+    throw InputError(path + ":" + position(text, e.byte == 0 ? 0 : e.byte - 1) + ": expected valid JSON, found a syntax error (" +
+                     (cut == std::string::npos ? detail : detail.substr(cut + 2)) + ")");
+  }
+  if (!j.is_object()) throw InputError(path + ":1:1: expected a JSON object describing " + what + ", found " + typeName(j));
+  std::string known;
+  for (const auto& [k, _] : fields) known += (known.empty() ? "" : ", ") + k;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string where = path + ":" + keyPosition(text, it.key());
+    const auto f = fields.find(it.key());
+    if (f == fields.end()) throw InputError(where + ": expected one of " + known + ", found '" + it.key() + "'");
+    f->second(it.value(), where);
+  }
+}
+
+Setter number(float& out) {
+  return [&out](const nlohmann::json& v, const std::string& where) {
+    if (!v.is_number()) throw InputError(where + ": expected a number, found " + typeName(v));
+    out = v.get<float>();
+  };
+}
+Setter integer(int& out) {
+  return [&out](const nlohmann::json& v, const std::string& where) {
+    if (!v.is_number_integer()) throw InputError(where + ": expected an integer, found " + typeName(v));
+    out = v.get<int>();
+  };
+}
+Setter boolean(bool& out) {
+  return [&out](const nlohmann::json& v, const std::string& where) {
+    if (!v.is_boolean()) throw InputError(where + ": expected true or false, found " + typeName(v));
+    out = v.get<bool>();
+  };
+}
+Setter text(std::string& out) {
+  return [&out](const nlohmann::json& v, const std::string& where) {
+    if (!v.is_string()) throw InputError(where + ": expected a string, found " + typeName(v));
+    out = v.get<std::string>();
+  };
+}
+
+}  // namespace
+
+BipedOptions readBipedJson(const std::string& path) {
+  BipedOptions o;
+  std::string type = "biped";
+  readObject(path, "a Biped character",
+             {{"type", text(type)},
+              {"height", number(o.height)},
+              {"spine_links", integer(o.spine_links)},
+              {"neck_links", integer(o.neck_links)},
+              {"fingers", integer(o.fingers)},
+              {"finger_links", integer(o.finger_links)},
+              {"toes", integer(o.toes)},
+              {"toe_links", integer(o.toe_links)},
+              {"root_name", text(o.root_name)}});
+  if (type != "biped") throw InputError(path + ":" + "1:1: expected \"type\": \"biped\", found \"" + type + "\"");
+  try {
+    validate(o);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  return o;
+}
+
+DoorSceneOptions readSceneJson(const std::string& path) {
+  DoorSceneOptions o;
+  std::string type = "door";
+  readObject(path, "a door scene",
+             {{"type", text(type)},
+              {"wall_distance", number(o.wall_distance)},
+              {"wall_thickness", number(o.wall_thickness)},
+              {"wall_width", number(o.wall_width)},
+              {"wall_height", number(o.wall_height)},
+              {"door_width", number(o.door_width)},
+              {"door_height", number(o.door_height)},
+              {"door_thickness", number(o.door_thickness)},
+              {"door_clearance", number(o.door_clearance)},
+              {"knob_height", number(o.knob_height)},
+              {"knob_inset", number(o.knob_inset)},
+              {"knob_size", number(o.knob_size)},
+              {"hinge_on_left", boolean(o.hinge_on_left)},
+              {"max_open_degrees", number(o.max_open_degrees)}});
+  if (type != "door") throw InputError(path + ":1:1: expected \"type\": \"door\", found \"" + type + "\"");
+  try {
+    makeDoorScene(o);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  return o;
+}
+
+}  // namespace kine::formats

@@ -1,0 +1,52 @@
+// `kine learn` and `kine demo`.
+#include <memory>
+
+#include "formats/options_json.h"
+#include "tools/commands.h"
+#include "tools/learn_run.h"
+
+namespace kine::cli {
+
+namespace {
+struct LearnArgs {
+  LearnJob job;
+  std::string control = "fk";
+  std::string door = "external";
+  std::string character_file, scene_file;
+};
+}  // namespace
+
+Runner addLearnCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("learn", "Learn to open the door and walk through it (Q-learning)");
+  auto a = std::make_shared<LearnArgs>();
+  cmd->add_option("--control", a->control, "Control: fk, ik or fk6")->capture_default_str();
+  cmd->add_option("--character", a->character_file, "Biped character JSON: {\"height\": 1.6, \"spine_links\": 3, ...}");
+  cmd->add_option("--scene", a->scene_file, "Door scene JSON: {\"wall_distance\": 0.5, \"knob_height\": 1.0, ...}");
+  cmd->add_option("--seed", a->job.training.seed, "Random seed")->capture_default_str();
+  cmd->add_option("--variants", a->job.variants, "Distinct solutions to learn (seed, seed+1, ...)")->capture_default_str();
+  cmd->add_option("--out", a->job.out, "Output folder")->capture_default_str();
+  cmd->add_option("--epochs", a->job.training.max_epochs, "Maximum epochs before giving up")->capture_default_str();
+  cmd->add_option("--door", a->door, "Door state: external (as in the paper) or markov (a state bit)")->capture_default_str();
+  cmd->add_option("--gamma", a->job.training.gamma, "Discount factor, [0, 1)")->capture_default_str();
+  cmd->add_option("--alpha", a->job.training.alpha, "Learning rate; 1 is the deterministic update")->capture_default_str();
+  cmd->add_option("--random-starts", a->job.training.random_start_epochs,
+                  "Epochs started in random states (-1: 500 for fk6, 0 otherwise)")
+      ->capture_default_str();
+  cmd->add_flag("--json", a->job.json, "Print a JSON summary on stdout");
+  return [a]() {
+    a->job.task.control = learn::parseControl(a->control);
+    a->job.task.door = learn::parseDoorModel(a->door);
+    if (!a->character_file.empty()) a->job.character = formats::readBipedJson(a->character_file);
+    if (!a->scene_file.empty()) a->job.scene = formats::readSceneJson(a->scene_file);
+    return runLearnJob(a->job);
+  };
+}
+
+Runner addDemoCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("demo", "Learn the door action on the default Biped and write every format");
+  auto job = std::make_shared<LearnJob>();
+  cmd->add_option("--out", job->out, "Output folder")->capture_default_str();
+  return [job]() { return runLearnJob(*job); };
+}
+
+}  // namespace kine::cli

@@ -1,0 +1,163 @@
+#include "tools/learn_run.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "formats/action_json.h"
+#include "formats/atomic_file.h"
+#include "formats/curve.h"
+#include "tools/commands.h"
+
+namespace kine::cli {
+
+namespace {
+bool progressShown = false;
+
+std::string secondsText(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, s < 0.1 ? "%.4f" : "%.2f", s);
+  return buf;
+}
+
+std::string actionList(const learn::DoorTask& task, const learn::Solution& sol) {
+  std::string out;
+  for (std::size_t k = 0; k < sol.actions.size(); ++k) {
+    if (!out.empty()) out += ", ";
+    out += task.action(sol.actions[k]).name;
+    if (sol.door_open[k + 1] && !sol.door_open[k]) out += " (door opens)";
+  }
+  return out;
+}
+}  // namespace
+
+void prepareOutputFolder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw OutputError("cannot write to " + dir + ": " + ec.message());
+  const std::string probe = dir + "/.kine-write-test";
+  try {
+    formats::writeFileAtomically(probe, "");
+  } catch (const std::runtime_error& e) {
+    throw OutputError(e.what());
+  }
+  std::filesystem::remove(probe, ec);
+}
+
+learn::TrainingOptions withProgress(learn::TrainingOptions options, const std::string& label) {
+  if (!::isatty(STDERR_FILENO)) return options;
+  options.progress = [label](const learn::TrainingProgress& p) {
+    std::fprintf(stderr, "\r\033[K%s: epoch %d, states visited %zu, best %s, %.2f s", label.c_str(), p.epoch, p.states_visited,
+                 p.best_length > 0 ? std::to_string(p.best_length).c_str() : "none", p.elapsed_seconds);
+    std::fflush(stderr);
+    progressShown = true;
+  };
+  return options;
+}
+
+void endProgress() {
+  if (progressShown) std::fprintf(stderr, "\r\033[K");
+  progressShown = false;
+}
+
+int runLearnJob(const LearnJob& job) {
+  learn::validate(job.training);
+  if (job.variants < 1) throw std::invalid_argument("--variants: expected at least 1, got " + std::to_string(job.variants));
+  prepareOutputFolder(job.out);
+
+  const Skeleton skeleton = makeBiped(job.character);
+  learn::DoorTaskOptions taskOptions = job.task;
+  taskOptions.root_name = job.character.root_name;
+  taskOptions.arm = job.scene.hinge_on_left ? Side::kRight : Side::kLeft;  // the hand on the knob's side
+  const learn::DoorTask task(skeleton, taskOptions, job.scene);
+  const learn::TrainingOptions training =
+      withProgress(job.training, std::string("kine learn ") + learn::controlName(taskOptions.control));
+  const std::vector<learn::TrainingResult> results = learn::learnVariants(task, training, job.variants);
+  endProgress();
+  const learn::Solution shortest = learn::shortestSolution(task);
+  const int shortestLength = shortest.reaches_goal ? static_cast<int>(shortest.actions.size()) : -1;
+
+  std::vector<std::string> files;
+  const learn::TrainingResult& main = results.front();
+  for (std::size_t v = 0; v < results.size(); ++v) {
+    learn::TrainingOptions seeded = job.training;
+    seeded.seed = results[v].seed;
+    formats::ActionRecord record{&task, &job.character, &job.scene, &seeded, &results[v], static_cast<int>(v) + 1, shortestLength};
+    const std::string name = v == 0 ? "action.json" : "action-" + std::to_string(v + 1) + ".json";
+    formats::writeFileAtomically(job.out + "/" + name, formats::actionToJson(record).dump(2) + "\n");
+    files.push_back(job.out + "/" + name);
+  }
+  formats::writeFileAtomically(job.out + "/curve.csv", formats::curveCsv(main.curve));
+  files.push_back(job.out + "/curve.csv");
+  std::vector<formats::CurveSeries> series{{std::string(learn::controlName(taskOptions.control)) + ", seed " + std::to_string(main.seed),
+                                            &main.curve, main.solved ? main.epochs_to_solution : -1,
+                                            main.solved ? main.solution_length : -1}};
+  formats::writeFileAtomically(job.out + "/curve.svg",
+                               formats::curveSvg(series, "Learning to open the door and walk through it (" +
+                                                             std::string(learn::controlName(taskOptions.control)) + " control)"));
+  files.push_back(job.out + "/curve.svg");
+
+  if (job.json) {
+    nlohmann::ordered_json s;
+    s["control"] = learn::controlName(taskOptions.control);
+    s["seed"] = main.seed;
+    s["solved"] = main.solved;
+    s["states"] = task.stateCount();
+    s["actions_per_state"] = task.actionCount();
+    s["epochs_to_solution"] = main.solved ? nlohmann::ordered_json(main.epochs_to_solution) : nlohmann::ordered_json(nullptr);
+    s["epochs_run"] = main.epochs_run;
+    s["solution_length"] = main.solved ? nlohmann::ordered_json(main.solution_length) : nlohmann::ordered_json(nullptr);
+    s["shortest_possible"] = shortestLength > 0 ? nlohmann::ordered_json(shortestLength) : nlohmann::ordered_json(nullptr);
+    s["wall_seconds"] = main.wall_seconds;
+    s["states_visited"] = main.states_visited;
+    nlohmann::ordered_json variants = nlohmann::ordered_json::array();
+    for (std::size_t v = 0; v < results.size(); ++v) {
+      variants.push_back({{"file", files[v]},
+                          {"seed", results[v].seed},
+                          {"solved", results[v].solved},
+                          {"solution_length", results[v].solution_length},
+                          {"epochs_to_solution", results[v].epochs_to_solution},
+                          {"edit_distance_to_first", learn::editDistance(results[v].solution.actions, main.solution.actions)}});
+    }
+    s["variants"] = variants;
+    s["files"] = files;
+    std::cout << s.dump(2) << "\n";
+  } else {
+    std::ostringstream out;
+    out << "kine learn: " << learn::controlName(taskOptions.control) << " control, seed " << main.seed << ": ";
+    if (main.solved) {
+      out << "solved in " << main.epochs_to_solution << " epochs (" << secondsText(main.wall_seconds) << " s), "
+          << main.solution_length << " actions";
+      if (shortestLength > 0) out << " (shortest possible " << shortestLength << ")";
+    } else {
+      out << "not solved in " << main.epochs_run << " epochs (" << secondsText(main.wall_seconds) << " s)";
+    }
+    out << "\n  states " << task.stateCount() << ", actions per state " << task.actionCount() << ", states visited "
+        << main.states_visited << "\n";
+    out << "  " << (main.solved ? "actions: " : "best attempt: ") << actionList(task, main.solution) << "\n";
+    for (std::size_t v = 1; v < results.size(); ++v) {
+      out << "  variant " << v + 1 << " (seed " << results[v].seed << "): " << results[v].solution_length
+          << " actions, edit distance " << learn::editDistance(results[v].solution.actions, main.solution.actions)
+          << " from the first: " << actionList(task, results[v].solution) << "\n";
+    }
+    if (static_cast<int>(results.size()) < job.variants) {
+      out << "  found " << results.size() << " distinct solutions of the " << job.variants << " asked for\n";
+    }
+    out << "  wrote";
+    for (std::size_t k = 0; k < files.size(); ++k) out << (k ? ", " : " ") << files[k];
+    out << "\n";
+    std::cout << out.str();
+  }
+  if (!main.solved) {
+    std::cerr << "kine learn: not solved within " << job.training.max_epochs << " epochs; wrote the best attempt, marked unsolved, to "
+              << files.front() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace kine::cli

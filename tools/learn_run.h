@@ -1,0 +1,38 @@
+// The learning job shared by `kine learn` and `kine demo`: train (with variants), write
+// action.json (+ action-2.json ...), curve.csv and curve.svg into a folder, print a summary.
+#pragma once
+
+#include <string>
+
+#include "kine/biped.h"
+#include "kine/scene.h"
+#include "learn/door_task.h"
+#include "learn/trainer.h"
+
+namespace kine::cli {
+
+struct LearnJob {
+  BipedOptions character;
+  DoorSceneOptions scene;
+  learn::DoorTaskOptions task;
+  learn::TrainingOptions training;
+  int variants = 1;
+  std::string out = "out";
+  bool json = false;
+};
+
+// Returns the exit status: 0 solved, 1 not solved (files still written, marked unsolved).
+// Throws std::invalid_argument for bad options and std::runtime_error for unwritable output
+// (the caller maps both to exit 2).
+int runLearnJob(const LearnJob& job);
+
+// Creates the folder if needed and checks that a file can be written there; throws
+// std::runtime_error("cannot write to DIR: reason") otherwise.
+void prepareOutputFolder(const std::string& dir);
+
+// Prints "epoch N, states visited V, best L, T s" on one self-overwriting stderr line when
+// stderr is a terminal; nothing otherwise.
+learn::TrainingOptions withProgress(learn::TrainingOptions options, const std::string& label);
+void endProgress();
+
+}  // namespace kine::cli
