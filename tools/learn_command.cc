@@ -45,6 +45,7 @@ Runner addLearnCommand(CLI::App& app) {
 Runner addDemoCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("demo", "Learn the door action on the default Biped and write every format");
   auto job = std::make_shared<LearnJob>();
+  job->label = "kine demo";
   cmd->add_option("--out", job->out, "Output folder")->capture_default_str();
   return [job]() { return runLearnJob(*job); };
 }

@@ -75,7 +75,7 @@ int runLearnJob(const LearnJob& job) {
   taskOptions.arm = job.scene.hinge_on_left ? Side::kRight : Side::kLeft;  // the hand on the knob's side
   const learn::DoorTask task(skeleton, taskOptions, job.scene);
   const learn::TrainingOptions training =
-      withProgress(job.training, std::string("kine learn ") + learn::controlName(taskOptions.control));
+      withProgress(job.training, job.label + " " + learn::controlName(taskOptions.control));
   const std::vector<learn::TrainingResult> results = learn::learnVariants(task, training, job.variants);
   endProgress();
   const learn::Solution shortest = learn::shortestSolution(task);
@@ -128,7 +128,7 @@ int runLearnJob(const LearnJob& job) {
     std::cout << s.dump(2) << "\n";
   } else {
     std::ostringstream out;
-    out << "kine learn: " << learn::controlName(taskOptions.control) << " control, seed " << main.seed << ": ";
+    out << job.label << ": " << learn::controlName(taskOptions.control) << " control, seed " << main.seed << ": ";
     if (main.solved) {
       out << "solved in " << main.epochs_to_solution << " epochs (" << secondsText(main.wall_seconds) << " s), "
           << main.solution_length << " actions";
@@ -153,7 +153,7 @@ int runLearnJob(const LearnJob& job) {
     std::cout << out.str();
   }
   if (!main.solved) {
-    std::cerr << "kine learn: not solved within " << job.training.max_epochs << " epochs; wrote the best attempt, marked unsolved, to "
+    std::cerr << job.label << ": not solved within " << job.training.max_epochs << " epochs; wrote the best attempt, marked unsolved, to "
               << files.front() << "\n";
     return 1;
   }

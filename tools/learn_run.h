@@ -19,6 +19,7 @@ struct LearnJob {
   int variants = 1;
   std::string out = "out";
   bool json = false;
+  std::string label = "kine learn";  // how the summary and messages start
 };
 
 // Returns the exit status: 0 solved, 1 not solved (files still written, marked unsolved).

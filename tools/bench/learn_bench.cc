@@ -1,0 +1,72 @@
+// Environment steps per second per control (memoised, as training runs them; a memo miss
+// costs one state evaluation: FK, body boxes, SAT against the scene), and a full `learn` per
+// control with its peak memory.
+#include <random>
+
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include "kine/biped.h"
+#include "learn/trainer.h"
+
+namespace kine::bench {
+
+namespace {
+const learn::DoorTask& task(learn::Control c) {
+  static const Skeleton biped = makeBiped();
+  static const learn::DoorTask fk(biped, {learn::Control::kFk}), ik(biped, {learn::Control::kIk}),
+      fk6(biped, {learn::Control::kFk6});
+  return c == learn::Control::kFk ? fk : c == learn::Control::kIk ? ik : fk6;
+}
+
+// Random walks from the start: legal moves continue, terminal ones restart.
+void stepLoop(benchmark::State& state, learn::Control c) {
+  const learn::DoorTask& t = task(c);
+  learn::TaskData data(t);
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int> action(0, t.actionCount() - 1);
+  int s = learn::reset(t, data, t.startState());
+  for (auto _ : state) {
+    const learn::StepResult r = learn::step(t, data, s, action(rng));
+    s = r.terminal ? learn::reset(t, data, t.startState()) : r.next;
+    benchmark::DoNotOptimize(s);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+}  // namespace
+
+static void BM_StepMemoised(benchmark::State& state) { stepLoop(state, static_cast<learn::Control>(state.range(0))); }
+BENCHMARK(BM_StepMemoised)->Arg(0)->Arg(1)->Arg(2)->ArgName("fk0_ik1_fk6_2");
+
+// Evaluating a state from scratch (what a memo miss costs).
+static void BM_EvaluateState(benchmark::State& state) {
+  const learn::DoorTask& t = task(static_cast<learn::Control>(state.range(0)));
+  learn::TaskData data(t);
+  std::mt19937_64 rng(6);
+  std::uniform_int_distribution<int> any(0, t.stateCount() - 1);
+  for (auto _ : state) benchmark::DoNotOptimize(learn::evaluateState(t, data, any(rng), false));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_EvaluateState)->Arg(0)->Arg(1)->Arg(2)->ArgName("fk0_ik1_fk6_2");
+
+static void BM_Learn(benchmark::State& state) {
+  const learn::Control c = static_cast<learn::Control>(state.range(0));
+  const learn::DoorTask& t = task(c);
+  learn::TrainingOptions o;
+  o.seed = 1;
+  int epochs = 0, length = 0;
+  for (auto _ : state) {
+    const learn::TrainingResult r = learn::train(t, o);
+    epochs = r.epochs_to_solution;
+    length = r.solution_length;
+    if (!r.solved) state.SkipWithError("not solved");
+  }
+  state.counters["epochs"] = epochs;
+  state.counters["length"] = length;
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  state.counters["peak_rss_MB"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+BENCHMARK(BM_Learn)->Arg(0)->Arg(1)->Arg(2)->ArgName("fk0_ik1_fk6_2")->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace kine::bench
