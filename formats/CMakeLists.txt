@@ -1,6 +1,7 @@
 add_library(kine_formats
   action_json.cc
   atomic_file.cc
+  bvh.cc
   curve.cc
   options_json.cc
   skeleton_json.cc

@@ -3,6 +3,7 @@ add_library(kine_kine
   collision_world.cc
   fk.cc
   ik.cc
+  motion_clip.cc
   obb.cc
   rotation.cc
   scene.cc

@@ -1,4 +1,5 @@
 add_library(kine_learn
+  bake.cc
   door_task.cc
   exploration.cc
   q_table.cc

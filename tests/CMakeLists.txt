@@ -13,6 +13,7 @@ target_link_libraries(kine_tests PRIVATE kine::kine GTest::gtest_main kine_warni
 gtest_discover_tests(kine_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(learn_tests
+  learn/bake_test.cc
   learn/door_task_test.cc
   learn/q_table_test.cc
   learn/state_space_test.cc
@@ -23,6 +24,7 @@ gtest_discover_tests(learn_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(formats_tests
   formats/action_json_test.cc
+  formats/bvh_test.cc
   formats/curve_test.cc
   formats/options_json_test.cc
   formats/skeleton_json_test.cc

@@ -1,0 +1,78 @@
+// BVH (Biovision hierarchy) writing and reading, shaped by what real readers need (Blender,
+// three.js, Assimp, fairmotion; DESIGN.md section 6): the root has OFFSET 0 0 0 and six
+// channels (absolute position), other joints three rotation channels; braces alone on their
+// lines; names without spaces. Rotation channels apply in the listed order as intrinsic
+// rotations: "Zrotation Xrotation Yrotation" is R = Rz * Rx * Ry for column vectors.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "kine/motion_clip.h"
+#include "kine/skeleton.h"
+
+namespace kine::formats {
+
+// biped: our names with spaces turned into underscores (Bip01_L_UpperArm).
+// cs: Character Studio's BVH vocabulary (Hips, LeftHip, LeftKnee, ..., Chest, Chest2,
+// LeftCollar, LeftShoulder, LeftElbow, LeftWrist, Neck, Head), no dummy above Hips, which
+// 3ds Max's biped.loadMocapFile accepts. Joints it has no word for (fingers) are left out.
+enum class BvhNames { kBiped, kCharacterStudio };
+enum class BvhUnits { kCentimetres, kMetres };
+
+struct BvhWriteOptions {
+  BvhNames names = BvhNames::kBiped;
+  BvhUnits units = BvhUnits::kCentimetres;
+  std::string rotation_order = "ZXY";  // any of XYZ, XZY, YXZ, YZX, ZXY, ZYX
+};
+// Throws std::invalid_argument for an unknown rotation order, an invalid clip, or (cs) a
+// skeleton that is not a Biped.
+std::string writeBvh(const Skeleton& skeleton, const MotionClip& clip, const BvhWriteOptions& options = {});
+BvhNames parseBvhNames(std::string_view name);  // "biped" or "cs"
+BvhUnits parseBvhUnits(std::string_view name);  // "cm" or "m"
+
+enum class BvhChannel { kXposition, kYposition, kZposition, kXrotation, kYrotation, kZrotation };
+
+struct BvhJoint {
+  std::string name;
+  int parent = -1;
+  glm::dvec3 offset{0.0};            // file units
+  std::vector<BvhChannel> channels;  // empty for end sites
+  bool end_site = false;
+  int first_value = 0;               // index of its first channel within a frame's values
+};
+
+struct BvhFile {
+  std::vector<BvhJoint> joints;      // parent before child; end sites included
+  int channel_count = 0;             // values per frame
+  int frames = 0;
+  double frame_time = 0.0;
+  std::vector<double> values;        // frames * channel_count
+};
+
+struct BvhParseResult {
+  bool ok = false;
+  std::string error;  // "name:line:column: expected X, found Y"
+  BvhFile file;
+};
+
+// Parses what real files contain: tabs, CRLF, leading-dot floats, exponents, names with
+// spaces or colons, "{" on the joint line, 0 to 6 channels in any order, End Site with or
+// without a name. Rejects truncated frames, non-finite numbers, Frame Time <= 0, unbalanced
+// braces, a frame count that does not match the motion lines, unknown channels.
+BvhParseResult parseBvh(std::string_view text, const std::string& name);
+
+struct BvhReadOptions {
+  double metres_per_unit = 0.01;         // BVH files are usually centimetres
+  bool positions_add_to_offset = false;  // three.js style; Blender and Assimp replace OFFSET
+};
+
+struct BvhAnimation {
+  Skeleton skeleton;  // names as in the file; end sites become joints named "<parent>_End"
+  MotionClip clip;
+};
+// Throws std::invalid_argument if the file has no joints.
+BvhAnimation toAnimation(const BvhFile& file, const BvhReadOptions& options = {});
+
+}  // namespace kine::formats

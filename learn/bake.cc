@@ -1,0 +1,219 @@
+#include "learn/bake.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "kine/ik.h"
+
+namespace kine::learn {
+
+namespace {
+
+constexpr float kPi = 3.14159265358979323846f;
+
+float ease(float u) { return u * u * (3.0f - 2.0f * u); }  // smoothstep: zero velocity at both ends
+
+enum class SegmentKind { kHold, kArm, kWalk, kDoor };
+
+struct Segment {
+  SegmentKind kind = SegmentKind::kHold;
+  int from = 0, to = 0;  // states
+  int frames = 1;
+  bool opens_door = false;  // the door swing follows this arm segment
+};
+
+struct ArmAngles {
+  float upper[3], middle, hand[3];
+};
+
+ArmAngles anglesOf(const DoorTask& task, int state) {
+  ArmAngles a;
+  task.armAngles(state, a.upper, a.middle, a.hand);
+  return a;
+}
+
+ArmAngles mix(const ArmAngles& a, const ArmAngles& b, float t) {
+  ArmAngles m;
+  for (int k = 0; k < 3; ++k) {
+    m.upper[k] = a.upper[k] + (b.upper[k] - a.upper[k]) * t;
+    m.hand[k] = a.hand[k] + (b.hand[k] - a.hand[k]) * t;
+  }
+  m.middle = a.middle + (b.middle - a.middle) * t;
+  return m;
+}
+
+int framesFor(float seconds, float fps) { return std::max(1, static_cast<int>(std::lround(seconds * fps))); }
+
+}  // namespace
+
+void validate(const BakeOptions& o) {
+  auto positive = [](const char* name, float v) {
+    if (!(v > 0.0f) || !std::isfinite(v)) throw std::invalid_argument(std::string(name) + ": expected a positive value, got " + std::to_string(v));
+  };
+  positive("fps", o.fps);
+  if (o.fps > 1000.0f) throw std::invalid_argument("fps: expected at most 1000, got " + std::to_string(o.fps));
+  positive("joint_step_seconds", o.joint_step_seconds);
+  positive("palm_step_seconds", o.palm_step_seconds);
+  positive("walk_step_seconds", o.walk_step_seconds);
+  positive("door_swing_seconds", o.door_swing_seconds);
+  if (!(o.hold_seconds >= 0.0f)) throw std::invalid_argument("hold_seconds: expected >= 0");
+  if (!(o.step_height_m >= 0.0f && o.step_height_m < 0.5f)) throw std::invalid_argument("step_height_m: expected [0, 0.5)");
+  if (!(o.pelvis_drop_m >= 0.0f && o.pelvis_drop_m < 0.5f)) throw std::invalid_argument("pelvis_drop_m: expected [0, 0.5)");
+}
+
+MotionClip bakeSolution(const DoorTask& task, const Solution& sol, const BakeOptions& o, BakeReport* report) {
+  validate(o);
+  const StateSpace& space = task.space();
+  if (sol.states.size() != sol.actions.size() + 1 || sol.door_open.size() != sol.states.size()) {
+    throw std::invalid_argument("bake: expected one more state than actions, and a door flag per state");
+  }
+  for (int s : sol.states) {
+    if (s < 0 || s >= task.stateCount()) throw std::invalid_argument("bake: a state of the solution is not a state of the task");
+  }
+  const Skeleton& skel = task.skeleton();
+
+  // 1. The timeline.
+  std::vector<Segment> segments;
+  const int holdFrames = static_cast<int>(std::lround(o.hold_seconds * o.fps));
+  if (holdFrames > 0) segments.push_back({SegmentKind::kHold, sol.states.front(), sol.states.front(), holdFrames, false});
+  for (std::size_t k = 0; k < sol.actions.size(); ++k) {
+    const TaskAction& a = task.action(sol.actions[k]);
+    const Dimension& dim = space.dimension(a.dimension);
+    Segment seg;
+    seg.from = sol.states[k];
+    seg.to = sol.states[k + 1];
+    if (dim.kind == DimensionKind::kWalk) {
+      seg.kind = SegmentKind::kWalk;
+      seg.frames = framesFor(o.walk_step_seconds * static_cast<float>(std::fabs(dim.step) / 0.35), o.fps);
+    } else {
+      seg.kind = SegmentKind::kArm;
+      const float seconds = dim.kind == DimensionKind::kPalm ? o.palm_step_seconds * static_cast<float>(dim.step / 0.05)
+                                                             : o.joint_step_seconds * static_cast<float>(dim.step / 20.0);
+      seg.frames = framesFor(seconds, o.fps);
+    }
+    seg.opens_door = sol.door_open[k + 1] && !sol.door_open[k];
+    segments.push_back(seg);
+    if (seg.opens_door) segments.push_back({SegmentKind::kDoor, seg.to, seg.to, framesFor(o.door_swing_seconds, o.fps), false});
+  }
+  if (holdFrames > 0) segments.push_back({SegmentKind::kHold, sol.states.back(), sol.states.back(), holdFrames, false});
+  int frames = 1;
+  for (const Segment& s : segments) frames += s.frames;
+
+  const int hinges = static_cast<int>(task.world().scene().hinges.size());
+  MotionClip clip = makeRestClip(skel, frames, 1.0f / o.fps, hinges);
+  BakeReport rep;
+  rep.frames = frames;
+  rep.duration_seconds = clip.duration();
+
+  // 2. Frames. Feet: world ankle targets; the stance foot stays where it was planted.
+  const TwoBoneChain legs[2] = {legChain(skel, Side::kLeft, task.options().root_name),
+                                legChain(skel, Side::kRight, task.options().root_name)};
+  Pose pose(skel);
+  task.poseFor(sol.states.front(), pose);
+  glm::vec3 feet[2] = {pose.world[legs[0].end].translation, pose.world[legs[1].end].translation};
+  int leadFoot = 0;  // the left foot leads the first step
+  float door = 0.0f;
+  bool doorOpen = false;
+  const float openAngle = task.doorOpenRadians();
+  CollisionState cs(task.world());
+  cs.body_body = false;
+
+  auto emit = [&](int f, int state, const ArmAngles& arm, glm::vec3 root, const glm::vec3* footTargets, float doorAngle,
+                  bool palmMayTouch, int plantedFoot, const glm::vec3* plant) {
+    // Arm and root from the task's pose for the state, then the interpolated arm angles.
+    task.poseFor(state, pose);
+    const TwoBoneChain& arm_ = task.arm();
+    pose.local_rotations[arm_.upper] = dofRotation(skel, arm_.upper, std::span<const float>(arm.upper, skel.dofs(arm_.upper).size()));
+    pose.local_rotations[arm_.middle] = dofRotation(skel, arm_.middle, std::span<const float>(&arm.middle, 1));
+    pose.local_rotations[arm_.end] = dofRotation(skel, arm_.end, std::span<const float>(arm.hand, skel.dofs(arm_.end).size()));
+    pose.root_translation = root;
+    forwardKinematics(skel, pose);
+    if (footTargets) {
+      for (int side = 0; side < 2; ++side) {
+        solveTwoBoneIk(skel, pose, legs[side], footTargets[side], glm::vec3(0, 0, 1));
+        // Keep the foot flat: its world rotation back to the rest orientation.
+        const int parent = skel.parent(legs[side].end);
+        pose.local_rotations[legs[side].end] = glm::inverse(pose.world[parent].rotation) * skel.restRotation(legs[side].end);
+        forwardKinematics(skel, pose);
+      }
+    }
+    for (int j = 0; j < skel.jointCount(); ++j) clip.rotation(f, j) = pose.local_rotations[j];
+    clip.root_translation[f] = pose.root_translation;
+    for (int h = 0; h < hinges; ++h) clip.hinge(f, h) = h == 0 ? doorAngle : 0.0f;
+    if (plant && plantedFoot >= 0) {
+      rep.max_foot_slide_m = std::max(rep.max_foot_slide_m, glm::distance(pose.world[legs[plantedFoot].end].translation, *plant));
+    }
+    // Collisions at this frame.
+    if (rep.first_collision_frame < 0) {
+      cs.hinge_angles[0] = doorAngle;
+      updateSceneBoxes(task.world(), cs);
+      updateBodyBoxes(task.world(), pose, cs);
+      findCollisions(task.world(), cs);
+      for (const Contact& c : cs.contacts) {
+        const bool palmOnDoor = task.isPalmBox(c.body) && (c.other == task.knob() || c.other == task.door());
+        if (palmOnDoor && palmMayTouch) continue;
+        rep.first_collision_frame = f;
+        rep.first_collision = describe(task.world(), c);
+        break;
+      }
+    }
+  };
+
+  emit(0, sol.states.front(), anglesOf(task, sol.states.front()), task.rootPosition(sol.states.front()), nullptr, 0.0f, false,
+       -1, nullptr);
+  int f = 1;
+  for (const Segment& seg : segments) {
+    const ArmAngles a0 = anglesOf(task, seg.from), a1 = anglesOf(task, seg.to);
+    const glm::vec3 r0 = task.rootPosition(seg.from), r1 = task.rootPosition(seg.to);
+    const float d = r1.z - r0.z;
+    const glm::vec3 feetStart[2] = {feet[0], feet[1]};
+    for (int k = 1; k <= seg.frames; ++k, ++f) {
+      const float u = static_cast<float>(k) / static_cast<float>(seg.frames);
+      const bool palmMayTouch = doorOpen ? door < openAngle : false;
+      switch (seg.kind) {
+        case SegmentKind::kHold:
+          emit(f, seg.to, a1, r1, nullptr, door, palmMayTouch, -1, nullptr);
+          break;
+        case SegmentKind::kArm: {
+          // On the move that reaches the knob the palm may meet the knob and the panel it is on
+          // before the move ends: that is the touch.
+          emit(f, seg.to, mix(a0, a1, ease(u)), r1, nullptr, door, palmMayTouch || seg.opens_door, -1, nullptr);
+          if (seg.opens_door && k == seg.frames) rep.touch_frame = f;
+          break;
+        }
+        case SegmentKind::kDoor: {
+          door = openAngle * ease(u);
+          doorOpen = true;
+          emit(f, seg.to, a1, r1, nullptr, door, true, -1, nullptr);
+          if (k == seg.frames) rep.door_open_frame = f;
+          break;
+        }
+        case SegmentKind::kWalk: {
+          // Two half steps: the lead foot swings while the other stands, then they swap.
+          glm::vec3 root = r0 + glm::vec3(0, 0, d * ease(u));
+          root.y -= o.pelvis_drop_m * std::sin(kPi * u);
+          glm::vec3 targets[2] = {feetStart[0], feetStart[1]};
+          const int first = leadFoot, second = 1 - leadFoot;
+          const int swing = u <= 0.5f ? first : second, stance = 1 - swing;
+          const float h = u <= 0.5f ? 2.0f * u : 2.0f * u - 1.0f;
+          targets[first] = feetStart[first] + glm::vec3(0, 0, d * ease(u <= 0.5f ? h : 1.0f));
+          if (u > 0.5f) targets[second] = feetStart[second] + glm::vec3(0, 0, d * ease(h));
+          targets[swing].y += o.step_height_m * std::sin(kPi * h);
+          const glm::vec3 plant = targets[stance];
+          emit(f, seg.to, a1, root, targets, door, palmMayTouch, stance, &plant);
+          break;
+        }
+      }
+    }
+    if (seg.kind == SegmentKind::kWalk) {
+      feet[0] = feetStart[0] + glm::vec3(0, 0, d);
+      feet[1] = feetStart[1] + glm::vec3(0, 0, d);
+      leadFoot = 1 - leadFoot;
+    }
+  }
+  if (report) *report = rep;
+  return clip;
+}
+
+}  // namespace kine::learn
