@@ -3,6 +3,7 @@ add_library(kine_formats
   atomic_file.cc
   bvh.cc
   curve.cc
+  detail/json_text.cc
   options_json.cc
   skeleton_json.cc
 )

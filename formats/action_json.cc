@@ -2,6 +2,9 @@
 
 #include <cmath>
 
+#include "formats/detail/json_text.h"
+#include "formats/input_error.h"
+
 namespace kine::formats {
 
 namespace {
@@ -119,6 +122,153 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
   j["actions"] = actions;
   j["reaches_goal"] = sol.reaches_goal;
   return j;
+}
+
+}  // namespace kine::formats
+
+namespace kine::formats {
+
+namespace {
+
+struct Reader {
+  std::string path, text;
+  [[noreturn]] void fail(const std::string& key, const std::string& expected, const std::string& found) const {
+    throw InputError(path + ":" + detail::keyPosition(text, key) + ": expected " + expected + ", found " + found);
+  }
+  const nlohmann::json& field(const nlohmann::json& o, const std::string& key, const std::string& where) const {
+    if (!o.is_object() || !o.contains(key)) fail(where, "a \"" + key + "\" field in \"" + where + "\"", "none");
+    return o[key];
+  }
+  double number(const nlohmann::json& o, const std::string& key, const std::string& where) const {
+    const nlohmann::json& v = field(o, key, where);
+    if (!v.is_number()) fail(key, "a number for \"" + key + "\"", v.type_name());
+    return v.get<double>();
+  }
+  int integer(const nlohmann::json& o, const std::string& key, const std::string& where) const {
+    const nlohmann::json& v = field(o, key, where);
+    if (!v.is_number_integer()) fail(key, "an integer for \"" + key + "\"", v.type_name());
+    return v.get<int>();
+  }
+  std::string string(const nlohmann::json& o, const std::string& key, const std::string& where) const {
+    const nlohmann::json& v = field(o, key, where);
+    if (!v.is_string()) fail(key, "a string for \"" + key + "\"", v.type_name());
+    return v.get<std::string>();
+  }
+  bool boolean(const nlohmann::json& o, const std::string& key, const std::string& where) const {
+    const nlohmann::json& v = field(o, key, where);
+    if (!v.is_boolean()) fail(key, "true or false for \"" + key + "\"", v.type_name());
+    return v.get<bool>();
+  }
+};
+
+}  // namespace
+
+LoadedAction readActionJson(const std::string& path) {
+  Reader r{path, detail::readText(path)};
+  const nlohmann::json j = detail::parseJson(r.text, path);
+  if (!j.is_object()) throw InputError(path + ":1:1: expected a kine-action JSON object, found " + std::string(j.type_name()));
+  if (r.string(j, "format", "format") != "kine-action") r.fail("format", "\"format\": \"kine-action\"", "\"" + j["format"].get<std::string>() + "\"");
+  const int version = r.integer(j, "version", "version");
+  if (version != kActionFormatVersion) r.fail("version", "version " + std::to_string(kActionFormatVersion), std::to_string(version));
+
+  LoadedAction a;
+  const nlohmann::json& ch = r.field(j, "character", "character");
+  if (r.string(ch, "type", "character") != "biped") r.fail("type", "a biped character", "\"" + ch["type"].get<std::string>() + "\"");
+  a.character.height = static_cast<float>(r.number(ch, "height", "character"));
+  a.character.root_name = r.string(ch, "root_name", "character");
+  a.character.spine_links = r.integer(ch, "spine_links", "character");
+  a.character.neck_links = r.integer(ch, "neck_links", "character");
+  a.character.fingers = r.integer(ch, "fingers", "character");
+  a.character.finger_links = r.integer(ch, "finger_links", "character");
+  a.character.toes = r.integer(ch, "toes", "character");
+  a.character.toe_links = r.integer(ch, "toe_links", "character");
+  const std::string arm = r.string(ch, "arm", "character");
+  if (arm != "left" && arm != "right") r.fail("arm", "\"left\" or \"right\"", "\"" + arm + "\"");
+
+  const nlohmann::json& sc = r.field(j, "scene", "scene");
+  if (r.string(sc, "type", "scene") != "door") r.fail("type", "a door scene", "\"" + sc["type"].get<std::string>() + "\"");
+  a.scene.wall_distance = static_cast<float>(r.number(sc, "wall_distance", "scene"));
+  a.scene.wall_thickness = static_cast<float>(r.number(sc, "wall_thickness", "scene"));
+  a.scene.wall_width = static_cast<float>(r.number(sc, "wall_width", "scene"));
+  a.scene.wall_height = static_cast<float>(r.number(sc, "wall_height", "scene"));
+  const nlohmann::json& size = r.field(sc, "door_size", "scene");
+  if (!size.is_array() || size.size() != 3 || !size[0].is_number() || !size[1].is_number() || !size[2].is_number()) {
+    r.fail("door_size", "[width, height, thickness]", size.dump());
+  }
+  a.scene.door_width = size[0].get<float>();
+  a.scene.door_height = size[1].get<float>();
+  a.scene.door_thickness = size[2].get<float>();
+  a.scene.door_clearance = static_cast<float>(r.number(sc, "door_clearance", "scene"));
+  a.scene.knob_size = static_cast<float>(r.number(sc, "knob_size", "scene"));
+  a.scene.hinge_on_left = r.boolean(sc, "hinge_on_left", "scene");
+  const nlohmann::json& knob = r.field(sc, "knob", "scene");
+  if (!knob.is_array() || knob.size() != 3 || !knob[1].is_number()) r.fail("knob", "[x, y, z]", knob.dump());
+  a.scene.knob_height = knob[1].get<float>();
+  // The knob's inset from the free edge follows from its x and the door's width.
+  a.scene.knob_inset = 0.5f * a.scene.door_width - std::fabs(knob[0].get<float>());
+
+  const nlohmann::json& t = r.field(j, "task", "task");
+  learn::DoorTaskOptions& to = a.task_options;
+  try {
+    to.control = learn::parseControl(r.string(j, "control", "control"));
+    to.door = learn::parseDoorModel(r.string(t, "door_model", "task"));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  to.arm = arm == "left" ? Side::kLeft : Side::kRight;
+  to.root_name = a.character.root_name;
+  to.step_degrees = static_cast<float>(r.number(t, "step_degrees", "task"));
+  to.walk_step_m = static_cast<float>(r.number(t, "walk_step_cm", "task") / 100.0);
+  to.palm_step_m = static_cast<float>(r.number(t, "palm_step_cm", "task") / 100.0);
+  to.grasp_margin_m = static_cast<float>(r.number(t, "grasp_margin_cm", "task") / 100.0);
+  to.walk_positions = r.integer(t, "walk_positions", "task");
+  to.open_degrees = static_cast<float>(r.number(sc, "open_degrees", "scene"));
+  a.solved = r.boolean(j, "solved", "solved");
+  a.seed = j.contains("seed") && j["seed"].is_number_unsigned() ? j["seed"].get<std::uint64_t>() : 0;
+  try {
+    a.task = std::make_unique<learn::DoorTask>(makeBiped(a.character), to, a.scene);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path + ": " + e.what());
+  }
+
+  // Re-simulate the actions by name and check each recorded pose against the simulation.
+  const learn::DoorTask& task = *a.task;
+  learn::TaskData data(task);
+  int state = learn::reset(task, data, task.startState());
+  a.solution.states.push_back(state);
+  a.solution.door_open.push_back(0);
+  const nlohmann::json& actions = r.field(j, "actions", "actions");
+  if (!actions.is_array()) r.fail("actions", "an array of actions", actions.type_name());
+  std::string names;
+  for (int k = 0; k < task.actionCount(); ++k) names += (k ? ", " : "") + task.action(k).name;
+  for (std::size_t k = 0; k < actions.size(); ++k) {
+    const std::string where = "action " + std::to_string(k + 1);
+    const std::string name = r.string(actions[k], "name", "actions");
+    int index = -1;
+    for (int m = 0; m < task.actionCount(); ++m) {
+      if (task.action(m).name == name) index = m;
+    }
+    if (index < 0) r.fail("\"" + name, "one of the " + std::string(learn::controlName(to.control)) + " actions (" + names + ")", "'" + name + "'");
+    const learn::StepResult step = learn::step(task, data, state, index);
+    const bool last = k + 1 == actions.size();
+    if (step.terminal && step.outcome != learn::Outcome::kGoal) {
+      throw InputError(path + ": " + where + " ('" + name + "') is an illegal move for this task (a collision or a forbidden state)");
+    }
+    if (step.terminal && !last) throw InputError(path + ": " + where + " ('" + name + "') already reaches the goal; expected it last");
+    state = step.next;
+    a.solution.actions.push_back(index);
+    a.solution.states.push_back(state);
+    a.solution.door_open.push_back(data.door_open ? 1 : 0);
+    if (last) a.solution.reaches_goal = step.outcome == learn::Outcome::kGoal;
+    // The recorded root must be where the simulation put it.
+    const nlohmann::json& root = r.field(actions[k], "root", "actions");
+    const glm::vec3 sim = task.rootPosition(state);
+    if (!root.is_array() || root.size() != 3 || std::fabs(root[2].get<double>() - sim.z) > 1e-4) {
+      throw InputError(path + ": " + where + " ('" + name + "'): expected the root at z = " + std::to_string(sim.z) +
+                       " as the task simulates it, found " + root.dump());
+    }
+  }
+  return a;
 }
 
 }  // namespace kine::formats

@@ -4,6 +4,8 @@
 // inputs and seed give the same bytes. Documented field by field in docs/action-json.md.
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -28,5 +30,20 @@ struct ActionRecord {
 };
 
 nlohmann::ordered_json actionToJson(const ActionRecord& record);
+
+// An action.json read back: the task rebuilt from its options and the solution re-simulated
+// from its action names (each recorded pose is checked against the simulation).
+struct LoadedAction {
+  BipedOptions character;
+  DoorSceneOptions scene;
+  learn::DoorTaskOptions task_options;
+  std::unique_ptr<learn::DoorTask> task;
+  learn::Solution solution;
+  bool solved = false;
+  std::uint64_t seed = 0;
+};
+// Throws InputError ("file:line:column: expected X, found Y") for anything that is not a
+// kine-action version 1 file of this program's tasks.
+LoadedAction readActionJson(const std::string& path);
 
 }  // namespace kine::formats

@@ -1,64 +1,28 @@
 #include "formats/options_json.h"
 
-#include <fstream>
 #include <functional>
 #include <map>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
+
+#include "formats/detail/json_text.h"
 
 namespace kine::formats {
 
 namespace {
-
-std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// "line:column" of a byte offset (1-based).
-std::string position(const std::string& text, std::size_t offset) {
-  int line = 1, column = 1;
-  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return std::to_string(line) + ":" + std::to_string(column);
-}
-
-// Where a key is written, for messages about it (its first occurrence as a quoted string).
-std::string keyPosition(const std::string& text, const std::string& key) {
-  const std::size_t at = text.find("\"" + key + "\"");
-  return position(text, at == std::string::npos ? 0 : at);
-}
 
 std::string typeName(const nlohmann::json& v) { return v.type_name(); }
 
 using Setter = std::function<void(const nlohmann::json&, const std::string& where)>;
 
 void readObject(const std::string& path, const std::string& what, const std::map<std::string, Setter>& fields) {
-  const std::string text = readText(path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    std::string detail = e.what();
-    const std::size_t cut = detail.find(": ", detail.find("parse error"));
-    throw InputError(path + ":" + position(text, e.byte == 0 ? 0 : e.byte - 1) + ": expected valid JSON, found a syntax error (" +
-                     (cut == std::string::npos ? detail : detail.substr(cut + 2)) + ")");
-  }
+  const std::string text = detail::readText(path);
+  const nlohmann::json j = detail::parseJson(text, path);
   if (!j.is_object()) throw InputError(path + ":1:1: expected a JSON object describing " + what + ", found " + typeName(j));
   std::string known;
   for (const auto& [k, _] : fields) known += (known.empty() ? "" : ", ") + k;
   for (auto it = j.begin(); it != j.end(); ++it) {
-    const std::string where = path + ":" + keyPosition(text, it.key());
+    const std::string where = path + ":" + detail::keyPosition(text, it.key());
     const auto f = fields.find(it.key());
     if (f == fields.end()) throw InputError(where + ": expected one of " + known + ", found '" + it.key() + "'");
     f->second(it.value(), where);

@@ -4,19 +4,13 @@
 // was expected and what was found.
 #pragma once
 
-#include <stdexcept>
 #include <string>
 
+#include "formats/input_error.h"
 #include "kine/biped.h"
 #include "kine/scene.h"
 
 namespace kine::formats {
-
-// What a reader of a user file throws: its message is "file:line:column: expected X, found Y".
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 BipedOptions readBipedJson(const std::string& path);
 DoorSceneOptions readSceneJson(const std::string& path);

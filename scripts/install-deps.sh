@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libglm-dev libeigen3-dev libopenmesh-dev libtinygltf-dev nlohmann-json3-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libfcl-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libfcl-dev libassimp-dev
 )
 
 missing=()

@@ -30,6 +30,12 @@ add_executable(formats_tests
   formats/skeleton_json_test.cc
 )
 target_link_libraries(formats_tests PRIVATE kine::formats GTest::gtest_main kine_warnings)
+
+# Independent readers of our files.
+find_package(assimp CONFIG REQUIRED)
+add_executable(reader_tests formats/assimp_bvh_test.cc)
+target_link_libraries(reader_tests PRIVATE kine::formats assimp::assimp GTest::gtest_main kine_warnings)
+gtest_discover_tests(reader_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(formats_tests DISCOVERY_TIMEOUT 60)
 
 if(KINE_BUILD_TOOLS)

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <stdexcept>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -26,5 +27,20 @@ Runner addSkeletonCommand(CLI::App& app);
 Runner addLearnCommand(CLI::App& app);
 Runner addDemoCommand(CLI::App& app);
 Runner addReproduceCommand(CLI::App& app);
+Runner addExportCommand(CLI::App& app);
+Runner addInspectCommand(CLI::App& app);
+
+}  // namespace kine::cli
+
+namespace kine::formats {
+struct LoadedAction;
+}
+
+namespace kine::cli {
+
+// Bakes a loaded action and writes it in `format` (bvh ...) to `out`; returns a one-line
+// summary of the bake. Throws std::invalid_argument for a bad format or options.
+std::string exportAction(const formats::LoadedAction& action, const std::string& format, const std::string& out, float fps,
+                         const std::string& names, const std::string& units, const std::string& order);
 
 }  // namespace kine::cli

@@ -1,6 +1,9 @@
 // `kine learn` and `kine demo`.
 #include <memory>
 
+#include <iostream>
+
+#include "formats/action_json.h"
 #include "formats/options_json.h"
 #include "tools/commands.h"
 #include "tools/learn_run.h"
@@ -47,7 +50,18 @@ Runner addDemoCommand(CLI::App& app) {
   auto job = std::make_shared<LearnJob>();
   job->label = "kine demo";
   cmd->add_option("--out", job->out, "Output folder")->capture_default_str();
-  return [job]() { return runLearnJob(*job); };
+  return [job]() {
+    const int status = runLearnJob(*job);
+    if (status != kExitOk) return status;
+    // Every format written so far, from the action file just written (as a user would).
+    const formats::LoadedAction action = formats::readActionJson(job->out + "/action.json");
+    for (const char* format : {"bvh"}) {
+      const std::string path = job->out + "/door." + format;
+      const std::string summary = exportAction(action, format, path, 30.0f, "biped", "cm", "ZXY");
+      std::cout << "  wrote " << path << ": " << summary << "\n";
+    }
+    return kExitOk;
+  };
 }
 
 }  // namespace kine::cli

@@ -3,7 +3,7 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "formats/options_json.h"
+#include "formats/input_error.h"
 #include "tools/commands.h"
 
 int main(int argc, char** argv) {
@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
       {"skeleton", kine::cli::addSkeletonCommand(app)},
       {"learn", kine::cli::addLearnCommand(app)},
       {"reproduce", kine::cli::addReproduceCommand(app)},
+      {"export", kine::cli::addExportCommand(app)},
+      {"inspect", kine::cli::addInspectCommand(app)},
       {"demo", kine::cli::addDemoCommand(app)},
   };
 

@@ -2,6 +2,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -102,6 +103,9 @@ TEST(Cli, BadOptionsGiveOneLineAndExitTwo) {
       {"learn --out /proc/kine-cannot-exist", "cannot write to /proc/kine-cannot-exist"},
       {"learn --character /nonexistent.json", "/nonexistent.json"},
       {"learn --door ajar", "ajar"},
+      {"export /nonexistent/action.json --format bvh -o x.bvh", "/nonexistent/action.json: cannot open"},
+      {"inspect /nonexistent.bvh", "/nonexistent.bvh: cannot open"},
+      {"inspect notes.txt", "expected a .bvh or .json file"},
       {"", "subcommand"},
   };
   for (const BadCase& c : cases) {
@@ -174,6 +178,56 @@ TEST(Cli, ReproduceReportsOursBesideThePapers) {
   }
   EXPECT_EQ(j["rows"][2]["control"], "fk6");
   EXPECT_GE(j["rows"][2]["states"].get<int>(), 2000000);
+}
+
+TEST(Cli, ExportedBvhHasTheBakedActionsWorldPositions) {
+  const std::string dir = testing::TempDir() + "export";
+  ASSERT_EQ(run("learn --out " + dir).status, 0);
+  const CommandResult e = run("export " + dir + "/action.json --format bvh -o " + dir + "/door.bvh");
+  ASSERT_EQ(e.status, 0) << e.err;
+  EXPECT_NE(e.out.find("collision-free"), std::string::npos) << e.out;
+  const CommandResult ours = run("inspect " + dir + "/action.json --world --json");
+  const CommandResult bvh = run("inspect " + dir + "/door.bvh --world --json");
+  ASSERT_EQ(ours.status, 0) << ours.err;
+  ASSERT_EQ(bvh.status, 0) << bvh.err;
+  const nlohmann::json a = nlohmann::json::parse(ours.out), b = nlohmann::json::parse(bvh.out);
+  ASSERT_EQ(a["frames"].size(), b["frames"].size());
+  EXPECT_NEAR(a["frame_time"].get<double>(), b["frame_time"].get<double>(), 1e-6);
+  // Joints by name (the BVH has underscores; end sites are named after their parent).
+  std::map<std::string, std::size_t> bvhIndex;
+  for (std::size_t k = 0; k < b["joints"].size(); ++k) bvhIndex[b["joints"][k].get<std::string>()] = k;
+  int compared = 0;
+  for (std::size_t j = 0; j < a["joints"].size(); ++j) {
+    std::string name = a["joints"][j].get<std::string>();
+    for (char& c : name) if (c == ' ') c = '_';
+    if (!bvhIndex.count(name)) continue;
+    for (std::size_t f = 0; f < a["frames"].size(); ++f) {
+      for (int c = 0; c < 3; ++c) {
+        // The BVH is in centimetres.
+        ASSERT_NEAR(a["frames"][f][j][c].get<double>() * 100.0, b["frames"][f][bvhIndex[name]][c].get<double>(), 1e-2)
+            << name << " frame " << f;
+      }
+    }
+    ++compared;
+  }
+  EXPECT_EQ(compared, 24);
+}
+
+TEST(Cli, MalformedBvhIsRejectedWithLineAndColumn) {
+  const std::string path = testing::TempDir() + "bad.bvh";
+  std::ofstream(path) << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 1 Xposition\n}\nMOTION\nFrames: 1\nFrame Time: 0\n1\n";
+  const CommandResult r = run("inspect " + path);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(path + ":9:13: expected a Frame Time > 0"), std::string::npos) << r.err;
+}
+
+TEST(Cli, FailedExportLeavesNoFile) {
+  const std::string dir = testing::TempDir() + "export_fail";
+  ASSERT_EQ(run("learn --out " + dir).status, 0);
+  const CommandResult r = run("export " + dir + "/action.json --format bvh --rotation-order XXZ -o " + dir + "/bad.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(slurp(dir + "/bad.bvh").empty());
+  EXPECT_NE(r.err.find("rotation order"), std::string::npos) << r.err;
 }
 
 TEST(Cli, DemoWritesTheActionAndCurve) {

@@ -1,0 +1,74 @@
+// `kine export ACTION.json --format bvh|gltf|glb|ms -o FILE`: bake the learned action into a
+// clip and write it.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "formats/action_json.h"
+#include "formats/atomic_file.h"
+#include "formats/bvh.h"
+#include "learn/bake.h"
+#include "tools/commands.h"
+
+namespace kine::cli {
+
+namespace {
+struct ExportArgs {
+  std::string action, format, out, names = "biped", units = "cm", order = "ZXY";
+  float fps = 30.0f;
+};
+
+void writeOrFail(const std::string& path, const std::string& text) {
+  try {
+    formats::writeFileAtomically(path, text);
+  } catch (const std::runtime_error& e) {
+    throw OutputError(e.what());
+  }
+}
+}  // namespace
+
+std::string exportAction(const formats::LoadedAction& a, const std::string& format, const std::string& out, float fps,
+                         const std::string& names, const std::string& units, const std::string& order) {
+  learn::BakeOptions bake;
+  bake.fps = fps;
+  learn::BakeReport report;
+  const MotionClip clip = learn::bakeSolution(*a.task, a.solution, bake, &report);
+  const Skeleton& skeleton = a.task->skeleton();
+  if (format == "bvh") {
+    formats::BvhWriteOptions o;
+    o.names = formats::parseBvhNames(names);
+    o.units = formats::parseBvhUnits(units);
+    o.rotation_order = order;
+    writeOrFail(out, formats::writeBvh(skeleton, clip, o));
+  } else if (format == "gltf" || format == "glb" || format == "ms") {
+    throw std::invalid_argument("--format " + format + ": not written by this version yet; available: bvh");
+  } else {
+    throw std::invalid_argument("--format: expected bvh, gltf, glb or ms, got '" + format + "'");
+  }
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%d frames at %g fps (%.2f s), foot slide %.4f m, %s", report.frames, fps,
+                report.duration_seconds, report.max_foot_slide_m,
+                report.first_collision_frame < 0 ? "collision-free" : ("COLLISION at frame " + std::to_string(report.first_collision_frame) + ": " + report.first_collision).c_str());
+  return buf;
+}
+
+Runner addExportCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("export", "Bake a learned action.json and write it as BVH, glTF, GLB or MAXScript");
+  auto a = std::make_shared<ExportArgs>();
+  cmd->add_option("action", a->action, "The action.json that kine learn wrote")->required();
+  cmd->add_option("--format", a->format, "bvh, gltf, glb or ms")->required();
+  cmd->add_option("-o,--out", a->out, "Output file")->required();
+  cmd->add_option("--fps", a->fps, "Frames per second")->capture_default_str();
+  cmd->add_option("--names", a->names, "BVH joint names: biped (Bip01_L_UpperArm) or cs (Character Studio: Hips, LeftHip, ...)")
+      ->capture_default_str();
+  cmd->add_option("--units", a->units, "BVH units: cm or m")->capture_default_str();
+  cmd->add_option("--rotation-order", a->order, "BVH rotation channel order: ZXY, XYZ, ...")->capture_default_str();
+  return [a]() {
+    const formats::LoadedAction action = formats::readActionJson(a->action);
+    const std::string summary = exportAction(action, a->format, a->out, a->fps, a->names, a->units, a->order);
+    std::cout << "kine export: wrote " << a->out << ": " << summary << "\n";
+    return summary.find("COLLISION") == std::string::npos ? kExitOk : kExitFailed;
+  };
+}
+
+}  // namespace kine::cli

@@ -1,0 +1,127 @@
+// `kine inspect FILE [--world] [--json]`: what a BVH or action.json holds; with --world, the
+// world position of every joint at every frame in the file's own axes and units.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "formats/action_json.h"
+#include "formats/bvh.h"
+#include "formats/detail/json_text.h"
+#include "formats/input_error.h"
+#include "learn/bake.h"
+#include "tools/commands.h"
+
+namespace kine::cli {
+
+namespace {
+struct InspectArgs {
+  std::string file;
+  bool world = false, json = false;
+};
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+double round6(double v) {
+  const double r = std::round(v * 1e6) / 1e6;
+  return r == 0.0 ? 0.0 : r;
+}
+
+nlohmann::ordered_json worldJson(const Skeleton& s, const MotionClip& clip) {
+  nlohmann::ordered_json j;
+  j["joints"] = s.names();
+  j["frame_time"] = clip.frame_time;
+  const std::vector<glm::vec3> w = worldPositions(s, clip);
+  nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+  for (int f = 0; f < clip.frameCount(); ++f) {
+    nlohmann::ordered_json frame = nlohmann::ordered_json::array();
+    for (int k = 0; k < s.jointCount(); ++k) {
+      const glm::vec3& p = w[static_cast<std::size_t>(f) * s.jointCount() + k];
+      frame.push_back({round6(p.x), round6(p.y), round6(p.z)});
+    }
+    frames.push_back(frame);
+  }
+  j["frames"] = frames;
+  return j;
+}
+}  // namespace
+
+Runner addInspectCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("inspect", "Describe a .bvh or action.json; --world gives joint positions per frame");
+  auto a = std::make_shared<InspectArgs>();
+  cmd->add_option("file", a->file, "A .bvh file or an action.json")->required();
+  cmd->add_flag("--world", a->world, "World joint positions at every frame (file's axes and units)");
+  cmd->add_flag("--json", a->json, "Print JSON");
+  return [a]() {
+    if (endsWith(a->file, ".bvh")) {
+      const formats::BvhParseResult r = formats::parseBvh(formats::detail::readText(a->file), a->file);
+      if (!r.ok) throw formats::InputError(r.error);
+      formats::BvhReadOptions o;
+      o.metres_per_unit = 1.0;  // the file's own units
+      const formats::BvhAnimation anim = formats::toAnimation(r.file, o);
+      if (a->world) {
+        if (!a->json) throw std::invalid_argument("--world: expected --json with it (the positions are printed as JSON)");
+        std::cout << worldJson(anim.skeleton, anim.clip).dump() << "\n";
+        return kExitOk;
+      }
+      int endSites = 0;
+      for (const formats::BvhJoint& j : r.file.joints) endSites += j.end_site;
+      if (a->json) {
+        nlohmann::ordered_json j;
+        j["format"] = "bvh";
+        j["joints"] = anim.skeleton.names();
+        j["end_sites"] = endSites;
+        j["channels"] = r.file.channel_count;
+        j["frames"] = r.file.frames;
+        j["frame_time"] = r.file.frame_time;
+        std::cout << j.dump(2) << "\n";
+      } else {
+        std::printf("%s: BVH, %d joints and %d end sites, %d channels a frame, %d frames at %.6g s (%.2f s), root %s\n",
+                    a->file.c_str(), static_cast<int>(r.file.joints.size()) - endSites, endSites, r.file.channel_count,
+                    r.file.frames, r.file.frame_time, r.file.frames > 0 ? (r.file.frames - 1) * r.file.frame_time : 0.0,
+                    r.file.joints[0].name.c_str());
+      }
+      return kExitOk;
+    }
+    if (endsWith(a->file, ".json")) {
+      const formats::LoadedAction action = formats::readActionJson(a->file);
+      learn::BakeReport report;
+      const MotionClip clip = learn::bakeSolution(*action.task, action.solution, {}, &report);
+      if (a->world) {
+        if (!a->json) throw std::invalid_argument("--world: expected --json with it (the positions are printed as JSON)");
+        std::cout << worldJson(action.task->skeleton(), clip).dump() << "\n";
+        return kExitOk;
+      }
+      std::string names;
+      for (std::size_t k = 0; k < action.solution.actions.size(); ++k) {
+        names += (k ? ", " : "") + action.task->action(action.solution.actions[k]).name;
+      }
+      if (a->json) {
+        nlohmann::ordered_json j;
+        j["format"] = "kine-action";
+        j["control"] = learn::controlName(action.task_options.control);
+        j["solved"] = action.solved;
+        j["actions"] = static_cast<int>(action.solution.actions.size());
+        j["frames"] = report.frames;
+        j["frame_time"] = clip.frame_time;
+        j["duration_seconds"] = report.duration_seconds;
+        j["collision_free"] = report.first_collision_frame < 0;
+        j["max_foot_slide_m"] = report.max_foot_slide_m;
+        std::cout << j.dump(2) << "\n";
+      } else {
+        std::printf("%s: kine action, %s control, %s, %zu actions: %s\n  baked: %d frames at 30 fps (%.2f s), %s, foot slide %.4f m\n",
+                    a->file.c_str(), learn::controlName(action.task_options.control), action.solved ? "solved" : "NOT solved",
+                    action.solution.actions.size(), names.c_str(), report.frames, report.duration_seconds,
+                    report.first_collision_frame < 0 ? "collision-free" : "with a collision", report.max_foot_slide_m);
+      }
+      return kExitOk;
+    }
+    throw std::invalid_argument("expected a .bvh or .json file, got '" + a->file + "'");
+  };
+}
+
+}  // namespace kine::cli
