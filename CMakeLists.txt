@@ -20,6 +20,7 @@ option(KINE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 find_package(glm CONFIG REQUIRED)
 find_package(Eigen3 3.3 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
+find_package(OpenMesh CONFIG REQUIRED)
 
 # Warnings for the project's own targets only.
 add_library(kine_warnings INTERFACE)

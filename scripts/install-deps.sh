@@ -16,15 +16,27 @@ for p in "${packages[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
+# Node.js runs the Khronos glTF-Validator in the tests; take Debian's unless one is on PATH.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  for p in nodejs npm; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
 fi
 
-echo "install-deps: installing ${missing[*]}"
-if [ "$(id -u)" -ne 0 ]; then
-  echo "install-deps: missing packages and not root; install them with: apt-get install ${missing[*]}" >&2
-  exit 1
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install-deps: installing ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "install-deps: missing packages and not root; install them with: apt-get install ${missing[*]}" >&2
+    exit 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q
+  apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -q
-apt-get install -y -q --no-install-recommends "${missing[@]}"
+
+# The glTF-Validator (npm package gltf-validator), pinned by tools/gltf-validator/package-lock.json.
+here=$(cd "$(dirname "$0")/.." && pwd)
+if [ ! -f "$here/tools/gltf-validator/node_modules/gltf-validator/package.json" ]; then
+  echo "install-deps: installing the glTF-Validator (npm)"
+  npm ci --prefix "$here/tools/gltf-validator" --no-audit --no-fund --loglevel=error
+fi

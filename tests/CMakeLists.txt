@@ -26,6 +26,7 @@ add_executable(formats_tests
   formats/action_json_test.cc
   formats/bvh_test.cc
   formats/curve_test.cc
+  formats/gltf_test.cc
   formats/options_json_test.cc
   formats/skeleton_json_test.cc
 )
@@ -33,7 +34,7 @@ target_link_libraries(formats_tests PRIVATE kine::formats GTest::gtest_main kine
 
 # Independent readers of our files.
 find_package(assimp CONFIG REQUIRED)
-add_executable(reader_tests formats/assimp_bvh_test.cc)
+add_executable(reader_tests formats/assimp_test.cc)
 target_link_libraries(reader_tests PRIVATE kine::formats assimp::assimp GTest::gtest_main kine_warnings)
 gtest_discover_tests(reader_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(formats_tests DISCOVERY_TIMEOUT 60)
@@ -50,3 +51,11 @@ endif()
 add_test(NAME Install.FindPackageConsumerBuildsAndRuns
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(Install.FindPackageConsumerBuildsAndRuns PROPERTIES TIMEOUT 300)
+
+if(KINE_BUILD_TOOLS)
+  # The Khronos glTF-Validator (installed by scripts/install-deps.sh) on every glTF we write.
+  add_test(NAME GltfValidator.EveryControlsGltfAndGlbHaveNoErrorsOrWarnings
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/gltf_validator_test.sh $<TARGET_FILE:kine_cli>
+            ${PROJECT_SOURCE_DIR}/tools/gltf-validator)
+  set_tests_properties(GltfValidator.EveryControlsGltfAndGlbHaveNoErrorsOrWarnings PROPERTIES TIMEOUT 300)
+endif()

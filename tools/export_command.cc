@@ -7,6 +7,7 @@
 #include "formats/action_json.h"
 #include "formats/atomic_file.h"
 #include "formats/bvh.h"
+#include "formats/gltf.h"
 #include "learn/bake.h"
 #include "tools/commands.h"
 
@@ -40,8 +41,17 @@ std::string exportAction(const formats::LoadedAction& a, const std::string& form
     o.units = formats::parseBvhUnits(units);
     o.rotation_order = order;
     writeOrFail(out, formats::writeBvh(skeleton, clip, o));
-  } else if (format == "gltf" || format == "glb" || format == "ms") {
-    throw std::invalid_argument("--format " + format + ": not written by this version yet; available: bvh");
+  } else if (format == "gltf" || format == "glb") {
+    formats::GltfWriteOptions o;
+    o.binary = format == "glb";
+    o.generator = std::string("kine ") + KINE_VERSION;
+    try {
+      formats::writeGltf(skeleton, clip, &a.task->world().scene(), out, o);
+    } catch (const std::runtime_error& e) {
+      throw OutputError(e.what());
+    }
+  } else if (format == "ms") {
+    throw std::invalid_argument("--format ms: not written by this version yet; available: bvh, gltf, glb");
   } else {
     throw std::invalid_argument("--format: expected bvh, gltf, glb or ms, got '" + format + "'");
   }

@@ -1,0 +1,335 @@
+#include "formats/gltf.h"
+
+#include <cstring>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <nlohmann/json.hpp>
+
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#define TINYGLTF_USE_CPP14
+#define TINYGLTF_IMPLEMENTATION
+#include <tiny_gltf.h>
+
+#include "formats/atomic_file.h"
+
+namespace kine::formats {
+
+namespace {
+
+using Mesh = OpenMesh::TriMesh_ArrayKernelT<>;
+
+// Appends raw values to the single buffer, 4-byte aligned, and makes a view and accessor.
+class Packer {
+ public:
+  explicit Packer(tinygltf::Model& m) : m_(m) { m_.buffers.resize(1); }
+
+  int view(const void* data, std::size_t bytes, int target) {
+    std::vector<unsigned char>& b = m_.buffers[0].data;
+    while (b.size() % 4) b.push_back(0);
+    tinygltf::BufferView v;
+    v.buffer = 0;
+    v.byteOffset = b.size();
+    v.byteLength = bytes;
+    if (target) v.target = target;
+    const unsigned char* p = static_cast<const unsigned char*>(data);
+    b.insert(b.end(), p, p + bytes);
+    m_.bufferViews.push_back(v);
+    return static_cast<int>(m_.bufferViews.size()) - 1;
+  }
+
+  // Float data with `components` per element; min/max from the values as written.
+  int floats(const std::vector<float>& values, int components, int type, int target, bool minMax) {
+    tinygltf::Accessor a;
+    a.bufferView = view(values.data(), values.size() * sizeof(float), target);
+    a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    a.count = values.size() / components;
+    a.type = type;
+    if (minMax) {
+      a.minValues.assign(components, std::numeric_limits<double>::infinity());
+      a.maxValues.assign(components, -std::numeric_limits<double>::infinity());
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        const double v = values[i];  // the float32 value, widened exactly
+        a.minValues[i % components] = std::min(a.minValues[i % components], v);
+        a.maxValues[i % components] = std::max(a.maxValues[i % components], v);
+      }
+    }
+    m_.accessors.push_back(a);
+    return static_cast<int>(m_.accessors.size()) - 1;
+  }
+
+  template <typename T>
+  int integers(const std::vector<T>& values, int componentType, int type, std::size_t components, int target) {
+    tinygltf::Accessor a;
+    a.bufferView = view(values.data(), values.size() * sizeof(T), target);
+    a.componentType = componentType;
+    a.count = values.size() / components;
+    a.type = type;
+    m_.accessors.push_back(a);
+    return static_cast<int>(m_.accessors.size()) - 1;
+  }
+
+ private:
+  tinygltf::Model& m_;
+};
+
+// Flat-shaded triangles of a box (OpenMesh builds the faces and their normals), in `frame`.
+void appendBox(const Obb& box, const glm::mat4& frame, int joint, std::vector<float>& positions, std::vector<float>& normals,
+               std::vector<std::uint8_t>* joints, std::vector<float>* weights) {
+  Mesh mesh;
+  glm::vec3 c[8];
+  corners(box, c);
+  Mesh::VertexHandle v[8];
+  for (int k = 0; k < 8; ++k) {
+    const glm::vec3 p = glm::vec3(frame * glm::vec4(c[k], 1.0f));
+    v[k] = mesh.add_vertex(Mesh::Point(p.x, p.y, p.z));
+  }
+  // Corner k has bit i set for +axis i. Faces wound counter-clockwise seen from outside
+  // (the box axes are right-handed).
+  const int quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  for (const auto& q : quads) {
+    mesh.add_face(v[q[0]], v[q[1]], v[q[2]]);
+    mesh.add_face(v[q[0]], v[q[2]], v[q[3]]);
+  }
+  mesh.request_face_normals();
+  mesh.update_face_normals();
+  for (const Mesh::FaceHandle f : mesh.faces()) {
+    Mesh::Normal n = mesh.normal(f);
+    if (n.norm() == 0.0f) n = Mesh::Normal(0, 1, 0);  // a flat box's zero-area side
+    for (const Mesh::VertexHandle fv : mesh.fv_range(f)) {
+      const Mesh::Point p = mesh.point(fv);
+      positions.insert(positions.end(), {p[0], p[1], p[2]});
+      normals.insert(normals.end(), {n[0], n[1], n[2]});
+      if (joints) joints->insert(joints->end(), {static_cast<std::uint8_t>(joint), 0, 0, 0});
+      if (weights) weights->insert(weights->end(), {1.0f, 0.0f, 0.0f, 0.0f});
+    }
+  }
+  mesh.release_face_normals();
+}
+
+int material(tinygltf::Model& m, const std::string& name, glm::vec4 colour, double metallic, double roughness) {
+  tinygltf::Material mat;
+  mat.name = name;
+  mat.pbrMetallicRoughness.baseColorFactor = {colour.r, colour.g, colour.b, colour.a};
+  mat.pbrMetallicRoughness.metallicFactor = metallic;
+  mat.pbrMetallicRoughness.roughnessFactor = roughness;
+  m.materials.push_back(mat);
+  return static_cast<int>(m.materials.size()) - 1;
+}
+
+std::vector<double> quatValues(const glm::quat& q) { return {q.x, q.y, q.z, q.w}; }
+
+std::string replaceExtension(const std::string& name, const std::string& ext) {
+  const std::size_t slash = name.find_last_of('/'), dot = name.find_last_of('.');
+  return (dot == std::string::npos || (slash != std::string::npos && dot < slash) ? name : name.substr(0, dot)) + ext;
+}
+
+std::string baseName(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+}  // namespace
+
+GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scene, const std::string& fileName,
+                    const GltfWriteOptions& o) {
+  validateClip(s, clip);
+  if (s.jointCount() > 255) throw std::invalid_argument("glTF: expected at most 255 joints, got " + std::to_string(s.jointCount()));
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.asset.generator = o.generator;
+  Packer pack(m);
+  m.scenes.resize(1);
+  m.defaultScene = 0;
+
+  // Skeleton nodes, posed as in the first frame (joints that never move keep that pose).
+  const int firstJointNode = 0;
+  for (int j = 0; j < s.jointCount(); ++j) {
+    tinygltf::Node n;
+    n.name = s.name(j);
+    const glm::vec3 t = j == 0 ? clip.root_translation[0] : s.restOffset(j);
+    n.translation = {t.x, t.y, t.z};
+    const glm::quat q = glm::normalize(clip.rotation(0, j));
+    n.rotation = quatValues(q);
+    m.nodes.push_back(n);
+  }
+  for (int j = 1; j < s.jointCount(); ++j) m.nodes[firstJointNode + s.parent(j)].children.push_back(firstJointNode + j);
+  m.scenes[0].nodes.push_back(firstJointNode);
+
+  // Skin: every joint, inverse bind matrices from the rest pose.
+  const Pose rest(s);
+  tinygltf::Skin skin;
+  skin.name = "body";
+  skin.skeleton = firstJointNode;
+  std::vector<float> ibm;
+  for (int j = 0; j < s.jointCount(); ++j) {
+    skin.joints.push_back(firstJointNode + j);
+    const glm::mat4 inv = glm::inverse(rest.world[j].matrix());
+    ibm.insert(ibm.end(), glm::value_ptr(inv), glm::value_ptr(inv) + 16);
+  }
+  skin.inverseBindMatrices = pack.floats(ibm, 16, TINYGLTF_TYPE_MAT4, 0, false);
+  m.skins.push_back(skin);
+
+  // Body mesh: the body boxes at the rest pose, each vertex bound to its bone.
+  const int bodyMaterial = material(m, "body", {0.55f, 0.62f, 0.75f, 1.0f}, 0.0, 0.7);
+  {
+    std::vector<float> positions, normals, weights;
+    std::vector<std::uint8_t> joints;
+    for (int j = 0; j < s.jointCount(); ++j) {
+      if (s.box(j)) appendBox(*s.box(j), rest.world[j].matrix(), j, positions, normals, &joints, &weights);
+    }
+    if (!positions.empty()) {
+      tinygltf::Primitive p;
+      p.attributes["POSITION"] = pack.floats(positions, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+      p.attributes["NORMAL"] = pack.floats(normals, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+      p.attributes["JOINTS_0"] = pack.integers(joints, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 4,
+                                               TINYGLTF_TARGET_ARRAY_BUFFER);
+      p.attributes["WEIGHTS_0"] = pack.floats(weights, 4, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+      p.material = bodyMaterial;
+      p.mode = TINYGLTF_MODE_TRIANGLES;
+      tinygltf::Mesh mesh;
+      mesh.name = "body boxes";
+      mesh.primitives.push_back(p);
+      m.meshes.push_back(mesh);
+      tinygltf::Node n;
+      n.name = "body";
+      n.mesh = static_cast<int>(m.meshes.size()) - 1;
+      n.skin = 0;
+      m.nodes.push_back(n);
+      m.scenes[0].nodes.push_back(static_cast<int>(m.nodes.size()) - 1);
+    }
+  }
+
+  // Scene objects: a box mesh each, in its own node; hinged objects under their hinge node.
+  std::vector<int> hingeNodes;
+  if (scene) {
+    for (const SceneHinge& h : scene->hinges) {
+      tinygltf::Node n;
+      n.name = h.name;
+      n.translation = {h.pivot.x, h.pivot.y, h.pivot.z};
+      m.nodes.push_back(n);
+      hingeNodes.push_back(static_cast<int>(m.nodes.size()) - 1);
+      m.scenes[0].nodes.push_back(hingeNodes.back());
+    }
+    const int wallMaterial = material(m, "wall", {0.85f, 0.84f, 0.80f, 1.0f}, 0.0, 0.9);
+    const int doorMaterial = material(m, "door", {0.55f, 0.36f, 0.20f, 1.0f}, 0.0, 0.6);
+    const int knobMaterial = material(m, "knob", {0.83f, 0.69f, 0.22f, 1.0f}, 1.0, 0.3);
+    for (const SceneObject& obj : scene->objects) {
+      // The mesh is the box centred at its node, the node carries the box's pose.
+      Obb local = obj.box;
+      local.center = glm::vec3(0.0f);
+      local.axes = glm::mat3(1.0f);
+      std::vector<float> positions, normals;
+      appendBox(local, glm::mat4(1.0f), 0, positions, normals, nullptr, nullptr);
+      tinygltf::Primitive p;
+      p.attributes["POSITION"] = pack.floats(positions, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+      p.attributes["NORMAL"] = pack.floats(normals, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+      p.material = obj.name == "knob" ? knobMaterial : obj.name == "door" ? doorMaterial : wallMaterial;
+      p.mode = TINYGLTF_MODE_TRIANGLES;
+      tinygltf::Mesh mesh;
+      mesh.name = obj.name;
+      mesh.primitives.push_back(p);
+      m.meshes.push_back(mesh);
+      tinygltf::Node n;
+      n.name = obj.name;
+      n.mesh = static_cast<int>(m.meshes.size()) - 1;
+      const glm::vec3 origin = obj.hinge >= 0 ? scene->hinges[obj.hinge].pivot : glm::vec3(0.0f);
+      const glm::vec3 t = obj.box.center - origin;
+      n.translation = {t.x, t.y, t.z};
+      const glm::quat q = glm::normalize(glm::quat_cast(obj.box.axes));
+      if (std::fabs(q.w) < 1.0f - 1e-7f) n.rotation = quatValues(q);
+      m.nodes.push_back(n);
+      const int index = static_cast<int>(m.nodes.size()) - 1;
+      if (obj.hinge >= 0) m.nodes[hingeNodes[obj.hinge]].children.push_back(index);
+      else m.scenes[0].nodes.push_back(index);
+    }
+  }
+
+  // Animation: times from 0, strictly increasing; rotations with continuous sign.
+  const int frames = clip.frameCount();
+  if (frames > 1) {
+    tinygltf::Animation anim;
+    anim.name = "action";
+    std::vector<float> times(frames);
+    for (int f = 0; f < frames; ++f) times[f] = static_cast<float>(static_cast<double>(f) * clip.frame_time);
+    const int input = pack.floats(times, 1, TINYGLTF_TYPE_SCALAR, 0, true);
+    auto channel = [&](int node, const char* path, const std::vector<float>& values, int type) {
+      tinygltf::AnimationSampler sampler;
+      sampler.input = input;
+      sampler.output = pack.floats(values, type == TINYGLTF_TYPE_VEC4 ? 4 : 3, type, 0, false);
+      sampler.interpolation = "LINEAR";
+      anim.samplers.push_back(sampler);
+      tinygltf::AnimationChannel c;
+      c.sampler = static_cast<int>(anim.samplers.size()) - 1;
+      c.target_node = node;
+      c.target_path = path;
+      anim.channels.push_back(c);
+    };
+    std::vector<float> root;
+    for (int f = 0; f < frames; ++f) root.insert(root.end(), {clip.root_translation[f].x, clip.root_translation[f].y, clip.root_translation[f].z});
+    channel(firstJointNode, "translation", root, TINYGLTF_TYPE_VEC3);
+    for (int j = 0; j < s.jointCount(); ++j) {
+      bool moves = false;
+      for (int f = 1; f < frames && !moves; ++f) moves = std::fabs(glm::dot(clip.rotation(f, j), clip.rotation(0, j))) < 1.0f - 1e-7f;
+      if (!moves) continue;
+      std::vector<float> values;
+      glm::quat previous = glm::normalize(clip.rotation(0, j));
+      for (int f = 0; f < frames; ++f) {
+        glm::quat q = glm::normalize(clip.rotation(f, j));
+        if (glm::dot(q, previous) < 0.0f) q = -q;
+        previous = q;
+        values.insert(values.end(), {q.x, q.y, q.z, q.w});
+      }
+      channel(firstJointNode + j, "rotation", values, TINYGLTF_TYPE_VEC4);
+    }
+    if (scene) {
+      for (std::size_t h = 0; h < scene->hinges.size() && static_cast<int>(h) < clip.hinge_count; ++h) {
+        std::vector<float> values;
+        bool moves = false;
+        for (int f = 0; f < frames; ++f) {
+          const float angle = clip.hinge(f, static_cast<int>(h));
+          moves = moves || angle != clip.hinge(0, static_cast<int>(h));
+          const glm::quat q = glm::angleAxis(angle, scene->hinges[h].axis);
+          values.insert(values.end(), {q.x, q.y, q.z, q.w});
+        }
+        if (!moves) continue;
+        const float a0 = clip.hinge(0, static_cast<int>(h));
+        if (a0 != 0.0f) m.nodes[hingeNodes[h]].rotation = quatValues(glm::angleAxis(a0, scene->hinges[h].axis));
+        channel(hingeNodes[h], "rotation", values, TINYGLTF_TYPE_VEC4);
+      }
+    }
+    m.animations.push_back(anim);
+  }
+
+  GltfBytes out;
+  tinygltf::TinyGLTF writer;
+  std::ostringstream stream;
+  if (o.binary) {
+    if (!writer.WriteGltfSceneToStream(&m, stream, false, true)) throw std::runtime_error("glTF: tinygltf could not serialise the model");
+    out.main = stream.str();
+    return out;
+  }
+  // .gltf: tinygltf embeds buffers in a stream; point the buffer at a .bin beside the file.
+  out.bin.assign(m.buffers[0].data.begin(), m.buffers[0].data.end());
+  out.bin_name = replaceExtension(baseName(fileName), ".bin");
+  m.buffers[0].data.clear();
+  if (!writer.WriteGltfSceneToStream(&m, stream, true, false)) throw std::runtime_error("glTF: tinygltf could not serialise the model");
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(stream.str());
+  j["buffers"] = nlohmann::ordered_json::array({{{"byteLength", out.bin.size()}, {"uri", out.bin_name}}});
+  out.main = j.dump(2) + "\n";
+  return out;
+}
+
+void writeGltf(const Skeleton& s, const MotionClip& clip, const Scene* scene, const std::string& path, const GltfWriteOptions& o) {
+  const GltfBytes bytes = gltfBytes(s, clip, scene, path, o);
+  if (!bytes.bin.empty()) writeFileAtomically(replaceExtension(path, ".bin"), bytes.bin);
+  writeFileAtomically(path, bytes.main);
+}
+
+}  // namespace kine::formats
