@@ -5,6 +5,7 @@ add_library(kine_formats
   curve.cc
   detail/json_text.cc
   gltf.cc
+  maxscript.cc
   options_json.cc
   skeleton_json.cc
 )

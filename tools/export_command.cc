@@ -8,6 +8,7 @@
 #include "formats/atomic_file.h"
 #include "formats/bvh.h"
 #include "formats/gltf.h"
+#include "formats/maxscript.h"
 #include "learn/bake.h"
 #include "tools/commands.h"
 
@@ -51,7 +52,11 @@ std::string exportAction(const formats::LoadedAction& a, const std::string& form
       throw OutputError(e.what());
     }
   } else if (format == "ms") {
-    throw std::invalid_argument("--format ms: not written by this version yet; available: bvh, gltf, glb");
+    formats::MaxScriptOptions o;
+    o.mode = formats::MaxScriptMode::kBiped;
+    o.biped = a.character;
+    o.title = std::string("kine ") + learn::controlName(a.task_options.control) + " door action";
+    writeOrFail(out, formats::writeMaxScript(skeleton, clip, &a.task->world().scene(), o));
   } else {
     throw std::invalid_argument("--format: expected bvh, gltf, glb or ms, got '" + format + "'");
   }

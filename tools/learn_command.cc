@@ -55,7 +55,7 @@ Runner addDemoCommand(CLI::App& app) {
     if (status != kExitOk) return status;
     // Every format written so far, from the action file just written (as a user would).
     const formats::LoadedAction action = formats::readActionJson(job->out + "/action.json");
-    for (const char* format : {"bvh", "glb", "gltf"}) {
+    for (const char* format : {"bvh", "glb", "gltf", "ms"}) {
       const std::string path = job->out + "/door." + format;
       const std::string summary = exportAction(action, format, path, 30.0f, "biped", "cm", "ZXY");
       std::cout << "  wrote " << path << ": " << summary << "\n";

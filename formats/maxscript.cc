@@ -1,0 +1,230 @@
+#include "formats/maxscript.h"
+
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+
+#include <glm/gtc/quaternion.hpp>
+
+namespace kine::formats {
+
+namespace {
+
+// Ours -> Max: (x, y, z) -> (x, -z, y).
+glm::dvec3 toMax(const glm::dvec3& v) { return {v.x, -v.z, v.y}; }
+glm::dmat3 toMax(const glm::dmat3& r) {
+  const glm::dmat3 C(glm::dvec3(1, 0, 0), glm::dvec3(0, 0, 1), glm::dvec3(0, -1, 0));  // columns: images of x, y, z
+  return C * r * glm::transpose(C);
+}
+
+// A number as MAXScript must read it: negatives in parentheses.
+void number(std::string& out, double v, int digits = 6) {
+  if (std::fabs(v) < 0.5 * std::pow(10.0, -digits)) v = 0.0;
+  char buf[48];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, digits);
+  if (v < 0) {
+    out += '(';
+    out.append(buf, r.ptr);
+    out += ')';
+  } else {
+    out.append(buf, r.ptr);
+  }
+}
+
+void point3(std::string& out, const glm::dvec3& p, int digits = 6) {
+  out += '[';
+  number(out, p.x, digits);
+  out += ',';
+  number(out, p.y, digits);
+  out += ',';
+  number(out, p.z, digits);
+  out += ']';
+}
+
+// (matrix3 [row1] [row2] [row3] [pos]): Max matrices are row-vector: row i is local axis i.
+void matrix3(std::string& out, const glm::dmat3& axes, const glm::dvec3& pos) {
+  out += "(matrix3 ";
+  point3(out, axes[0]);
+  out += ' ';
+  point3(out, axes[1]);
+  out += ' ';
+  point3(out, axes[2]);
+  out += ' ';
+  point3(out, pos, 4);
+  out += ')';
+}
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// The biped.getNode call for a Biped joint (the name after the root), or "".
+std::string bipedNode(const std::string& part) {
+  auto link = [](const char* limb, int k) { return std::string("biped.getNode bip ") + limb + " link:" + std::to_string(k); };
+  if (part == "Pelvis") return "biped.getNode bip #pelvis";
+  if (part == "Head") return "biped.getNode bip #head";
+  if (part.rfind("Spine", 0) == 0) return link("#spine", part == "Spine" ? 1 : std::stoi(part.substr(5)) + 1);
+  if (part.rfind("Neck", 0) == 0) return link("#neck", part == "Neck" ? 1 : std::stoi(part.substr(4)) + 1);
+  const char* limbs[][2] = {{"L Clavicle", "#larm 1"}, {"L UpperArm", "#larm 2"}, {"L Forearm", "#larm 3"}, {"L Hand", "#larm 4"},
+                            {"R Clavicle", "#rarm 1"}, {"R UpperArm", "#rarm 2"}, {"R Forearm", "#rarm 3"}, {"R Hand", "#rarm 4"},
+                            {"L Thigh", "#lleg 1"},    {"L Calf", "#lleg 2"},     {"L Foot", "#lleg 3"},    {"R Thigh", "#rleg 1"},
+                            {"R Calf", "#rleg 2"},     {"R Foot", "#rleg 3"}};
+  for (const auto& [name, node] : limbs) {
+    if (part == name) {
+      const std::string n = node;
+      return link(n.substr(0, n.find(' ')).c_str(), std::stoi(n.substr(n.find(' ') + 1)));
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+glm::dmat3 maxRestBoneFrame(const Skeleton& s, int joint) {
+  const Pose rest(s);
+  const std::vector<int> kids = s.children(joint);
+  glm::dvec3 x(0, 0, 1);  // up, for joints without a child (and the trunk)
+  if (!kids.empty()) {
+    const glm::dvec3 d = toMax(glm::dvec3(rest.world[kids.front()].translation - rest.world[joint].translation));
+    if (glm::length(d) > 1e-9) x = glm::normalize(d);
+  }
+  const glm::dvec3 forward(0, -1, 0);  // the character faces +Z in our frame, -Y in Max's
+  glm::dvec3 z = forward - glm::dot(forward, x) * x;
+  if (glm::length(z) < 1e-6) z = glm::dvec3(0, 0, 1) - x.z * x;
+  z = glm::normalize(z);
+  const glm::dvec3 y = glm::cross(z, x);
+  return glm::dmat3(x, y, z);
+}
+
+std::string writeMaxScript(const Skeleton& s, const MotionClip& clip, const Scene* scene, const MaxScriptOptions& o) {
+  validateClip(s, clip);
+  const int frames = clip.frameCount();
+  const double cm = 100.0;
+  std::string out;
+  out += "-- " + o.title + ", written by kine. Run it in 3ds Max with MAXScript > Run Script.\n";
+  out += "-- Max's world is Z-up in centimetres: Max (x, y, z) = kine (x, -z, y) * 100.\n";
+  out += "units.SystemType = #centimeters\n";
+  out += "frameRate = " + std::to_string(static_cast<int>(std::lround(1.0 / clip.frame_time))) + "\n";
+  out += "animationRange = interval 0 " + std::to_string(frames - 1) + "\n";
+
+  // The animated nodes, root first, and how to reach each of them.
+  std::vector<int> joints;
+  std::vector<std::string> lookups;
+  const std::string root = s.name(0);
+  if (o.mode == MaxScriptMode::kBiped) {
+    validate(o.biped);
+    if (root != o.biped.root_name) throw std::invalid_argument("MAXScript Biped mode: expected the root '" + o.biped.root_name + "', found '" + root + "'");
+    const BipedOptions& b = o.biped;
+    out += "bip = biped.createNew ";
+    number(out, b.height * cm, 3);
+    out += " (-90.0) [0.0,0.0,0.0] arms:true neckLinks:" + std::to_string(b.neck_links) + " spineLinks:" + std::to_string(b.spine_links) +
+           " legLinks:3 tailLinks:0 ponytail1Links:0 ponytail2Links:0 fingers:" + std::to_string(b.fingers) +
+           " fingerLinks:" + std::to_string(b.finger_links) + " toes:" + std::to_string(std::max(1, b.toes)) +
+           " toeLinks:" + std::to_string(b.toe_links) + " ankleAttach:0.2 trianglePelvis:false triangleNeck:true\n";
+    out += "bip.controller.rootName = " + quoted(root) + "\n";
+    out += "-- angle (-90) faces the biped along -Y, Max's view of kine's +Z; clavicles on the top spine link, thighs on the pelvis.\n";
+    joints.push_back(0);
+    lookups.push_back("bip");
+    for (int j = 1; j < s.jointCount(); ++j) {
+      const std::string& n = s.name(j);
+      if (n.rfind(root + " ", 0) != 0) continue;
+      const std::string node = bipedNode(n.substr(root.size() + 1));
+      if (node.empty()) continue;
+      joints.push_back(j);
+      lookups.push_back(node);
+    }
+    if (joints.size() < 10) throw std::invalid_argument("MAXScript Biped mode: expected a Biped skeleton, found too few Biped joints");
+  } else {
+    for (int j = 0; j < s.jointCount(); ++j) {
+      joints.push_back(j);
+      lookups.push_back("getNodeByName " + quoted(s.name(j)) + " exact:true");
+      out += "p = Point name:" + quoted(s.name(j)) + " size:4 box:true cross:false\n";
+      if (s.parent(j) >= 0) out += "p.parent = getNodeByName " + quoted(s.name(s.parent(j))) + " exact:true\n";
+    }
+  }
+  out += "kineNodes = #(";
+  for (std::size_t k = 0; k < lookups.size(); ++k) out += (k ? ", " : "") + std::string("(") + lookups[k] + ")";
+  out += ")\n";
+
+  // Scene objects as boxes; hinged ones under a dummy at the hinge.
+  std::vector<std::string> hinges;
+  if (scene) {
+    for (std::size_t h = 0; h < scene->hinges.size(); ++h) {
+      const std::string var = "kineHinge" + std::to_string(h + 1);
+      hinges.push_back(var);
+      out += var + " = Dummy name:" + quoted(scene->hinges[h].name) + " boxsize:[5,5,5] pos:";
+      point3(out, toMax(glm::dvec3(scene->hinges[h].pivot)) * cm, 4);
+      out += "\n";
+    }
+    for (const SceneObject& obj : scene->objects) {
+      // Box: width along its X, length along Y, height along Z, pivot at the bottom centre.
+      const glm::dvec3 h = glm::dvec3(obj.box.half_extents) * cm;
+      const glm::dvec3 centre = toMax(glm::dvec3(obj.box.center)) * cm;
+      out += "b = Box name:" + quoted(obj.name) + " width:";
+      number(out, 2 * h.x, 4);
+      out += " length:";
+      number(out, 2 * h.z, 4);
+      out += " height:";
+      number(out, 2 * h.y, 4);
+      out += "\nb.transform = ";
+      // The box's local X is its width axis, Z (up) its height axis: our box axes a0 and a1 in
+      // Max's world, and Y = Z x X = -a2.
+      const glm::dmat3 a(obj.box.axes);
+      const glm::dmat3 boxAxes(toMax(a[0]), -toMax(a[2]), toMax(a[1]));
+      matrix3(out, boxAxes, centre - boxAxes[2] * h.y);
+      out += "\n";
+      if (obj.hinge >= 0) out += "b.parent = " + hinges[obj.hinge] + "\n";
+    }
+  }
+
+  // Keys at every frame.
+  Pose pose(s);
+  std::vector<glm::dmat3> rest(joints.size());
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    rest[k] = o.mode == MaxScriptMode::kBiped ? maxRestBoneFrame(s, joints[k]) : glm::dmat3(1.0);
+  }
+  out += "with animate on\n(\n";
+  for (int f = 0; f < frames; ++f) {
+    poseAtFrame(s, clip, f, pose);
+    out += "\tat time " + std::to_string(f) + "\n\t(\n";
+    for (std::size_t k = 0; k < joints.size(); ++k) {
+      const int j = joints[k];
+      const glm::dmat3 world = toMax(glm::dmat3(glm::mat3_cast(pose.world[j].rotation))) * rest[k];
+      const glm::dvec3 pos = toMax(glm::dvec3(pose.world[j].translation)) * cm;
+      const std::string node = "kineNodes[" + std::to_string(k + 1) + "]";
+      if (o.mode == MaxScriptMode::kBiped) {
+        if (k == 0) {
+          out += "\t\tbiped.setTransform " + node + " #pos ";
+          point3(out, pos, 4);
+          out += " true\n";
+        }
+        out += "\t\tbiped.setTransform " + node + " #rotation (";
+        matrix3(out, world, glm::dvec3(0.0));
+        out += " as quat) true\n";
+      } else {
+        out += "\t\t" + node + ".transform = ";
+        matrix3(out, world, pos);
+        out += "\n";
+      }
+    }
+    if (scene) {
+      for (std::size_t h = 0; h < hinges.size() && static_cast<int>(h) < clip.hinge_count; ++h) {
+        const SceneHinge& hinge = scene->hinges[h];
+        const glm::dmat3 r = toMax(glm::dmat3(glm::mat3_cast(glm::angleAxis(clip.hinge(f, static_cast<int>(h)), hinge.axis))));
+        out += "\t\t" + hinges[h] + ".transform = ";
+        matrix3(out, r, toMax(glm::dvec3(hinge.pivot)) * cm);
+        out += "\n";
+      }
+    }
+    out += "\t)\n";
+  }
+  out += ")\n";
+  return out;
+}
+
+}  // namespace kine::formats
