@@ -1,6 +1,8 @@
 #include "formats/bvh.h"
 
+#include <algorithm>
 #include <charconv>
+#include <cstring>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -136,13 +138,110 @@ std::vector<OutJoint> planJoints(const Skeleton& s, BvhNames names) {
   return sorted;
 }
 
-glm::dvec3 axisOf(char c) { return c == 'X' ? glm::dvec3(1, 0, 0) : c == 'Y' ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1); }
+// Euler angles for a BVH channel order (axes are basis vectors), in float: what the writer
+// needs at every joint of every frame, and float keeps it cheap while staying within 1e-6 rad.
+// Same method as kine::decomposeRotation: R' = P^T R P is an X-Y-Z product.
+struct FloatEuler {
+  int index[3];
+  float sign[3];
+  float det;
+};
+
+FloatEuler floatEuler(const std::string& order) {
+  FloatEuler e{};
+  for (int i = 0; i < 3; ++i) {
+    e.index[i] = order[i] - 'X';
+    e.sign[i] = 1.0f;
+  }
+  // det of the permutation matrix: +1 for even permutations (XYZ, YZX, ZXY).
+  const bool even = (e.index[0] + 1) % 3 == e.index[1];
+  e.det = even ? 1.0f : -1.0f;
+  return e;
+}
+
+// atan2 to about 1e-8 rad, several times cheaper than libm's: octant reduction to [0, 1],
+// then atan(x) = pi/6 + atan((x - 1/sqrt 3) / (1 + x/sqrt 3)) above tan(pi/12), and five
+// terms of the series on |t| <= tan(pi/12) (remainder below t^11 / 11 = 5e-8).
+double fastAtan2(double y, double x) {
+  const double ax = std::fabs(x), ay = std::fabs(y);
+  if (ax == 0.0 && ay == 0.0) return 0.0;
+  const bool swap = ay > ax;
+  double t = swap ? ax / ay : ay / ax;  // in [0, 1]
+  double base = 0.0;
+  constexpr double kTan15 = 0.26794919243112270, kInvSqrt3 = 0.57735026918962576;
+  if (t > kTan15) {
+    t = (t - kInvSqrt3) / (1.0 + t * kInvSqrt3);
+    base = std::numbers::pi / 6.0;
+  }
+  const double t2 = t * t;
+  double a = base + t * (1.0 + t2 * (-1.0 / 3 + t2 * (1.0 / 5 + t2 * (-1.0 / 7 + t2 * (1.0 / 9 + t2 * (-1.0 / 11))))));
+  if (swap) a = std::numbers::pi / 2 - a;
+  if (x < 0) a = std::numbers::pi - a;
+  return y < 0 ? -a : a;
+}
+
+void eulerOf(const FloatEuler& e, const glm::quat& q, float (&first)[3], float (&second)[3]) {
+  const glm::mat3 R = glm::mat3_cast(q);
+  auto r = [&](int i, int j) { return static_cast<double>(R[e.index[j]][e.index[i]]); };  // (P^T R P)(i, j)
+  const double h = std::sqrt(r(1, 2) * r(1, 2) + r(2, 2) * r(2, 2));
+  // At gimbal lock h vanishes: a = 0 and c carries the whole rotation.
+  const double a = h > 1e-7 ? fastAtan2(-r(1, 2), r(2, 2)) : 0.0;
+  const double b = fastAtan2(std::clamp(r(0, 2), -1.0, 1.0), std::sqrt(r(0, 0) * r(0, 0) + r(0, 1) * r(0, 1)));
+  const double ca = h > 1e-7 ? r(2, 2) / h : 1.0, sa = h > 1e-7 ? -r(1, 2) / h : 0.0;
+  const double c = fastAtan2(ca * r(1, 0) + sa * r(2, 0), ca * r(1, 1) + sa * r(2, 1));
+  const double pi = std::numbers::pi;
+  first[0] = static_cast<float>(e.det * a);
+  first[1] = static_cast<float>(e.det * b);
+  first[2] = static_cast<float>(e.det * c);
+  second[0] = static_cast<float>(e.det * (a > 0 ? a - pi : a + pi));
+  second[1] = static_cast<float>(e.det * (b > 0 ? pi - b : -pi - b));
+  second[2] = static_cast<float>(e.det * (c > 0 ? c - pi : c + pi));
+}
+
+
+// %.6f, written by hand into `p` (at least 32 bytes free); returns the end. std::to_chars
+// (fixed, 6) costs about 100 ns a number, and a BVH is nothing but numbers. Rounds v * 1e6 to
+// the nearest integer (the last digit can differ from printf's in exact halfway cases, below
+// the file's precision anyway).
+char* writeNumber(char* p, double v) {
+  if (!(std::fabs(v) < 1e12)) return std::to_chars(p, p + 32, v, std::chars_format::fixed, 6).ptr;
+  const double scaled = v * 1e6;
+  const long long n = static_cast<long long>(scaled + (scaled < 0 ? -0.5 : 0.5));
+  static constexpr char kPairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
+  char digits[24];
+  char* d = digits + sizeof digits;
+  unsigned long long u = n < 0 ? static_cast<unsigned long long>(-n) : static_cast<unsigned long long>(n);
+  unsigned frac = static_cast<unsigned>(u % 1000000);
+  u /= 1000000;
+  for (int k = 0; k < 3; ++k) {
+    d -= 2;
+    std::memcpy(d, kPairs + 2 * (frac % 100), 2);
+    frac /= 100;
+  }
+  *--d = '.';
+  while (u >= 100) {
+    d -= 2;
+    std::memcpy(d, kPairs + 2 * (u % 100), 2);
+    u /= 100;
+  }
+  if (u >= 10) {
+    d -= 2;
+    std::memcpy(d, kPairs + 2 * u, 2);
+  } else {
+    *--d = static_cast<char>('0' + u);
+  }
+  if (n < 0) *--d = '-';
+  const std::size_t len = static_cast<std::size_t>(digits + sizeof digits - d);
+  std::memcpy(p, d, len);
+  return p + len;
+}
 
 void appendNumber(std::string& out, double v) {
-  if (std::fabs(v) < 5e-7) v = 0.0;  // no "-0.000000"
-  char buf[48];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 6);
-  out.append(buf, r.ptr);
+  char buf[40];
+  out.append(buf, writeNumber(buf, v));
 }
 
 }  // namespace
@@ -167,7 +266,7 @@ std::string writeBvh(const Skeleton& s, const MotionClip& clip, const BvhWriteOp
   if (!validOrder) throw std::invalid_argument("rotation order: expected one of XYZ, XZY, YXZ, YZX, ZXY, ZYX, got '" + order + "'");
   const std::vector<OutJoint> joints = planJoints(s, o.names);
   const double scale = o.units == BvhUnits::kCentimetres ? 100.0 : 1.0;
-  const glm::dvec3 u0 = axisOf(order[0]), u1 = axisOf(order[1]), u2 = axisOf(order[2]);
+  const FloatEuler euler = floatEuler(order);
   const std::string rotationChannels = std::string(1, order[0]) + "rotation " + order[1] + "rotation " + order[2] + "rotation";
 
   std::string out = "HIERARCHY\n";
@@ -219,46 +318,59 @@ std::string writeBvh(const Skeleton& s, const MotionClip& clip, const BvhWriteOp
   std::vector<glm::dvec3> previous(joints.size(), glm::dvec3(0.0));
   Pose pose(s);
   const bool identity = o.names == BvhNames::kBiped;
+  // Numbers go straight into the string's storage: each frame needs at most 40 bytes a value.
+  int values = 3;
+  for (const OutJoint& j : joints) values += j.end_site ? 0 : 3;
+  std::size_t used = out.size();
+  const std::size_t frameBytes = static_cast<std::size_t>(values) * 40 + 2;
+  out.resize(used + frameBytes * static_cast<std::size_t>(std::min(frames, 64)));
   for (int f = 0; f < frames; ++f) {
+    if (out.size() - used < frameBytes) out.resize(std::max(out.size() * 2, used + frameBytes));
+    char* p = out.data() + used;
     if (!identity) poseAtFrame(s, clip, f, pose);
     const glm::vec3 rootPos = identity ? clip.root_translation[f] : pose.world[joints[0].source].translation;
-    appendNumber(out, rootPos.x * scale);
-    out += ' ';
-    appendNumber(out, rootPos.y * scale);
-    out += ' ';
-    appendNumber(out, rootPos.z * scale);
+    p = writeNumber(p, rootPos.x * scale);
+    *p++ = ' ';
+    p = writeNumber(p, rootPos.y * scale);
+    *p++ = ' ';
+    p = writeNumber(p, rootPos.z * scale);
     for (std::size_t k = 0; k < joints.size(); ++k) {
       const OutJoint& j = joints[k];
       if (j.end_site) continue;
-      glm::dquat q;
-      if (identity) {
-        const glm::quat& l = clip.rotation(f, j.source);
-        q = glm::dquat(l.w, l.x, l.y, l.z);
-      } else {
-        const glm::quat w = j.parent < 0 ? pose.world[j.source].rotation
-                                         : glm::inverse(pose.world[joints[j.parent].source].rotation) * pose.world[j.source].rotation;
-        q = glm::dquat(w.w, w.x, w.y, w.z);
-      }
-      const EulerAngles e = decomposeRotation(glm::mat3_cast(glm::normalize(q)), u0, u1, u2);
+      const glm::quat q = glm::normalize(
+          identity ? clip.rotation(f, j.source)
+                   : (j.parent < 0 ? pose.world[j.source].rotation
+                                   : glm::inverse(pose.world[joints[j.parent].source].rotation) * pose.world[j.source].rotation));
+      float e1[3], e2[3];
+      eulerOf(euler, q, e1, e2);
       // The branch nearer the previous frame, each angle unwrapped next to its previous value,
       // so curves in the reader's editor stay continuous.
-      auto distance = [&](const glm::dvec3& a) {
-        double d = 0;
-        for (int i = 0; i < 3; ++i) d += std::fabs(wrapAngle(a[i] - previous[k][i]));
+      auto wrap = [](double d) {
+        while (d > std::numbers::pi) d -= 2.0 * std::numbers::pi;
+        while (d <= -std::numbers::pi) d += 2.0 * std::numbers::pi;
         return d;
       };
-      glm::dvec3 a = f > 0 && distance(e.second) < distance(e.first) ? e.second : e.first;
-      if (f > 0) {
-        for (int i = 0; i < 3; ++i) a[i] = previous[k][i] + wrapAngle(a[i] - previous[k][i]);
-      }
-      previous[k] = a;
+      glm::dvec3& prev = previous[k];
+      double d1 = 0, d2 = 0;
       for (int i = 0; i < 3; ++i) {
-        out += ' ';
-        appendNumber(out, a[i] * 180.0 / std::numbers::pi);
+        d1 += std::fabs(wrap(e1[i] - prev[i]));
+        d2 += std::fabs(wrap(e2[i] - prev[i]));
+      }
+      const float* chosen = f > 0 && d2 < d1 ? e2 : e1;
+      glm::dvec3 a(chosen[0], chosen[1], chosen[2]);
+      if (f > 0) {
+        for (int i = 0; i < 3; ++i) a[i] = prev[i] + wrap(a[i] - prev[i]);
+      }
+      prev = a;
+      for (int i = 0; i < 3; ++i) {
+        *p++ = ' ';
+        p = writeNumber(p, a[i] * (180.0 / std::numbers::pi));
       }
     }
-    out += '\n';
+    *p++ = '\n';
+    used = static_cast<std::size_t>(p - out.data());
   }
+  out.resize(used);
   return out;
 }
 
@@ -449,34 +561,48 @@ BvhParseResult parseBvh(std::string_view text, const std::string& name) {
     const std::size_t timeAt = in.at();
     f.frame_time = in.number();
     if (!(f.frame_time > 0.0)) in.fail(timeAt, "a Frame Time > 0", in.describe(timeAt));
-    // Motion lines: one frame per line, channel_count values each.
-    f.values.reserve(static_cast<std::size_t>(f.frames) * f.channel_count);
+    // Motion lines: one frame per line, channel_count values each. A tight loop: this is
+    // where the bytes are.
+    f.values.resize(static_cast<std::size_t>(f.frames) * f.channel_count);
     const std::string_view t = in.text();
-    std::size_t p = in.position();
-    while (p < t.size() && t[p] != '\n') ++p;  // the rest of the Frame Time line
+    const char* const begin = t.data();
+    const char* const end = begin + t.size();
+    const char* p = begin + in.position();
+    p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));  // the rest of the Frame Time line
+    if (!p) p = end;
     int lines = 0;
-    while (p < t.size()) {
+    auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+    while (p < end) {
       ++p;  // past '\n'
-      std::size_t e = p;
-      while (e < t.size() && t[e] != '\n') ++e;
-      std::size_t q = p;
-      while (q < e && std::isspace(static_cast<unsigned char>(t[q]))) ++q;
-      if (q < e) {
-        if (lines == f.frames) in.fail(q, std::to_string(f.frames) + " motion lines (Frames:)", "more");
-        in.seek(q);
+      const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+      if (!eol) eol = end;
+      const char* q = p;
+      while (q < eol && blank(*q)) ++q;
+      if (q < eol) {
+        if (lines == f.frames) in.fail(static_cast<std::size_t>(q - begin), std::to_string(f.frames) + " motion lines (Frames:)", "more");
+        double* out = f.values.data() + static_cast<std::size_t>(lines) * f.channel_count;
         for (int k = 0; k < f.channel_count; ++k) {
-          in.skipBlank();
-          if (in.position() >= e) {
-            in.fail(in.position(), std::to_string(f.channel_count) + " values on this motion line", std::to_string(k) + " (a truncated frame)");
+          while (q < eol && blank(*q)) ++q;
+          if (q >= eol) {
+            in.fail(static_cast<std::size_t>(q - begin), std::to_string(f.channel_count) + " values on this motion line",
+                    std::to_string(k) + " (a truncated frame)");
           }
-          f.values.push_back(in.number());
+          const char* start = q;
+          if (*q == '+') ++q;
+          double v = 0;
+          const auto r = std::from_chars(q, eol, v);
+          if (r.ec != std::errc() || (r.ptr < eol && !blank(*r.ptr))) in.fail(static_cast<std::size_t>(start - begin), "a number", in.describe(static_cast<std::size_t>(start - begin)));
+          if (!std::isfinite(v)) in.fail(static_cast<std::size_t>(start - begin), "a finite number", in.describe(static_cast<std::size_t>(start - begin)));
+          out[k] = v;
+          q = r.ptr;
         }
-        in.skipBlank();
-        if (in.position() < e) in.fail(in.position(), std::to_string(f.channel_count) + " values on this motion line", "more");
+        while (q < eol && blank(*q)) ++q;
+        if (q < eol) in.fail(static_cast<std::size_t>(q - begin), std::to_string(f.channel_count) + " values on this motion line", "more");
         ++lines;
       }
-      p = e;
+      p = eol;
     }
+    f.values.resize(static_cast<std::size_t>(lines) * f.channel_count);
     if (lines != f.frames) in.fail(t.size(), std::to_string(f.frames) + " motion lines (Frames:)", std::to_string(lines));
     result.ok = true;
   } catch (const std::runtime_error& e) {
@@ -517,7 +643,7 @@ BvhAnimation toAnimation(const BvhFile& f, const BvhReadOptions& o) {
     const double* v = f.values.data() + static_cast<std::size_t>(fr) * f.channel_count;
     for (std::size_t ji = 0; ji < f.joints.size(); ++ji) {
       const BvhJoint& j = f.joints[ji];
-      glm::dquat q(1, 0, 0, 0);
+      glm::quat q(1, 0, 0, 0);
       // Position channels replace the OFFSET component they name (Blender, Assimp), or add to
       // it (three.js) when asked.
       glm::dvec3 pos = j.offset;
@@ -527,13 +653,14 @@ BvhAnimation toAnimation(const BvhFile& f, const BvhReadOptions& o) {
         if (ch < 3) {
           pos[ch] = o.positions_add_to_offset ? pos[ch] + value : value;
         } else {
-          glm::dvec3 axis(0.0);
-          axis[ch - 3] = 1.0;
-          q = q * glm::angleAxis(value * std::numbers::pi / 180.0, axis);
+          // A rotation about one axis: cos and sin of the half angle in the axis's slot.
+          const float half = static_cast<float>(value * (std::numbers::pi / 360.0));
+          glm::quat r(std::cos(half), 0.0f, 0.0f, 0.0f);
+          r[ch - 3] = std::sin(half);  // glm::quat indexes x, y, z, w
+          q = q * r;
         }
       }
-      a.clip.rotation(fr, static_cast<int>(ji)) = glm::quat(static_cast<float>(q.w), static_cast<float>(q.x),
-                                                            static_cast<float>(q.y), static_cast<float>(q.z));
+      a.clip.rotation(fr, static_cast<int>(ji)) = q;
       if (j.parent < 0) a.clip.root_translation[fr] = glm::vec3(pos * o.metres_per_unit);
     }
   }

@@ -17,8 +17,12 @@ glm::quat axisAngle(const glm::vec3& axis, float radians) {
 
 double wrapAngle(double radians) {
   constexpr double kPi = std::numbers::pi;
-  double a = std::remainder(radians, 2.0 * kPi);  // in [-pi, pi]
-  if (a <= -kPi) a += 2.0 * kPi;
+  // radians - 2 pi round(radians / 2 pi), in [-pi, pi] up to rounding; cheaper than
+  // std::remainder, which matters in per-frame Euler extraction.
+  double a = radians;
+  if (!(std::fabs(a) < 8.0 * kPi)) a -= 2.0 * kPi * std::nearbyint(a * (0.5 / kPi));
+  while (a > kPi) a -= 2.0 * kPi;
+  while (a <= -kPi) a += 2.0 * kPi;
   return a;
 }
 
@@ -42,11 +46,37 @@ glm::dmat3 composeRotation(const glm::dvec3& angles, const glm::dvec3& u0, const
 EulerAngles decomposeRotation(const glm::dmat3& rotation, const glm::dvec3& u0,
                               const glm::dvec3& u1, const glm::dvec3& u2) {
   // With P = [u0 u1 u2] orthogonal, P^T R(u,a) P = R(P^T u, det(P) a), so P^T R P is a plain
-  // X-Y-Z product of angles det(P) * a_i. Decompose that one.
-  const glm::dmat3 P(u0, u1, u2);
-  const double det = glm::determinant(P) < 0.0 ? -1.0 : 1.0;
-  const glm::dmat3 Rp = glm::transpose(P) * rotation * P;
-  auto r = [&](int row, int col) { return Rp[col][row]; };
+  // X-Y-Z product of angles det(P) * a_i. Decompose that one. When the axes are signed basis
+  // vectors (every BVH order), P^T R P only permutes and negates entries of R.
+  double Rpm[3][3];
+  int index[3];
+  double sign[3];
+  bool basis = true;
+  const glm::dvec3 us[3] = {u0, u1, u2};
+  for (int i = 0; i < 3 && basis; ++i) {
+    index[i] = -1;
+    for (int c = 0; c < 3; ++c) {
+      if (std::fabs(std::fabs(us[i][c]) - 1.0) < 1e-15) {
+        index[i] = c;
+        sign[i] = us[i][c] > 0 ? 1.0 : -1.0;
+      }
+    }
+    basis = index[i] >= 0;
+  }
+  double det;
+  if (basis) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) Rpm[i][j] = sign[i] * sign[j] * rotation[index[j]][index[i]];  // row i, column j
+    const glm::dmat3 P(u0, u1, u2);
+    det = glm::determinant(P) < 0.0 ? -1.0 : 1.0;
+  } else {
+    const glm::dmat3 P(u0, u1, u2);
+    det = glm::determinant(P) < 0.0 ? -1.0 : 1.0;
+    const glm::dmat3 Rp = glm::transpose(P) * rotation * P;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) Rpm[i][j] = Rp[j][i];
+  }
+  auto r = [&](int row, int col) { return Rpm[row][col]; };
   // Rx(a) Ry(b) Rz(c) = [ cb cc, -cb sc, sb ; ..., ..., -sa cb ; ..., ..., ca cb ]
   // Rx(a) Ry(b) Rz(c) = [ cb cc, -cb sc, sb ; ..., ..., -sa cb ; ..., ..., ca cb ].
   // a from the last column; then c from entries that stay well conditioned near gimbal lock
@@ -54,7 +84,10 @@ EulerAngles decomposeRotation(const glm::dmat3& rotation, const glm::dvec3& u0,
   // (after Day, "Extracting Euler angles from a rotation matrix").
   const double a = std::atan2(-r(1, 2), r(2, 2));
   const double b = std::atan2(std::clamp(r(0, 2), -1.0, 1.0), std::hypot(r(0, 0), r(0, 1)));
-  const double sa = std::sin(a), ca = std::cos(a);
+  // cos a and sin a straight from the entries (r22 = ca cb, -r12 = sa cb with cb >= 0), which
+  // saves the trigonometry; at gimbal lock they vanish and a = atan2(0, 0) = 0.
+  const double h = std::hypot(r(1, 2), r(2, 2));
+  const double ca = h > 1e-12 ? r(2, 2) / h : std::cos(a), sa = h > 1e-12 ? -r(1, 2) / h : std::sin(a);
   const double c = std::atan2(ca * r(1, 0) + sa * r(2, 0), ca * r(1, 1) + sa * r(2, 1));
   EulerAngles out;
   out.first = glm::dvec3(a, b, c);

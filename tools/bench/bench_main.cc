@@ -50,6 +50,11 @@ int main(int argc, char** argv) {
     std::printf("  fcl::OBB<double>::overlap %6.2f ns/pair\n", t.at("BM_FclObbOverlap"));
     std::printf("  speed-up %.2fx, disagreements %d\n", t.at("BM_FclObbOverlap") / t.at("BM_KineOverlaps"), disagreements);
   }
+  if (t.count("BM_BvhRead/iterations:3") && t.count("BM_AssimpBvhImport/iterations:3")) {
+    std::printf("BVH, 100,000 frames: our read %.0f ms, Assimp's import %.0f ms: ours %.1fx faster\n",
+                t.at("BM_BvhRead/iterations:3") / 1e6, t.at("BM_AssimpBvhImport/iterations:3") / 1e6,
+                t.at("BM_AssimpBvhImport/iterations:3") / t.at("BM_BvhRead/iterations:3"));
+  }
   if (t.count("BM_BipedForwardKinematics")) {
     std::printf("Full-body FK pass (default Biped): %.1f ns\n", t.at("BM_BipedForwardKinematics"));
   }
