@@ -9,6 +9,7 @@
 
 #include <string>
 
+#include "formats/input_error.h"
 #include "kine/motion_clip.h"
 #include "kine/scene.h"
 #include "kine/skeleton.h"
@@ -34,5 +35,16 @@ struct GltfBytes {
 };
 GltfBytes gltfBytes(const Skeleton& skeleton, const MotionClip& clip, const Scene* scene, const std::string& file_name,
                     const GltfWriteOptions& options = {});
+
+// A skinned skeleton and its animation read back (for inspect and retargeting): the skin's
+// joints, parent before child, the rest (bind) pose from the inverse bind matrices, and the
+// first animation sampled at its key times (linear, slerp). Throws InputError naming the
+// file and what is missing ("expected a skin with joints, found none").
+struct GltfAnimation {
+  Skeleton skeleton;
+  MotionClip clip;
+  bool animated = false;  // false: the file has no animation; the clip is the node pose
+};
+GltfAnimation readGltf(const std::string& path);
 
 }  // namespace kine::formats

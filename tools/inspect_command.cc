@@ -9,6 +9,7 @@
 
 #include "formats/action_json.h"
 #include "formats/bvh.h"
+#include "formats/gltf.h"
 #include "formats/detail/json_text.h"
 #include "formats/input_error.h"
 #include "learn/bake.h"
@@ -51,9 +52,9 @@ nlohmann::ordered_json worldJson(const Skeleton& s, const MotionClip& clip) {
 }  // namespace
 
 Runner addInspectCommand(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("inspect", "Describe a .bvh or action.json; --world gives joint positions per frame");
+  CLI::App* cmd = app.add_subcommand("inspect", "Describe a .bvh, .gltf, .glb or action.json; --world gives joint positions per frame");
   auto a = std::make_shared<InspectArgs>();
-  cmd->add_option("file", a->file, "A .bvh file or an action.json")->required();
+  cmd->add_option("file", a->file, "A .bvh, .gltf or .glb file, or an action.json")->required();
   cmd->add_flag("--world", a->world, "World joint positions at every frame (file's axes and units)");
   cmd->add_flag("--json", a->json, "Print JSON");
   return [a]() {
@@ -84,6 +85,29 @@ Runner addInspectCommand(CLI::App& app) {
                     a->file.c_str(), static_cast<int>(r.file.joints.size()) - endSites, endSites, r.file.channel_count,
                     r.file.frames, r.file.frame_time, r.file.frames > 0 ? (r.file.frames - 1) * r.file.frame_time : 0.0,
                     r.file.joints[0].name.c_str());
+      }
+      return kExitOk;
+    }
+    if (endsWith(a->file, ".gltf") || endsWith(a->file, ".glb")) {
+      const formats::GltfAnimation anim = formats::readGltf(a->file);
+      if (a->world) {
+        if (!a->json) throw std::invalid_argument("--world: expected --json with it (the positions are printed as JSON)");
+        std::cout << worldJson(anim.skeleton, anim.clip).dump() << "\n";
+        return kExitOk;
+      }
+      if (a->json) {
+        nlohmann::ordered_json j;
+        j["format"] = endsWith(a->file, ".glb") ? "glb" : "gltf";
+        j["joints"] = anim.skeleton.names();
+        j["animated"] = anim.animated;
+        j["frames"] = anim.clip.frameCount();
+        j["frame_time"] = anim.clip.frame_time;
+        std::cout << j.dump(2) << "\n";
+      } else {
+        std::printf("%s: glTF, a skin of %d joints (root %s), %s\n", a->file.c_str(), anim.skeleton.jointCount(),
+                    anim.skeleton.name(0).c_str(),
+                    anim.animated ? (std::to_string(anim.clip.frameCount()) + " frames at " + std::to_string(anim.clip.frame_time) + " s").c_str()
+                                  : "no animation");
       }
       return kExitOk;
     }
@@ -120,7 +144,7 @@ Runner addInspectCommand(CLI::App& app) {
       }
       return kExitOk;
     }
-    throw std::invalid_argument("expected a .bvh or .json file, got '" + a->file + "'");
+    throw std::invalid_argument("expected a .bvh, .gltf, .glb or action .json file, got '" + a->file + "'");
   };
 }
 

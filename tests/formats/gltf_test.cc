@@ -3,6 +3,7 @@
 #include "formats/gltf.h"
 
 #include <cstring>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -126,6 +127,44 @@ TEST(Gltf, GlbIsOneAlignedFile) {
   EXPECT_EQ(length, glb.main.size());
   EXPECT_EQ(jsonLength % 4, 0u);
   EXPECT_TRUE(glb.bin.empty());
+}
+
+TEST(Gltf, ReadingBackGivesTheSameSkeletonAndMotion) {
+  const Written w;
+  for (const bool binary : {false, true}) {
+    const std::string path = testing::TempDir() + (binary ? "roundtrip.glb" : "roundtrip.gltf");
+    GltfWriteOptions o;
+    o.binary = binary;
+    writeGltf(w.task.skeleton(), w.clip, &w.task.world().scene(), path, o);
+    const GltfAnimation back = readGltf(path);
+    EXPECT_TRUE(back.animated);
+    const Skeleton& s = w.task.skeleton();
+    ASSERT_EQ(back.skeleton.jointCount(), s.jointCount());
+    ASSERT_EQ(back.clip.frameCount(), w.clip.frameCount());
+    EXPECT_NEAR(back.clip.frame_time, w.clip.frame_time, 1e-6f);
+    const std::vector<glm::vec3> ours = worldPositions(s, w.clip), theirs = worldPositions(back.skeleton, back.clip);
+    for (int j = 0; j < s.jointCount(); ++j) {
+      const int k = back.skeleton.find(s.name(j));
+      ASSERT_GE(k, 0) << s.name(j);
+      for (int f = 0; f < w.clip.frameCount(); ++f) {
+        ASSERT_LT(glm::distance(ours[f * s.jointCount() + j], theirs[f * s.jointCount() + k]), 1e-5f) << s.name(j) << " frame " << f;
+      }
+    }
+  }
+}
+
+TEST(Gltf, AFileThatIsNotASkinnedAnimationSaysWhatIsMissing) {
+  const std::string path = testing::TempDir() + "plain.gltf";
+  std::ofstream(path) << R"({"asset": {"version": "2.0"}, "nodes": [{"name": "box"}], "scenes": [{"nodes": [0]}]})";
+  try {
+    readGltf(path);
+    ADD_FAILURE() << "accepted a glTF without a skin";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": expected a skin with joints (a skinned skeleton), found none"), std::string::npos) << e.what();
+  }
+  const std::string bad = testing::TempDir() + "bad.gltf";
+  std::ofstream(bad) << "{ not json";
+  EXPECT_THROW(readGltf(bad), InputError);
 }
 
 }  // namespace

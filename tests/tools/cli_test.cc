@@ -105,7 +105,7 @@ TEST(Cli, BadOptionsGiveOneLineAndExitTwo) {
       {"learn --door ajar", "ajar"},
       {"export /nonexistent/action.json --format bvh -o x.bvh", "/nonexistent/action.json: cannot open"},
       {"inspect /nonexistent.bvh", "/nonexistent.bvh: cannot open"},
-      {"inspect notes.txt", "expected a .bvh or .json file"},
+      {"inspect notes.txt", "expected a .bvh, .gltf, .glb or action .json file"},
       {"", "subcommand"},
   };
   for (const BadCase& c : cases) {
@@ -211,6 +211,26 @@ TEST(Cli, ExportedBvhHasTheBakedActionsWorldPositions) {
     ++compared;
   }
   EXPECT_EQ(compared, 24);
+}
+
+TEST(Cli, EveryFormatExportsAndGltfInspectsBackToTheSamePositions) {
+  const std::string dir = testing::TempDir() + "formats";
+  ASSERT_EQ(run("learn --control ik --out " + dir).status, 0);
+  for (const char* format : {"gltf", "glb", "ms"}) {
+    const std::string file = dir + "/door." + format;
+    const CommandResult r = run("export " + dir + "/action.json --format " + format + " -o " + file);
+    ASSERT_EQ(r.status, 0) << format << ": " << r.err;
+    EXPECT_FALSE(slurp(file).empty()) << format;
+  }
+  EXPECT_FALSE(slurp(dir + "/door.bin").empty());
+  EXPECT_NE(slurp(dir + "/door.ms").find("biped.createNew"), std::string::npos);
+  const nlohmann::json ours = nlohmann::json::parse(run("inspect " + dir + "/action.json --world --json").out);
+  const nlohmann::json glb = nlohmann::json::parse(run("inspect " + dir + "/door.glb --world --json").out);
+  ASSERT_EQ(ours["frames"].size(), glb["frames"].size());
+  ASSERT_EQ(ours["joints"], glb["joints"]);
+  for (std::size_t f = 0; f < ours["frames"].size(); ++f)
+    for (std::size_t j = 0; j < ours["joints"].size(); ++j)
+      for (int c = 0; c < 3; ++c) ASSERT_NEAR(ours["frames"][f][j][c].get<double>(), glb["frames"][f][j][c].get<double>(), 1e-5);
 }
 
 TEST(Cli, MalformedBvhIsRejectedWithLineAndColumn) {
