@@ -6,6 +6,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -17,7 +19,9 @@ struct CommandResult {
 };
 
 CommandResult run(const std::string& args) {
-  const std::string errFile = testing::TempDir() + "kine_cli_stderr.txt";
+  // One stderr file per call and process: ctest runs test cases in parallel processes.
+  static int calls = 0;
+  const std::string errFile = testing::TempDir() + "kine_cli_stderr_" + std::to_string(::getpid()) + "_" + std::to_string(++calls) + ".txt";
   const std::string command = std::string(KINE_BINARY) + " " + args + " 2>" + errFile;
   CommandResult r;
   FILE* pipe = popen(command.c_str(), "r");
@@ -31,6 +35,7 @@ CommandResult run(const std::string& args) {
   std::stringstream ss;
   ss << in.rdbuf();
   r.err = ss.str();
+  std::remove(errFile.c_str());
   return r;
 }
 
