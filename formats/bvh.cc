@@ -1,6 +1,7 @@
 #include "formats/bvh.h"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cstring>
 #include <cmath>
@@ -611,6 +612,108 @@ BvhParseResult parseBvh(std::string_view text, const std::string& name) {
     result.file = {};
   }
   return result;
+}
+
+std::string writeBvhLike(const BvhFile& shape, double mpu, const Skeleton& s, const MotionClip& clip) {
+  validateClip(s, clip);
+  if (static_cast<int>(shape.joints.size()) != s.jointCount() || !(mpu > 0)) {
+    throw std::invalid_argument("BVH: expected the skeleton read from the shape file, and a positive unit");
+  }
+  std::string out = "HIERARCHY\n";
+  std::vector<int> depth(shape.joints.size(), 0);
+  int open = 0;
+  auto indent = [&](int d) { out.append(static_cast<std::size_t>(d), '\t'); };
+  static const char* channelNames[] = {"Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
+  for (std::size_t k = 0; k < shape.joints.size(); ++k) {
+    const BvhJoint& j = shape.joints[k];
+    depth[k] = j.parent < 0 ? 0 : depth[j.parent] + 1;
+    for (int d = open; d > depth[k]; --d) {
+      indent(d - 1);
+      out += "}\n";
+    }
+    indent(depth[k]);
+    out += j.parent < 0 ? "ROOT " + j.name + "\n" : j.end_site ? "End Site\n" : "JOINT " + j.name + "\n";
+    indent(depth[k]);
+    out += "{\n";
+    open = depth[k] + 1;
+    indent(depth[k] + 1);
+    out += "OFFSET ";
+    appendNumber(out, j.offset.x);
+    out += ' ';
+    appendNumber(out, j.offset.y);
+    out += ' ';
+    appendNumber(out, j.offset.z);
+    out += '\n';
+    if (!j.end_site) {
+      indent(depth[k] + 1);
+      out += "CHANNELS " + std::to_string(j.channels.size());
+      for (BvhChannel c : j.channels) out += std::string(" ") + channelNames[static_cast<int>(c)];
+      out += '\n';
+    }
+  }
+  for (int d = open; d > 0; --d) {
+    indent(d - 1);
+    out += "}\n";
+  }
+  out += "MOTION\nFrames: " + std::to_string(clip.frameCount()) + "\nFrame Time: ";
+  appendNumber(out, clip.frame_time);
+  out += '\n';
+  // Per joint: its rotation channels' axes, completed to three for the decomposition.
+  std::vector<std::array<glm::dvec3, 3>> axes(shape.joints.size());
+  for (std::size_t k = 0; k < shape.joints.size(); ++k) {
+    int n = 0;
+    bool used[3] = {false, false, false};
+    for (BvhChannel c : shape.joints[k].channels) {
+      const int ch = static_cast<int>(c);
+      if (ch >= 3 && n < 3) {
+        axes[k][n] = glm::dvec3(0.0);
+        axes[k][n][ch - 3] = 1.0;
+        used[ch - 3] = true;
+        ++n;
+      }
+    }
+    for (int a = 0; a < 3 && n < 3; ++a) {
+      if (used[a]) continue;
+      axes[k][n] = glm::dvec3(0.0);
+      axes[k][n][a] = 1.0;
+      ++n;
+    }
+  }
+  std::vector<glm::dvec3> previous(shape.joints.size(), glm::dvec3(0.0));
+  for (int f = 0; f < clip.frameCount(); ++f) {
+    bool first = true;
+    for (std::size_t k = 0; k < shape.joints.size(); ++k) {
+      const BvhJoint& j = shape.joints[k];
+      if (j.channels.empty()) continue;
+      const glm::quat& l = clip.rotation(f, static_cast<int>(k));
+      const EulerAngles e = decomposeRotation(glm::mat3_cast(glm::normalize(glm::dquat(l.w, l.x, l.y, l.z))), axes[k][0], axes[k][1], axes[k][2]);
+      auto distance = [&](const glm::dvec3& a) {
+        double d = 0;
+        for (int i = 0; i < 3; ++i) d += std::fabs(wrapAngle(a[i] - previous[k][i]));
+        return d;
+      };
+      glm::dvec3 a = f > 0 && distance(e.second) < distance(e.first) ? e.second : e.first;
+      if (f > 0) {
+        for (int i = 0; i < 3; ++i) a[i] = previous[k][i] + wrapAngle(a[i] - previous[k][i]);
+      }
+      previous[k] = a;
+      int rotation = 0;
+      for (BvhChannel c : j.channels) {
+        const int ch = static_cast<int>(c);
+        double v;
+        if (ch < 3) {
+          v = j.parent < 0 ? clip.root_translation[f][ch] / mpu : j.offset[ch];
+        } else {
+          v = a[rotation++] * 180.0 / std::numbers::pi;
+        }
+        if (!first) out += ' ';
+        first = false;
+        appendNumber(out, v);
+      }
+    }
+    out += '\n';
+  }
+  return out;
 }
 
 BvhAnimation toAnimation(const BvhFile& f, const BvhReadOptions& o) {

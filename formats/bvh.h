@@ -63,6 +63,12 @@ struct BvhParseResult {
 // braces, a frame count that does not match the motion lines, unknown channels.
 BvhParseResult parseBvh(std::string_view text, const std::string& name);
 
+// A motion written in the shape of an existing BVH: its names, offsets, channels (in their
+// order) and units (`metres_per_unit`), so that the tools that made the file accept it back.
+// `skeleton` is toAnimation(shape).skeleton, `clip` a motion of it. Throws
+// std::invalid_argument if they do not match the shape.
+std::string writeBvhLike(const BvhFile& shape, double metres_per_unit, const Skeleton& skeleton, const MotionClip& clip);
+
 struct BvhReadOptions {
   double metres_per_unit = 0.01;         // BVH files are usually centimetres
   bool positions_add_to_offset = false;  // three.js style; Blender and Assimp replace OFFSET

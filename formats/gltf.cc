@@ -179,7 +179,6 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
   m.skins.push_back(skin);
 
   // Body mesh: the body boxes at the rest pose, each vertex bound to its bone.
-  const int bodyMaterial = material(m, "body", {0.55f, 0.62f, 0.75f, 1.0f}, 0.0, 0.7);
   {
     std::vector<float> positions, normals, weights;
     std::vector<std::uint8_t> joints;
@@ -187,6 +186,7 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
       if (s.box(j)) appendBox(*s.box(j), rest.world[j].matrix(), j, positions, normals, &joints, &weights);
     }
     if (!positions.empty()) {
+      const int bodyMaterial = material(m, "body", {0.55f, 0.62f, 0.75f, 1.0f}, 0.0, 0.7);
       tinygltf::Primitive p;
       p.attributes["POSITION"] = pack.floats(positions, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
       p.attributes["NORMAL"] = pack.floats(normals, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false);

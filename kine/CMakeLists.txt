@@ -5,6 +5,8 @@ add_library(kine_kine
   ik.cc
   motion_clip.cc
   obb.cc
+  retarget.cc
+  roles.cc
   rotation.cc
   scene.cc
   skeleton.cc

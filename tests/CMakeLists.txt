@@ -6,6 +6,7 @@ add_executable(kine_tests
   kine/fk_test.cc
   kine/ik_test.cc
   kine/obb_test.cc
+  kine/roles_test.cc
   kine/rotation_test.cc
   kine/skeleton_test.cc
 )
@@ -35,15 +36,17 @@ target_link_libraries(formats_tests PRIVATE kine::formats GTest::gtest_main kine
 
 # Independent readers of our files.
 find_package(assimp CONFIG REQUIRED)
-add_executable(reader_tests formats/assimp_test.cc)
+add_executable(reader_tests formats/assimp_test.cc formats/retarget_test.cc)
 target_link_libraries(reader_tests PRIVATE kine::formats assimp::assimp GTest::gtest_main kine_warnings)
+target_compile_definitions(reader_tests PRIVATE KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(reader_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(formats_tests DISCOVERY_TIMEOUT 60)
 
 if(KINE_BUILD_TOOLS)
   add_executable(tools_tests tools/cli_test.cc)
   target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main kine_warnings)
-  target_compile_definitions(tools_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_VERSION="${PROJECT_VERSION}")
+  target_compile_definitions(tools_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_VERSION="${PROJECT_VERSION}"
+                                                KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_dependencies(tools_tests kine_cli)
   gtest_discover_tests(tools_tests DISCOVERY_TIMEOUT 60)
 endif()
@@ -60,3 +63,7 @@ if(KINE_BUILD_TOOLS)
             ${PROJECT_SOURCE_DIR}/tools/gltf-validator)
   set_tests_properties(GltfValidator.EveryControlsGltfAndGlbHaveNoErrorsOrWarnings PROPERTIES TIMEOUT 300)
 endif()
+
+# The generator of the rigs in tests/data (run by hand; its output is committed).
+add_executable(kine_make_fixtures data/make_fixtures.cc)
+target_link_libraries(kine_make_fixtures PRIVATE kine::formats kine_warnings)

@@ -29,6 +29,19 @@ Runner addDemoCommand(CLI::App& app);
 Runner addReproduceCommand(CLI::App& app);
 Runner addExportCommand(CLI::App& app);
 Runner addInspectCommand(CLI::App& app);
+Runner addRetargetCommand(CLI::App& app);
+
+}  // namespace kine::cli
+
+namespace kine {
+class Skeleton;
+struct RoleMap;
+}
+
+namespace kine::cli {
+
+// "  joint -> role" lines and the joints left over, for `kine inspect --roles`.
+std::string describeRoles(const Skeleton& skeleton, const RoleMap& roles);
 
 }  // namespace kine::cli
 

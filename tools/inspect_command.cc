@@ -12,6 +12,7 @@
 #include "formats/gltf.h"
 #include "formats/detail/json_text.h"
 #include "formats/input_error.h"
+#include "kine/roles.h"
 #include "learn/bake.h"
 #include "tools/commands.h"
 
@@ -20,7 +21,7 @@ namespace kine::cli {
 namespace {
 struct InspectArgs {
   std::string file;
-  bool world = false, json = false;
+  bool world = false, json = false, roles = false;
 };
 
 bool endsWith(const std::string& s, const std::string& suffix) {
@@ -57,6 +58,7 @@ Runner addInspectCommand(CLI::App& app) {
   cmd->add_option("file", a->file, "A .bvh, .gltf or .glb file, or an action.json")->required();
   cmd->add_flag("--world", a->world, "World joint positions at every frame (file's axes and units)");
   cmd->add_flag("--json", a->json, "Print JSON");
+  cmd->add_flag("--roles", a->roles, "Which joints map to which body roles (for retargeting), and which are left over");
   return [a]() {
     if (endsWith(a->file, ".bvh")) {
       const formats::BvhParseResult r = formats::parseBvh(formats::detail::readText(a->file), a->file);
@@ -64,6 +66,10 @@ Runner addInspectCommand(CLI::App& app) {
       formats::BvhReadOptions o;
       o.metres_per_unit = 1.0;  // the file's own units
       const formats::BvhAnimation anim = formats::toAnimation(r.file, o);
+      if (a->roles) {
+        std::cout << a->file << ": roles\n" << describeRoles(anim.skeleton, mapRoles(anim.skeleton));
+        return kExitOk;
+      }
       if (a->world) {
         if (!a->json) throw std::invalid_argument("--world: expected --json with it (the positions are printed as JSON)");
         std::cout << worldJson(anim.skeleton, anim.clip).dump() << "\n";
@@ -90,6 +96,10 @@ Runner addInspectCommand(CLI::App& app) {
     }
     if (endsWith(a->file, ".gltf") || endsWith(a->file, ".glb")) {
       const formats::GltfAnimation anim = formats::readGltf(a->file);
+      if (a->roles) {
+        std::cout << a->file << ": roles\n" << describeRoles(anim.skeleton, mapRoles(anim.skeleton));
+        return kExitOk;
+      }
       if (a->world) {
         if (!a->json) throw std::invalid_argument("--world: expected --json with it (the positions are printed as JSON)");
         std::cout << worldJson(anim.skeleton, anim.clip).dump() << "\n";
@@ -113,6 +123,10 @@ Runner addInspectCommand(CLI::App& app) {
     }
     if (endsWith(a->file, ".json")) {
       const formats::LoadedAction action = formats::readActionJson(a->file);
+      if (a->roles) {
+        std::cout << a->file << ": roles\n" << describeRoles(action.task->skeleton(), mapRoles(action.task->skeleton()));
+        return kExitOk;
+      }
       learn::BakeReport report;
       const MotionClip clip = learn::bakeSolution(*action.task, action.solution, {}, &report);
       if (a->world) {

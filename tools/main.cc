@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
       {"reproduce", kine::cli::addReproduceCommand(app)},
       {"export", kine::cli::addExportCommand(app)},
       {"inspect", kine::cli::addInspectCommand(app)},
+      {"retarget", kine::cli::addRetargetCommand(app)},
       {"demo", kine::cli::addDemoCommand(app)},
   };
 

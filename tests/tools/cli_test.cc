@@ -238,6 +238,43 @@ TEST(Cli, EveryFormatExportsAndGltfInspectsBackToTheSamePositions) {
       for (int c = 0; c < 3; ++c) ASSERT_NEAR(ours["frames"][f][j][c].get<double>(), glb["frames"][f][j][c].get<double>(), 1e-5);
 }
 
+TEST(Cli, RetargetWritesTheTargetsOwnBvhShape) {
+  const std::string dir = testing::TempDir() + "retarget";
+  ASSERT_EQ(run("learn --out " + dir).status, 0);
+  const std::string fixture = std::string(KINE_TEST_DATA) + "/cmu_like.bvh";
+  const CommandResult r = run("retarget " + dir + "/action.json --to " + fixture + " -o " + dir + "/cmu.bvh");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("mapped by role"), std::string::npos) << r.out;
+  const std::string out = slurp(dir + "/cmu.bvh"), original = slurp(fixture);
+  // The hierarchy (names, offsets, channels) is the fixture's, the motion is new.
+  EXPECT_EQ(out.substr(0, out.find("MOTION")), original.substr(0, original.find("MOTION")));
+  EXPECT_NE(out.find("Frames: 105"), std::string::npos);
+  const CommandResult glb = run("retarget " + dir + "/action.json --to " + std::string(KINE_TEST_DATA) + "/bones_along_x.glb -o " + dir + "/x.glb");
+  EXPECT_EQ(glb.status, 0) << glb.err;
+  const CommandResult roles = run("inspect " + fixture + " --roles");
+  EXPECT_EQ(roles.status, 0);
+  EXPECT_NE(roles.out.find("LeftUpLeg -> left thigh"), std::string::npos) << roles.out;
+  EXPECT_NE(roles.out.find("left over: LHipJoint"), std::string::npos) << roles.out;
+}
+
+TEST(Cli, RetargetBadInputsSayWhatIsWrong) {
+  const std::string dir = testing::TempDir() + "retarget_bad";
+  ASSERT_EQ(run("learn --out " + dir).status, 0);
+  std::ofstream(dir + "/stub.bvh") << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  JOINT Spine\n  {\n    OFFSET 0 10 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n    End Site\n    {\n      OFFSET 0 10 0\n    }\n  }\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0 0 0 0 0 0\n";
+  CommandResult r = run("retarget " + dir + "/action.json --to " + dir + "/stub.bvh -o " + dir + "/o.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("missing roles the action needs: left upper arm"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("joints seen: Hips, Spine, Spine_End"), std::string::npos) << r.err;
+  std::ofstream(dir + "/map.json") << R"({"NoSuchJoint": "hips"})";
+  r = run("retarget " + dir + "/action.json --to " + std::string(KINE_TEST_DATA) + "/cmu_like.bvh --map " + dir + "/map.json -o " + dir + "/o.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("mapping file names joints the skeleton does not have: 'NoSuchJoint'"), std::string::npos) << r.err;
+  r = run("retarget " + dir + "/action.json --to " + std::string(KINE_TEST_DATA) + "/cmu_like.bvh --contacts -o " + dir + "/o.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--contacts"), std::string::npos);
+  EXPECT_TRUE(slurp(dir + "/o.bvh").empty());
+}
+
 TEST(Cli, MalformedBvhIsRejectedWithLineAndColumn) {
   const std::string path = testing::TempDir() + "bad.bvh";
   std::ofstream(path) << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 1 Xposition\n}\nMOTION\nFrames: 1\nFrame Time: 0\n1\n";

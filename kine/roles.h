@@ -1,0 +1,53 @@
+// Joint roles: what a joint is in the body (hips, spine chain, neck, head, clavicle, upper arm,
+// forearm, hand, thigh, calf, foot, toe; left or right), recognised from the names of the
+// common rig families: 3ds Max Biped (Bip01 L UpperArm, Bip001_L_Thigh), Character Studio /
+// Biovision BVH (Hips, LeftHip, LeftCollar, LeftShoulder, LeftElbow), CMU mocap (LHipJoint,
+// LeftUpLeg, LeftArm, LeftForeArm, lhumerus), Mixamo (mixamorig:LeftArm) and plain English.
+// Retargeting maps joints by role, never by name.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "kine/skeleton.h"
+
+namespace kine {
+
+enum class Role { kHips, kSpine, kNeck, kHead, kClavicle, kUpperArm, kForearm, kHand, kThigh, kCalf, kFoot, kToe };
+enum class RoleSide { kCenter, kLeft, kRight };
+
+struct RoleKey {
+  Role role = Role::kHips;
+  RoleSide side = RoleSide::kCenter;
+  int index = 0;  // position in the spine or neck chain, from the hips up
+
+  bool operator==(const RoleKey&) const = default;
+};
+
+// "hips", "spine 2", "left upper arm", ... and back (throws std::invalid_argument).
+std::string roleName(const RoleKey& key);
+RoleKey parseRole(const std::string& name);
+
+struct RoleMap {
+  std::vector<std::optional<RoleKey>> role_of_joint;  // one per joint
+  std::vector<int> left_over;                         // joints with no role
+  // The joint with this role, or -1.
+  int joint(const RoleKey& key) const;
+  int joint(Role role, RoleSide side = RoleSide::kCenter, int index = 0) const { return joint({role, side, index}); }
+  int chainLength(Role role) const;  // spine or neck links found
+};
+
+// Roles from the joint names (and the hierarchy, for the spine and neck chains and to tell
+// Character Studio's LeftShoulder, an upper arm, from Mixamo's, a clavicle). `overrides` maps
+// joint names to role names and wins over the names; throws std::invalid_argument naming
+// override joints the skeleton does not have, or roles that are not roles.
+RoleMap mapRoles(const Skeleton& skeleton, const std::vector<std::pair<std::string, std::string>>& overrides = {});
+
+// The roles a body action needs: hips, a spine, both arms (upper arm, forearm, hand) and both
+// legs (thigh, calf, foot). Throws std::invalid_argument listing the missing roles and the
+// joint names seen.
+void requireBodyRoles(const Skeleton& skeleton, const RoleMap& roles);
+
+}  // namespace kine
