@@ -359,3 +359,48 @@ IkResult solveTwoBoneIk(const Skeleton& s, Pose& pose, const TwoBoneChain& chain
 }
 
 }  // namespace kine
+
+namespace kine {
+
+float solveTwoBoneIkUnconstrained(const Skeleton& s, Pose& pose, const TwoBoneChain& chain, const glm::vec3& target,
+                                  const glm::vec3& pole) {
+  forwardKinematics(s, pose);
+  const glm::dvec3 a(pose.world[chain.upper].translation), b(pose.world[chain.middle].translation), c(pose.world[chain.end].translation);
+  const glm::dvec3 t(target);
+  const double lab = glm::length(b - a), lcb = glm::length(c - b);
+  if (lab < 1e-9 || lcb < 1e-9) return glm::distance(pose.world[chain.end].translation, target);
+  const double eps = 1e-6;
+  const double lat = std::clamp(glm::length(t - a), std::fabs(lab - lcb) + eps, lab + lcb - eps);
+  auto angle = [](glm::dvec3 u, glm::dvec3 v) {
+    const double lu = glm::length(u), lv = glm::length(v);
+    if (lu < 1e-12 || lv < 1e-12) return 0.0;
+    return std::acos(std::clamp(glm::dot(u / lu, v / lv), -1.0, 1.0));
+  };
+  // The current bend plane; a straight chain bends toward the pole.
+  glm::dvec3 axis0 = glm::cross(c - a, b - a);
+  if (glm::length(axis0) < 1e-9 * lab * lab) axis0 = glm::cross(c - a, glm::dvec3(pole));
+  if (glm::length(axis0) < 1e-12) return glm::distance(pose.world[chain.end].translation, target);
+  axis0 = glm::normalize(axis0);
+  const double ac_ab0 = angle(c - a, b - a), ba_bc0 = angle(a - b, c - b);
+  const double ac_ab1 = std::acos(std::clamp((lcb * lcb - lab * lab - lat * lat) / (-2.0 * lab * lat), -1.0, 1.0));
+  const double ba_bc1 = std::acos(std::clamp((lat * lat - lab * lab - lcb * lcb) / (-2.0 * lab * lcb), -1.0, 1.0));
+  // Bend in the plane: turning about axis0 = (c - a) x (b - a) opens the angle at a (and at b).
+  const glm::dquat r0 = glm::angleAxis(ac_ab1 - ac_ab0, axis0);
+  const glm::dquat r1 = glm::angleAxis(ba_bc1 - ba_bc0, axis0);
+  // Then swing the whole chain from a-c onto a-t.
+  glm::dvec3 axis1 = glm::cross(c - a, t - a);
+  glm::dquat r2(1, 0, 0, 0);
+  if (glm::length(axis1) > 1e-12) r2 = glm::angleAxis(angle(c - a, t - a), glm::normalize(axis1));
+  const glm::dquat upperW = toD(pose.world[chain.upper].rotation), middleW = toD(pose.world[chain.middle].rotation);
+  const glm::dquat newUpper = r2 * r0 * upperW;
+  const glm::dquat newMiddle = r2 * r0 * r1 * middleW;
+  const int parent = s.parent(chain.upper);
+  const glm::dquat parentW = parent >= 0 ? toD(pose.world[parent].rotation) : glm::dquat(1, 0, 0, 0);
+  const glm::dquat lu = glm::normalize(glm::inverse(parentW) * newUpper), lm = glm::normalize(glm::inverse(newUpper) * newMiddle);
+  pose.local_rotations[chain.upper] = glm::quat(static_cast<float>(lu.w), static_cast<float>(lu.x), static_cast<float>(lu.y), static_cast<float>(lu.z));
+  pose.local_rotations[chain.middle] = glm::quat(static_cast<float>(lm.w), static_cast<float>(lm.x), static_cast<float>(lm.y), static_cast<float>(lm.z));
+  forwardKinematics(s, pose);
+  return glm::distance(pose.world[chain.end].translation, target);
+}
+
+}  // namespace kine

@@ -50,6 +50,12 @@ struct IkResult {
 IkResult solveTwoBoneIk(const Skeleton& skeleton, Pose& pose, const TwoBoneChain& chain,
                         const glm::vec3& target, const glm::vec3& pole, const IkOptions& options = {});
 
+// Two-bone IK for skeletons without joint limits (rigs read from files): bends the chain in
+// its current plane (or toward `pole` when straight) to put the end joint on `target`, as
+// close as the bone lengths allow. Runs FK before and after; returns the residual distance.
+float solveTwoBoneIkUnconstrained(const Skeleton& skeleton, Pose& pose, const TwoBoneChain& chain, const glm::vec3& target,
+                                  const glm::vec3& pole);
+
 // The DOF angles of `joint` whose rotation (with the rest rotation) is closest to the pose's
 // local rotation: exact for joints whose DOFs are three perpendicular axes, a best effort for
 // fewer. Of the two Euler branches, the one inside the limits (or nearest them) wins.

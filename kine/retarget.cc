@@ -1,5 +1,7 @@
 #include "kine/retarget.h"
 
+#include "kine/ik.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -42,10 +44,126 @@ glm::quat between(const glm::vec3& a, const glm::vec3& b) {
   return glm::normalize(glm::quat(1.0f + d, c.x, c.y, c.z));
 }
 
+struct Interval {
+  int first, last;
+};
+
+// Frames where the joint stays still (moves less than `still` between frames) and near the
+// floor, as runs of at least two frames.
+std::vector<Interval> stillIntervals(const std::vector<glm::vec3>& w, int n, int joint, int frames, float still, float floorY,
+                                     float nearFloor) {
+  std::vector<Interval> out;
+  int start = -1;
+  for (int f = 0; f < frames; ++f) {
+    const glm::vec3 p = w[static_cast<std::size_t>(f) * n + joint];
+    const bool low = p.y < floorY + nearFloor;
+    const bool stillHere = low && ((f > 0 && glm::distance(p, w[static_cast<std::size_t>(f - 1) * n + joint]) < still) ||
+                                   (f + 1 < frames && glm::distance(p, w[static_cast<std::size_t>(f + 1) * n + joint]) < still));
+    if (stillHere && start < 0) start = f;
+    if ((!stillHere || f + 1 == frames) && start >= 0) {
+      const int last = stillHere ? f : f - 1;
+      if (last > start) out.push_back({start, last});
+      start = -1;
+    }
+  }
+  return out;
+}
+
+// Weight of a contact at frame f: 1 inside, easing to 0 over `blend` frames outside.
+float contactWeight(const Interval& c, int f, int blend) {
+  if (f >= c.first && f <= c.last) return 1.0f;
+  const int d = f < c.first ? c.first - f : f - c.last;
+  if (d > blend) return 0.0f;
+  const float u = 1.0f - static_cast<float>(d) / static_cast<float>(blend + 1);
+  return u * u * (3.0f - 2.0f * u);
+}
+
+void keepContacts(const Skeleton& src, const RoleMap& srcRoles, const MotionClip& srcClip, const Skeleton& trg,
+                  const RoleMap& trgRoles, const ContactOptions& o, MotionClip& out, RetargetReport& rep) {
+  struct Goal {
+    TwoBoneChain chain;
+    Interval when;
+    glm::vec3 point;
+    bool foot;
+    std::vector<int> reach;  // joints that may turn to bring a hand within reach (clavicle, spine)
+  };
+  std::vector<Goal> goals;
+  const int frames = out.frameCount();
+  const std::vector<glm::vec3> ws = worldPositions(src, srcClip), wt = worldPositions(trg, out);
+  const int ns = src.jointCount(), nt = trg.jointCount();
+  auto chainOf = [&](const RoleMap& roles, Role a, Role b, Role c, RoleSide side) {
+    return TwoBoneChain{roles.joint(a, side), roles.joint(b, side), roles.joint(c, side)};
+  };
+  if (o.feet) {
+    const Pose srcRest(src);
+    float floorY = srcRest.world[0].translation.y;
+    for (int j = 0; j < ns; ++j) floorY = std::min(floorY, srcRest.world[j].translation.y);
+    const float hips = srcRest.world[srcRoles.joint(Role::kHips)].translation.y - floorY;
+    for (const RoleSide side : {RoleSide::kLeft, RoleSide::kRight}) {
+      const int sf = srcRoles.joint(Role::kFoot, side);
+      const TwoBoneChain leg = chainOf(trgRoles, Role::kThigh, Role::kCalf, Role::kFoot, side);
+      for (const Interval& i : stillIntervals(ws, ns, sf, frames, o.still_m, floorY, 0.1f * hips)) {
+        // Hold the target's foot where the transfer put it when the stance began.
+        goals.push_back({leg, i, wt[static_cast<std::size_t>(i.first) * nt + leg.end], true, {}});
+      }
+    }
+  }
+  for (const HandContact& h : o.hands) {
+    const TwoBoneChain arm = chainOf(trgRoles, Role::kUpperArm, Role::kForearm, Role::kHand, h.side);
+    std::vector<int> reach;
+    if (trgRoles.joint(Role::kClavicle, h.side) >= 0) reach.push_back(trgRoles.joint(Role::kClavicle, h.side));
+    for (int k = trgRoles.chainLength(Role::kSpine) - 1; k >= 0; --k) {
+      reach.push_back(trgRoles.joint(Role::kSpine, RoleSide::kCenter, k));
+    }
+    goals.push_back({arm, {std::clamp(h.first_frame, 0, frames - 1), std::clamp(h.last_frame, 0, frames - 1)}, h.point, false, reach});
+  }
+  Pose pose(trg);
+  for (int f = 0; f < frames; ++f) {
+    poseAtFrame(trg, out, f, pose);
+    bool changed = false;
+    for (const Goal& g : goals) {
+      const float w = contactWeight(g.when, f, o.blend_frames);
+      if (w <= 0.0f) continue;
+      const glm::vec3 now = pose.world[g.chain.end].translation;
+      const glm::vec3 target = glm::mix(now, g.point, w);
+      // Out of the arm's reach: turn the clavicle and upper spine toward the target first
+      // (cyclic coordinate descent, at most 15 degrees a joint a pass).
+      const float reachLength = glm::length(trg.restOffset(g.chain.middle)) + glm::length(trg.restOffset(g.chain.end));
+      for (int pass = 0; pass < 8 && glm::distance(pose.world[g.chain.upper].translation, target) > 0.97f * reachLength; ++pass) {
+        for (int j : g.reach) {
+          const glm::vec3 pj = pose.world[j].translation;
+          const glm::vec3 v1 = pose.world[g.chain.end].translation - pj, v2 = target - pj;
+          if (glm::length(v1) < 1e-6f || glm::length(v2) < 1e-6f) continue;
+          glm::quat q = between(glm::normalize(v1), glm::normalize(v2));
+          const float angle = 2.0f * std::acos(std::clamp(std::fabs(q.w), 0.0f, 1.0f));
+          const float limit = glm::radians(15.0f);
+          if (angle > limit) q = glm::slerp(glm::quat(1, 0, 0, 0), q, limit / angle);
+          const int parent = trg.parent(j);
+          const glm::quat pw = parent >= 0 ? pose.world[parent].rotation : glm::quat(1, 0, 0, 0);
+          pose.local_rotations[j] = glm::normalize(glm::inverse(pw) * (q * pose.world[j].rotation));
+          forwardKinematics(trg, pose);
+        }
+      }
+      const glm::vec3 pole = pose.world[g.chain.middle].translation - pose.world[g.chain.upper].translation;
+      solveTwoBoneIkUnconstrained(trg, pose, g.chain, target, pole);
+      changed = true;
+    }
+    if (changed) {
+      for (int j = 0; j < nt; ++j) out.rotation(f, j) = pose.local_rotations[j];
+    }
+    for (const Goal& g : goals) {
+      if (f < g.when.first || f > g.when.last) continue;
+      const float e = glm::distance(pose.world[g.chain.end].translation, g.point);
+      (g.foot ? rep.max_foot_slide_m : rep.max_hand_error_m) = std::max(g.foot ? rep.max_foot_slide_m : rep.max_hand_error_m, e);
+    }
+  }
+  for (const Goal& g : goals) rep.stances += g.foot;
+}
+
 }  // namespace
 
 MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const MotionClip& clip, const Skeleton& trg,
-                        const RoleMap& trgRoles, RetargetReport* report) {
+                        const RoleMap& trgRoles, RetargetReport* report, const ContactOptions* contacts) {
   validateClip(src, clip);
   requireBodyRoles(src, srcRoles);
   requireBodyRoles(trg, trgRoles);
@@ -117,10 +235,11 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
     for (int j = 0; j < n; ++j) out.rotation(f, j) = trgPose.local_rotations[j];
     out.root_translation[f] = trgPose.root_translation;
   }
-  if (report) {
-    report->root_scale = scale;
-    report->mapped_joints = mapped;
-  }
+  RetargetReport rep;
+  rep.root_scale = scale;
+  rep.mapped_joints = mapped;
+  if (contacts) keepContacts(src, srcRoles, clip, trg, trgRoles, *contacts, out, rep);
+  if (report) *report = rep;
   return out;
 }
 

@@ -88,18 +88,27 @@ Runner addRetargetCommand(CLI::App& app) {
   cmd->add_option("--map", a->map, "auto, or a JSON file {\"target joint\": \"role\"} that overrides the names")->capture_default_str();
   cmd->add_flag("--contacts", a->contacts, "Keep the hand on the knob and the stance feet planted by IK");
   return [a]() {
-    if (a->contacts) throw std::invalid_argument("--contacts: not available in this version yet (the transfer is world-space by role)");
     if (!endsWith(a->out, ".bvh") && !endsWith(a->out, ".glb")) throw std::invalid_argument("-o: expected a .bvh or .glb file, got '" + a->out + "'");
     // The source motion.
     Skeleton source = makeBiped();
     MotionClip motion;
     const Scene* scene = nullptr;
     std::unique_ptr<formats::LoadedAction> action;
+    ContactOptions contacts;
     if (endsWith(a->source, ".json")) {
       action = std::make_unique<formats::LoadedAction>(formats::readActionJson(a->source));
       source = action->task->skeleton();
-      motion = learn::bakeSolution(*action->task, action->solution);
+      learn::BakeReport bake;
+      motion = learn::bakeSolution(*action->task, action->solution, {}, &bake);
       scene = &action->task->world().scene();
+      if (bake.touch_frame >= 0) {
+        // The hand holds the knob from the touch until the door has swung open.
+        Pose pose(source);
+        poseAtFrame(source, motion, bake.touch_frame, pose);
+        const RoleSide side = action->task_options.arm == Side::kLeft ? RoleSide::kLeft : RoleSide::kRight;
+        contacts.hands.push_back({side, bake.touch_frame, bake.door_open_frame >= 0 ? bake.door_open_frame : bake.touch_frame,
+                                  pose.world[action->task->arm().end].translation});
+      }
     } else {
       Rig r = loadRig(a->source, true);
       source = std::move(r.skeleton);
@@ -109,7 +118,8 @@ Runner addRetargetCommand(CLI::App& app) {
     const RoleMap sourceRoles = mapRoles(source);
     const RoleMap targetRoles = a->map == "auto" ? mapRoles(target.skeleton) : mapRoles(target.skeleton, readMapping(a->map));
     RetargetReport report;
-    const MotionClip out = retargetClip(source, sourceRoles, motion, target.skeleton, targetRoles, &report);
+    const MotionClip out =
+        retargetClip(source, sourceRoles, motion, target.skeleton, targetRoles, &report, a->contacts ? &contacts : nullptr);
     try {
       if (endsWith(a->out, ".glb")) {
         formats::GltfWriteOptions o;
@@ -126,6 +136,10 @@ Runner addRetargetCommand(CLI::App& app) {
     }
     std::printf("kine retarget: %d target joints mapped by role, root motion scaled by %.3f (hip heights); wrote %s (%d frames)\n",
                 report.mapped_joints, report.root_scale, a->out.c_str(), out.frameCount());
+    if (a->contacts) {
+      std::printf("  contacts: %d foot stances held, foot slide at most %.4f m; hand on the knob within %.4f m\n", report.stances,
+                  report.max_foot_slide_m, report.max_hand_error_m);
+    }
     return kExitOk;
   };
 }

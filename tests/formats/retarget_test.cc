@@ -10,6 +10,7 @@
 #include "formats/bvh.h"
 #include "formats/gltf.h"
 #include "kine/biped.h"
+#include "kine/ik.h"
 #include "learn/bake.h"
 
 namespace kine {
@@ -98,6 +99,38 @@ TEST(Retarget, FixtureRigsKeepTheirBoneLengthsAndBendTheirLimbsInTheSourcesPlane
       }
     }
     EXPECT_GT(bent, 40) << fixture;  // the walk bends the knees
+  }
+}
+
+TEST(Retarget, ContactsKeepTheHandOnTheKnobAndTheStanceFeetPlanted) {
+  const Source src;
+  learn::BakeReport bake;
+  const MotionClip clip = learn::bakeSolution(src.task, src.result.solution, {}, &bake);
+  Pose pose(src.skeleton());
+  poseAtFrame(src.skeleton(), clip, bake.touch_frame, pose);
+  ContactOptions contacts;
+  contacts.hands.push_back({RoleSide::kRight, bake.touch_frame, bake.door_open_frame, pose.world[src.task.arm().end].translation});
+  for (const char* fixture : {"cmu_like.bvh", "mixamo_apose.bvh", "bones_along_x.glb"}) {
+    const Target t = loadFixture(fixture);
+    const RoleMap roles = mapRoles(t.skeleton);
+    RetargetReport report;
+    const MotionClip out = retargetClip(src.skeleton(), mapRoles(src.skeleton()), clip, t.skeleton, roles, &report, &contacts);
+    EXPECT_GE(report.stances, 4) << fixture;  // standing, then a stance per half step
+    EXPECT_LE(report.max_foot_slide_m, 0.01f) << fixture;
+    EXPECT_LE(report.max_hand_error_m, 0.02f) << fixture;
+    // Measured independently of the report: the hand at the touch frame.
+    Pose p(t.skeleton);
+    poseAtFrame(t.skeleton, out, bake.touch_frame, p);
+    const float e = glm::distance(p.world[roles.joint(Role::kHand, RoleSide::kRight)].translation, contacts.hands[0].point);
+    EXPECT_LE(e, 0.02f) << fixture;
+    std::printf("[ contacts ] %s: hand %.4f m from the knob contact, foot slide %.4f m over %d stances\n", fixture, e,
+                report.max_foot_slide_m, report.stances);
+    // Bone lengths still hold after the IK.
+    const std::vector<glm::vec3> w = worldPositions(t.skeleton, out);
+    const int n = t.skeleton.jointCount();
+    for (int f = 0; f < out.frameCount(); ++f)
+      for (int j = 1; j < n; ++j)
+        ASSERT_NEAR(glm::distance(w[f * n + j], w[f * n + t.skeleton.parent(j)]), glm::length(t.skeleton.restOffset(j)), 1e-5f);
   }
 }
 

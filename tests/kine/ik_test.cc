@@ -164,3 +164,35 @@ TEST(TwoBoneIk, ChainsAreValidated) {
 
 }  // namespace
 }  // namespace kine
+
+namespace kine {
+namespace {
+
+TEST(TwoBoneIkUnconstrained, ReachesReachableTargetsAndStretchesTowardFarOnes) {
+  // A rig without DOFs, as read from a BVH: the Biped's geometry with its limits stripped.
+  RawSkeleton raw = bipedDescription();
+  for (RawJoint& j : raw.joints) j.dofs.clear();
+  const Skeleton s = buildSkeleton(raw);
+  const TwoBoneChain arm{s.find("Bip01 R UpperArm"), s.find("Bip01 R Forearm"), s.find("Bip01 R Hand")};
+  const float reach = glm::length(s.restOffset(arm.middle)) + glm::length(s.restOffset(arm.end));
+  std::mt19937_64 rng(12);
+  std::normal_distribution<float> n(0.0f, 1.0f);
+  std::uniform_real_distribution<float> u(0.3f, 0.97f);
+  for (int trial = 0; trial < 300; ++trial) {
+    Pose pose(s);
+    const glm::vec3 shoulder = pose.world[arm.upper].translation;
+    const glm::vec3 dir = glm::normalize(glm::vec3(n(rng), n(rng), n(rng)));
+    const glm::vec3 target = shoulder + dir * (u(rng) * reach);
+    const float residual = solveTwoBoneIkUnconstrained(s, pose, arm, target, {0, 0, 1});
+    ASSERT_LT(residual, 1e-5f) << "trial " << trial;
+    // Bone lengths are untouched.
+    EXPECT_NEAR(glm::distance(pose.world[arm.upper].translation, pose.world[arm.middle].translation), glm::length(s.restOffset(arm.middle)), 1e-5f);
+  }
+  Pose pose(s);
+  const glm::vec3 shoulder = pose.world[arm.upper].translation;
+  const float residual = solveTwoBoneIkUnconstrained(s, pose, arm, shoulder + glm::vec3(0, 0, 2.0f * reach), {0, -1, 0});
+  EXPECT_NEAR(residual, reach, 1e-3f);
+}
+
+}  // namespace
+}  // namespace kine

@@ -251,6 +251,9 @@ TEST(Cli, RetargetWritesTheTargetsOwnBvhShape) {
   EXPECT_NE(out.find("Frames: 105"), std::string::npos);
   const CommandResult glb = run("retarget " + dir + "/action.json --to " + std::string(KINE_TEST_DATA) + "/bones_along_x.glb -o " + dir + "/x.glb");
   EXPECT_EQ(glb.status, 0) << glb.err;
+  const CommandResult contacts = run("retarget " + dir + "/action.json --to " + fixture + " --contacts -o " + dir + "/cmu-contacts.bvh");
+  ASSERT_EQ(contacts.status, 0) << contacts.err;
+  EXPECT_NE(contacts.out.find("foot stances held"), std::string::npos) << contacts.out;
   const CommandResult roles = run("inspect " + fixture + " --roles");
   EXPECT_EQ(roles.status, 0);
   EXPECT_NE(roles.out.find("LeftUpLeg -> left thigh"), std::string::npos) << roles.out;
@@ -269,9 +272,9 @@ TEST(Cli, RetargetBadInputsSayWhatIsWrong) {
   r = run("retarget " + dir + "/action.json --to " + std::string(KINE_TEST_DATA) + "/cmu_like.bvh --map " + dir + "/map.json -o " + dir + "/o.bvh");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("mapping file names joints the skeleton does not have: 'NoSuchJoint'"), std::string::npos) << r.err;
-  r = run("retarget " + dir + "/action.json --to " + std::string(KINE_TEST_DATA) + "/cmu_like.bvh --contacts -o " + dir + "/o.bvh");
+  r = run("retarget " + dir + "/action.json --to " + std::string(KINE_TEST_DATA) + "/cmu_like.bvh -o " + dir + "/o.fbx");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("--contacts"), std::string::npos);
+  EXPECT_NE(r.err.find("expected a .bvh or .glb file"), std::string::npos) << r.err;
   EXPECT_TRUE(slurp(dir + "/o.bvh").empty());
 }
 
