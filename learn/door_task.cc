@@ -325,6 +325,7 @@ TaskData::TaskData(const DoorTask& task)
       closed(task.world()),
       open(task.world()),
       memo(static_cast<std::size_t>(task.stateCount()) * 2, Outcome::kUnknown),
+      sweep_memo(static_cast<std::size_t>(task.stateCount()) * 2, Outcome::kUnknown),
       coords(task.space().dimensionCount(), 0) {
   closed.body_body = false;
   open.body_body = false;
@@ -376,6 +377,38 @@ Outcome memoised(const DoorTask& task, TaskData& data, int state, bool doorOpen)
 }
 }  // namespace
 
+bool sweepCollides(const DoorTask& task, TaskData& data, int lower, bool doorOpen) {
+  Outcome& slot = data.sweep_memo[static_cast<std::size_t>(doorOpen) * task.stateCount() + lower];
+  if (slot == Outcome::kUnknown) slot = evaluateWalkSweep(task, data, lower, doorOpen);
+  return slot == Outcome::kCollision;
+}
+
+Outcome evaluateWalkSweep(const DoorTask& task, TaskData& data, int lower, bool doorOpen) {
+  const StateSpace& space = task.space();
+  const int walk = task.walkDimension();
+  if (space.coordinate(lower, walk) + 1 >= space.dimension(walk).count || space.forbidden(lower)) return Outcome::kFree;
+  if (!task.poseFor(lower, data.pose)) return Outcome::kFree;
+  const float step = static_cast<float>(space.dimension(walk).step);
+  const int pieces = std::max(2, static_cast<int>(std::ceil(step / 0.05f)));  // every 5 cm
+  CollisionState& cs = doorOpen ? data.open : data.closed;
+  const glm::vec3 root = data.pose.root_translation;
+  for (int k = 1; k < pieces; ++k) {
+    data.pose.root_translation = root + glm::vec3(0.0f, 0.0f, step * static_cast<float>(k) / static_cast<float>(pieces));
+    forwardKinematics(task.skeleton(), data.pose);
+    updateBodyBoxes(task.world(), data.pose, cs);
+    for (std::size_t o = 0; o < cs.scene.size(); ++o) {
+      if (static_cast<int>(o) == task.knob() && !doorOpen) continue;  // a target, not an obstacle, while closed
+      for (std::size_t b = 0; b < cs.body.size(); ++b) {
+        if (!overlaps(cs.body[b], cs.scene[o])) continue;
+        // The palm may rest on the closed door at the knob (as in evaluateState); anything else collides.
+        if (!doorOpen && static_cast<int>(o) == task.door() && task.isPalmBox(static_cast<int>(b))) continue;
+        return Outcome::kCollision;
+      }
+    }
+  }
+  return Outcome::kFree;
+}
+
 int reset(const DoorTask& task, TaskData& data, int state) {
   data.door_open = false;
   if (task.doorDimension() >= 0 && task.space().coordinate(state, task.doorDimension()) == 1) {
@@ -400,6 +433,14 @@ StepResult step(const DoorTask& task, TaskData& data, int state, int action) {
   }
   r.next = space.moved(state, a.dimension, a.delta);
   bool doorOpen = task.doorDimension() >= 0 ? space.coordinate(r.next, task.doorDimension()) == 1 : data.door_open;
+  // A walking step sweeps the body through the positions between: a thin body must not slip
+  // through the closed door between two states.
+  if (a.dimension == task.walkDimension() && sweepCollides(task, data, a.delta > 0 ? state : r.next, doorOpen)) {
+    r.reward = o.illegal_reward;
+    r.terminal = true;
+    r.outcome = Outcome::kCollision;
+    return r;
+  }
   r.outcome = memoised(task, data, r.next, doorOpen);
   if (r.outcome == Outcome::kTouch && !doorOpen) {
     // The palm on the knob unlatches the door; it swings away. The character must still be

@@ -143,7 +143,8 @@ struct TaskData {
   bool door_open = false;  // the external door variable (kExternal); mirrors the bit otherwise
   Pose pose;
   CollisionState closed, open;
-  std::vector<Outcome> memo;  // 2 * states: [door][state]
+  std::vector<Outcome> memo;        // 2 * states: [door][state]
+  std::vector<Outcome> sweep_memo;  // 2 * states: [door][state at the lower end of a walking step]
   std::vector<int> coords;
   Obb grasp_zone;  // the knob grown by the grasp margin, door closed
   std::size_t evaluations = 0;  // uncached state evaluations, for statistics
@@ -159,6 +160,11 @@ StepResult step(const DoorTask& task, TaskData& data, int state, int action);
 // The outcome of being in `state` with the door open or closed, evaluated from scratch
 // (FK, boxes, SAT), without the memo: the independent check used to validate solutions.
 Outcome evaluateState(const DoorTask& task, TaskData& data, int state, bool door_open);
+// Whether the body, in `lower`'s pose, hits the scene anywhere strictly between `lower`'s walk
+// position and the next one (sampled every 5 cm), evaluated from scratch; and its memoised
+// form used by step(). The palm may rest on the closed door, as in evaluateState.
+Outcome evaluateWalkSweep(const DoorTask& task, TaskData& data, int lower, bool door_open);
+bool sweepCollides(const DoorTask& task, TaskData& data, int lower, bool door_open);
 // A legal, collision-free state with the door closed, uniformly drawn (for random starts).
 int randomStartState(const DoorTask& task, TaskData& data, std::mt19937_64& rng);
 

@@ -174,7 +174,11 @@ bool validateSolution(const DoorTask& task, const std::vector<int>& actions, std
     const TaskAction& a = task.action(actions[k]);
     const int c = space.coordinate(s, a.dimension) + a.delta;
     if (c < 0 || c >= space.dimension(a.dimension).count) return say("action " + std::to_string(k) + " leaves the state space");
-    s = space.moved(s, a.dimension, a.delta);
+    const int next = space.moved(s, a.dimension, a.delta);
+    if (a.dimension == task.walkDimension() && evaluateWalkSweep(task, data, a.delta > 0 ? s : next, door) == Outcome::kCollision) {
+      return say("action " + std::to_string(k) + " (" + a.name + ") walks into the scene");
+    }
+    s = next;
     Outcome o = evaluateState(task, data, s, door);
     if (o == Outcome::kTouch && !door) {
       door = true;

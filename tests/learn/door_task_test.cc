@@ -114,8 +114,15 @@ TEST(DoorTask, MemoMatchesAFreshEvaluation) {
   int touches = 0;
   for (int k = 0; k < 20000; ++k) {
     int s = reset(task, data, any(rng));
-    const StepResult r = step(task, data, s, action(rng));
+    const int a = action(rng);
+    const StepResult r = step(task, data, s, a);
     if (r.outcome == Outcome::kForbidden && r.next == s) continue;  // off the grid: no state
+    const TaskAction& act = task.action(a);
+    if (act.dimension == task.walkDimension() &&
+        evaluateWalkSweep(task, fresh, act.delta > 0 ? s : r.next, false) == Outcome::kCollision) {
+      ASSERT_EQ(r.outcome, Outcome::kCollision) << "sample " << k << ": the step sweeps through the scene";
+      continue;
+    }
     Outcome expected = evaluateState(task, fresh, r.next, data.door_open);
     if (r.door_opened) {
       ++touches;
@@ -124,6 +131,24 @@ TEST(DoorTask, MemoMatchesAFreshEvaluation) {
     ASSERT_EQ(r.outcome, expected) << "sample " << k;
   }
   (void)touches;
+}
+
+TEST(DoorTask, AThinBodyCannotWalkThroughTheClosedDoor) {
+  // A small character is thinner than a walking step is long: without the sweep between two
+  // walk positions it would pass the closed door without touching it.
+  BipedOptions small;
+  small.height = 1.2f;
+  const DoorTask task(makeBiped(small), DoorTaskOptions{});
+  TaskData data(task);
+  int s = reset(task, data, task.startState());
+  StepResult r = step(task, data, s, actionNamed(task, "walk forward"));
+  ASSERT_FALSE(r.terminal);
+  r = step(task, data, r.next, actionNamed(task, "walk forward"));
+  EXPECT_TRUE(r.terminal);
+  EXPECT_EQ(r.outcome, Outcome::kCollision);
+  const Solution best = shortestSolution(task);
+  ASSERT_TRUE(best.reaches_goal);
+  EXPECT_TRUE(std::find(best.door_open.begin(), best.door_open.end(), 1) != best.door_open.end());
 }
 
 TEST(DoorTask, ShortestSolutionsAreAsInThePaper) {
