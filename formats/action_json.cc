@@ -58,6 +58,13 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
                     {"spine_links", ch.spine_links}, {"neck_links", ch.neck_links}, {"fingers", ch.fingers},
                     {"finger_links", ch.finger_links}, {"toes", ch.toes},          {"toe_links", ch.toe_links},
                     {"arm", to.arm == Side::kLeft ? "left" : "right"}};
+  const BipedProportions& pr = ch.proportions;
+  j["character"]["proportions"] = {{"shoulder_height", round6(pr.shoulder_height)}, {"chin_height", round6(pr.chin_height)},
+                                   {"hip_height", round6(pr.hip_height)},           {"knee_height", round6(pr.knee_height)},
+                                   {"ankle_height", round6(pr.ankle_height)},       {"upper_arm", round6(pr.upper_arm)},
+                                   {"forearm", round6(pr.forearm)},                 {"hand", round6(pr.hand)},
+                                   {"shoulder_width", round6(pr.shoulder_width)},   {"hip_width", round6(pr.hip_width)},
+                                   {"foot_length", round6(pr.foot_length)}};
   const SceneHinge& hinge = scene.hinges[0];
   j["scene"] = {{"type", "door"},
                 {"wall_distance", round6(sc.wall_distance)},
@@ -182,6 +189,17 @@ LoadedAction readActionJson(const std::string& path) {
   a.character.finger_links = r.integer(ch, "finger_links", "character");
   a.character.toes = r.integer(ch, "toes", "character");
   a.character.toe_links = r.integer(ch, "toe_links", "character");
+  if (ch.contains("proportions")) {
+    const nlohmann::json& pj = ch["proportions"];
+    BipedProportions& p = a.character.proportions;
+    const std::pair<const char*, float*> fields[] = {{"shoulder_height", &p.shoulder_height}, {"chin_height", &p.chin_height},
+                                                     {"hip_height", &p.hip_height},           {"knee_height", &p.knee_height},
+                                                     {"ankle_height", &p.ankle_height},       {"upper_arm", &p.upper_arm},
+                                                     {"forearm", &p.forearm},                 {"hand", &p.hand},
+                                                     {"shoulder_width", &p.shoulder_width},   {"hip_width", &p.hip_width},
+                                                     {"foot_length", &p.foot_length}};
+    for (const auto& [name, field] : fields) *field = static_cast<float>(r.number(pj, name, "proportions"));
+  }
   const std::string arm = r.string(ch, "arm", "character");
   if (arm != "left" && arm != "right") r.fail("arm", "\"left\" or \"right\"", "\"" + arm + "\"");
 

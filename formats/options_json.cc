@@ -68,7 +68,23 @@ BipedOptions readBipedJson(const std::string& path) {
               {"finger_links", integer(o.finger_links)},
               {"toes", integer(o.toes)},
               {"toe_links", integer(o.toe_links)},
-              {"root_name", text(o.root_name)}});
+              {"root_name", text(o.root_name)},
+              {"proportions", [&o, &path](const nlohmann::json& v, const std::string& where) {
+                 if (!v.is_object()) throw InputError(where + ": expected an object of fractions of the height, found " + typeName(v));
+                 BipedProportions& p = o.proportions;
+                 const std::map<std::string, float*> fields = {
+                     {"shoulder_height", &p.shoulder_height}, {"chin_height", &p.chin_height}, {"hip_height", &p.hip_height},
+                     {"knee_height", &p.knee_height},         {"ankle_height", &p.ankle_height}, {"upper_arm", &p.upper_arm},
+                     {"forearm", &p.forearm},                 {"hand", &p.hand},                 {"shoulder_width", &p.shoulder_width},
+                     {"hip_width", &p.hip_width},             {"foot_length", &p.foot_length}};
+                 for (auto it = v.begin(); it != v.end(); ++it) {
+                   const auto f = fields.find(it.key());
+                   if (f == fields.end()) throw InputError(where + ": expected a proportion (shoulder_height, hip_height, upper_arm, ...), found '" + it.key() + "'");
+                   if (!it.value().is_number()) throw InputError(where + ": expected a number for '" + it.key() + "', found " + typeName(it.value()));
+                   *f->second = it.value().get<float>();
+                 }
+                 (void)path;
+               }}});
   if (type != "biped") throw InputError(path + ":" + "1:1: expected \"type\": \"biped\", found \"" + type + "\"");
   try {
     validate(o);

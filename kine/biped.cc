@@ -1,13 +1,14 @@
 #include "kine/biped.h"
 
+#include "kine/fk.h"
+
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace kine {
 
 namespace {
-
-using namespace anthropometry;
 
 // Builds joints from rest world positions (identity rest rotations make every joint frame
 // parallel to the world, so offsets are plain differences and boxes are axis aligned).
@@ -60,6 +61,23 @@ void validate(const BipedOptions& o) {
   checkRange("finger_links", o.finger_links, 1, 3);
   checkRange("toes", o.toes, 0, 5);
   checkRange("toe_links", o.toe_links, 1, 3);
+  const BipedProportions& p = o.proportions;
+  const std::pair<const char*, float> ratios[] = {{"shoulder_height", p.shoulder_height}, {"chin_height", p.chin_height},
+                                                  {"hip_height", p.hip_height},           {"knee_height", p.knee_height},
+                                                  {"ankle_height", p.ankle_height},       {"upper_arm", p.upper_arm},
+                                                  {"forearm", p.forearm},                 {"hand", p.hand},
+                                                  {"shoulder_width", p.shoulder_width},   {"hip_width", p.hip_width},
+                                                  {"foot_length", p.foot_length}};
+  for (const auto& [name, v] : ratios) {
+    if (!(v > 0.0f && v < 1.0f)) {
+      throw std::invalid_argument(std::string("proportions.") + name + ": expected a fraction of the height in (0, 1), got " +
+                                  std::to_string(v));
+    }
+  }
+  if (!(p.ankle_height < p.knee_height && p.knee_height < p.hip_height && p.hip_height < p.shoulder_height &&
+        p.shoulder_height < p.chin_height)) {
+    throw std::invalid_argument("proportions: expected ankle < knee < hip < shoulder < chin heights");
+  }
   if (o.root_name.empty() || o.root_name.find_first_of(" \t\n") != std::string::npos) {
     throw std::invalid_argument("root_name: expected a non-empty name without spaces (Bip01, Bip001), got '" +
                                 o.root_name + "'");
@@ -69,13 +87,14 @@ void validate(const BipedOptions& o) {
 RawSkeleton bipedDescription(const BipedOptions& o) {
   validate(o);
   const float H = o.height;
+  const BipedProportions& P = o.proportions;
   const std::string& root = o.root_name;
   Builder b;
   const glm::vec3 X(1, 0, 0), Y(0, 1, 0), Z(0, 0, 1);
 
   // Trunk. Widths and depths are body-box sizes (fractions of H) chosen from the same
   // tables: chest breadth ~0.17 H, trunk depth ~0.11 H, head breadth ~0.09 H.
-  const float hipY = kHipHeight * H;
+  const float hipY = P.hip_height * H;
   const int bip = b.add(root, -1, {0, hipY, 0},
                         {dof("yaw", Y, -180, 180), dof("pitch", X, -180, 180), dof("roll", Z, -180, 180)});
   const int pelvis = b.add(root + " Pelvis", bip, {0, hipY, 0},
@@ -83,7 +102,7 @@ RawSkeleton bipedDescription(const BipedOptions& o) {
   b.box(pelvis, {-0.5f * 0.20f * H, hipY - 0.04f * H, -0.055f * H}, {0.5f * 0.20f * H, hipY + 0.03f * H, 0.055f * H});
 
   const float spineBase = hipY + 0.03f * H;
-  const float shoulderY = kShoulderHeight * H;
+  const float shoulderY = P.shoulder_height * H;
   const float spineLink = (shoulderY - spineBase) / static_cast<float>(o.spine_links);
   int parent = pelvis;
   const float ns = static_cast<float>(o.spine_links);
@@ -97,7 +116,7 @@ RawSkeleton bipedDescription(const BipedOptions& o) {
   }
   const int lastSpine = parent;
 
-  const float chinY = kChinHeight * H;
+  const float chinY = P.chin_height * H;
   const float neckLink = (chinY - shoulderY) / static_cast<float>(o.neck_links);
   const float nn = static_cast<float>(o.neck_links);
   for (int i = 0; i < o.neck_links; ++i) {
@@ -117,8 +136,8 @@ RawSkeleton bipedDescription(const BipedOptions& o) {
   for (int side = 0; side < 2; ++side) {
     const float s = side == 0 ? 1.0f : -1.0f;
     const std::string prefix = root + (side == 0 ? " L " : " R ");
-    const float clavX = 0.02f * H, shoulderX = 0.5f * kShoulderWidth * H;
-    const float elbowX = shoulderX + kUpperArm * H, wristX = elbowX + kForearm * H;
+    const float clavX = 0.02f * H, shoulderX = 0.5f * P.shoulder_width * H;
+    const float elbowX = shoulderX + P.upper_arm * H, wristX = elbowX + P.forearm * H;
     const int clavicle = b.add(prefix + "Clavicle", lastSpine, {s * clavX, shoulderY, 0},
                                {dof("elevation", s * Z, -10, 30), dof("protraction", -s * Y, -15, 25)});
     b.box(clavicle, {s * clavX, shoulderY - 0.015f * H, -0.015f * H}, {s * shoulderX, shoulderY + 0.015f * H, 0.015f * H});
@@ -131,7 +150,7 @@ RawSkeleton bipedDescription(const BipedOptions& o) {
     const int hand = b.add(prefix + "Hand", fore, {s * wristX, shoulderY, 0},
                            {dof("flexion", -s * Z, -70, 80), dof("deviation", -s * Y, -30, 20),
                             dof("twist", s * X, -80, 80)});
-    const float palm = 0.05f * H, handWidth = 0.055f * H, handTip = wristX + kHand * H;
+    const float palm = 0.05f * H, handWidth = 0.055f * H, handTip = wristX + P.hand * H;
     b.box(hand, {s * wristX, shoulderY - 0.01f * H, -0.5f * handWidth},
           {s * (o.fingers > 0 ? wristX + palm : handTip), shoulderY + 0.01f * H, 0.5f * handWidth});
     for (int f = 0; f < o.fingers; ++f) {
@@ -160,8 +179,8 @@ RawSkeleton bipedDescription(const BipedOptions& o) {
   for (int side = 0; side < 2; ++side) {
     const float s = side == 0 ? 1.0f : -1.0f;
     const std::string prefix = root + (side == 0 ? " L " : " R ");
-    const float x = s * 0.5f * kHipWidth * H;
-    const float kneeY = kKneeHeight * H, ankleY = kAnkleHeight * H;
+    const float x = s * 0.5f * P.hip_width * H;
+    const float kneeY = P.knee_height * H, ankleY = P.ankle_height * H;
     const int thigh = b.add(prefix + "Thigh", pelvis, {x, hipY, 0},
                             {dof("flexion", -X, -30, 120), dof("abduction", s * Z, -30, 45),
                              dof("internal_rotation", -s * Y, -45, 45)});
@@ -170,7 +189,7 @@ RawSkeleton bipedDescription(const BipedOptions& o) {
     b.box(calf, {x - 0.03f * H, ankleY, -0.03f * H}, {x + 0.03f * H, kneeY, 0.03f * H});
     const int foot = b.add(prefix + "Foot", calf, {x, ankleY, 0},
                            {dof("dorsiflexion", -X, -50, 20), dof("inversion", -s * Z, -20, 30)});
-    const float heelZ = -0.23f * kFootLength * H, ballZ = 0.56f * kFootLength * H, tipZ = 0.77f * kFootLength * H;
+    const float heelZ = -0.23f * P.foot_length * H, ballZ = 0.56f * P.foot_length * H, tipZ = 0.77f * P.foot_length * H;
     const float footWidth = 0.055f * H, toeY = 0.01f * H;
     b.box(foot, {x - 0.5f * footWidth, 0, heelZ}, {x + 0.5f * footWidth, ankleY + 0.01f * H, o.toes > 0 ? ballZ : tipZ});
     for (int t = 0; t < o.toes; ++t) {
@@ -192,5 +211,45 @@ RawSkeleton bipedDescription(const BipedOptions& o) {
 }
 
 Skeleton makeBiped(const BipedOptions& options) { return buildSkeleton(bipedDescription(options)); }
+
+BipedOptions bipedLike(const Skeleton& rig, const RoleMap& roles) {
+  requireBodyRoles(rig, roles);
+  const Pose rest(rig);
+  float ground = rest.world[0].translation.y, top = ground;
+  for (int j = 0; j < rig.jointCount(); ++j) {
+    ground = std::min(ground, rest.world[j].translation.y);
+    top = std::max(top, rest.world[j].translation.y);
+  }
+  auto at = [&](Role r, RoleSide side = RoleSide::kCenter) { return rest.world[roles.joint(r, side)].translation; };
+  auto both = [&](Role r) { return 0.5f * (at(r, RoleSide::kLeft) + at(r, RoleSide::kRight)); };
+  auto length = [&](Role a, Role b) {
+    return 0.5f * (glm::distance(at(a, RoleSide::kLeft), at(b, RoleSide::kLeft)) + glm::distance(at(a, RoleSide::kRight), at(b, RoleSide::kRight)));
+  };
+  BipedOptions o;
+  o.height = top - ground;
+  if (!(o.height > 0.05f)) throw std::invalid_argument("character: expected a rig taller than 5 cm at rest, got " + std::to_string(o.height));
+  const float H = o.height;
+  BipedProportions& p = o.proportions;
+  p.shoulder_height = (both(Role::kUpperArm).y - ground) / H;
+  p.hip_height = (both(Role::kThigh).y - ground) / H;
+  p.knee_height = (both(Role::kCalf).y - ground) / H;
+  p.ankle_height = std::max(0.01f, (both(Role::kFoot).y - ground) / H);
+  p.chin_height = roles.joint(Role::kHead) >= 0 ? (at(Role::kHead).y - ground) / H : p.shoulder_height + 0.052f;
+  p.chin_height = std::max(p.chin_height, p.shoulder_height + 0.01f);
+  p.upper_arm = length(Role::kUpperArm, Role::kForearm) / H;
+  p.forearm = length(Role::kForearm, Role::kHand) / H;
+  p.shoulder_width = glm::distance(at(Role::kUpperArm, RoleSide::kLeft), at(Role::kUpperArm, RoleSide::kRight)) / H;
+  p.hip_width = glm::distance(at(Role::kThigh, RoleSide::kLeft), at(Role::kThigh, RoleSide::kRight)) / H;
+  // The hand and the foot: to their first child when the rig has one, else the standard ratio.
+  const int hand = roles.joint(Role::kHand, RoleSide::kLeft);
+  const std::vector<int> fingers = rig.children(hand);
+  if (!fingers.empty()) {
+    int tip = fingers.front();
+    while (!rig.children(tip).empty()) tip = rig.children(tip).front();
+    p.hand = std::max(0.02f, glm::distance(rest.world[hand].translation, rest.world[tip].translation) / H);
+  }
+  validate(o);
+  return o;
+}
 
 }  // namespace kine

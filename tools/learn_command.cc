@@ -4,13 +4,41 @@
 #include <iostream>
 
 #include "formats/action_json.h"
+#include "formats/bvh.h"
+#include "formats/detail/json_text.h"
+#include "formats/gltf.h"
 #include "formats/options_json.h"
+#include "kine/biped.h"
 #include "tools/commands.h"
 #include "tools/learn_run.h"
 
 namespace kine::cli {
 
 namespace {
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// A character: a Biped JSON, or any rig (BVH, glTF) measured into a Biped of its proportions.
+BipedOptions loadCharacter(const std::string& path) {
+  if (endsWith(path, ".json")) return formats::readBipedJson(path);
+  Skeleton rig = makeBiped();
+  if (endsWith(path, ".bvh")) {
+    const formats::BvhParseResult r = formats::parseBvh(formats::detail::readText(path), path);
+    if (!r.ok) throw formats::InputError(r.error);
+    rig = formats::toAnimation(r.file).skeleton;
+  } else if (endsWith(path, ".gltf") || endsWith(path, ".glb")) {
+    rig = formats::readGltf(path).skeleton;
+  } else {
+    throw std::invalid_argument("--character: expected a Biped .json, a .bvh, .gltf or .glb, got '" + path + "'");
+  }
+  try {
+    return bipedLike(rig, mapRoles(rig));
+  } catch (const std::invalid_argument& e) {
+    throw formats::InputError(path + ": " + e.what());
+  }
+}
+
 struct LearnArgs {
   LearnJob job;
   std::string control = "fk";
@@ -23,7 +51,7 @@ Runner addLearnCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("learn", "Learn to open the door and walk through it (Q-learning)");
   auto a = std::make_shared<LearnArgs>();
   cmd->add_option("--control", a->control, "Control: fk, ik or fk6")->capture_default_str();
-  cmd->add_option("--character", a->character_file, "Biped character JSON: {\"height\": 1.6, \"spine_links\": 3, ...}");
+  cmd->add_option("--character", a->character_file, "The character: a rig (.bvh, .gltf, .glb) measured by joint role, or a Biped JSON {\"height\": 1.6, ...}");
   cmd->add_option("--scene", a->scene_file, "Door scene JSON: {\"wall_distance\": 0.5, \"knob_height\": 1.0, ...}");
   cmd->add_option("--seed", a->job.training.seed, "Random seed")->capture_default_str();
   cmd->add_option("--variants", a->job.variants, "Distinct solutions to learn (seed, seed+1, ...)")->capture_default_str();
@@ -39,7 +67,7 @@ Runner addLearnCommand(CLI::App& app) {
   return [a]() {
     a->job.task.control = learn::parseControl(a->control);
     a->job.task.door = learn::parseDoorModel(a->door);
-    if (!a->character_file.empty()) a->job.character = formats::readBipedJson(a->character_file);
+    if (!a->character_file.empty()) a->job.character = loadCharacter(a->character_file);
     if (!a->scene_file.empty()) a->job.scene = formats::readSceneJson(a->scene_file);
     return runLearnJob(a->job);
   };

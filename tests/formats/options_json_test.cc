@@ -36,7 +36,7 @@ TEST(OptionsJson, ReadsABipedAndASceneFile) {
 TEST(OptionsJson, ErrorsNameFileLineColumnExpectedAndFound) {
   const std::string p1 = write("e1.json", "{\n  \"height\": 1.6,\n  \"fingrs\": 2\n}");
   EXPECT_EQ(error([&] { readBipedJson(p1); }),
-            p1 + ":3:3: expected one of finger_links, fingers, height, neck_links, root_name, spine_links, toe_links, toes, "
+            p1 + ":3:3: expected one of finger_links, fingers, height, neck_links, proportions, root_name, spine_links, toe_links, toes, "
                  "type, found 'fingrs'");
   const std::string p2 = write("e2.json", "{\n  \"height\": \"tall\"\n}");
   EXPECT_EQ(error([&] { readBipedJson(p2); }), p2 + ":2:3: expected a number, found string");

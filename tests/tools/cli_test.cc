@@ -278,6 +278,32 @@ TEST(Cli, RetargetBadInputsSayWhatIsWrong) {
   EXPECT_TRUE(slurp(dir + "/o.bvh").empty());
 }
 
+TEST(Cli, LearningPerCharacterUsesThatBodysProportions) {
+  const std::string dir = testing::TempDir() + "character";
+  const CommandResult r = run("learn --character " + std::string(KINE_TEST_DATA) + "/cmu_like.bvh --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/action.json"));
+  const double height = j["character"]["height"].get<double>();
+  EXPECT_NEAR(height, 1.58, 1e-3);  // head top 1.60 m, toes 2 cm up
+  EXPECT_NEAR(j["character"]["proportions"]["upper_arm"].get<double>() * height, 0.25, 1e-4);
+  EXPECT_NEAR(j["character"]["proportions"]["forearm"].get<double>() * height, 0.22, 1e-4);
+  // The file round-trips through export, which rebuilds the same body.
+  EXPECT_EQ(run("export " + dir + "/action.json --format bvh -o " + dir + "/door.bvh").status, 0);
+  // A much smaller character needs another way through the door.
+  std::ofstream(dir + "/small.json") << R"({"height": 1.2})";
+  const CommandResult small = run("learn --character " + dir + "/small.json --out " + dir + "/small");
+  ASSERT_EQ(small.status, 0) << small.err;
+  const nlohmann::json a = nlohmann::json::parse(slurp(dir + "/small/action.json"));
+  const nlohmann::json b = nlohmann::json::parse(run("learn --json --out " + dir + "/default").out);
+  EXPECT_NE(a["actions"].size(), 0u);
+  EXPECT_NE(static_cast<int>(a["actions"].size()), b["solution_length"].get<int>());
+  bool opens = false;
+  for (const auto& act : a["actions"]) opens = opens || act["door"] == "opens";
+  EXPECT_TRUE(opens);
+  const CommandResult stub = run("learn --character " + std::string(KINE_TEST_DATA) + "/README.md --out " + dir + "/x");
+  EXPECT_EQ(stub.status, 2);
+}
+
 TEST(Cli, MalformedBvhIsRejectedWithLineAndColumn) {
   const std::string path = testing::TempDir() + "bad.bvh";
   std::ofstream(path) << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 1 Xposition\n}\nMOTION\nFrames: 1\nFrame Time: 0\n1\n";
