@@ -93,6 +93,9 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& o, const Doo
   arm_ = armChain(skeleton_, o.arm, o.root_name);
   const TwoBoneChain other = armChain(skeleton_, o.arm == Side::kLeft ? Side::kRight : Side::kLeft, o.root_name);
   other_upper_arm_ = other.upper;
+  // Looked up once: poseFor runs for every state evaluation.
+  abduction_acting_ = dofIndex(skeleton_, arm_.upper, "abduction");
+  abduction_other_ = dofIndex(skeleton_, other_upper_arm_, "abduction");
   knob_ = world_.scene().findObject("knob");
   door_ = world_.scene().findObject("door");
 
@@ -268,8 +271,7 @@ void DoorTask::armAngles(int state, float (&upper)[3], float& middle, float (&ha
   upper[0] = upper[1] = upper[2] = 0.0f;
   hand[0] = hand[1] = hand[2] = 0.0f;
   middle = 0.0f;
-  const int abduction = dofIndex(skeleton_, arm_.upper, "abduction");
-  upper[abduction] = skeleton_.dofs(arm_.upper)[abduction].min_radians;
+  upper[abduction_acting_] = skeleton_.dofs(arm_.upper)[abduction_acting_].min_radians;
   if (state < 0) return;
   for (int d = 0; d < space_.dimensionCount(); ++d) {
     const Dimension& dim = space_.dimension(d);
@@ -299,8 +301,7 @@ bool DoorTask::poseFor(int state, Pose& pose) const {
   setRestPose(skeleton_, pose);
   // The other arm hangs relaxed.
   float otherUpper[3] = {0, 0, 0};
-  const int abductionOther = dofIndex(skeleton_, other_upper_arm_, "abduction");
-  otherUpper[abductionOther] = skeleton_.dofs(other_upper_arm_)[abductionOther].min_radians;
+  otherUpper[abduction_other_] = skeleton_.dofs(other_upper_arm_)[abduction_other_].min_radians;
   pose.local_rotations[other_upper_arm_] =
       dofRotation(skeleton_, other_upper_arm_, std::span<const float>(otherUpper, skeleton_.dofs(other_upper_arm_).size()));
   float upper[3], middle, hand[3];

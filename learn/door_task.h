@@ -120,6 +120,7 @@ class DoorTask {
   std::vector<TaskAction> actions_;
   TwoBoneChain arm_;
   int other_upper_arm_ = -1;
+  int abduction_acting_ = 0, abduction_other_ = 0;  // indices of the upper arms' abduction DOF
   std::vector<int> dim_joint_;   // per dimension: joint whose DOF it drives (-1 otherwise)
   std::vector<int> dim_dof_;     // per dimension: index of that DOF within the joint
   int walk_dim_ = -1, door_dim_ = -1, palm_dim_ = -1;  // palm_dim_: first of x, y, z

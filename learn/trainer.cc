@@ -21,8 +21,11 @@ void validate(const TrainingOptions& o) {
   if (o.average_window <= 0) fail("average_window: expected a positive number, got " + std::to_string(o.average_window));
 }
 
-Solution greedyRollout(const DoorTask& task, TaskData& data, const QTable& q, int stepCap) {
-  Solution sol;
+void greedyRollout(const DoorTask& task, TaskData& data, const QTable& q, int stepCap, Solution& sol) {
+  sol.actions.clear();
+  sol.states.clear();
+  sol.door_open.clear();
+  sol.reaches_goal = false;
   int s = reset(task, data, task.startState());
   sol.states.push_back(s);
   sol.door_open.push_back(0);
@@ -38,6 +41,11 @@ Solution greedyRollout(const DoorTask& task, TaskData& data, const QTable& q, in
       break;
     }
   }
+}
+
+Solution greedyRollout(const DoorTask& task, TaskData& data, const QTable& q, int stepCap) {
+  Solution sol;
+  greedyRollout(task, data, q, stepCap, sol);
   return sol;
 }
 
@@ -52,8 +60,12 @@ TrainingResult train(const DoorTask& task, const TrainingOptions& options) {
   std::mt19937_64 rng(options.seed);
   const int randomStarts = options.random_start_epochs >= 0 ? options.random_start_epochs
                                                              : (task.options().control == Control::kFk6 ? 500 : 0);
-  std::deque<int> window;
+  // The moving average's window as a ring; the greedy rollout's buffers are reused, so an
+  // epoch allocates nothing once they have grown.
+  std::vector<int> window(options.average_window, 0);
+  int windowFill = 0;
   long windowSum = 0;
+  Solution greedy;
   int stableLength = -1, stableSince = -1;
   result.curve.reserve(std::min(options.max_epochs, 100000));
   for (int epoch = 1; epoch <= options.max_epochs; ++epoch) {
@@ -68,21 +80,19 @@ TrainingResult train(const DoorTask& task, const TrainingOptions& options) {
       s = r.next;
       if (r.terminal) break;
     }
-    window.push_back(actions);
-    windowSum += actions;
-    if (static_cast<int>(window.size()) > options.average_window) {
-      windowSum -= window.front();
-      window.pop_front();
-    }
-    const Solution greedy = greedyRollout(task, data, q, options.step_cap);
+    int& slot = window[(epoch - 1) % options.average_window];
+    windowSum += actions - slot;
+    slot = actions;
+    windowFill = std::min(windowFill + 1, options.average_window);
+    greedyRollout(task, data, q, options.step_cap, greedy);
     const int greedyLength = greedy.reaches_goal ? static_cast<int>(greedy.actions.size()) : -1;
     const double elapsed = std::chrono::duration<double>(Clock::now() - begin).count();
-    result.curve.push_back({epoch, actions, static_cast<double>(windowSum) / static_cast<double>(window.size()),
+    result.curve.push_back({epoch, actions, static_cast<double>(windowSum) / static_cast<double>(windowFill),
                             greedyLength, elapsed});
     result.epochs_run = epoch;
-    result.solution = greedy;
     if (greedyLength > 0 && greedyLength == stableLength) {
       if (epoch - stableSince + 1 >= options.stable_epochs) {
+        result.solution = greedy;
         result.solved = true;
         result.epochs_to_solution = stableSince;
         break;
@@ -91,17 +101,14 @@ TrainingResult train(const DoorTask& task, const TrainingOptions& options) {
       stableLength = greedyLength;
       stableSince = epoch;
     }
-    if (options.progress && epoch % 16 == 0) {
-      std::size_t visited = 0;
-      for (Outcome o : data.memo) visited += o != Outcome::kUnknown;
-      options.progress({epoch, visited, greedyLength, elapsed});
-    }
+    if (options.progress && epoch % 16 == 0) options.progress({epoch, data.evaluations, greedyLength, elapsed});
   }
+  if (!result.solved) result.solution = greedy;
   result.solution_length = result.solution.reaches_goal ? static_cast<int>(result.solution.actions.size()) : -1;
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - begin).count();
   result.q_hash = q.hash();
   result.q_bytes = q.bytes();
-  for (Outcome o : data.memo) result.states_visited += o != Outcome::kUnknown;
+  result.states_visited = data.evaluations;  // each (state, door) is evaluated once, then memoised
   return result;
 }
 

@@ -71,6 +71,8 @@ TrainingResult train(const DoorTask& task, const TrainingOptions& options);
 
 // Follows the greedy policy (lowest-index ties) from the start for at most step_cap steps.
 Solution greedyRollout(const DoorTask& task, TaskData& data, const QTable& q, int step_cap);
+// The same into `out`, reusing its storage.
+void greedyRollout(const DoorTask& task, TaskData& data, const QTable& q, int step_cap, Solution& out);
 
 // The shortest solution by breadth-first search over (state, door); empty with
 // reaches_goal false if none within max_length.
