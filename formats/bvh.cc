@@ -12,6 +12,7 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include "formats/detail/json_text.h"
 #include "kine/rotation.h"
 
 namespace kine::formats {
@@ -384,17 +385,8 @@ class Parser {
   Parser(std::string_view text, const std::string& name) : t_(text), name_(name) {}
 
   [[noreturn]] void fail(std::size_t at, const std::string& expected, const std::string& found) const {
-    int line = 1, column = 1;
-    for (std::size_t i = 0; i < at && i < t_.size(); ++i) {
-      if (t_[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
-    throw std::runtime_error(name_ + ":" + std::to_string(line) + ":" + std::to_string(column) + ": expected " + expected +
-                             ", found " + found);
+    throw std::runtime_error(name_ + ":" + detail::position(std::string(t_.substr(0, std::min(at, t_.size()))), at) + ": expected " +
+                             expected + ", found " + found);
   }
   std::string describe(std::size_t at) const {
     if (at >= t_.size()) return "the end of the file";

@@ -15,6 +15,7 @@
 #include "kine/roles.h"
 #include "learn/bake.h"
 #include "tools/commands.h"
+#include "tools/rig_file.h"
 
 namespace kine::cli {
 
@@ -24,13 +25,25 @@ struct InspectArgs {
   bool world = false, json = false, roles = false;
 };
 
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 double round6(double v) {
   const double r = std::round(v * 1e6) / 1e6;
   return r == 0.0 ? 0.0 : r;
+}
+
+// --world --json (only together): world positions per frame; --roles: the role map.
+// Returns true when one of them was asked for and printed.
+nlohmann::ordered_json worldJson(const Skeleton& s, const MotionClip& clip);
+bool printRequested(const InspectArgs& a, const Skeleton& s, const MotionClip& clip) {
+  if (a.roles) {
+    std::cout << a.file << ": roles\n" << describeRoles(s, mapRoles(s));
+    return true;
+  }
+  if (a.world) {
+    if (!a.json) throw std::invalid_argument("--world: expected --json with it (the positions are printed as JSON)");
+    std::cout << worldJson(s, clip).dump() << "\n";
+    return true;
+  }
+  return false;
 }
 
 nlohmann::ordered_json worldJson(const Skeleton& s, const MotionClip& clip) {
@@ -66,15 +79,7 @@ Runner addInspectCommand(CLI::App& app) {
       formats::BvhReadOptions o;
       o.metres_per_unit = 1.0;  // the file's own units
       const formats::BvhAnimation anim = formats::toAnimation(r.file, o);
-      if (a->roles) {
-        std::cout << a->file << ": roles\n" << describeRoles(anim.skeleton, mapRoles(anim.skeleton));
-        return kExitOk;
-      }
-      if (a->world) {
-        if (!a->json) throw std::invalid_argument("--world: expected --json with it (the positions are printed as JSON)");
-        std::cout << worldJson(anim.skeleton, anim.clip).dump() << "\n";
-        return kExitOk;
-      }
+      if (printRequested(*a, anim.skeleton, anim.clip)) return kExitOk;
       int endSites = 0;
       for (const formats::BvhJoint& j : r.file.joints) endSites += j.end_site;
       if (a->json) {
@@ -96,15 +101,7 @@ Runner addInspectCommand(CLI::App& app) {
     }
     if (endsWith(a->file, ".gltf") || endsWith(a->file, ".glb")) {
       const formats::GltfAnimation anim = formats::readGltf(a->file);
-      if (a->roles) {
-        std::cout << a->file << ": roles\n" << describeRoles(anim.skeleton, mapRoles(anim.skeleton));
-        return kExitOk;
-      }
-      if (a->world) {
-        if (!a->json) throw std::invalid_argument("--world: expected --json with it (the positions are printed as JSON)");
-        std::cout << worldJson(anim.skeleton, anim.clip).dump() << "\n";
-        return kExitOk;
-      }
+      if (printRequested(*a, anim.skeleton, anim.clip)) return kExitOk;
       if (a->json) {
         nlohmann::ordered_json j;
         j["format"] = endsWith(a->file, ".glb") ? "glb" : "gltf";
@@ -123,17 +120,9 @@ Runner addInspectCommand(CLI::App& app) {
     }
     if (endsWith(a->file, ".json")) {
       const formats::LoadedAction action = formats::readActionJson(a->file);
-      if (a->roles) {
-        std::cout << a->file << ": roles\n" << describeRoles(action.task->skeleton(), mapRoles(action.task->skeleton()));
-        return kExitOk;
-      }
       learn::BakeReport report;
       const MotionClip clip = learn::bakeSolution(*action.task, action.solution, {}, &report);
-      if (a->world) {
-        if (!a->json) throw std::invalid_argument("--world: expected --json with it (the positions are printed as JSON)");
-        std::cout << worldJson(action.task->skeleton(), clip).dump() << "\n";
-        return kExitOk;
-      }
+      if (printRequested(*a, action.task->skeleton(), clip)) return kExitOk;
       std::string names;
       for (std::size_t k = 0; k < action.solution.actions.size(); ++k) {
         names += (k ? ", " : "") + action.task->action(action.solution.actions[k]).name;

@@ -4,34 +4,22 @@
 #include <iostream>
 
 #include "formats/action_json.h"
-#include "formats/bvh.h"
-#include "formats/detail/json_text.h"
-#include "formats/gltf.h"
 #include "formats/options_json.h"
 #include "kine/biped.h"
 #include "tools/commands.h"
 #include "tools/learn_run.h"
+#include "tools/rig_file.h"
 
 namespace kine::cli {
 
 namespace {
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 // A character: a Biped JSON, or any rig (BVH, glTF) measured into a Biped of its proportions.
 BipedOptions loadCharacter(const std::string& path) {
   if (endsWith(path, ".json")) return formats::readBipedJson(path);
-  Skeleton rig = makeBiped();
-  if (endsWith(path, ".bvh")) {
-    const formats::BvhParseResult r = formats::parseBvh(formats::detail::readText(path), path);
-    if (!r.ok) throw formats::InputError(r.error);
-    rig = formats::toAnimation(r.file).skeleton;
-  } else if (endsWith(path, ".gltf") || endsWith(path, ".glb")) {
-    rig = formats::readGltf(path).skeleton;
-  } else {
+  if (!endsWith(path, ".bvh") && !endsWith(path, ".gltf") && !endsWith(path, ".glb")) {
     throw std::invalid_argument("--character: expected a Biped .json, a .bvh, .gltf or .glb, got '" + path + "'");
   }
+  const Skeleton rig = loadRig(path, false).skeleton;
   try {
     return bipedLike(rig, mapRoles(rig));
   } catch (const std::invalid_argument& e) {

@@ -14,36 +14,11 @@
 #include "kine/retarget.h"
 #include "learn/bake.h"
 #include "tools/commands.h"
+#include "tools/rig_file.h"
 
 namespace kine::cli {
 
 namespace {
-
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-struct Rig {
-  Skeleton skeleton;
-  MotionClip clip;
-  std::optional<formats::BvhFile> bvh;  // the shape to write back, for a BVH rig
-  double metres_per_unit = 0.01;
-};
-
-Rig loadRig(const std::string& path, bool wantMotion) {
-  if (endsWith(path, ".bvh")) {
-    const formats::BvhParseResult r = formats::parseBvh(formats::detail::readText(path), path);
-    if (!r.ok) throw formats::InputError(r.error);
-    formats::BvhAnimation a = formats::toAnimation(r.file);
-    return Rig{std::move(a.skeleton), std::move(a.clip), r.file, 0.01};
-  }
-  if (endsWith(path, ".gltf") || endsWith(path, ".glb")) {
-    formats::GltfAnimation a = formats::readGltf(path);
-    if (wantMotion && !a.animated) throw formats::InputError(path + ": expected an animation to retarget, found none");
-    return Rig{std::move(a.skeleton), std::move(a.clip), std::nullopt, 1.0};
-  }
-  throw std::invalid_argument("expected a .bvh, .gltf or .glb file, got '" + path + "'");
-}
 
 std::vector<std::pair<std::string, std::string>> readMapping(const std::string& path) {
   const std::string text = formats::detail::readText(path);
