@@ -21,6 +21,7 @@ find_package(glm CONFIG REQUIRED)
 find_package(Eigen3 3.3 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
+find_package(Threads REQUIRED)
 
 # Warnings for the project's own targets only.
 add_library(kine_warnings INTERFACE)

@@ -15,6 +15,6 @@ target_include_directories(kine_formats PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(kine_formats PUBLIC kine_learn kine_kine nlohmann_json::nlohmann_json
-  PRIVATE OpenMeshCore $<BUILD_INTERFACE:kine_warnings>)
+  PRIVATE OpenMeshCore Threads::Threads $<BUILD_INTERFACE:kine_warnings>)
 # tinygltf is header-only and used inside gltf.cc only.
 target_compile_definitions(kine_formats PRIVATE _USE_MATH_DEFINES)

@@ -4,6 +4,9 @@
 #include <array>
 #include <charconv>
 #include <cstring>
+#include <functional>
+#include <memory>
+#include <thread>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -317,62 +320,126 @@ std::string writeBvh(const Skeleton& s, const MotionClip& clip, const BvhWriteOp
     out.append(buf, r.ptr);
     out += '\n';
   }
-  std::vector<glm::dvec3> previous(joints.size(), glm::dvec3(0.0));
-  Pose pose(s);
   const bool identity = o.names == BvhNames::kBiped;
-  // Numbers go straight into the string's storage: each frame needs at most 40 bytes a value.
-  int values = 3;
-  for (const OutJoint& j : joints) values += j.end_site ? 0 : 3;
-  std::size_t used = out.size();
-  const std::size_t frameBytes = static_cast<std::size_t>(values) * 40 + 2;
-  out.resize(used + frameBytes * static_cast<std::size_t>(std::min(frames, 64)));
-  for (int f = 0; f < frames; ++f) {
-    if (out.size() - used < frameBytes) out.resize(std::max(out.size() * 2, used + frameBytes));
-    char* p = out.data() + used;
-    if (!identity) poseAtFrame(s, clip, f, pose);
-    const glm::vec3 rootPos = identity ? clip.root_translation[f] : pose.world[joints[0].source].translation;
-    p = writeNumber(p, rootPos.x * scale);
-    *p++ = ' ';
-    p = writeNumber(p, rootPos.y * scale);
-    *p++ = ' ';
-    p = writeNumber(p, rootPos.z * scale);
-    for (std::size_t k = 0; k < joints.size(); ++k) {
-      const OutJoint& j = joints[k];
-      if (j.end_site) continue;
-      const glm::quat q = glm::normalize(
-          identity ? clip.rotation(f, j.source)
-                   : (j.parent < 0 ? pose.world[j.source].rotation
-                                   : glm::inverse(pose.world[joints[j.parent].source].rotation) * pose.world[j.source].rotation));
-      float e1[3], e2[3];
-      eulerOf(euler, q, e1, e2);
-      // The branch nearer the previous frame, each angle unwrapped next to its previous value,
-      // so curves in the reader's editor stay continuous.
-      auto wrap = [](double d) {
-        while (d > std::numbers::pi) d -= 2.0 * std::numbers::pi;
-        while (d <= -std::numbers::pi) d += 2.0 * std::numbers::pi;
-        return d;
-      };
-      glm::dvec3& prev = previous[k];
-      double d1 = 0, d2 = 0;
-      for (int i = 0; i < 3; ++i) {
-        d1 += std::fabs(wrap(e1[i] - prev[i]));
-        d2 += std::fabs(wrap(e2[i] - prev[i]));
-      }
-      const float* chosen = f > 0 && d2 < d1 ? e2 : e1;
-      glm::dvec3 a(chosen[0], chosen[1], chosen[2]);
-      if (f > 0) {
-        for (int i = 0; i < 3; ++i) a[i] = prev[i] + wrap(a[i] - prev[i]);
-      }
-      prev = a;
-      for (int i = 0; i < 3; ++i) {
-        *p++ = ' ';
-        p = writeNumber(p, a[i] * (180.0 / std::numbers::pi));
+  std::vector<int> rotated;  // output joints with rotation channels
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    if (!joints[k].end_site) rotated.push_back(static_cast<int>(k));
+  }
+  const int nr = static_cast<int>(rotated.size());
+  // Frames go in blocks: (A) both Euler branches of every joint, in parallel; (B) the branch
+  // nearer the previous frame and each angle unwrapped next to its previous value, in order,
+  // so curves stay continuous in the reader's editor; (C) the text, in parallel. A and C are
+  // nearly all the work and split over two threads for long clips; the bytes do not depend
+  // on the split.
+  constexpr int kBlock = 2048;
+  std::vector<float> branches(static_cast<std::size_t>(std::min(frames, kBlock)) * nr * 6);
+  std::vector<double> chosen(static_cast<std::size_t>(std::min(frames, kBlock)) * nr * 3);
+  std::vector<glm::dvec3> previous(nr, glm::dvec3(0.0));
+  std::vector<glm::vec3> roots(std::min(frames, kBlock));
+  Pose pose(s);
+  const std::size_t frameBytes = static_cast<std::size_t>(3 + 3 * nr) * 40 + 2;
+  // Each thread's text for a block goes to a buffer of its own, allocated once and never
+  // zero-filled (a std::string resize would clear it every block).
+  const std::size_t partBytes = frameBytes * static_cast<std::size_t>(std::min(frames, kBlock));
+  std::unique_ptr<char[]> parts[2] = {std::unique_ptr<char[]>(new char[partBytes]), std::unique_ptr<char[]>(new char[partBytes])};
+  std::size_t partLength[2] = {0, 0};
+  // Growing `out` block by block would copy and page-fault its way through the whole file
+  // several times: reserve what a typical number takes (sign, digits, point, six decimals,
+  // space: about 11 bytes) up front.
+  out.reserve(out.size() + static_cast<std::size_t>(frames) * static_cast<std::size_t>(3 + 3 * nr) * 11);
+  auto runSplit = [&](int count, const std::function<void(int, int, int)>& work) {
+    if (count < 256) {
+      work(0, 0, count);
+      return;
+    }
+    const int half = count / 2;
+    std::thread other([&] { work(1, half, count); });
+    work(0, 0, half);
+    other.join();
+  };
+  for (int b0 = 0; b0 < frames; b0 += kBlock) {
+    const int bn = std::min(kBlock, frames - b0);
+    // A.
+    if (identity) {
+      runSplit(bn, [&](int, int lo, int hi) {
+        for (int i = lo; i < hi; ++i) {
+          for (int r = 0; r < nr; ++r) {
+            float* e = &branches[(static_cast<std::size_t>(i) * nr + r) * 6];
+            float e1[3], e2[3];
+            eulerOf(euler, glm::normalize(clip.rotation(b0 + i, joints[rotated[r]].source)), e1, e2);
+            std::copy(e1, e1 + 3, e);
+            std::copy(e2, e2 + 3, e + 3);
+          }
+          roots[i] = clip.root_translation[b0 + i];
+        }
+      });
+    } else {
+      for (int i = 0; i < bn; ++i) {
+        poseAtFrame(s, clip, b0 + i, pose);
+        for (int r = 0; r < nr; ++r) {
+          const OutJoint& j = joints[rotated[r]];
+          const glm::quat q = glm::normalize(j.parent < 0 ? pose.world[j.source].rotation
+                                                          : glm::inverse(pose.world[joints[j.parent].source].rotation) *
+                                                                pose.world[j.source].rotation);
+          float* e = &branches[(static_cast<std::size_t>(i) * nr + r) * 6];
+          float e1[3], e2[3];
+          eulerOf(euler, q, e1, e2);
+          std::copy(e1, e1 + 3, e);
+          std::copy(e2, e2 + 3, e + 3);
+        }
+        roots[i] = pose.world[joints[0].source].translation;
       }
     }
-    *p++ = '\n';
-    used = static_cast<std::size_t>(p - out.data());
+    // B.
+    auto wrap = [](double d) {
+      while (d > std::numbers::pi) d -= 2.0 * std::numbers::pi;
+      while (d <= -std::numbers::pi) d += 2.0 * std::numbers::pi;
+      return d;
+    };
+    for (int i = 0; i < bn; ++i) {
+      const int f = b0 + i;
+      for (int r = 0; r < nr; ++r) {
+        const float* e = &branches[(static_cast<std::size_t>(i) * nr + r) * 6];
+        glm::dvec3& prev = previous[r];
+        double d1 = 0, d2 = 0;
+        for (int c = 0; c < 3; ++c) {
+          d1 += std::fabs(wrap(e[c] - prev[c]));
+          d2 += std::fabs(wrap(e[3 + c] - prev[c]));
+        }
+        const float* pick = f > 0 && d2 < d1 ? e + 3 : e;
+        glm::dvec3 a(pick[0], pick[1], pick[2]);
+        if (f > 0) {
+          for (int c = 0; c < 3; ++c) a[c] = prev[c] + wrap(a[c] - prev[c]);
+        }
+        prev = a;
+        double* dst = &chosen[(static_cast<std::size_t>(i) * nr + r) * 3];
+        dst[0] = a[0];
+        dst[1] = a[1];
+        dst[2] = a[2];
+      }
+    }
+    // C. Numbers straight into each part's storage: at most 40 bytes a value.
+    runSplit(bn, [&](int t, int lo, int hi) {
+      char* const begin = parts[t].get();
+      char* p = begin;
+      for (int i = lo; i < hi; ++i) {
+        p = writeNumber(p, roots[i].x * scale);
+        *p++ = ' ';
+        p = writeNumber(p, roots[i].y * scale);
+        *p++ = ' ';
+        p = writeNumber(p, roots[i].z * scale);
+        const double* a = &chosen[static_cast<std::size_t>(i) * nr * 3];
+        for (int c = 0; c < 3 * nr; ++c) {
+          *p++ = ' ';
+          p = writeNumber(p, a[c] * (180.0 / std::numbers::pi));
+        }
+        *p++ = '\n';
+      }
+      partLength[t] = static_cast<std::size_t>(p - begin);
+    });
+    out.append(parts[0].get(), partLength[0]);
+    if (bn >= 256) out.append(parts[1].get(), partLength[1]);
   }
-  out.resize(used);
   return out;
 }
 
