@@ -451,7 +451,8 @@ class Parser {
  public:
   Parser(std::string_view text, const std::string& name) : t_(text), name_(name) {}
 
-  [[noreturn]] void fail(std::size_t at, const std::string& expected, const std::string& found) const {
+  // Cold and out of line: the motion loop calls it on every error path.
+  [[noreturn]] [[gnu::cold]] [[gnu::noinline]] void fail(std::size_t at, const std::string& expected, const std::string& found) const {
     throw std::runtime_error(name_ + ":" + detail::position(std::string(t_.substr(0, std::min(at, t_.size()))), at) + ": expected " +
                              expected + ", found " + found);
   }
