@@ -2,6 +2,8 @@
 // file beside the target, which is renamed over it once complete.
 #pragma once
 
+#include <functional>
+#include <iosfwd>
 #include <string>
 
 namespace kine::formats {
@@ -9,5 +11,8 @@ namespace kine::formats {
 // Throws std::runtime_error("cannot write PATH: reason") on failure; the target is then
 // untouched and no temporary file is left behind.
 void writeFileAtomically(const std::string& path, const std::string& contents);
+// The same for contents produced by `write` into a stream (for outputs too large to build in
+// memory first). Exceptions from `write` leave no file behind and propagate.
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 }  // namespace kine::formats

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <functional>
 #include <memory>
+#include <ostream>
+#include <sstream>
 #include <thread>
 #include <cmath>
 #include <map>
@@ -264,6 +266,12 @@ BvhUnits parseBvhUnits(std::string_view n) {
 }
 
 std::string writeBvh(const Skeleton& s, const MotionClip& clip, const BvhWriteOptions& o) {
+  std::ostringstream text;
+  writeBvh(text, s, clip, o);
+  return std::move(text).str();
+}
+
+void writeBvh(std::ostream& sink, const Skeleton& s, const MotionClip& clip, const BvhWriteOptions& o) {
   validateClip(s, clip);
   const std::string& order = o.rotation_order;
   const bool validOrder = order.size() == 3 && order.find('X') != std::string::npos && order.find('Y') != std::string::npos &&
@@ -343,10 +351,8 @@ std::string writeBvh(const Skeleton& s, const MotionClip& clip, const BvhWriteOp
   const std::size_t partBytes = frameBytes * static_cast<std::size_t>(std::min(frames, kBlock));
   std::unique_ptr<char[]> parts[2] = {std::unique_ptr<char[]>(new char[partBytes]), std::unique_ptr<char[]>(new char[partBytes])};
   std::size_t partLength[2] = {0, 0};
-  // Growing `out` block by block would copy and page-fault its way through the whole file
-  // several times: reserve what a typical number takes (sign, digits, point, six decimals,
-  // space: about 11 bytes) up front.
-  out.reserve(out.size() + static_cast<std::size_t>(frames) * static_cast<std::size_t>(3 + 3 * nr) * 11);
+  // The hierarchy, then the motion block by block: the whole file is never held in memory.
+  sink.write(out.data(), static_cast<std::streamsize>(out.size()));
   auto runSplit = [&](int count, const std::function<void(int, int, int)>& work) {
     if (count < 256) {
       work(0, 0, count);
@@ -437,10 +443,10 @@ std::string writeBvh(const Skeleton& s, const MotionClip& clip, const BvhWriteOp
       }
       partLength[t] = static_cast<std::size_t>(p - begin);
     });
-    out.append(parts[0].get(), partLength[0]);
-    if (bn >= 256) out.append(parts[1].get(), partLength[1]);
+    sink.write(parts[0].get(), static_cast<std::streamsize>(partLength[0]));
+    if (bn >= 256) sink.write(parts[1].get(), static_cast<std::streamsize>(partLength[1]));
   }
-  return out;
+  if (!sink) throw std::runtime_error("BVH: writing the motion failed");
 }
 
 // ---------- reading ----------
@@ -802,30 +808,41 @@ BvhAnimation toAnimation(const BvhFile& f, const BvhReadOptions& o) {
   BvhAnimation a{buildSkeleton(raw), {}};
   const int frames = std::max(f.frames, 1);
   a.clip = makeRestClip(a.skeleton, frames, static_cast<float>(f.frame_time > 0 ? f.frame_time : 1.0 / 30.0), 0);
-  for (int fr = 0; fr < f.frames; ++fr) {
-    const double* v = f.values.data() + static_cast<std::size_t>(fr) * f.channel_count;
-    for (std::size_t ji = 0; ji < f.joints.size(); ++ji) {
-      const BvhJoint& j = f.joints[ji];
-      glm::quat q(1, 0, 0, 0);
-      // Position channels replace the OFFSET component they name (Blender, Assimp), or add to
-      // it (three.js) when asked.
-      glm::dvec3 pos = j.offset;
-      for (std::size_t c = 0; c < j.channels.size(); ++c) {
-        const double value = v[j.first_value + c];
-        const int ch = static_cast<int>(j.channels[c]);
-        if (ch < 3) {
-          pos[ch] = o.positions_add_to_offset ? pos[ch] + value : value;
-        } else {
-          // A rotation about one axis: cos and sin of the half angle in the axis's slot.
-          const float half = static_cast<float>(value * (std::numbers::pi / 360.0));
-          glm::quat r(std::cos(half), 0.0f, 0.0f, 0.0f);
-          r[ch - 3] = std::sin(half);  // glm::quat indexes x, y, z, w
-          q = q * r;
+  // Frames are independent: two threads take half each for long files.
+  auto convert = [&](int begin, int end) {
+    for (int fr = begin; fr < end; ++fr) {
+      const double* v = f.values.data() + static_cast<std::size_t>(fr) * f.channel_count;
+      for (std::size_t ji = 0; ji < f.joints.size(); ++ji) {
+        const BvhJoint& j = f.joints[ji];
+        glm::quat q(1, 0, 0, 0);
+        // Position channels replace the OFFSET component they name (Blender, Assimp), or add to
+        // it (three.js) when asked.
+        glm::dvec3 pos = j.offset;
+        for (std::size_t c = 0; c < j.channels.size(); ++c) {
+          const double value = v[j.first_value + c];
+          const int ch = static_cast<int>(j.channels[c]);
+          if (ch < 3) {
+            pos[ch] = o.positions_add_to_offset ? pos[ch] + value : value;
+          } else {
+            // A rotation about one axis: cos and sin of the half angle in the axis's slot.
+            const float half = static_cast<float>(value * (std::numbers::pi / 360.0));
+            glm::quat r(std::cos(half), 0.0f, 0.0f, 0.0f);
+            r[ch - 3] = std::sin(half);  // glm::quat indexes x, y, z, w
+            q = q * r;
+          }
         }
+        a.clip.rotation(fr, static_cast<int>(ji)) = q;
+        if (j.parent < 0) a.clip.root_translation[fr] = glm::vec3(pos * o.metres_per_unit);
       }
-      a.clip.rotation(fr, static_cast<int>(ji)) = q;
-      if (j.parent < 0) a.clip.root_translation[fr] = glm::vec3(pos * o.metres_per_unit);
     }
+  };
+  if (f.frames >= 512) {
+    const int half = f.frames / 2;
+    std::thread other(convert, half, f.frames);
+    convert(0, half);
+    other.join();
+  } else {
+    convert(0, f.frames);
   }
   return a;
 }

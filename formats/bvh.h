@@ -5,6 +5,7 @@
 // rotations: "Zrotation Xrotation Yrotation" is R = Rz * Rx * Ry for column vectors.
 #pragma once
 
+#include <iosfwd>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,6 +30,9 @@ struct BvhWriteOptions {
 // Throws std::invalid_argument for an unknown rotation order, an invalid clip, or (cs) a
 // skeleton that is not a Biped.
 std::string writeBvh(const Skeleton& skeleton, const MotionClip& clip, const BvhWriteOptions& options = {});
+// The same streamed to `out` block by block, never holding the whole file (a long clip's text
+// runs to hundreds of megabytes). Throws std::runtime_error if the stream fails.
+void writeBvh(std::ostream& out, const Skeleton& skeleton, const MotionClip& clip, const BvhWriteOptions& options = {});
 BvhNames parseBvhNames(std::string_view name);  // "biped" or "cs"
 BvhUnits parseBvhUnits(std::string_view name);  // "cm" or "m"
 

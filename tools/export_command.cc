@@ -41,7 +41,12 @@ std::string exportAction(const formats::LoadedAction& a, const std::string& form
     o.names = formats::parseBvhNames(names);
     o.units = formats::parseBvhUnits(units);
     o.rotation_order = order;
-    writeOrFail(out, formats::writeBvh(skeleton, clip, o));
+    // Streamed to the file; bad options throw before the first byte, and no file is left.
+    try {
+      formats::writeFileAtomically(out, [&](std::ostream& stream) { formats::writeBvh(stream, skeleton, clip, o); });
+    } catch (const std::runtime_error& e) {
+      throw OutputError(e.what());
+    }
   } else if (format == "gltf" || format == "glb") {
     formats::GltfWriteOptions o;
     o.binary = format == "glb";

@@ -1,5 +1,7 @@
 // BVH write and read throughput on a 100,000-frame clip of the Biped, and Assimp's import
 // of the same text for comparison (bench_main prints the ratio).
+#include <filesystem>
+#include <fstream>
 #include <random>
 
 #include <assimp/Importer.hpp>
@@ -40,7 +42,23 @@ const std::string& text() {
 }
 }  // namespace
 
+// Writing the file as kine export does: streamed to a file, never whole in memory.
 static void BM_BvhWrite(benchmark::State& state) {
+  const std::string path = (std::filesystem::temp_directory_path() / "kine_bench_write.bvh").string();
+  for (auto _ : state) {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    formats::writeBvh(out, biped(), clip());
+  }
+  const auto bytes = std::filesystem::file_size(path);
+  std::filesystem::remove(path);
+  state.SetBytesProcessed(static_cast<std::int64_t>(bytes) * state.iterations());
+  state.counters["MB"] = static_cast<double>(bytes) / 1e6;
+}
+BENCHMARK(BM_BvhWrite)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();  // two threads: wall time
+
+// Into one string in memory: the 89 MB of fresh pages it touches cost a good part of the time
+// on this machine.
+static void BM_BvhWriteToString(benchmark::State& state) {
   std::size_t bytes = 0;
   for (auto _ : state) {
     const std::string t = formats::writeBvh(biped(), clip());
@@ -48,9 +66,8 @@ static void BM_BvhWrite(benchmark::State& state) {
     benchmark::DoNotOptimize(t.data());
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(bytes) * state.iterations());
-  state.counters["MB"] = static_cast<double>(bytes) / 1e6;
 }
-BENCHMARK(BM_BvhWrite)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_BvhWriteToString)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 static void BM_BvhRead(benchmark::State& state) {
   const std::string& t = text();
@@ -62,7 +79,7 @@ static void BM_BvhRead(benchmark::State& state) {
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(t.size()) * state.iterations());
 }
-BENCHMARK(BM_BvhRead)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_BvhRead)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 static void BM_AssimpBvhImport(benchmark::State& state) {
   const std::string& t = text();
