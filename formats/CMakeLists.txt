@@ -1,10 +1,14 @@
 add_library(kine_formats
   action_json.cc
   atomic_file.cc
-  bvh.cc
+  bvh_animation.cc
+  bvh_read.cc
+  bvh_write.cc
   curve.cc
   detail/json_text.cc
+  detail/number_text.cc
   gltf.cc
+  gltf_read.cc
   maxscript.cc
   options_json.cc
   skeleton_json.cc

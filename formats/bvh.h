@@ -73,16 +73,39 @@ BvhParseResult parseBvh(std::string_view text, const std::string& name);
 // std::invalid_argument if they do not match the shape.
 std::string writeBvhLike(const BvhFile& shape, double metres_per_unit, const Skeleton& skeleton, const MotionClip& clip);
 
+// BVH has no units. A plausible human standing height, in metres, for guessing them.
+inline constexpr double kPlausibleHeightMin = 1.0, kPlausibleHeightMax = 2.3;
+
+// "m", "cm", "mm", "in" or metres per unit as a number; throws std::invalid_argument.
+double parseRigUnits(std::string_view units);
+
+struct BvhUnitsGuess {
+  double metres_per_unit = 0.01;
+  std::string name;           // "cm", ..., or the factor when no standard unit fits
+  double rig_size_units = 0;  // the standing height (from the legs) or the rest's extent, in file units
+};
+// The standard unit (cm, m, mm, in) that makes the rig a plausible human height (1.0 to 2.3 m,
+// nearest 1.75 m), else the factor that makes it 1.75 m. The height comes from the legs' bone
+// lengths when the joint roles are found (any rest pose), else the rest pose's largest extent.
+// Throws std::invalid_argument for a rig whose joints all sit at one point.
+BvhUnitsGuess guessBvhUnits(const BvhFile& file);
+// "units: cm (guessed from a 175.3-unit tall rig; --units to set)".
+std::string describeUnits(const BvhUnitsGuess& guess);
+
 struct BvhReadOptions {
-  double metres_per_unit = 0.01;         // BVH files are usually centimetres
+  double metres_per_unit = 0.0;          // 0: guessed (guessBvhUnits)
   bool positions_add_to_offset = false;  // three.js style; Blender and Assimp replace OFFSET
 };
 
 struct BvhAnimation {
-  Skeleton skeleton;  // names as in the file; end sites become joints named "<parent>_End"
-  MotionClip clip;
+  Skeleton skeleton;  // names as in the file (repeats get _2, _3); end sites become joints named "<parent>_End"
+  MotionClip clip;    // a translation track on every joint with position channels
+  double metres_per_unit = 0.01;
+  bool units_guessed = false;
+  std::string units_note;  // describeUnits, when guessed
 };
-// Throws std::invalid_argument if the file has no joints.
+// Throws std::invalid_argument if the file has no joints, the units cannot be guessed, or a
+// value overflows once scaled.
 BvhAnimation toAnimation(const BvhFile& file, const BvhReadOptions& options = {});
 
 }  // namespace kine::formats

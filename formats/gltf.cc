@@ -141,7 +141,9 @@ std::string baseName(const std::string& path) {
 
 GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scene, const std::string& fileName,
                     const GltfWriteOptions& o) {
-  validateClip(s, clip);
+  if (clip.jointCount() != s.jointCount() || clip.frameCount() < 1) {
+    throw std::invalid_argument("glTF: expected a motion of the skeleton's " + std::to_string(s.jointCount()) + " joints");
+  }
   if (s.jointCount() > 255) throw std::invalid_argument("glTF: expected at most 255 joints, got " + std::to_string(s.jointCount()));
   tinygltf::Model m;
   m.asset.version = "2.0";
@@ -155,7 +157,7 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
   for (int j = 0; j < s.jointCount(); ++j) {
     tinygltf::Node n;
     n.name = s.name(j);
-    const glm::vec3 t = j == 0 ? clip.root_translation[0] : s.restOffset(j);
+    const glm::vec3 t = clip.translation(0, j);
     n.translation = {t.x, t.y, t.z};
     const glm::quat q = glm::normalize(clip.rotation(0, j));
     n.rotation = quatValues(q);
@@ -259,7 +261,7 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
     tinygltf::Animation anim;
     anim.name = "action";
     std::vector<float> times(frames);
-    for (int f = 0; f < frames; ++f) times[f] = static_cast<float>(static_cast<double>(f) * clip.frame_time);
+    for (int f = 0; f < frames; ++f) times[f] = static_cast<float>(static_cast<double>(f) * clip.frameTime());
     const int input = pack.floats(times, 1, TINYGLTF_TYPE_SCALAR, 0, true);
     auto channel = [&](int node, const char* path, const std::vector<float>& values, int type) {
       tinygltf::AnimationSampler sampler;
@@ -273,9 +275,16 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
       c.target_path = path;
       anim.channels.push_back(c);
     };
-    std::vector<float> root;
-    for (int f = 0; f < frames; ++f) root.insert(root.end(), {clip.root_translation[f].x, clip.root_translation[f].y, clip.root_translation[f].z});
-    channel(firstJointNode, "translation", root, TINYGLTF_TYPE_VEC3);
+    // Translation channels: the root always, and every joint with a translation track.
+    for (int j = 0; j < s.jointCount(); ++j) {
+      if (j != 0 && !clip.hasTranslation(j)) continue;
+      std::vector<float> values;
+      for (int f = 0; f < frames; ++f) {
+        const glm::vec3& t = clip.translation(f, j);
+        values.insert(values.end(), {t.x, t.y, t.z});
+      }
+      channel(firstJointNode + j, "translation", values, TINYGLTF_TYPE_VEC3);
+    }
     for (int j = 0; j < s.jointCount(); ++j) {
       bool moves = false;
       for (int f = 1; f < frames && !moves; ++f) moves = std::fabs(glm::dot(clip.rotation(f, j), clip.rotation(0, j))) < 1.0f - 1e-7f;
@@ -291,7 +300,7 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
       channel(firstJointNode + j, "rotation", values, TINYGLTF_TYPE_VEC4);
     }
     if (scene) {
-      for (std::size_t h = 0; h < scene->hinges.size() && static_cast<int>(h) < clip.hinge_count; ++h) {
+      for (std::size_t h = 0; h < scene->hinges.size() && static_cast<int>(h) < clip.hingeCount(); ++h) {
         std::vector<float> values;
         bool moves = false;
         for (int f = 0; f < frames; ++f) {
@@ -332,181 +341,6 @@ void writeGltf(const Skeleton& s, const MotionClip& clip, const Scene* scene, co
   const GltfBytes bytes = gltfBytes(s, clip, scene, path, o);
   if (!bytes.bin.empty()) writeFileAtomically(replaceExtension(path, ".bin"), bytes.bin);
   writeFileAtomically(path, bytes.main);
-}
-
-}  // namespace kine::formats
-
-namespace kine::formats {
-
-namespace {
-
-glm::mat4 nodeMatrix(const tinygltf::Node& n) {
-  if (n.matrix.size() == 16) {
-    glm::mat4 m;
-    for (int k = 0; k < 16; ++k) m[k / 4][k % 4] = static_cast<float>(n.matrix[k]);
-    return m;
-  }
-  glm::mat4 m(1.0f);
-  if (n.translation.size() == 3) m = glm::translate(m, glm::vec3(n.translation[0], n.translation[1], n.translation[2]));
-  if (n.rotation.size() == 4) m = m * glm::mat4_cast(glm::quat(static_cast<float>(n.rotation[3]), static_cast<float>(n.rotation[0]),
-                                                              static_cast<float>(n.rotation[1]), static_cast<float>(n.rotation[2])));
-  if (n.scale.size() == 3) m = glm::scale(m, glm::vec3(n.scale[0], n.scale[1], n.scale[2]));
-  return m;
-}
-
-// Float values of an accessor (dense, not sparse), `components` per element.
-std::vector<float> readFloats(const tinygltf::Model& m, int accessor, int components, const std::string& path, const std::string& what) {
-  if (accessor < 0 || accessor >= static_cast<int>(m.accessors.size())) throw InputError(path + ": expected an accessor for " + what + ", found none");
-  const tinygltf::Accessor& a = m.accessors[accessor];
-  if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || a.bufferView < 0) {
-    throw InputError(path + ": expected float data for " + what + ", found component type " + std::to_string(a.componentType));
-  }
-  const tinygltf::BufferView& v = m.bufferViews[a.bufferView];
-  const std::vector<unsigned char>& b = m.buffers[v.buffer].data;
-  const std::size_t stride = v.byteStride ? v.byteStride : components * sizeof(float);
-  std::vector<float> out(a.count * components);
-  for (std::size_t i = 0; i < a.count; ++i) {
-    const std::size_t at = v.byteOffset + a.byteOffset + i * stride;
-    if (at + components * sizeof(float) > b.size()) throw InputError(path + ": expected " + what + " inside its buffer, found it past the end");
-    std::memcpy(&out[i * components], b.data() + at, components * sizeof(float));
-  }
-  return out;
-}
-
-}  // namespace
-
-GltfAnimation readGltf(const std::string& path) {
-  tinygltf::Model m;
-  tinygltf::TinyGLTF loader;
-  loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; },
-                        nullptr);
-  std::string err, warn;
-  const bool binary = path.size() >= 4 && path.compare(path.size() - 4, 4, ".glb") == 0;
-  const bool ok = binary ? loader.LoadBinaryFromFile(&m, &err, &warn, path) : loader.LoadASCIIFromFile(&m, &err, &warn, path);
-  if (!ok) throw InputError(path + ": expected a glTF 2.0 file, found " + (err.empty() ? std::string("one tinygltf could not read") : err));
-  if (m.skins.empty() || m.skins[0].joints.empty()) throw InputError(path + ": expected a skin with joints (a skinned skeleton), found none");
-  const tinygltf::Skin& skin = m.skins[0];
-
-  std::vector<int> parentNode(m.nodes.size(), -1);
-  for (std::size_t n = 0; n < m.nodes.size(); ++n)
-    for (int c : m.nodes[n].children) parentNode[c] = static_cast<int>(n);
-  std::vector<int> jointOfNode(m.nodes.size(), -1);
-  for (std::size_t k = 0; k < skin.joints.size(); ++k) jointOfNode[skin.joints[k]] = static_cast<int>(k);
-  // The root joint: the one with no joint above it.
-  std::vector<int> roots;
-  for (std::size_t k = 0; k < skin.joints.size(); ++k) {
-    int p = parentNode[skin.joints[k]];
-    while (p >= 0 && jointOfNode[p] < 0) p = parentNode[p];
-    if (p < 0) roots.push_back(static_cast<int>(k));
-  }
-  if (roots.size() != 1) throw InputError(path + ": expected one root joint in the skin, found " + std::to_string(roots.size()));
-  // Depth first from the root joint through the node children, so a file we wrote reads back
-  // in our joint order.
-  std::vector<int> order;
-  std::vector<int> stack{skin.joints[roots[0]]};
-  while (!stack.empty()) {
-    const int node = stack.back();
-    stack.pop_back();
-    if (jointOfNode[node] >= 0) order.push_back(jointOfNode[node]);
-    const std::vector<int>& kids = m.nodes[node].children;
-    for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.push_back(*it);
-  }
-  if (order.size() != skin.joints.size()) {
-    throw InputError(path + ": expected every skin joint under the root joint, found " +
-                     std::to_string(skin.joints.size() - order.size()) + " elsewhere");
-  }
-  std::vector<int> index(skin.joints.size());
-  for (std::size_t k = 0; k < order.size(); ++k) index[order[k]] = static_cast<int>(k);
-
-  // World transform of a node at its static pose.
-  auto worldOf = [&](int node) {
-    glm::mat4 w(1.0f);
-    for (int n = node; n >= 0; n = parentNode[n]) w = nodeMatrix(m.nodes[n]) * w;
-    return w;
-  };
-  // Bind pose from the inverse bind matrices (else the node pose).
-  std::vector<glm::mat4> bind(skin.joints.size());
-  if (skin.inverseBindMatrices >= 0) {
-    const std::vector<float> ibm = readFloats(m, skin.inverseBindMatrices, 16, path, "the inverse bind matrices");
-    for (std::size_t k = 0; k < skin.joints.size(); ++k) bind[k] = glm::inverse(glm::make_mat4(&ibm[k * 16]));
-  } else {
-    for (std::size_t k = 0; k < skin.joints.size(); ++k) bind[k] = worldOf(skin.joints[k]);
-  }
-  RawSkeleton raw;
-  std::vector<int> jointParent(skin.joints.size(), -1);
-  for (int k : order) {
-    int p = parentNode[skin.joints[k]];
-    while (p >= 0 && jointOfNode[p] < 0) p = parentNode[p];
-    jointParent[k] = p < 0 ? -1 : jointOfNode[p];
-    const glm::mat4 local = jointParent[k] < 0 ? bind[k] : glm::inverse(bind[jointParent[k]]) * bind[k];
-    RawJoint j;
-    j.name = m.nodes[skin.joints[k]].name.empty() ? "joint" + std::to_string(k) : m.nodes[skin.joints[k]].name;
-    j.parent = jointParent[k] < 0 ? -1 : index[jointParent[k]];
-    j.offset = glm::vec3(local[3]);
-    j.rest_rotation = glm::normalize(glm::quat_cast(glm::mat3(local)));
-    raw.joints.push_back(j);
-  }
-  GltfAnimation out{buildSkeleton(raw), {}, false};
-  const Skeleton& s = out.skeleton;
-
-  // Static local rotations (node pose) and the root's parent transform.
-  const int rootNode = skin.joints[order[0]];
-  const glm::mat4 aboveRoot = parentNode[rootNode] >= 0 ? worldOf(parentNode[rootNode]) : glm::mat4(1.0f);
-  std::vector<glm::quat> staticRotation(s.jointCount());
-  std::vector<glm::vec3> staticTranslation(s.jointCount());
-  for (int k : order) {
-    const glm::mat4 local = nodeMatrix(m.nodes[skin.joints[k]]);
-    staticRotation[index[k]] = glm::normalize(glm::quat_cast(glm::mat3(local)));
-    staticTranslation[index[k]] = glm::vec3(local[3]);
-  }
-  std::vector<float> times{0.0f};
-  struct Track {
-    int joint;
-    bool rotation;
-    std::vector<float> input, output;
-  };
-  std::vector<Track> tracks;
-  if (!m.animations.empty()) {
-    const tinygltf::Animation& anim = m.animations[0];
-    for (const tinygltf::AnimationChannel& c : anim.channels) {
-      if (c.target_node < 0 || jointOfNode[c.target_node] < 0) continue;
-      if (c.target_path != "rotation" && c.target_path != "translation") continue;
-      const tinygltf::AnimationSampler& sm = anim.samplers[c.sampler];
-      Track t{index[jointOfNode[c.target_node]], c.target_path == "rotation",
-              readFloats(m, sm.input, 1, path, "animation times"),
-              readFloats(m, sm.output, c.target_path == "rotation" ? 4 : 3, path, "animation values")};
-      if (t.input.size() > times.size()) times = t.input;
-      tracks.push_back(std::move(t));
-    }
-    out.animated = !tracks.empty();
-  }
-  const int frames = static_cast<int>(times.size());
-  const float frameTime = frames > 1 ? (times.back() - times.front()) / static_cast<float>(frames - 1) : 1.0f / 30.0f;
-  out.clip = makeRestClip(s, frames, frameTime > 0 ? frameTime : 1.0f / 30.0f);
-  for (int f = 0; f < frames; ++f) {
-    std::vector<glm::quat> rot = staticRotation;
-    glm::vec3 rootT = staticTranslation[0];
-    for (const Track& t : tracks) {
-      const float time = times[f];
-      std::size_t k = 0;
-      while (k + 1 < t.input.size() && t.input[k + 1] <= time) ++k;
-      const std::size_t k1 = std::min(k + 1, t.input.size() - 1);
-      const float span = t.input[k1] - t.input[k];
-      const float u = span > 0 ? std::clamp((time - t.input[k]) / span, 0.0f, 1.0f) : 0.0f;
-      if (t.rotation) {
-        const glm::quat a(t.output[k * 4 + 3], t.output[k * 4], t.output[k * 4 + 1], t.output[k * 4 + 2]);
-        const glm::quat b(t.output[k1 * 4 + 3], t.output[k1 * 4], t.output[k1 * 4 + 1], t.output[k1 * 4 + 2]);
-        rot[t.joint] = glm::normalize(glm::slerp(a, b, u));
-      } else if (t.joint == 0) {
-        rootT = glm::mix(glm::vec3(t.output[k * 3], t.output[k * 3 + 1], t.output[k * 3 + 2]),
-                         glm::vec3(t.output[k1 * 3], t.output[k1 * 3 + 1], t.output[k1 * 3 + 2]), u);
-      }
-    }
-    const glm::quat above = glm::normalize(glm::quat_cast(glm::mat3(aboveRoot)));
-    for (int j = 0; j < s.jointCount(); ++j) out.clip.rotation(f, j) = j == 0 ? above * rot[0] : rot[j];
-    out.clip.root_translation[f] = glm::vec3(aboveRoot * glm::vec4(rootT, 1.0f));
-  }
-  return out;
 }
 
 }  // namespace kine::formats

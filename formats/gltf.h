@@ -36,15 +36,31 @@ struct GltfBytes {
 GltfBytes gltfBytes(const Skeleton& skeleton, const MotionClip& clip, const Scene* scene, const std::string& file_name,
                     const GltfWriteOptions& options = {});
 
-// A skinned skeleton and its animation read back (for inspect and retargeting): the skin's
-// joints, parent before child, the rest (bind) pose from the inverse bind matrices, and the
-// first animation sampled at its key times (linear, slerp). Throws InputError naming the
-// file and what is missing ("expected a skin with joints, found none").
-struct GltfAnimation {
-  Skeleton skeleton;
-  MotionClip clip;
-  bool animated = false;  // false: the file has no animation; the clip is the node pose
+// A skinned skeleton and its animation read back (for inspect, retargeting and learning on a
+// character), as three.js and Blender place it: every ancestor node's transform counts (matrix
+// or TRS, any depth; Blender's armature node with its -90 degree X rotation and 0.01 scale,
+// FBX2glTF's 100x scale), so joint world positions are the file's. Scales are folded into the
+// offsets (the skeleton is rigid). The rest is the skin's bind pose (the inverse bind matrices
+// placed by the skinned mesh node), else the nodes' own pose. The animation is sampled at even
+// times from its keys (LINEAR, STEP and CUBICSPLINE samplers; translation, rotation and scale
+// channels on any node, joint or not); joints whose translation moves get translation tracks.
+// Every index, count, offset and length in the file is checked before use; node graphs with a
+// cycle or a node with two parents are refused; external URIs must stay inside the file's
+// folder. Throws InputError "file: expected X, found Y".
+struct GltfReadOptions {
+  int skin = -1;       // -1: the first skin whose joints have the body roles, else skin 0
+  int animation = 0;   // which animation to sample
 };
-GltfAnimation readGltf(const std::string& path);
+
+struct GltfAnimation {
+  Skeleton skeleton;   // the skin's joints (and, when it has several roots, their common parent)
+  MotionClip clip;
+  bool animated = false;   // false: the file has no animation; the clip is the node pose
+  int skin = 0;            // the skin read
+  int skins = 0;           // skins in the file
+  std::string skin_note;   // why this skin was chosen, when the file has several
+  std::vector<int> joint_nodes;  // the node index of each joint (-1 for a synthetic root)
+};
+GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options = {});
 
 }  // namespace kine::formats

@@ -1,5 +1,7 @@
 #include "formats/maxscript.h"
 
+#include "kine/biped_names.h"
+
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
@@ -65,22 +67,10 @@ std::string quoted(const std::string& s) {
 
 // The biped.getNode call for a Biped joint (the name after the root), or "".
 std::string bipedNode(const std::string& part) {
-  auto link = [](const char* limb, int k) { return std::string("biped.getNode bip ") + limb + " link:" + std::to_string(k); };
-  if (part == "Pelvis") return "biped.getNode bip #pelvis";
-  if (part == "Head") return "biped.getNode bip #head";
-  if (part.rfind("Spine", 0) == 0) return link("#spine", part == "Spine" ? 1 : std::stoi(part.substr(5)) + 1);
-  if (part.rfind("Neck", 0) == 0) return link("#neck", part == "Neck" ? 1 : std::stoi(part.substr(4)) + 1);
-  const char* limbs[][2] = {{"L Clavicle", "#larm 1"}, {"L UpperArm", "#larm 2"}, {"L Forearm", "#larm 3"}, {"L Hand", "#larm 4"},
-                            {"R Clavicle", "#rarm 1"}, {"R UpperArm", "#rarm 2"}, {"R Forearm", "#rarm 3"}, {"R Hand", "#rarm 4"},
-                            {"L Thigh", "#lleg 1"},    {"L Calf", "#lleg 2"},     {"L Foot", "#lleg 3"},    {"R Thigh", "#rleg 1"},
-                            {"R Calf", "#rleg 2"},     {"R Foot", "#rleg 3"}};
-  for (const auto& [name, node] : limbs) {
-    if (part == name) {
-      const std::string n = node;
-      return link(n.substr(0, n.find(' ')).c_str(), std::stoi(n.substr(n.find(' ') + 1)));
-    }
-  }
-  return "";
+  const BipedPart* p = findBipedPart(part);
+  if (!p || p->max_limb.empty()) return "";
+  const std::string call = "biped.getNode bip " + std::string(p->max_limb);
+  return p->max_link > 0 ? call + " link:" + std::to_string(p->max_link) : call;
 }
 
 }  // namespace
@@ -102,14 +92,16 @@ glm::dmat3 maxRestBoneFrame(const Skeleton& s, int joint) {
 }
 
 std::string writeMaxScript(const Skeleton& s, const MotionClip& clip, const Scene* scene, const MaxScriptOptions& o) {
-  validateClip(s, clip);
+  if (clip.jointCount() != s.jointCount() || clip.frameCount() < 1) {
+    throw std::invalid_argument("MAXScript: expected a motion of the skeleton's " + std::to_string(s.jointCount()) + " joints");
+  }
   const int frames = clip.frameCount();
   const double cm = 100.0;
   std::string out;
   out += "-- " + o.title + ", written by kine. Run it in 3ds Max with MAXScript > Run Script.\n";
   out += "-- Max's world is Z-up in centimetres: Max (x, y, z) = kine (x, -z, y) * 100.\n";
   out += "units.SystemType = #centimeters\n";
-  out += "frameRate = " + std::to_string(static_cast<int>(std::lround(1.0 / clip.frame_time))) + "\n";
+  out += "frameRate = " + std::to_string(static_cast<int>(std::lround(1.0 / clip.frameTime()))) + "\n";
   out += "animationRange = interval 0 " + std::to_string(frames - 1) + "\n";
 
   // The animated nodes, root first, and how to reach each of them.
@@ -213,7 +205,7 @@ std::string writeMaxScript(const Skeleton& s, const MotionClip& clip, const Scen
       }
     }
     if (scene) {
-      for (std::size_t h = 0; h < hinges.size() && static_cast<int>(h) < clip.hinge_count; ++h) {
+      for (std::size_t h = 0; h < hinges.size() && static_cast<int>(h) < clip.hingeCount(); ++h) {
         const SceneHinge& hinge = scene->hinges[h];
         const glm::dmat3 r = toMax(glm::dmat3(glm::mat3_cast(glm::angleAxis(clip.hinge(f, static_cast<int>(h)), hinge.axis))));
         out += "\t\t" + hinges[h] + ".transform = ";

@@ -1,5 +1,7 @@
 add_library(kine_kine
   biped.cc
+  biped_names.cc
+  body_measure.cc
   collision_world.cc
   fk.cc
   ik.cc

@@ -1,5 +1,7 @@
 #include "kine/biped.h"
 
+#include "kine/body_measure.h"
+
 #include "kine/fk.h"
 
 #include <algorithm>
@@ -213,41 +215,47 @@ RawSkeleton bipedDescription(const BipedOptions& o) {
 Skeleton makeBiped(const BipedOptions& options) { return buildSkeleton(bipedDescription(options)); }
 
 BipedOptions bipedLike(const Skeleton& rig, const RoleMap& roles) {
-  requireBodyRoles(rig, roles);
-  const Pose rest(rig);
-  float ground = rest.world[0].translation.y, top = ground;
-  for (int j = 0; j < rig.jointCount(); ++j) {
-    ground = std::min(ground, rest.world[j].translation.y);
-    top = std::max(top, rest.world[j].translation.y);
-  }
-  auto at = [&](Role r, RoleSide side = RoleSide::kCenter) { return rest.world[roles.joint(r, side)].translation; };
-  auto both = [&](Role r) { return 0.5f * (at(r, RoleSide::kLeft) + at(r, RoleSide::kRight)); };
-  auto length = [&](Role a, Role b) {
-    return 0.5f * (glm::distance(at(a, RoleSide::kLeft), at(b, RoleSide::kLeft)) + glm::distance(at(a, RoleSide::kRight), at(b, RoleSide::kRight)));
-  };
+  const BodyMeasure m = measureBody(rig, roles);
   BipedOptions o;
-  o.height = top - ground;
-  if (!(o.height > 0.05f)) throw std::invalid_argument("character: expected a rig taller than 5 cm at rest, got " + std::to_string(o.height));
+  o.height = m.height;
+  if (!(o.height > 0.05f) || !std::isfinite(o.height)) {
+    throw std::invalid_argument("character: expected legs that make a rig taller than 5 cm, measured " + std::to_string(o.height) +
+                                " m (thigh " + std::to_string(m.thigh) + " m, shin " + std::to_string(m.shin) + " m)");
+  }
   const float H = o.height;
   BipedProportions& p = o.proportions;
-  p.shoulder_height = (both(Role::kUpperArm).y - ground) / H;
-  p.hip_height = (both(Role::kThigh).y - ground) / H;
-  p.knee_height = (both(Role::kCalf).y - ground) / H;
-  p.ankle_height = std::max(0.01f, (both(Role::kFoot).y - ground) / H);
-  p.chin_height = roles.joint(Role::kHead) >= 0 ? (at(Role::kHead).y - ground) / H : p.shoulder_height + 0.052f;
-  p.chin_height = std::max(p.chin_height, p.shoulder_height + 0.01f);
-  p.upper_arm = length(Role::kUpperArm, Role::kForearm) / H;
-  p.forearm = length(Role::kForearm, Role::kHand) / H;
-  p.shoulder_width = glm::distance(at(Role::kUpperArm, RoleSide::kLeft), at(Role::kUpperArm, RoleSide::kRight)) / H;
-  p.hip_width = glm::distance(at(Role::kThigh, RoleSide::kLeft), at(Role::kThigh, RoleSide::kRight)) / H;
-  // The hand and the foot: to their first child when the rig has one, else the standard ratio.
-  const int hand = roles.joint(Role::kHand, RoleSide::kLeft);
-  const std::vector<int> fingers = rig.children(hand);
-  if (!fingers.empty()) {
-    int tip = fingers.front();
-    while (!rig.children(tip).empty()) tip = rig.children(tip).front();
-    p.hand = std::max(0.02f, glm::distance(rest.world[hand].translation, rest.world[tip].translation) / H);
+  if (m.upright) {
+    // Standing at rest: the landmark heights as they are, above the lowest joint.
+    const Pose rest(rig);
+    auto at = [&](Role r, RoleSide side = RoleSide::kCenter) { return rest.world[roles.joint(r, side)].translation; };
+    auto both = [&](Role r) { return 0.5f * (at(r, RoleSide::kLeft) + at(r, RoleSide::kRight)); };
+    p.shoulder_height = (both(Role::kUpperArm).y - m.ground) / H;
+    p.hip_height = (both(Role::kThigh).y - m.ground) / H;
+    p.knee_height = (both(Role::kCalf).y - m.ground) / H;
+    p.ankle_height = std::max(0.01f, (both(Role::kFoot).y - m.ground) / H);
+    p.chin_height = roles.joint(Role::kHead) >= 0 ? (at(Role::kHead).y - m.ground) / H : p.shoulder_height + 0.052f;
+    p.chin_height = std::max(p.chin_height, p.shoulder_height + 0.01f);
+    p.upper_arm = m.upper_arm / H;
+    p.forearm = m.forearm / H;
+    p.shoulder_width = m.shoulder_width / H;
+    p.hip_width = m.hip_width / H;
+    if (m.hand > 0) p.hand = std::max(0.02f, m.hand / H);
+    validate(o);
+    return o;
   }
+  // Any other rest (lying, bones along X): heights stacked along the bones from the standard
+  // ankle height.
+  p.ankle_height = anthropometry::kAnkleHeight;
+  p.knee_height = p.ankle_height + m.shin / H;
+  p.hip_height = p.knee_height + m.thigh / H;
+  p.shoulder_height = p.hip_height + m.trunk / H;
+  p.chin_height = m.hips_to_head > 0 ? p.hip_height + m.hips_to_head / H : p.shoulder_height + 0.052f;
+  p.chin_height = std::max(p.chin_height, p.shoulder_height + 0.01f);
+  p.upper_arm = m.upper_arm / H;
+  p.forearm = m.forearm / H;
+  p.shoulder_width = m.shoulder_width / H;
+  p.hip_width = m.hip_width / H;
+  if (m.hand > 0) p.hand = std::max(0.02f, m.hand / H);
   validate(o);
   return o;
 }

@@ -71,10 +71,12 @@ void validate(const BipedOptions& options);
 RawSkeleton bipedDescription(const BipedOptions& options = {});
 Skeleton makeBiped(const BipedOptions& options = {});
 
-// A Biped with another rig's height and proportions, measured at its rest pose by joint role
-// (shoulder, chin, hip, knee and ankle heights above its lowest joint, arm segment lengths,
-// shoulder and hip widths): what the door task learns on for that character. Throws
-// std::invalid_argument when the rig lacks the body roles or gives impossible proportions.
+// A Biped with another rig's height and proportions, measured along its bones by joint role
+// (measureBody: the height the bones imply, knee, hip, shoulder and chin heights stacked from
+// the standard ankle height by shin, thigh, trunk and hips-to-head lengths, arm segment
+// lengths, shoulder and hip widths), so any rest pose works: what the door task learns on for
+// that character. Throws std::invalid_argument when the rig lacks the body roles or gives
+// impossible proportions.
 BipedOptions bipedLike(const Skeleton& rig, const RoleMap& roles);
 
 

@@ -24,25 +24,28 @@ Transform inverse(const Transform& t) {
 }
 
 Pose::Pose(const Skeleton& skeleton)
-    : local_rotations(skeleton.jointCount()), world(skeleton.jointCount()) {
+    : local_rotations(skeleton.jointCount()), local_translations(skeleton.jointCount()), world(skeleton.jointCount()) {
   setRestPose(skeleton, *this);
   forwardKinematics(skeleton, *this);
 }
 
 void setRestPose(const Skeleton& skeleton, Pose& pose) {
-  for (int j = 0; j < skeleton.jointCount(); ++j) pose.local_rotations[j] = skeleton.restRotation(j);
-  pose.root_translation = skeleton.restOffset(0);
+  for (int j = 0; j < skeleton.jointCount(); ++j) {
+    pose.local_rotations[j] = skeleton.restRotation(j);
+    pose.local_translations[j] = skeleton.restOffset(j);
+  }
 }
 
 void forwardKinematics(const Skeleton& skeleton, Pose& pose) {
   const int n = skeleton.jointCount();
-  assert(static_cast<int>(pose.world.size()) == n && static_cast<int>(pose.local_rotations.size()) == n);
+  assert(static_cast<int>(pose.world.size()) == n && static_cast<int>(pose.local_rotations.size()) == n &&
+         static_cast<int>(pose.local_translations.size()) == n);
   const int* parents = skeleton.parents().data();
-  const glm::vec3* offsets = skeleton.restOffsets().data();
+  const glm::vec3* offsets = pose.local_translations.data();
   const glm::quat* local = pose.local_rotations.data();
   Transform* world = pose.world.data();
   world[0].rotation = local[0];
-  world[0].translation = pose.root_translation;
+  world[0].translation = offsets[0];
   for (int j = 1; j < n; ++j) {
     const Transform& p = world[parents[j]];
     world[j].rotation = p.rotation * local[j];

@@ -1,7 +1,8 @@
 // Pose data and forward kinematics. A Pose is the mutable per-evaluation data sized from a
-// Skeleton: local rotations, the root's position and the world transforms FK fills in.
-// world[j] = world[parent] * (T(offset_j) * R(local_j)); the root's world position is
-// root_translation (it replaces the root's rest offset, as a BVH root position channel does).
+// Skeleton: local rotations and translations, and the world transforms FK fills in.
+// world[j] = world[parent] * (T(local_translations_j) * R(local_rotations_j)); at rest every
+// local translation is the joint's rest offset, and a moving joint's replaces it (as a BVH
+// position channel does); the root's is its world position.
 #pragma once
 
 #include <span>
@@ -32,16 +33,16 @@ struct Pose {
   // The rest pose of `skeleton`, world transforms filled in.
   explicit Pose(const Skeleton& skeleton);
 
-  std::vector<glm::quat> local_rotations;  // full local rotation, rest rotation included
-  glm::vec3 root_translation{0.0f};        // world position of joint 0
+  std::vector<glm::quat> local_rotations;     // full local rotation, rest rotation included
+  std::vector<glm::vec3> local_translations;  // from the parent, in its frame (the root: world)
   std::vector<Transform> world;            // output of forwardKinematics
 };
 
-// Fills pose.world from the local rotations and root translation. Does not allocate;
+// Fills pose.world from the local rotations and translations. Does not allocate;
 // the pose must be sized from this skeleton.
 void forwardKinematics(const Skeleton& skeleton, Pose& pose);
 
-// Resets local rotations to the rest rotations and the root to its rest offset.
+// Resets local rotations and translations to the rest rotations and offsets.
 void setRestPose(const Skeleton& skeleton, Pose& pose);
 
 // rest_rotation(joint) * R(dof0, a0) * R(dof1, a1) * ...; `radians` has one angle per DOF.

@@ -1,6 +1,11 @@
-// A baked animation: per frame, the root's position and every joint's local rotation, plus
-// scene tracks (one angle per scene hinge, e.g. the door). Frame f is at time f * frame_time.
-// Sampling between frames interpolates (positions linearly, rotations by slerp).
+// Motion clips. Per frame: every joint's local rotation and, for the joints whose source moves
+// them (a BVH joint with position channels, a glTF node with a translation channel, a baked
+// root), a local translation track; plus scene tracks (one angle per hinge, e.g. the door).
+// The root is not special in storage: a joint without a translation track sits at its rest
+// offset. A RawClip is the editable description; buildClip validates it once against the
+// skeleton and returns an immutable MotionClip that samplers, writers and retargeting trust.
+// Frame f is at time f * frameTime(); sampling between frames interpolates (translations
+// linearly, rotations by slerp).
 #pragma once
 
 #include <span>
@@ -14,30 +19,69 @@
 
 namespace kine {
 
-struct MotionClip {
+struct RawClip {
   float frame_time = 1.0f / 30.0f;  // seconds, > 0
+  int frames = 0;
   int joint_count = 0;
   int hinge_count = 0;
-  std::vector<glm::vec3> root_translation;  // one per frame
-  std::vector<glm::quat> local_rotations;   // frame-major: frame * joint_count + joint
-  std::vector<float> hinge_angles;          // frame-major: frame * hinge_count + hinge, radians
+  std::vector<glm::quat> rotations;   // frame-major: frame * joint_count + joint
+  int track_count = 0;                // translation tracks
+  std::vector<int> track_of_joint;    // per joint: its translation track, or -1 (rest offset)
+  std::vector<glm::vec3> translations;  // frame-major: frame * track_count + track; local, metres
+  std::vector<float> hinge_angles;    // frame-major: frame * hinge_count + hinge, radians
 
-  int frameCount() const { return static_cast<int>(root_translation.size()); }
-  float duration() const { return frameCount() > 0 ? static_cast<float>(frameCount() - 1) * frame_time : 0.0f; }
-  glm::quat& rotation(int frame, int joint) { return local_rotations[static_cast<std::size_t>(frame) * joint_count + joint]; }
+  bool hasTranslation(int joint) const { return track_of_joint[joint] >= 0; }
+  glm::quat& rotation(int frame, int joint) { return rotations[static_cast<std::size_t>(frame) * joint_count + joint]; }
   const glm::quat& rotation(int frame, int joint) const {
-    return local_rotations[static_cast<std::size_t>(frame) * joint_count + joint];
+    return rotations[static_cast<std::size_t>(frame) * joint_count + joint];
+  }
+  // The joint's translation at a frame; the joint must have a track (addTranslationTrack).
+  glm::vec3& translation(int frame, int joint) {
+    return translations[static_cast<std::size_t>(frame) * track_count + track_of_joint[joint]];
+  }
+  const glm::vec3& translation(int frame, int joint) const {
+    return translations[static_cast<std::size_t>(frame) * track_count + track_of_joint[joint]];
   }
   float& hinge(int frame, int h) { return hinge_angles[static_cast<std::size_t>(frame) * hinge_count + h]; }
   float hinge(int frame, int h) const { return hinge_angles[static_cast<std::size_t>(frame) * hinge_count + h]; }
+  // Gives `joint` a translation track filled with `fill` at every frame (no-op if it has one).
+  void addTranslationTrack(int joint, const glm::vec3& fill);
 };
 
-// A clip of `frames` frames of the skeleton's rest pose.
-MotionClip makeRestClip(const Skeleton& skeleton, int frames, float frame_time, int hinges = 0);
+// `frames` frames of the skeleton's rest pose, with a translation track on the root (at its
+// rest offset), as a baked or retargeted motion needs.
+RawClip makeRestClip(const Skeleton& skeleton, int frames, float frame_time, int hinges = 0);
 
-// Throws std::invalid_argument unless the clip's sizes fit the skeleton, frame_time > 0 and
-// every value is finite.
-void validateClip(const Skeleton& skeleton, const MotionClip& clip);
+class MotionClip {
+ public:
+  MotionClip() = default;  // no frames; only buildClip makes a usable clip
+
+  int frameCount() const { return raw_.frames; }
+  int jointCount() const { return raw_.joint_count; }
+  int hingeCount() const { return raw_.hinge_count; }
+  float frameTime() const { return raw_.frame_time; }
+  float duration() const { return raw_.frames > 0 ? static_cast<float>(raw_.frames - 1) * raw_.frame_time : 0.0f; }
+  const glm::quat& rotation(int frame, int joint) const { return raw_.rotation(frame, joint); }
+  bool hasTranslation(int joint) const { return raw_.hasTranslation(joint); }
+  // The joint's local translation at a frame: its track, or its rest offset.
+  const glm::vec3& translation(int frame, int joint) const {
+    return raw_.hasTranslation(joint) ? raw_.translation(frame, joint) : rest_offsets_[joint];
+  }
+  float hinge(int frame, int h) const { return raw_.hinge(frame, h); }
+  // The editable description this clip was built from (copy it to make a changed clip).
+  const RawClip& raw() const { return raw_; }
+
+ private:
+  friend MotionClip buildClip(const Skeleton& skeleton, RawClip raw);
+  RawClip raw_;
+  std::vector<glm::vec3> rest_offsets_;
+};
+
+// Validates and freezes a raw clip. Throws std::invalid_argument naming what is wrong: a frame
+// time that is not a normal positive number; sizes that do not fit the skeleton (joints,
+// frames, tracks, hinges); a track index out of range or shared; a value that is not finite;
+// a rotation that is not a unit quaternion within 1e-3 (rotations are normalised).
+MotionClip buildClip(const Skeleton& skeleton, RawClip raw);
 
 // Copies frame `frame` into the pose and runs FK.
 void poseAtFrame(const Skeleton& skeleton, const MotionClip& clip, int frame, Pose& pose);

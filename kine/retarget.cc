@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -79,7 +82,7 @@ float contactWeight(const Interval& c, int f, int blend) {
 }
 
 void keepContacts(const Skeleton& src, const RoleMap& srcRoles, const MotionClip& srcClip, const Skeleton& trg,
-                  const RoleMap& trgRoles, const ContactOptions& o, MotionClip& out, RetargetReport& rep) {
+                  const RoleMap& trgRoles, const ContactOptions& o, const MotionClip& transferred, RawClip& out, RetargetReport& rep) {
   struct Goal {
     TwoBoneChain chain;
     Interval when;
@@ -88,17 +91,18 @@ void keepContacts(const Skeleton& src, const RoleMap& srcRoles, const MotionClip
     std::vector<int> reach;  // joints that may turn to bring a hand within reach (clavicle, spine)
   };
   std::vector<Goal> goals;
-  const int frames = out.frameCount();
-  const std::vector<glm::vec3> ws = worldPositions(src, srcClip), wt = worldPositions(trg, out);
+  const int frames = transferred.frameCount();
+  const std::vector<glm::vec3> ws = worldPositions(src, srcClip), wt = worldPositions(trg, transferred);
   const int ns = src.jointCount(), nt = trg.jointCount();
   auto chainOf = [&](const RoleMap& roles, Role a, Role b, Role c, RoleSide side) {
     return TwoBoneChain{roles.joint(a, side), roles.joint(b, side), roles.joint(c, side)};
   };
   if (o.feet) {
-    const Pose srcRest(src);
-    float floorY = srcRest.world[0].translation.y;
-    for (int j = 0; j < ns; ++j) floorY = std::min(floorY, srcRest.world[j].translation.y);
-    const float hips = srcRest.world[srcRoles.joint(Role::kHips)].translation.y - floorY;
+    // The floor: the lowest any joint comes in the motion; near it means within a tenth of the
+    // leg's length.
+    float floorY = ws.empty() ? 0.0f : ws[0].y;
+    for (const glm::vec3& p : ws) floorY = std::min(floorY, p.y);
+    const float hips = legLength(src, srcRoles);
     for (const RoleSide side : {RoleSide::kLeft, RoleSide::kRight}) {
       const int sf = srcRoles.joint(Role::kFoot, side);
       const TwoBoneChain leg = chainOf(trgRoles, Role::kThigh, Role::kCalf, Role::kFoot, side);
@@ -117,9 +121,19 @@ void keepContacts(const Skeleton& src, const RoleMap& srcRoles, const MotionClip
     }
     goals.push_back({arm, {std::clamp(h.first_frame, 0, frames - 1), std::clamp(h.last_frame, 0, frames - 1)}, h.point, false, reach});
   }
+  std::vector<ContactResult> results;
+  for (const Goal& g : goals) {
+    ContactResult r;
+    r.foot = g.foot;
+    r.side = trgRoles.role_of_joint[g.chain.end] ? trgRoles.role_of_joint[g.chain.end]->side : RoleSide::kCenter;
+    r.first_frame = g.when.first;
+    r.last_frame = g.when.last;
+    r.point = g.point;
+    results.push_back(r);
+  }
   Pose pose(trg);
   for (int f = 0; f < frames; ++f) {
-    poseAtFrame(trg, out, f, pose);
+    poseAtFrame(trg, transferred, f, pose);
     bool changed = false;
     for (const Goal& g : goals) {
       const float w = contactWeight(g.when, f, o.blend_frames);
@@ -151,20 +165,47 @@ void keepContacts(const Skeleton& src, const RoleMap& srcRoles, const MotionClip
     if (changed) {
       for (int j = 0; j < nt; ++j) out.rotation(f, j) = pose.local_rotations[j];
     }
-    for (const Goal& g : goals) {
+    for (std::size_t k = 0; k < goals.size(); ++k) {
+      const Goal& g = goals[k];
       if (f < g.when.first || f > g.when.last) continue;
       const float e = glm::distance(pose.world[g.chain.end].translation, g.point);
+      results[k].max_error_m = std::max(results[k].max_error_m, e);
       (g.foot ? rep.max_foot_slide_m : rep.max_hand_error_m) = std::max(g.foot ? rep.max_foot_slide_m : rep.max_hand_error_m, e);
     }
   }
   for (const Goal& g : goals) rep.stances += g.foot;
+  rep.contacts = std::move(results);
 }
 
 }  // namespace
 
+int rootMotionJoint(const Skeleton& s, const RoleMap& roles, const MotionClip* own) {
+  const int hips = roles.joint(Role::kHips);
+  if (hips <= 0) return 0;
+  if (own && own->jointCount() == s.jointCount() && own->hasTranslation(hips)) return hips;
+  return 0;
+}
+
+float legLength(const Skeleton& s, const RoleMap& roles) {
+  float sum = 0.0f;
+  int legs = 0;
+  const Pose rest(s);
+  for (const RoleSide side : {RoleSide::kLeft, RoleSide::kRight}) {
+    const int thigh = roles.joint(Role::kThigh, side), calf = roles.joint(Role::kCalf, side), foot = roles.joint(Role::kFoot, side);
+    if (thigh < 0 || calf < 0 || foot < 0) continue;
+    sum += glm::distance(rest.world[thigh].translation, rest.world[calf].translation) +
+           glm::distance(rest.world[calf].translation, rest.world[foot].translation);
+    ++legs;
+  }
+  return legs > 0 ? sum / static_cast<float>(legs) : 0.0f;
+}
+
 MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const MotionClip& clip, const Skeleton& trg,
-                        const RoleMap& trgRoles, RetargetReport* report, const ContactOptions* contacts) {
-  validateClip(src, clip);
+                        const RoleMap& trgRoles, const RetargetOptions& options, RetargetReport* report) {
+  if (clip.jointCount() != src.jointCount() || clip.frameCount() < 1) {
+    throw std::invalid_argument("retarget: expected a motion of the source's " + std::to_string(src.jointCount()) + " joints, got one of " +
+                                std::to_string(clip.jointCount()));
+  }
   requireBodyRoles(src, srcRoles);
   requireBodyRoles(trg, trgRoles);
   const Pose srcRest(src), trgRest(trg);
@@ -197,27 +238,44 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
     }
   }
 
-  // Hip heights above each rig's lowest joint; a rig whose rest pose hangs below the floor
-  // (BVH rests are built around the hips at the origin) is lifted to stand on it.
+  // Root motion: the source hips' world position, scaled by the leg lengths about the origin on
+  // the ground plane, and above the floor in height. The source's floor is the lowest any joint
+  // comes in its motion; the target's is its rest's lowest joint when it stands on or above
+  // y = 0, else (a BVH rest hung around the hips) the source's floor scaled.
   const int hipsS = srcRoles.joint(Role::kHips), hipsT = trgRoles.joint(Role::kHips);
-  auto lowest = [](const Skeleton& sk, const Pose& p) {
-    float y = p.world[0].translation.y;
-    for (int j = 0; j < sk.jointCount(); ++j) y = std::min(y, p.world[j].translation.y);
-    return y;
-  };
-  const float groundS = lowest(src, srcRest), groundT = lowest(trg, trgRest);
-  const float hS = srcRest.world[hipsS].translation.y - groundS, hT = trgRest.world[hipsT].translation.y - groundT;
-  const float scale = hS > 1e-6f ? hT / hS : 1.0f;
-  const float lift = groundT < -1e-6f ? groundS * scale - groundT : 0.0f;
+  const float legS = legLength(src, srcRoles), legT = legLength(trg, trgRoles);
+  if (!(legS > 1e-6f) || !(legT > 1e-6f)) {
+    throw std::invalid_argument("retarget: expected legs of non-zero length, found " + std::to_string(legS) + " m (source) and " +
+                                std::to_string(legT) + " m (target)");
+  }
+  const float scale = legT / legS;
+  float floorS = std::numeric_limits<float>::max();
+  {
+    Pose p(src);
+    for (int f = 0; f < clip.frameCount(); ++f) {
+      poseAtFrame(src, clip, f, p);
+      for (int j = 0; j < src.jointCount(); ++j) floorS = std::min(floorS, p.world[j].translation.y);
+    }
+  }
+  float lowestT = trgRest.world[0].translation.y;
+  for (int j = 0; j < n; ++j) lowestT = std::min(lowestT, trgRest.world[j].translation.y);
+  const float floorT = lowestT >= -0.01f * legT ? lowestT : floorS * scale;
+  const glm::vec3 restHipsS = srcRest.world[hipsS].translation, restHipsT = trgRest.world[hipsT].translation;
+  const int carrier = options.motion_joint >= 0 && options.motion_joint < n ? options.motion_joint : rootMotionJoint(trg, trgRoles, nullptr);
 
-  MotionClip out = makeRestClip(trg, clip.frameCount(), clip.frame_time, clip.hinge_count);
-  out.hinge_angles = clip.hinge_angles;
+  RawClip out = makeRestClip(trg, clip.frameCount(), clip.frameTime(), clip.hingeCount());
+  out.hinge_angles = clip.raw().hinge_angles;
+  if (carrier != 0) {
+    out.addTranslationTrack(carrier, trg.restOffset(carrier));
+  }
   Pose srcPose(src), trgPose(trg);
   for (int f = 0; f < clip.frameCount(); ++f) {
     poseAtFrame(src, clip, f, srcPose);
-    const glm::vec3 delta = srcPose.world[hipsS].translation - srcRest.world[hipsS].translation;
-    trgPose.root_translation = trgRest.root_translation + glm::vec3(0.0f, lift, 0.0f) + delta * scale;
-    // Parent before child: each joint's world is set, then its local follows from the parent's.
+    const glm::vec3 hipsNow = srcPose.world[hipsS].translation;
+    const glm::vec3 goal(restHipsT.x + (hipsNow.x - restHipsS.x) * scale, floorT + (hipsNow.y - floorS) * scale,
+                         restHipsT.z + (hipsNow.z - restHipsS.z) * scale);
+    // Parent before child: each joint's world rotation is set, then its local follows.
+    setRestPose(trg, trgPose);
     for (int j = 0; j < n; ++j) {
       const int p = trg.parent(j);
       const glm::quat parentWorld = p < 0 ? glm::quat(1, 0, 0, 0) : trgPose.world[p].rotation;
@@ -230,17 +288,26 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
       }
       trgPose.local_rotations[j] = local;
       trgPose.world[j].rotation = parentWorld * local;
-      trgPose.world[j].translation = p < 0 ? trgPose.root_translation : trgPose.world[p].apply(trg.restOffset(j));
     }
+    // Then the carrier's translation puts the hips at the goal.
+    forwardKinematics(trg, trgPose);
+    const glm::vec3 miss = goal - trgPose.world[hipsT].translation;
+    const int cp = trg.parent(carrier);
+    trgPose.local_translations[carrier] += cp < 0 ? miss : glm::inverse(trgPose.world[cp].rotation) * miss;
     for (int j = 0; j < n; ++j) out.rotation(f, j) = trgPose.local_rotations[j];
-    out.root_translation[f] = trgPose.root_translation;
+    out.translation(f, carrier) = trgPose.local_translations[carrier];
   }
   RetargetReport rep;
   rep.root_scale = scale;
   rep.mapped_joints = mapped;
-  if (contacts) keepContacts(src, srcRoles, clip, trg, trgRoles, *contacts, out, rep);
+  rep.motion_joint = carrier;
+  MotionClip built = buildClip(trg, out);
+  if (options.contacts) {
+    keepContacts(src, srcRoles, clip, trg, trgRoles, *options.contacts, built, out, rep);
+    built = buildClip(trg, std::move(out));
+  }
   if (report) *report = rep;
-  return out;
+  return built;
 }
 
 }  // namespace kine

@@ -3,8 +3,11 @@
 // target's rest after aligning the two rests' bone directions (so T-pose, A-pose, arms-down
 // and bones-along-X rigs all transfer without twisting):
 //   W_trg(t) = W_src(t) * inv(W_src_rest) * A * W_trg_rest,  A: target rest bone -> source rest bone
-// then back to local rotations. Unmapped joints keep their rest rotation. The root moves by
-// the source hips' displacement scaled by the ratio of hip heights.
+// then back to local rotations. Unmapped joints keep their rest rotation. Root motion is the
+// world translation of the source's hips role, whichever joint carries it (the root, or a
+// child of a still root as in Bandai Namco's files), scaled by the ratio of leg lengths
+// (measured along the bones, so any rest pose works) and put on the target joint that
+// carries its own motion (the hips, or the root above them).
 #pragma once
 
 #include "kine/motion_clip.h"
@@ -31,16 +34,42 @@ struct ContactOptions {
   float still_m = 0.002f;  // a foot moving less than this between frames is still
 };
 
+// One contact held after the transfer, and how well.
+struct ContactResult {
+  bool foot = false;  // a stance foot; else a hand on its point
+  RoleSide side = RoleSide::kRight;
+  int first_frame = 0, last_frame = 0;
+  glm::vec3 point{0.0f};  // where it is held, target world, metres
+  float max_error_m = 0.0f;  // largest distance of the end joint from the point within the contact
+};
+
 struct RetargetReport {
-  float root_scale = 1.0f;  // target hip height / source hip height
+  float root_scale = 1.0f;  // target leg length / source leg length
   int mapped_joints = 0;
+  int motion_joint = 0;            // the target joint that carries the root motion
   int stances = 0;                 // foot contacts held
   float max_foot_slide_m = 0.0f;   // largest drift of a held foot within its stance
   float max_hand_error_m = 0.0f;   // largest distance of a held hand from its point
+  std::vector<ContactResult> contacts;
 };
 
-// Throws std::invalid_argument when either skeleton lacks the body roles (requireBodyRoles).
+struct RetargetOptions {
+  // The target joint that carries the root motion; -1: rootMotionJoint(target, roles, nullptr).
+  int motion_joint = -1;
+  const ContactOptions* contacts = nullptr;  // none: no IK after the transfer
+};
+
+// Where a rig carries its root motion: the hips when they are the root, or when they have a
+// translation track in the rig's own motion `own` (Bandai Namco: a still `joint_Root` above
+// walking `Hips`); otherwise the root (a Biped's Bip01 above its pelvis).
+int rootMotionJoint(const Skeleton& skeleton, const RoleMap& roles, const MotionClip* own);
+
+// Sum of the rest bone lengths hip -> knee -> ankle, averaged over both legs (metres).
+float legLength(const Skeleton& skeleton, const RoleMap& roles);
+
+// Throws std::invalid_argument when either skeleton lacks the body roles (requireBodyRoles), or
+// the clip is not a clip of `source`.
 MotionClip retargetClip(const Skeleton& source, const RoleMap& source_roles, const MotionClip& clip, const Skeleton& target,
-                        const RoleMap& target_roles, RetargetReport* report = nullptr, const ContactOptions* contacts = nullptr);
+                        const RoleMap& target_roles, const RetargetOptions& options = {}, RetargetReport* report = nullptr);
 
 }  // namespace kine

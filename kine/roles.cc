@@ -112,6 +112,88 @@ int depthOf(const Skeleton& s, int j) {
   return d;
 }
 
+int descendants(const Skeleton& s, int j) {
+  int n = 0;
+  for (int k = j + 1; k < s.jointCount(); ++k) {
+    for (int p = s.parent(k); p >= 0; p = s.parent(p)) {
+      if (p == j) {
+        ++n;
+        break;
+      }
+    }
+  }
+  return n;
+}
+
+// The child of `j` that continues its chain: the only one without a role, or the one without a
+// role that parents the most joints (first in index order on a tie); -1 when none.
+int continuation(const Skeleton& s, const std::vector<std::optional<RoleKey>>& roles, int j) {
+  int best = -1, most = -1;
+  for (int c : s.children(j)) {
+    if (roles[c]) continue;
+    const int d = descendants(s, c);
+    if (d > most) {
+      best = c;
+      most = d;
+    }
+  }
+  return best;
+}
+
+void inferByStructure(const Skeleton& s, RoleMap& m) {
+  auto give = [&](int j, RoleKey k) {
+    if (j < 0 || m.role_of_joint[j] || m.joint(k) >= 0) return;
+    m.role_of_joint[j] = k;
+    m.by_structure[j] = true;
+  };
+  for (const RoleSide side : {RoleSide::kLeft, RoleSide::kRight}) {
+    // A thigh from a calf found by name.
+    if (m.joint(Role::kThigh, side) < 0 && m.joint(Role::kCalf, side) >= 0) give(s.parent(m.joint(Role::kCalf, side)), {Role::kThigh, side, 0});
+    // Down each limb: every missing link is the continuation of the one above it.
+    const Role arm[] = {Role::kClavicle, Role::kUpperArm, Role::kForearm, Role::kHand};
+    const Role leg[] = {Role::kThigh, Role::kCalf, Role::kFoot, Role::kToe};
+    for (const auto* chain : {arm, leg}) {
+      for (int k = 0; k + 1 < 4; ++k) {
+        const int above = m.joint(chain[k], side);
+        if (above < 0 || m.joint(chain[k + 1], side) >= 0) continue;
+        // A clavicle's continuation is only an upper arm when the clavicle is the arm's start.
+        give(continuation(s, m.role_of_joint, above), {chain[k + 1], side, 0});
+      }
+    }
+  }
+  // Hips: where both thighs meet.
+  if (m.joint(Role::kHips) < 0) {
+    const int l = m.joint(Role::kThigh, RoleSide::kLeft), r = m.joint(Role::kThigh, RoleSide::kRight);
+    if (l >= 0 && r >= 0) {
+      for (int p = s.parent(l); p >= 0; p = s.parent(p)) {
+        bool common = false;
+        for (int q = s.parent(r); q >= 0 && !common; q = s.parent(q)) common = q == p;
+        if (common) {
+          give(p, {Role::kHips, RoleSide::kCenter, 0});
+          break;
+        }
+      }
+    }
+  }
+  // A spine: the hips' child that leads to both upper arms.
+  if (m.joint(Role::kSpine) < 0 && m.joint(Role::kHips) >= 0) {
+    const int l = m.joint(Role::kUpperArm, RoleSide::kLeft), r = m.joint(Role::kUpperArm, RoleSide::kRight);
+    for (int c : s.children(m.joint(Role::kHips))) {
+      bool toL = false, toR = false;
+      for (int p = l; p >= 0 && !toL; p = s.parent(p)) toL = p == c;
+      for (int p = r; p >= 0 && !toR; p = s.parent(p)) toR = p == c;
+      if (l >= 0 && r >= 0 && toL && toR) give(c, {Role::kSpine, RoleSide::kCenter, 0});
+    }
+  }
+  // Head: the continuation of the last neck link, else of the last spine link.
+  if (m.joint(Role::kHead) < 0) {
+    const int necks = m.chainLength(Role::kNeck), spines = m.chainLength(Role::kSpine);
+    const int top = necks > 0 ? m.joint(Role::kNeck, RoleSide::kCenter, necks - 1)
+                              : spines > 0 ? m.joint(Role::kSpine, RoleSide::kCenter, spines - 1) : -1;
+    if (top >= 0) give(continuation(s, m.role_of_joint, top), {Role::kHead, RoleSide::kCenter, 0});
+  }
+}
+
 }  // namespace
 
 std::string roleName(const RoleKey& k) {
@@ -213,6 +295,8 @@ RoleMap mapRoles(const Skeleton& s, const std::vector<std::pair<std::string, std
       m.role_of_joint[joints[k]] = rk;
     }
   }
+  m.by_structure.assign(s.jointCount(), false);
+  inferByStructure(s, m);
   for (int j = 0; j < s.jointCount(); ++j) {
     if (!m.role_of_joint[j]) m.left_over.push_back(j);
   }
@@ -224,9 +308,26 @@ void requireBodyRoles(const Skeleton& s, const RoleMap& m) {
   for (const RoleSide side : {RoleSide::kLeft, RoleSide::kRight}) {
     for (const Role r : {Role::kUpperArm, Role::kForearm, Role::kHand, Role::kThigh, Role::kCalf, Role::kFoot}) needed.push_back({r, side});
   }
+  // The role above each one in its chain, to list the candidates seen for a missing one.
+  auto above = [&](const RoleKey& k) -> int {
+    switch (k.role) {
+      case Role::kForearm: return m.joint(Role::kUpperArm, k.side);
+      case Role::kHand: return m.joint(Role::kForearm, k.side);
+      case Role::kCalf: return m.joint(Role::kThigh, k.side);
+      case Role::kFoot: return m.joint(Role::kCalf, k.side);
+      case Role::kSpine: return m.joint(Role::kHips);
+      default: return -1;
+    }
+  };
   std::string missing;
   for (const RoleKey& k : needed) {
-    if (m.joint(k) < 0) missing += (missing.empty() ? "" : ", ") + roleName(k);
+    if (m.joint(k) >= 0) continue;
+    missing += (missing.empty() ? "" : ", ") + roleName(k);
+    const int a = above(k);
+    if (a < 0) continue;
+    std::string kids;
+    for (int c : s.children(a)) kids += (kids.empty() ? "" : ", ") + s.name(c);
+    missing += " (below " + s.name(a) + ": " + (kids.empty() ? std::string("no joints") : kids) + ")";
   }
   if (missing.empty()) return;
   std::string seen;

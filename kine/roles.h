@@ -32,6 +32,7 @@ RoleKey parseRole(const std::string& name);
 
 struct RoleMap {
   std::vector<std::optional<RoleKey>> role_of_joint;  // one per joint
+  std::vector<bool> by_structure;                     // per joint: its role came from the chain's shape
   std::vector<int> left_over;                         // joints with no role
   // The joint with this role, or -1.
   int joint(const RoleKey& key) const;
@@ -43,6 +44,11 @@ struct RoleMap {
 // Character Studio's LeftShoulder, an upper arm, from Mixamo's, a clavicle). `overrides` maps
 // joint names to role names and wins over the names; throws std::invalid_argument naming
 // override joints the skeleton does not have, or roles that are not roles.
+// Where the names do not say it, the chain's shape does: below a found joint, the next role
+// down the limb is its only child, or the child that parents the most joints (the forearm's
+// child that parents the fingers is the hand; the calf's, the foot; the foot's, the toe; the
+// last neck or spine link's, the head); a missing thigh is a found calf's parent, missing hips
+// the joint where both thighs meet. Such roles are marked by_structure.
 RoleMap mapRoles(const Skeleton& skeleton, const std::vector<std::pair<std::string, std::string>>& overrides = {});
 
 // The roles a body action needs: hips, a spine, both arms (upper arm, forearm, hand) and both

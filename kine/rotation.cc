@@ -101,4 +101,57 @@ EulerAngles decomposeRotation(const glm::dmat3& rotation, const glm::dvec3& u0,
   return out;
 }
 
+FastEulerOrder fastEulerOrder(const char* order) {
+  FastEulerOrder e{};
+  for (int i = 0; i < 3; ++i) {
+    e.index[i] = order[i] - 'X';
+    e.sign[i] = 1.0f;
+  }
+  // det of the permutation matrix: +1 for even permutations (XYZ, YZX, ZXY).
+  const bool even = (e.index[0] + 1) % 3 == e.index[1];
+  e.det = even ? 1.0f : -1.0f;
+  return e;
+}
+
+// atan2 to about 1e-8 rad, several times cheaper than libm's: octant reduction to [0, 1],
+// then atan(x) = pi/6 + atan((x - 1/sqrt 3) / (1 + x/sqrt 3)) above tan(pi/12), and five
+// terms of the series on |t| <= tan(pi/12) (remainder below t^11 / 11 = 5e-8).
+namespace {
+double fastAtan2(double y, double x) {
+  const double ax = std::fabs(x), ay = std::fabs(y);
+  if (ax == 0.0 && ay == 0.0) return 0.0;
+  const bool swap = ay > ax;
+  double t = swap ? ax / ay : ay / ax;  // in [0, 1]
+  double base = 0.0;
+  constexpr double kTan15 = 0.26794919243112270, kInvSqrt3 = 0.57735026918962576;
+  if (t > kTan15) {
+    t = (t - kInvSqrt3) / (1.0 + t * kInvSqrt3);
+    base = std::numbers::pi / 6.0;
+  }
+  const double t2 = t * t;
+  double a = base + t * (1.0 + t2 * (-1.0 / 3 + t2 * (1.0 / 5 + t2 * (-1.0 / 7 + t2 * (1.0 / 9 + t2 * (-1.0 / 11))))));
+  if (swap) a = std::numbers::pi / 2 - a;
+  if (x < 0) a = std::numbers::pi - a;
+  return y < 0 ? -a : a;
+}
+}  // namespace
+
+void fastEuler(const FastEulerOrder& e, const glm::quat& q, float (&first)[3], float (&second)[3]) {
+  const glm::mat3 R = glm::mat3_cast(q);
+  auto r = [&](int i, int j) { return static_cast<double>(R[e.index[j]][e.index[i]]); };  // (P^T R P)(i, j)
+  const double h = std::sqrt(r(1, 2) * r(1, 2) + r(2, 2) * r(2, 2));
+  // At gimbal lock h vanishes: a = 0 and c carries the whole rotation.
+  const double a = h > 1e-7 ? fastAtan2(-r(1, 2), r(2, 2)) : 0.0;
+  const double b = fastAtan2(std::clamp(r(0, 2), -1.0, 1.0), std::sqrt(r(0, 0) * r(0, 0) + r(0, 1) * r(0, 1)));
+  const double ca = h > 1e-7 ? r(2, 2) / h : 1.0, sa = h > 1e-7 ? -r(1, 2) / h : 0.0;
+  const double c = fastAtan2(ca * r(1, 0) + sa * r(2, 0), ca * r(1, 1) + sa * r(2, 1));
+  const double pi = std::numbers::pi;
+  first[0] = static_cast<float>(e.det * a);
+  first[1] = static_cast<float>(e.det * b);
+  first[2] = static_cast<float>(e.det * c);
+  second[0] = static_cast<float>(e.det * (a > 0 ? a - pi : a + pi));
+  second[1] = static_cast<float>(e.det * (b > 0 ? pi - b : -pi - b));
+  second[2] = static_cast<float>(e.det * (c > 0 ? c - pi : c + pi));
+}
+
 }  // namespace kine

@@ -29,6 +29,19 @@ EulerAngles decomposeRotation(const glm::dmat3& rotation, const glm::dvec3& u0,
 glm::dmat3 composeRotation(const glm::dvec3& angles, const glm::dvec3& u0, const glm::dvec3& u1,
                            const glm::dvec3& u2);
 
+// The same decomposition for axes in a BVH channel order ("ZXY": R = Rz Rx Ry), in float with a
+// series atan2: what a writer needs at every joint of every frame, several times cheaper than
+// decomposeRotation and within 1e-6 rad of it (tested). Gimbal lock as there.
+struct FastEulerOrder {
+  int index[3];  // 0, 1, 2 for X, Y, Z
+  float sign[3];
+  float det;     // of the permutation: +1 for XYZ, YZX, ZXY
+};
+// `order`: three of 'X', 'Y', 'Z', each once (the caller checks).
+FastEulerOrder fastEulerOrder(const char* order);
+// Both branches, as `first` and `second` of EulerAngles, in radians.
+void fastEuler(const FastEulerOrder& order, const glm::quat& rotation, float (&first)[3], float (&second)[3]);
+
 // Wraps an angle into (-pi, pi].
 double wrapAngle(double radians);
 

@@ -101,10 +101,10 @@ MotionClip bakeSolution(const DoorTask& task, const Solution& sol, const BakeOpt
   for (const Segment& s : segments) frames += s.frames;
 
   const int hinges = static_cast<int>(task.world().scene().hinges.size());
-  MotionClip clip = makeRestClip(skel, frames, 1.0f / o.fps, hinges);
+  RawClip clip = makeRestClip(skel, frames, 1.0f / o.fps, hinges);
   BakeReport rep;
   rep.frames = frames;
-  rep.duration_seconds = clip.duration();
+  rep.duration_seconds = static_cast<float>(frames - 1) * (1.0f / o.fps);
 
   // 2. Frames. Feet: world ankle targets; the stance foot stays where it was planted.
   const TwoBoneChain legs[2] = {legChain(skel, Side::kLeft, task.options().root_name),
@@ -127,7 +127,7 @@ MotionClip bakeSolution(const DoorTask& task, const Solution& sol, const BakeOpt
     pose.local_rotations[arm_.upper] = dofRotation(skel, arm_.upper, std::span<const float>(arm.upper, skel.dofs(arm_.upper).size()));
     pose.local_rotations[arm_.middle] = dofRotation(skel, arm_.middle, std::span<const float>(&arm.middle, 1));
     pose.local_rotations[arm_.end] = dofRotation(skel, arm_.end, std::span<const float>(arm.hand, skel.dofs(arm_.end).size()));
-    pose.root_translation = root;
+    pose.local_translations[0] = root;
     forwardKinematics(skel, pose);
     if (footTargets) {
       for (int side = 0; side < 2; ++side) {
@@ -139,7 +139,7 @@ MotionClip bakeSolution(const DoorTask& task, const Solution& sol, const BakeOpt
       }
     }
     for (int j = 0; j < skel.jointCount(); ++j) clip.rotation(f, j) = pose.local_rotations[j];
-    clip.root_translation[f] = pose.root_translation;
+    clip.translation(f, 0) = pose.local_translations[0];
     for (int h = 0; h < hinges; ++h) clip.hinge(f, h) = h == 0 ? doorAngle : 0.0f;
     if (plant && plantedFoot >= 0) {
       rep.max_foot_slide_m = std::max(rep.max_foot_slide_m, glm::distance(pose.world[legs[plantedFoot].end].translation, *plant));
@@ -213,7 +213,7 @@ MotionClip bakeSolution(const DoorTask& task, const Solution& sol, const BakeOpt
     }
   }
   if (report) *report = rep;
-  return clip;
+  return buildClip(skel, std::move(clip));
 }
 
 }  // namespace kine::learn

@@ -183,7 +183,7 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& o, const Doo
   // Where the character stands and what passing the wall means: its centre past the wall's
   // far face by the depth of the body behind the centre.
   const Pose rest(skeleton_);
-  root_start_ = rest.root_translation;
+  root_start_ = rest.local_translations[0];
   {
     Pose hang = rest;
     poseFor(-1, hang);
@@ -316,7 +316,7 @@ bool DoorTask::poseFor(int state, Pose& pose) const {
   pose.local_rotations[arm_.upper] = dofRotation(skeleton_, arm_.upper, std::span<const float>(upper, skeleton_.dofs(arm_.upper).size()));
   pose.local_rotations[arm_.middle] = dofRotation(skeleton_, arm_.middle, std::span<const float>(&middle, 1));
   pose.local_rotations[arm_.end] = dofRotation(skeleton_, arm_.end, std::span<const float>(hand, skeleton_.dofs(arm_.end).size()));
-  pose.root_translation = rootPosition(state);
+  pose.local_translations[0] = rootPosition(state);
   forwardKinematics(skeleton_, pose);
   return legal;
 }
@@ -392,9 +392,9 @@ Outcome evaluateWalkSweep(const DoorTask& task, TaskData& data, int lower, bool 
   const float step = static_cast<float>(space.dimension(walk).step);
   const int pieces = std::max(2, static_cast<int>(std::ceil(step / 0.05f)));  // every 5 cm
   CollisionState& cs = doorOpen ? data.open : data.closed;
-  const glm::vec3 root = data.pose.root_translation;
+  const glm::vec3 root = data.pose.local_translations[0];
   for (int k = 1; k < pieces; ++k) {
-    data.pose.root_translation = root + glm::vec3(0.0f, 0.0f, step * static_cast<float>(k) / static_cast<float>(pieces));
+    data.pose.local_translations[0] = root + glm::vec3(0.0f, 0.0f, step * static_cast<float>(k) / static_cast<float>(pieces));
     forwardKinematics(task.skeleton(), data.pose);
     updateBodyBoxes(task.world(), data.pose, cs);
     for (std::size_t o = 0; o < cs.scene.size(); ++o) {

@@ -23,6 +23,7 @@ namespace {
 struct InspectArgs {
   std::string file;
   bool world = false, json = false, roles = false;
+  RigOptions rig;
 };
 
 double round6(double v) {
@@ -49,7 +50,7 @@ bool printRequested(const InspectArgs& a, const Skeleton& s, const MotionClip& c
 nlohmann::ordered_json worldJson(const Skeleton& s, const MotionClip& clip) {
   nlohmann::ordered_json j;
   j["joints"] = s.names();
-  j["frame_time"] = clip.frame_time;
+  j["frame_time"] = clip.frameTime();
   const std::vector<glm::vec3> w = worldPositions(s, clip);
   nlohmann::ordered_json frames = nlohmann::ordered_json::array();
   for (int f = 0; f < clip.frameCount(); ++f) {
@@ -71,14 +72,31 @@ Runner addInspectCommand(CLI::App& app) {
   cmd->add_option("file", a->file, "A .bvh, .gltf or .glb file, or an action.json")->required();
   cmd->add_flag("--world", a->world, "World joint positions at every frame (file's axes and units)");
   cmd->add_flag("--json", a->json, "Print JSON");
-  cmd->add_flag("--roles", a->roles, "Which joints map to which body roles (for retargeting), and which are left over");
+  cmd->add_flag("--roles", a->roles, "Which joints map to which body roles (for retargeting), found by name or by structure, and which are left over");
+  addRigOptions(*cmd, a->rig);
   return [a]() {
     if (endsWith(a->file, ".bvh")) {
       const formats::BvhParseResult r = formats::parseBvh(formats::detail::readText(a->file), a->file);
       if (!r.ok) throw formats::InputError(r.error);
       formats::BvhReadOptions o;
-      o.metres_per_unit = 1.0;  // the file's own units
-      const formats::BvhAnimation anim = formats::toAnimation(r.file, o);
+      o.metres_per_unit = 1.0;  // --world: the file's own units
+      formats::BvhAnimation anim;
+      std::string units;
+      double metresPerUnit = 0;
+      try {
+        anim = formats::toAnimation(r.file, o);
+        if (!a->rig.units.empty()) {
+          metresPerUnit = formats::parseRigUnits(a->rig.units);
+          units = "units: " + a->rig.units + " (--units)";
+        } else {
+          const formats::BvhUnitsGuess g = formats::guessBvhUnits(r.file);
+          metresPerUnit = g.metres_per_unit;
+          units = formats::describeUnits(g);
+        }
+      } catch (const std::invalid_argument& e) {
+        if (a->rig.units.empty() && std::string(e.what()).find("BVH:") == 0) throw formats::InputError(a->file + ": " + e.what());
+        throw;
+      }
       if (printRequested(*a, anim.skeleton, anim.clip)) return kExitOk;
       int endSites = 0;
       for (const formats::BvhJoint& j : r.file.joints) endSites += j.end_site;
@@ -90,17 +108,37 @@ Runner addInspectCommand(CLI::App& app) {
         j["channels"] = r.file.channel_count;
         j["frames"] = r.file.frames;
         j["frame_time"] = r.file.frame_time;
+        j["metres_per_unit"] = metresPerUnit;
+        j["units"] = units;
+        std::vector<std::string> moving;
+        for (int k = 0; k < anim.skeleton.jointCount(); ++k) {
+          if (anim.clip.hasTranslation(k)) moving.push_back(anim.skeleton.name(k));
+        }
+        j["translated_joints"] = moving;
         std::cout << j.dump(2) << "\n";
       } else {
         std::printf("%s: BVH, %d joints and %d end sites, %d channels a frame, %d frames at %.6g s (%.2f s), root %s\n",
                     a->file.c_str(), static_cast<int>(r.file.joints.size()) - endSites, endSites, r.file.channel_count,
                     r.file.frames, r.file.frame_time, r.file.frames > 0 ? (r.file.frames - 1) * r.file.frame_time : 0.0,
                     r.file.joints[0].name.c_str());
+        std::printf("  %s\n", units.c_str());
+        // Where the locomotion is: the joints with position channels that travel.
+        const std::vector<glm::vec3> w = worldPositions(anim.skeleton, anim.clip);
+        const int n = anim.skeleton.jointCount(), last = anim.clip.frameCount() - 1;
+        for (int k = 0; k < n; ++k) {
+          if (!anim.clip.hasTranslation(k)) continue;
+          const glm::vec3 d = w[static_cast<std::size_t>(last) * n + k] - w[static_cast<std::size_t>(k)];
+          const double travel = std::sqrt(d.x * d.x + d.z * d.z) * metresPerUnit;
+          std::printf("  position channels on %s: travels %.2f m over the ground\n", anim.skeleton.name(k).c_str(), travel);
+        }
       }
       return kExitOk;
     }
     if (endsWith(a->file, ".gltf") || endsWith(a->file, ".glb")) {
-      const formats::GltfAnimation anim = formats::readGltf(a->file);
+      formats::GltfReadOptions go;
+      go.skin = a->rig.skin;
+      const formats::GltfAnimation anim = formats::readGltf(a->file, go);
+      if (!anim.skin_note.empty()) std::cerr << a->file << ": " << anim.skin_note << "\n";
       if (printRequested(*a, anim.skeleton, anim.clip)) return kExitOk;
       if (a->json) {
         nlohmann::ordered_json j;
@@ -108,12 +146,14 @@ Runner addInspectCommand(CLI::App& app) {
         j["joints"] = anim.skeleton.names();
         j["animated"] = anim.animated;
         j["frames"] = anim.clip.frameCount();
-        j["frame_time"] = anim.clip.frame_time;
+        j["frame_time"] = anim.clip.frameTime();
+        j["skin"] = anim.skin;
+        j["skins"] = anim.skins;
         std::cout << j.dump(2) << "\n";
       } else {
-        std::printf("%s: glTF, a skin of %d joints (root %s), %s\n", a->file.c_str(), anim.skeleton.jointCount(),
+        std::printf("%s: glTF, skin %d of %d: %d joints (root %s), %s\n", a->file.c_str(), anim.skin, anim.skins, anim.skeleton.jointCount(),
                     anim.skeleton.name(0).c_str(),
-                    anim.animated ? (std::to_string(anim.clip.frameCount()) + " frames at " + std::to_string(anim.clip.frame_time) + " s").c_str()
+                    anim.animated ? (std::to_string(anim.clip.frameCount()) + " frames at " + std::to_string(anim.clip.frameTime()) + " s").c_str()
                                   : "no animation");
       }
       return kExitOk;
@@ -134,7 +174,7 @@ Runner addInspectCommand(CLI::App& app) {
         j["solved"] = action.solved;
         j["actions"] = static_cast<int>(action.solution.actions.size());
         j["frames"] = report.frames;
-        j["frame_time"] = clip.frame_time;
+        j["frame_time"] = clip.frameTime();
         j["duration_seconds"] = report.duration_seconds;
         j["collision_free"] = report.first_collision_frame < 0;
         j["max_foot_slide_m"] = report.max_foot_slide_m;

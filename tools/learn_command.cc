@@ -1,4 +1,5 @@
 // `kine learn` and `kine demo`.
+#include <cstdio>
 #include <memory>
 
 #include <iostream>
@@ -14,14 +15,23 @@ namespace kine::cli {
 
 namespace {
 // A character: a Biped JSON, or any rig (BVH, glTF) measured into a Biped of its proportions.
-BipedOptions loadCharacter(const std::string& path) {
+// A rig whose height is not a human one (the 0.2 m authored-scale soldier, the 3 m robot) is
+// scaled to `height`, and the note says so.
+BipedOptions loadCharacter(const std::string& path, const RigOptions& rigOptions, float height) {
   if (endsWith(path, ".json")) return formats::readBipedJson(path);
   if (!endsWith(path, ".bvh") && !endsWith(path, ".gltf") && !endsWith(path, ".glb")) {
     throw std::invalid_argument("--character: expected a Biped .json, a .bvh, .gltf or .glb, got '" + path + "'");
   }
-  const Skeleton rig = loadRig(path, false).skeleton;
+  const Rig rig = loadRig(path, false, rigOptions);
+  printNotes(path, rig);
   try {
-    return bipedLike(rig, mapRoles(rig));
+    BipedOptions o = bipedLike(rig.skeleton, mapRoles(rig.skeleton));
+    if (o.height < formats::kPlausibleHeightMin || o.height > formats::kPlausibleHeightMax) {
+      std::fprintf(stderr, "%s: a %.2f m tall rig is not a human height (%.1f to %.1f m): learning on it scaled to %.2f m (--height)\n",
+                   path.c_str(), o.height, formats::kPlausibleHeightMin, formats::kPlausibleHeightMax, height);
+      o.height = height;
+    }
+    return o;
   } catch (const std::invalid_argument& e) {
     throw formats::InputError(path + ": " + e.what());
   }
@@ -32,6 +42,8 @@ struct LearnArgs {
   std::string control = "fk";
   std::string door = "external";
   std::string character_file, scene_file;
+  RigOptions rig;
+  float height = 1.75f;
 };
 }  // namespace
 
@@ -40,6 +52,10 @@ Runner addLearnCommand(CLI::App& app) {
   auto a = std::make_shared<LearnArgs>();
   cmd->add_option("--control", a->control, "Control: fk, ik or fk6")->capture_default_str();
   cmd->add_option("--character", a->character_file, "The character: a rig (.bvh, .gltf, .glb) measured by joint role, or a Biped JSON {\"height\": 1.6, ...}");
+  addRigOptions(*cmd, a->rig, "", "a --character rig");
+  cmd->add_option("--height", a->height, "Height in metres to learn on when a --character rig is not a human height (1.0 to 2.3 m)")
+      ->check(CLI::Range(0.5f, 3.0f))
+      ->capture_default_str();
   cmd->add_option("--scene", a->scene_file, "Door scene JSON: {\"wall_distance\": 0.5, \"knob_height\": 1.0, ...}");
   cmd->add_option("--seed", a->job.training.seed, "Random seed")->capture_default_str();
   cmd->add_option("--variants", a->job.variants, "Distinct solutions to learn (seed, seed+1, ...)")->capture_default_str();
@@ -55,7 +71,7 @@ Runner addLearnCommand(CLI::App& app) {
   return [a]() {
     a->job.task.control = learn::parseControl(a->control);
     a->job.task.door = learn::parseDoorModel(a->door);
-    if (!a->character_file.empty()) a->job.character = loadCharacter(a->character_file);
+    if (!a->character_file.empty()) a->job.character = loadCharacter(a->character_file, a->rig, a->height);
     if (!a->scene_file.empty()) a->job.scene = formats::readSceneJson(a->scene_file);
     return runLearnJob(a->job);
   };

@@ -16,6 +16,8 @@
 #include "tools/commands.h"
 #include "tools/rig_file.h"
 
+#include <nlohmann/json.hpp>
+
 namespace kine::cli {
 
 namespace {
@@ -37,8 +39,14 @@ std::vector<std::pair<std::string, std::string>> readMapping(const std::string& 
 
 struct RetargetArgs {
   std::string source, target, out, map = "auto";
-  bool contacts = false;
+  bool contacts = false, json = false;
+  RigOptions target_rig, source_rig;
 };
+
+// What --contacts promises: a hand within 2 cm of its point, a stance foot sliding at most 1 cm.
+constexpr float kHandPromiseM = 0.02f, kFootPromiseM = 0.01f;
+
+const char* sideName(RoleSide s) { return s == RoleSide::kLeft ? "left" : s == RoleSide::kRight ? "right" : "centre"; }
 
 }  // namespace
 
@@ -46,7 +54,8 @@ struct RetargetArgs {
 std::string describeRoles(const Skeleton& s, const RoleMap& roles) {
   std::string out;
   for (int j = 0; j < s.jointCount(); ++j) {
-    if (roles.role_of_joint[j]) out += "  " + s.name(j) + " -> " + roleName(*roles.role_of_joint[j]) + "\n";
+    if (!roles.role_of_joint[j]) continue;
+    out += "  " + s.name(j) + " -> " + roleName(*roles.role_of_joint[j]) + (roles.by_structure[j] ? " (by structure)" : " (by name)") + "\n";
   }
   out += "  left over:";
   for (std::size_t k = 0; k < roles.left_over.size(); ++k) out += (k ? ", " : " ") + s.name(roles.left_over[k]);
@@ -61,7 +70,11 @@ Runner addRetargetCommand(CLI::App& app) {
   cmd->add_option("--to", a->target, "The target skeleton: .bvh, .gltf or .glb")->required();
   cmd->add_option("-o,--out", a->out, "Output .bvh (in the target's own names, offsets, channels and units) or .glb")->required();
   cmd->add_option("--map", a->map, "auto, or a JSON file {\"target joint\": \"role\"} that overrides the names")->capture_default_str();
-  cmd->add_flag("--contacts", a->contacts, "Keep the hand on the knob and the stance feet planted by IK");
+  cmd->add_flag("--contacts", a->contacts,
+                "Keep the hand on the knob (within 2 cm) and the stance feet planted (sliding at most 1 cm) by IK; a miss is exit 1");
+  cmd->add_flag("--json", a->json, "Print the report as JSON: mapped joints, root scale, contacts in the target's world, errors");
+  addRigOptions(*cmd, a->target_rig, "", "the target");
+  addRigOptions(*cmd, a->source_rig, "source-", "a BVH or glTF source");
   return [a]() {
     if (!endsWith(a->out, ".bvh") && !endsWith(a->out, ".glb")) throw std::invalid_argument("-o: expected a .bvh or .glb file, got '" + a->out + "'");
     // The source motion.
@@ -85,16 +98,25 @@ Runner addRetargetCommand(CLI::App& app) {
                                   pose.world[action->task->arm().end].translation});
       }
     } else {
-      Rig r = loadRig(a->source, true);
+      Rig r = loadRig(a->source, true, a->source_rig);
+      printNotes(a->source, r);
       source = std::move(r.skeleton);
       motion = std::move(r.clip);
     }
-    const Rig target = loadRig(a->target, false);
+    const Rig target = loadRig(a->target, false, a->target_rig);
+    printNotes(a->target, target);
     const RoleMap sourceRoles = mapRoles(source);
     const RoleMap targetRoles = a->map == "auto" ? mapRoles(target.skeleton) : mapRoles(target.skeleton, readMapping(a->map));
     RetargetReport report;
-    const MotionClip out =
-        retargetClip(source, sourceRoles, motion, target.skeleton, targetRoles, &report, a->contacts ? &contacts : nullptr);
+    RetargetOptions options;
+    options.motion_joint = rootMotionJoint(target.skeleton, targetRoles, &target.clip);
+    options.contacts = a->contacts ? &contacts : nullptr;
+    MotionClip out;
+    try {
+      out = retargetClip(source, sourceRoles, motion, target.skeleton, targetRoles, options, &report);
+    } catch (const std::invalid_argument& e) {
+      throw formats::InputError(std::string(e.what()));
+    }
     try {
       if (endsWith(a->out, ".glb")) {
         formats::GltfWriteOptions o;
@@ -109,13 +131,49 @@ Runner addRetargetCommand(CLI::App& app) {
     } catch (const std::runtime_error& e) {
       throw OutputError(e.what());
     }
-    std::printf("kine retarget: %d target joints mapped by role, root motion scaled by %.3f (hip heights); wrote %s (%d frames)\n",
-                report.mapped_joints, report.root_scale, a->out.c_str(), out.frameCount());
-    if (a->contacts) {
-      std::printf("  contacts: %d foot stances held, foot slide at most %.4f m; hand on the knob within %.4f m\n", report.stances,
-                  report.max_foot_slide_m, report.max_hand_error_m);
+    // Contacts that missed their promise: the file is written, and the job has failed.
+    std::vector<std::string> misses;
+    for (const ContactResult& c : report.contacts) {
+      const float promise = c.foot ? kFootPromiseM : kHandPromiseM;
+      if (c.max_error_m <= promise) continue;
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "%s %s missed its contact by %.3f m (promise %.2f m) over frames %d-%d", sideName(c.side),
+                    c.foot ? "foot" : "hand", c.max_error_m, promise, c.first_frame, c.last_frame);
+      misses.push_back(buf);
     }
-    return kExitOk;
+    if (a->json) {
+      nlohmann::ordered_json j;
+      j["output"] = a->out;
+      j["frames"] = out.frameCount();
+      j["root_scale"] = report.root_scale;
+      j["root_motion_joint"] = target.skeleton.name(report.motion_joint);
+      nlohmann::ordered_json mapped = nlohmann::ordered_json::array();
+      for (int t = 0; t < target.skeleton.jointCount(); ++t) {
+        if (!targetRoles.role_of_joint[t]) continue;
+        const int sj = sourceRoles.joint(*targetRoles.role_of_joint[t]);
+        mapped.push_back({{"target", target.skeleton.name(t)}, {"role", roleName(*targetRoles.role_of_joint[t])},
+                          {"source", sj >= 0 ? nlohmann::ordered_json(source.name(sj)) : nlohmann::ordered_json(nullptr)}});
+      }
+      j["mapped_joints"] = mapped;
+      nlohmann::ordered_json cs = nlohmann::ordered_json::array();
+      for (const ContactResult& c : report.contacts) {
+        cs.push_back({{"kind", c.foot ? "foot" : "hand"}, {"side", sideName(c.side)}, {"first_frame", c.first_frame}, {"last_frame", c.last_frame},
+                      {"point_m", {c.point.x, c.point.y, c.point.z}}, {"max_error_m", c.max_error_m},
+                      {"promise_m", c.foot ? kFootPromiseM : kHandPromiseM}, {"kept", c.max_error_m <= (c.foot ? kFootPromiseM : kHandPromiseM)}});
+      }
+      j["contacts"] = cs;
+      j["errors"] = misses;
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::printf("kine retarget: %d target joints mapped by role, root motion on %s scaled by %.3f (leg lengths); wrote %s (%d frames)\n",
+                  report.mapped_joints, target.skeleton.name(report.motion_joint).c_str(), report.root_scale, a->out.c_str(), out.frameCount());
+      if (a->contacts) {
+        std::printf("  contacts: %d foot stances held, foot slide at most %.4f m; hand on the knob within %.4f m\n", report.stances,
+                    report.max_foot_slide_m, report.max_hand_error_m);
+      }
+    }
+    for (const std::string& m : misses) std::cerr << "kine retarget: " << m << "\n";
+    return misses.empty() ? kExitOk : kExitFailed;
   };
 }
 

@@ -1,5 +1,6 @@
 #include "tools/rig_file.h"
 
+#include <iostream>
 #include <stdexcept>
 
 #include "formats/detail/json_text.h"
@@ -12,19 +13,43 @@ bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-Rig loadRig(const std::string& path, bool wantMotion) {
+void addRigOptions(CLI::App& cmd, RigOptions& o, const std::string& prefix, const std::string& what) {
+  cmd.add_option("--" + prefix + "units", o.units,
+                 "BVH units of " + what + ": m, cm, mm, in or metres per unit (default: guessed from a human height, and said)");
+  cmd.add_option("--" + prefix + "skin", o.skin, "glTF skin of " + what + " (default: the first with the body roles)")
+      ->check(CLI::NonNegativeNumber);
+}
+
+Rig loadRig(const std::string& path, bool wantMotion, const RigOptions& options) {
   if (endsWith(path, ".bvh")) {
+    formats::BvhReadOptions ro;
+    if (!options.units.empty()) ro.metres_per_unit = formats::parseRigUnits(options.units);
     const formats::BvhParseResult r = formats::parseBvh(formats::detail::readText(path), path);
     if (!r.ok) throw formats::InputError(r.error);
-    formats::BvhAnimation a = formats::toAnimation(r.file);
-    return Rig{std::move(a.skeleton), std::move(a.clip), r.file, 0.01, true};
+    formats::BvhAnimation a;
+    try {
+      a = formats::toAnimation(r.file, ro);
+    } catch (const std::invalid_argument& e) {
+      throw formats::InputError(path + ": " + e.what());
+    }
+    Rig rig{std::move(a.skeleton), std::move(a.clip), r.file, a.metres_per_unit, true, {}};
+    if (a.units_guessed) rig.notes.push_back(a.units_note);
+    return rig;
   }
   if (endsWith(path, ".gltf") || endsWith(path, ".glb")) {
-    formats::GltfAnimation a = formats::readGltf(path);
+    formats::GltfReadOptions go;
+    go.skin = options.skin;
+    formats::GltfAnimation a = formats::readGltf(path, go);
     if (wantMotion && !a.animated) throw formats::InputError(path + ": expected an animation to retarget, found none");
-    return Rig{std::move(a.skeleton), std::move(a.clip), std::nullopt, 1.0, a.animated};
+    Rig rig{std::move(a.skeleton), std::move(a.clip), std::nullopt, 1.0, a.animated, {}};
+    if (!a.skin_note.empty()) rig.notes.push_back(a.skin_note);
+    return rig;
   }
   throw std::invalid_argument("expected a .bvh, .gltf or .glb file, got '" + path + "'");
+}
+
+void printNotes(const std::string& path, const Rig& rig) {
+  for (const std::string& n : rig.notes) std::cerr << path << ": " << n << "\n";
 }
 
 }  // namespace kine::cli

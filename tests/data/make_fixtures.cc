@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
     const Skeleton s = build(b, false);
     formats::BvhWriteOptions o;
     o.rotation_order = "ZYX";
-    write(dir + "/cmu_like.bvh", formats::writeBvh(s, makeRestClip(s, 1, 1.0f / 120.0f), o));
+    write(dir + "/cmu_like.bvh", formats::writeBvh(s, buildClip(s, makeRestClip(s, 1, 1.0f / 120.0f)), o));
   }
   {
     // Mixamo-like: 1.85 m, arms in an A-pose (45 degrees down), a three-link spine.
@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
     arm(b, "mixamorig:Spine2", la, 1, {0.19f, 1.50f, 0}, 0.30f, 0.27f, 0.10f, {1, -1, 0});
     arm(b, "mixamorig:Spine2", ra, -1, {-0.19f, 1.50f, 0}, 0.30f, 0.27f, 0.10f, {1, -1, 0});
     const Skeleton s = build(b, false);
-    write(dir + "/mixamo_apose.bvh", formats::writeBvh(s, makeRestClip(s, 1, 1.0f / 30.0f)));
+    write(dir + "/mixamo_apose.bvh", formats::writeBvh(s, buildClip(s, makeRestClip(s, 1, 1.0f / 30.0f))));
   }
   {
     // Bones along X, arms hanging, engine-style names (pelvis, spine_01, upperarm_l, ...): 1.55 m.
@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
     formats::GltfWriteOptions o;
     o.binary = true;
     o.generator = "kine make_fixtures";
-    formats::writeGltf(s, makeRestClip(s, 1, 1.0f / 30.0f), nullptr, dir + "/bones_along_x.glb", o);
+    formats::writeGltf(s, buildClip(s, makeRestClip(s, 1, 1.0f / 30.0f)), nullptr, dir + "/bones_along_x.glb", o);
     std::printf("wrote %s/bones_along_x.glb\n", dir.c_str());
   }
   return 0;

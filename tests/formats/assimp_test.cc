@@ -91,13 +91,14 @@ TEST(AssimpReadsOurBvh, BakedDoorClip) {
 
 TEST(AssimpReadsOurBvh, LargeRotationsOnEveryJoint) {
   const Skeleton s = makeBiped();
-  MotionClip clip = makeRestClip(s, 40, 1.0f / 30.0f);
+  RawClip raw = makeRestClip(s, 40, 1.0f / 30.0f);
   std::mt19937_64 rng(17);
   std::normal_distribution<float> n(0.0f, 1.0f);
-  for (int f = 0; f < clip.frameCount(); ++f) {
-    for (int j = 0; j < s.jointCount(); ++j) clip.rotation(f, j) = glm::normalize(glm::quat(n(rng), n(rng), n(rng), n(rng)));
-    clip.root_translation[f] = glm::vec3(n(rng), 1.0f + 0.1f * n(rng), n(rng));
+  for (int f = 0; f < raw.frames; ++f) {
+    for (int j = 0; j < s.jointCount(); ++j) raw.rotation(f, j) = glm::normalize(glm::quat(n(rng), n(rng), n(rng), n(rng)));
+    raw.translation(f, 0) = glm::vec3(n(rng), 1.0f + 0.1f * n(rng), n(rng));
   }
+  const MotionClip clip = buildClip(s, raw);
   expectSameWorld(s, clip, "large rotations");
 }
 
@@ -105,7 +106,7 @@ void expectSameWorldInGltf(const Skeleton& s, const MotionClip& clip, const Scen
   GltfWriteOptions o;
   o.binary = true;
   const GltfBytes glb = gltfBytes(s, clip, scene, "door.glb", o);
-  const auto theirs = assimpWorld(glb.main, clip.frameCount(), "glb", clip.frame_time);
+  const auto theirs = assimpWorld(glb.main, clip.frameCount(), "glb", clip.frameTime());
   const std::vector<glm::vec3> ours = worldPositions(s, clip);
   for (int j = 0; j < s.jointCount(); ++j) {
     const auto it = theirs.find(s.name(j));
@@ -125,13 +126,14 @@ TEST(AssimpReadsOurGltf, BakedDoorClip) {
 
 TEST(AssimpReadsOurGltf, LargeRotationsOnEveryJoint) {
   const Skeleton s = makeBiped();
-  MotionClip clip = makeRestClip(s, 30, 1.0f / 30.0f);
+  RawClip raw = makeRestClip(s, 30, 1.0f / 30.0f);
   std::mt19937_64 rng(23);
   std::normal_distribution<float> n(0.0f, 1.0f);
-  for (int f = 0; f < clip.frameCount(); ++f) {
-    for (int j = 0; j < s.jointCount(); ++j) clip.rotation(f, j) = glm::normalize(glm::quat(n(rng), n(rng), n(rng), n(rng)));
-    clip.root_translation[f] = glm::vec3(n(rng), 1.0f, n(rng));
+  for (int f = 0; f < raw.frames; ++f) {
+    for (int j = 0; j < s.jointCount(); ++j) raw.rotation(f, j) = glm::normalize(glm::quat(n(rng), n(rng), n(rng), n(rng)));
+    raw.translation(f, 0) = glm::vec3(n(rng), 1.0f, n(rng));
   }
+  const MotionClip clip = buildClip(s, raw);
   expectSameWorldInGltf(s, clip, nullptr, "large rotations");
 }
 

@@ -14,7 +14,7 @@ namespace kine::formats {
 namespace {
 
 MotionClip randomClip(const Skeleton& s, int frames, std::uint64_t seed) {
-  MotionClip c = makeRestClip(s, frames, 1.0f / 30.0f);
+  RawClip c = makeRestClip(s, frames, 1.0f / 30.0f);
   std::mt19937_64 rng(seed);
   std::vector<float> angles(s.dofCount());
   Pose pose(s);
@@ -27,9 +27,9 @@ MotionClip randomClip(const Skeleton& s, int frames, std::uint64_t seed) {
     }
     applyDofAngles(s, angles, pose);
     for (int j = 0; j < s.jointCount(); ++j) c.rotation(f, j) = pose.local_rotations[j];
-    c.root_translation[f] = glm::vec3(std::uniform_real_distribution<float>(-2, 2)(rng), 0.9f, std::uniform_real_distribution<float>(-2, 2)(rng));
+    c.translation(f, 0) = glm::vec3(std::uniform_real_distribution<float>(-2, 2)(rng), 0.9f, std::uniform_real_distribution<float>(-2, 2)(rng));
   }
-  return c;
+  return buildClip(s, std::move(c));
 }
 
 std::string withUnderscores(std::string n) {
@@ -84,12 +84,13 @@ TEST(Bvh, StableAtGimbalLock) {
   const Skeleton s = buildSkeleton(raw);
   for (const char* order : {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"}) {
     auto axis = [](char c) { return c == 'X' ? glm::dvec3(1, 0, 0) : c == 'Y' ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1); };
-    MotionClip clip = makeRestClip(s, 4, 0.04f);
+    RawClip raw = makeRestClip(s, 4, 0.04f);
     const double middles[] = {90.0, -90.0, 89.9999, -90.0001};
     for (int f = 0; f < 4; ++f) {
       const glm::dmat3 m = composeRotation(glm::radians(glm::dvec3(37.0, middles[f], -61.0)), axis(order[0]), axis(order[1]), axis(order[2]));
-      clip.rotation(f, 1) = glm::quat(glm::quat_cast(glm::mat3(m)));
+      raw.rotation(f, 1) = glm::quat(glm::quat_cast(glm::mat3(m)));
     }
+    const MotionClip clip = buildClip(s, raw);
     BvhWriteOptions o;
     o.rotation_order = order;
     const BvhAnimation back = readBack(writeBvh(s, clip, o), 0.01);
@@ -179,15 +180,16 @@ TEST(Bvh, ReaderToleratesWhatRealFilesContain) {
   EXPECT_DOUBLE_EQ(r.file.joints[1].offset.y, -10.0);
   EXPECT_EQ(r.file.frames, 2);
   EXPECT_NEAR(r.file.frame_time, 0.0083333, 1e-12);
-  const BvhAnimation a = toAnimation(r.file);
-  EXPECT_NEAR(a.clip.root_translation[1].x, -0.01f, 1e-7f);
+  const BvhAnimation a = toAnimation(r.file, {0.01, false});
+  EXPECT_NEAR(a.clip.translation(1, 0).x, -0.01f, 1e-7f);
   // Y then X then Z: frame 0 turns 90 degrees about X.
   const glm::vec3 down = a.clip.rotation(0, 0) * glm::vec3(0, 1, 0);
   EXPECT_NEAR(down.z, 1.0f, 1e-6f);
   // Positions can also add to the OFFSET, the three.js way.
   BvhReadOptions add;
+  add.metres_per_unit = 0.01;
   add.positions_add_to_offset = true;
-  EXPECT_NEAR(toAnimation(r.file, add).clip.root_translation[0].x, 0.01f, 1e-7f);
+  EXPECT_NEAR(toAnimation(r.file, add).clip.translation(0, 0).x, 0.01f, 1e-7f);
 }
 
 struct Malformed {
@@ -224,7 +226,7 @@ TEST(Bvh, BadOptionsAreRejected) {
   const Skeleton s = makeBiped();
   BvhWriteOptions o;
   o.rotation_order = "XXY";
-  EXPECT_THROW(writeBvh(s, makeRestClip(s, 1, 0.1f), o), std::invalid_argument);
+  EXPECT_THROW(writeBvh(s, buildClip(s, makeRestClip(s, 1, 0.1f)), o), std::invalid_argument);
   EXPECT_THROW(parseBvhNames("max"), std::invalid_argument);
   EXPECT_THROW(parseBvhUnits("mm"), std::invalid_argument);
 }

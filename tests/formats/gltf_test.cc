@@ -141,7 +141,7 @@ TEST(Gltf, ReadingBackGivesTheSameSkeletonAndMotion) {
     const Skeleton& s = w.task.skeleton();
     ASSERT_EQ(back.skeleton.jointCount(), s.jointCount());
     ASSERT_EQ(back.clip.frameCount(), w.clip.frameCount());
-    EXPECT_NEAR(back.clip.frame_time, w.clip.frame_time, 1e-6f);
+    EXPECT_NEAR(back.clip.frameTime(), w.clip.frameTime(), 1e-6f);
     const std::vector<glm::vec3> ours = worldPositions(s, w.clip), theirs = worldPositions(back.skeleton, back.clip);
     for (int j = 0; j < s.jointCount(); ++j) {
       const int k = back.skeleton.find(s.name(j));

@@ -36,7 +36,7 @@ Target loadFixture(const std::string& name) {
   ss << in.rdbuf();
   const formats::BvhParseResult r = formats::parseBvh(ss.str(), path);
   EXPECT_TRUE(r.ok) << r.error;
-  return {formats::toAnimation(r.file).skeleton, name};
+  return {formats::toAnimation(r.file, {0.01, false}).skeleton, name};
 }
 
 TEST(Retarget, OntoAUniformlyScaledBipedReproducesTheScaledMotion) {
@@ -45,7 +45,7 @@ TEST(Retarget, OntoAUniformlyScaledBipedReproducesTheScaledMotion) {
   tall.height = 1.75f * 1.3f;
   const Skeleton target = makeBiped(tall);
   RetargetReport report;
-  const MotionClip out = retargetClip(src.skeleton(), mapRoles(src.skeleton()), src.clip, target, mapRoles(target), &report);
+  const MotionClip out = retargetClip(src.skeleton(), mapRoles(src.skeleton()), src.clip, target, mapRoles(target), {}, &report);
   EXPECT_NEAR(report.root_scale, 1.3f, 1e-5f);
   const std::vector<glm::vec3> a = worldPositions(src.skeleton(), src.clip), b = worldPositions(target, out);
   for (std::size_t k = 0; k < a.size(); ++k) ASSERT_LT(glm::distance(1.3f * a[k], b[k]), 1e-5f) << "joint-frame " << k;
@@ -114,7 +114,7 @@ TEST(Retarget, ContactsKeepTheHandOnTheKnobAndTheStanceFeetPlanted) {
     const Target t = loadFixture(fixture);
     const RoleMap roles = mapRoles(t.skeleton);
     RetargetReport report;
-    const MotionClip out = retargetClip(src.skeleton(), mapRoles(src.skeleton()), clip, t.skeleton, roles, &report, &contacts);
+    const MotionClip out = retargetClip(src.skeleton(), mapRoles(src.skeleton()), clip, t.skeleton, roles, RetargetOptions{-1, &contacts}, &report);
     EXPECT_GE(report.stances, 4) << fixture;  // standing, then a stance per half step
     EXPECT_LE(report.max_foot_slide_m, 0.01f) << fixture;
     EXPECT_LE(report.max_hand_error_m, 0.02f) << fixture;

@@ -100,7 +100,7 @@ TEST_F(CollisionWorldTest, PairFilterSkipsParentsSiblingsAndRestOverlaps) {
 
 TEST_F(CollisionWorldTest, WalkingIntoTheWallCollidesByName) {
   Pose pose(skeleton);
-  pose.root_translation.z = 0.5f;  // into the wall and closed door
+  pose.local_translations[0].z = 0.5f;  // into the wall and closed door
   forwardKinematics(skeleton, pose);
   CollisionState state(world);
   updateBodyBoxes(world, pose, state);
@@ -124,7 +124,7 @@ TEST_F(CollisionWorldTest, HandOnTheKnobTouchesIt) {
   const float closed[1] = {0.0f};
   const Obb k = worldBox(scene, knob, closed);
   // Walk up to the door, then put the right wrist just short of the knob's near face.
-  pose.root_translation.z = 0.15f;
+  pose.local_translations[0].z = 0.15f;
   forwardKinematics(skeleton, pose);
   const TwoBoneChain arm = armChain(skeleton, Side::kRight);
   const glm::vec3 target = k.center - glm::vec3(0, 0, k.half_extents.z + 0.05f);
@@ -171,7 +171,7 @@ TEST_F(CollisionWorldTest, QueriesAgreeWithBruteForceOnRandomPoses) {
       }
     }
     applyDofAngles(skeleton, angles, pose);
-    pose.root_translation.z = std::uniform_real_distribution<float>(0.0f, 0.7f)(rng);
+    pose.local_translations[0].z = std::uniform_real_distribution<float>(0.0f, 0.7f)(rng);
     forwardKinematics(skeleton, pose);
     state.hinge_angles[0] = std::uniform_real_distribution<float>(0.0f, 1.5f)(rng);
     updateSceneBoxes(world, state);

@@ -39,7 +39,7 @@ TEST(ForwardKinematics, QuarterTurnsGiveExactPositions) {
   expectNear(pose.world[2].translation, {0, 2, 0}, 1e-6f, "root turned");
   const float b[2] = {kQuarter, kQuarter};
   applyDofAngles(s, b, pose);
-  pose.root_translation = {5, 0, -1};
+  pose.local_translations[0] = {5, 0, -1};
   forwardKinematics(s, pose);
   expectNear(pose.world[1].translation, {5, 1, -1}, 1e-6f, "both turned, moved");
   expectNear(pose.world[2].translation, {4, 1, -1}, 1e-6f, "both turned, moved");
@@ -62,7 +62,7 @@ glm::dmat4 naiveWorld(const Skeleton& s, const Pose& pose, int joint) {
   for (int j = joint; j >= 0; j = s.parent(j)) chain.insert(chain.begin(), j);
   glm::dmat4 m(1.0);
   for (int j : chain) {
-    const glm::dvec3 offset = j == 0 ? glm::dvec3(pose.root_translation) : glm::dvec3(s.restOffset(j));
+    const glm::dvec3 offset = j == 0 ? glm::dvec3(pose.local_translations[0]) : glm::dvec3(s.restOffset(j));
     const glm::quat& q = pose.local_rotations[j];
     m = m * glm::translate(glm::dmat4(1.0), offset) * glm::dmat4(glm::mat4_cast(q));
   }
@@ -88,7 +88,7 @@ TEST(ForwardKinematics, RandomBipedPosesMatchNaiveMatrixProducts) {
         }
       }
       applyDofAngles(s, angles, pose);
-      pose.root_translation = {std::uniform_real_distribution<float>(-3, 3)(rng), 1.0f, 0.5f};
+      pose.local_translations[0] = {std::uniform_real_distribution<float>(-3, 3)(rng), 1.0f, 0.5f};
       forwardKinematics(s, pose);
       for (int j = 0; j < s.jointCount(); ++j) {
         const glm::dmat4 ref = naiveWorld(s, pose, j);

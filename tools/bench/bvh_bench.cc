@@ -24,14 +24,14 @@ const Skeleton& biped() {
 const MotionClip& clip() {
   static const MotionClip c = [] {
     const Skeleton& s = biped();
-    MotionClip m = makeRestClip(s, kFrames, 1.0f / 30.0f);
+    RawClip m = makeRestClip(s, kFrames, 1.0f / 30.0f);
     std::mt19937_64 rng(11);
     std::normal_distribution<float> n(0.0f, 0.3f);
     for (int f = 0; f < kFrames; ++f) {
       for (int j = 0; j < s.jointCount(); ++j) m.rotation(f, j) = glm::normalize(glm::quat(1.0f, n(rng), n(rng), n(rng)));
-      m.root_translation[f] = glm::vec3(n(rng), 0.9f, 0.001f * f);
+      m.translation(f, 0) = glm::vec3(n(rng), 0.9f, 0.001f * f);
     }
-    return m;
+    return buildClip(s, std::move(m));
   }();
   return c;
 }
@@ -74,8 +74,8 @@ static void BM_BvhRead(benchmark::State& state) {
   for (auto _ : state) {
     const formats::BvhParseResult r = formats::parseBvh(t, "bench.bvh");
     if (!r.ok) state.SkipWithError(r.error.c_str());
-    const formats::BvhAnimation a = formats::toAnimation(r.file);
-    benchmark::DoNotOptimize(a.clip.local_rotations.data());
+    const formats::BvhAnimation a = formats::toAnimation(r.file, {0.01, false});
+    benchmark::DoNotOptimize(&a.clip.rotation(0, 0));
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(t.size()) * state.iterations());
 }

@@ -1,0 +1,46 @@
+#include "kine/biped_names.h"
+
+namespace kine {
+
+namespace {
+constexpr RoleSide kL = RoleSide::kLeft, kR = RoleSide::kRight, kC = RoleSide::kCenter;
+const BipedPart kParts[] = {
+    {"Pelvis", "Hips", "#pelvis", 0, {Role::kHips, kC, 0}},
+    {"Spine", "Chest", "#spine", 1, {Role::kSpine, kC, 0}},
+    {"Spine1", "Chest2", "#spine", 2, {Role::kSpine, kC, 1}},
+    {"Spine2", "Chest3", "#spine", 3, {Role::kSpine, kC, 2}},
+    {"Spine3", "Chest4", "#spine", 4, {Role::kSpine, kC, 3}},
+    {"Neck", "Neck", "#neck", 1, {Role::kNeck, kC, 0}},
+    {"Neck1", "Neck2", "#neck", 2, {Role::kNeck, kC, 1}},
+    {"Neck2", "Neck3", "#neck", 3, {Role::kNeck, kC, 2}},
+    {"Neck3", "Neck4", "#neck", 4, {Role::kNeck, kC, 3}},
+    {"Head", "Head", "#head", 0, {Role::kHead, kC, 0}},
+    {"L Clavicle", "LeftCollar", "#larm", 1, {Role::kClavicle, kL, 0}},
+    {"L UpperArm", "LeftShoulder", "#larm", 2, {Role::kUpperArm, kL, 0}},
+    {"L Forearm", "LeftElbow", "#larm", 3, {Role::kForearm, kL, 0}},
+    {"L Hand", "LeftWrist", "#larm", 4, {Role::kHand, kL, 0}},
+    {"R Clavicle", "RightCollar", "#rarm", 1, {Role::kClavicle, kR, 0}},
+    {"R UpperArm", "RightShoulder", "#rarm", 2, {Role::kUpperArm, kR, 0}},
+    {"R Forearm", "RightElbow", "#rarm", 3, {Role::kForearm, kR, 0}},
+    {"R Hand", "RightWrist", "#rarm", 4, {Role::kHand, kR, 0}},
+    {"L Thigh", "LeftHip", "#lleg", 1, {Role::kThigh, kL, 0}},
+    {"L Calf", "LeftKnee", "#lleg", 2, {Role::kCalf, kL, 0}},
+    {"L Foot", "LeftAnkle", "#lleg", 3, {Role::kFoot, kL, 0}},
+    {"L Toe0", "LeftToe", "", 0, {Role::kToe, kL, 0}},
+    {"R Thigh", "RightHip", "#rleg", 1, {Role::kThigh, kR, 0}},
+    {"R Calf", "RightKnee", "#rleg", 2, {Role::kCalf, kR, 0}},
+    {"R Foot", "RightAnkle", "#rleg", 3, {Role::kFoot, kR, 0}},
+    {"R Toe0", "RightToe", "", 0, {Role::kToe, kR, 0}},
+};
+}  // namespace
+
+std::span<const BipedPart> bipedParts() { return kParts; }
+
+const BipedPart* findBipedPart(std::string_view part) {
+  for (const BipedPart& p : kParts) {
+    if (p.part == part) return &p;
+  }
+  return nullptr;
+}
+
+}  // namespace kine

@@ -1,0 +1,119 @@
+#include "kine/body_measure.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "kine/biped.h"
+#include "kine/fk.h"
+
+namespace kine {
+
+BodyMeasure measureBody(const Skeleton& s, const RoleMap& roles) {
+  requireBodyRoles(s, roles);
+  const Pose rest(s);
+  auto at = [&](int j) { return rest.world[j].translation; };
+  auto joint = [&](Role r, RoleSide side) { return roles.joint(r, side); };
+  auto bone = [&](Role a, Role b) {
+    float sum = 0;
+    for (const RoleSide side : {RoleSide::kLeft, RoleSide::kRight}) sum += glm::distance(at(joint(a, side)), at(joint(b, side)));
+    return 0.5f * sum;
+  };
+  BodyMeasure m;
+  m.thigh = bone(Role::kThigh, Role::kCalf);
+  m.shin = bone(Role::kCalf, Role::kFoot);
+  m.upper_arm = bone(Role::kUpperArm, Role::kForearm);
+  m.forearm = bone(Role::kForearm, Role::kHand);
+  // The hand: to the tip of its first chain of children when the rig has fingers.
+  float hand = 0;
+  int hands = 0;
+  for (const RoleSide side : {RoleSide::kLeft, RoleSide::kRight}) {
+    const int h = joint(Role::kHand, side);
+    int tip = h;
+    while (!s.children(tip).empty()) tip = s.children(tip).front();
+    if (tip != h) {
+      hand += glm::distance(at(h), at(tip));
+      ++hands;
+    }
+  }
+  m.hand = hands > 0 ? hand / static_cast<float>(hands) : 0.0f;
+  m.shoulder_width = glm::distance(at(joint(Role::kUpperArm, RoleSide::kLeft)), at(joint(Role::kUpperArm, RoleSide::kRight)));
+  m.hip_width = glm::distance(at(joint(Role::kThigh, RoleSide::kLeft)), at(joint(Role::kThigh, RoleSide::kRight)));
+  // Trunk: the bone path from the hips up to the joint above both upper arms (the chest), plus
+  // the chest's drop or rise to the upper arms measured along that path's direction.
+  const int hips = roles.joint(Role::kHips);
+  const int armL = joint(Role::kUpperArm, RoleSide::kLeft), armR = joint(Role::kUpperArm, RoleSide::kRight);
+  std::vector<int> aboveL;
+  for (int p = armL; p >= 0; p = s.parent(p)) aboveL.push_back(p);
+  int chest = -1;
+  for (int p = armR; p >= 0 && chest < 0; p = s.parent(p)) {
+    if (std::find(aboveL.begin(), aboveL.end(), p) != aboveL.end()) chest = p;
+  }
+  float trunk = 0;
+  bool hipsBelowChest = false;
+  for (int p = chest; p >= 0; p = s.parent(p)) {
+    if (p == hips) {
+      hipsBelowChest = true;
+      break;
+    }
+    trunk += glm::length(s.restOffset(p));
+  }
+  if (hipsBelowChest && chest >= 0) {
+    const glm::vec3 axis = at(chest) - at(hips);
+    const glm::vec3 shoulders = 0.5f * (at(armL) + at(armR)) - at(chest);
+    if (glm::length(axis) > 1e-6f) trunk += glm::dot(shoulders, glm::normalize(axis));
+  } else {
+    trunk = glm::distance(at(hips), 0.5f * (at(armL) + at(armR)));
+  }
+  m.trunk = std::max(trunk, 0.0f);
+  const int head = roles.joint(Role::kHead);
+  bool headAboveHips = false;
+  float toHead = 0;
+  for (int p = head; p >= 0; p = s.parent(p)) {
+    if (p == hips) {
+      headAboveHips = true;
+      break;
+    }
+    toHead += glm::length(s.restOffset(p));
+  }
+  m.hips_to_head = head >= 0 && headAboveHips ? toHead : 0.0f;
+  // Upright or not.
+  auto down = [&](RoleSide side) {
+    const glm::vec3 d = at(joint(Role::kFoot, side)) - at(joint(Role::kThigh, side));
+    return glm::length(d) > 1e-9f && glm::normalize(d).y < -0.95f;
+  };
+  const glm::vec3 up = at(joint(Role::kUpperArm, RoleSide::kLeft)) + at(joint(Role::kUpperArm, RoleSide::kRight)) - 2.0f * at(hips);
+  m.upright = down(RoleSide::kLeft) && down(RoleSide::kRight) && glm::length(up) > 1e-9f && glm::normalize(up).y > 0.95f;
+  if (m.upright) {
+    float top = rest.world[0].translation.y, ground = top;
+    for (const Transform& t : rest.world) {
+      top = std::max(top, t.translation.y);
+      ground = std::min(ground, t.translation.y);
+    }
+    m.ground = ground;
+    m.height = top - ground;
+    return m;
+  }
+  m.height = m.hips_to_head > 0 ? (m.thigh + m.shin + m.hips_to_head) / (anthropometry::kChinHeight - anthropometry::kAnkleHeight)
+                                : (m.thigh + m.shin) / (anthropometry::kHipHeight - anthropometry::kAnkleHeight);
+  return m;
+}
+
+float rigSize(const Skeleton& s) {
+  const RoleMap roles = mapRoles(s);
+  try {
+    const BodyMeasure m = measureBody(s, roles);
+    if (m.height > 0) return m.height;
+  } catch (const std::invalid_argument&) {
+    // Not a body we can read: the rest pose's extent below.
+  }
+  const Pose rest(s);
+  glm::vec3 lo = rest.world[0].translation, hi = lo;
+  for (const Transform& t : rest.world) {
+    lo = glm::min(lo, t.translation);
+    hi = glm::max(hi, t.translation);
+  }
+  const glm::vec3 d = hi - lo;
+  return std::max(d.x, std::max(d.y, d.z));
+}
+
+}  // namespace kine
