@@ -8,6 +8,23 @@
 
 namespace kine {
 
+namespace {
+// Along the bones from joint a to joint b through their common ancestor.
+float pathLength(const Skeleton& s, int a, int b) {
+  std::vector<int> up;
+  for (int p = a; p >= 0; p = s.parent(p)) up.push_back(p);
+  float fromB = 0;
+  int meet = b;
+  while (meet >= 0 && std::find(up.begin(), up.end(), meet) == up.end()) {
+    fromB += glm::length(s.restOffset(meet));
+    meet = s.parent(meet);
+  }
+  float fromA = 0;
+  for (int p = a; p >= 0 && p != meet; p = s.parent(p)) fromA += glm::length(s.restOffset(p));
+  return fromA + fromB;
+}
+}  // namespace
+
 BodyMeasure measureBody(const Skeleton& s, const RoleMap& roles) {
   requireBodyRoles(s, roles);
   const Pose rest(s);
@@ -38,8 +55,7 @@ BodyMeasure measureBody(const Skeleton& s, const RoleMap& roles) {
   m.hand = hands > 0 ? hand / static_cast<float>(hands) : 0.0f;
   m.shoulder_width = glm::distance(at(joint(Role::kUpperArm, RoleSide::kLeft)), at(joint(Role::kUpperArm, RoleSide::kRight)));
   m.hip_width = glm::distance(at(joint(Role::kThigh, RoleSide::kLeft)), at(joint(Role::kThigh, RoleSide::kRight)));
-  // Trunk: the bone path from the hips up to the joint above both upper arms (the chest), plus
-  // the chest's drop or rise to the upper arms measured along that path's direction.
+  // Trunk: the bone path from the hips up to the joint above both upper arms (the chest).
   const int hips = roles.joint(Role::kHips);
   const int armL = joint(Role::kUpperArm, RoleSide::kLeft), armR = joint(Role::kUpperArm, RoleSide::kRight);
   std::vector<int> aboveL;
@@ -57,13 +73,7 @@ BodyMeasure measureBody(const Skeleton& s, const RoleMap& roles) {
     }
     trunk += glm::length(s.restOffset(p));
   }
-  if (hipsBelowChest && chest >= 0) {
-    const glm::vec3 axis = at(chest) - at(hips);
-    const glm::vec3 shoulders = 0.5f * (at(armL) + at(armR)) - at(chest);
-    if (glm::length(axis) > 1e-6f) trunk += glm::dot(shoulders, glm::normalize(axis));
-  } else {
-    trunk = glm::distance(at(hips), 0.5f * (at(armL) + at(armR)));
-  }
+  if (!hipsBelowChest || chest < 0) trunk = glm::distance(at(hips), 0.5f * (at(armL) + at(armR)));
   m.trunk = std::max(trunk, 0.0f);
   const int head = roles.joint(Role::kHead);
   bool headAboveHips = false;
@@ -93,6 +103,9 @@ BodyMeasure measureBody(const Skeleton& s, const RoleMap& roles) {
     m.height = top - ground;
     return m;
   }
+  // Not standing: widths along the bones between the sides (the rest may fold them together).
+  m.shoulder_width = pathLength(s, armL, armR);
+  m.hip_width = pathLength(s, joint(Role::kThigh, RoleSide::kLeft), joint(Role::kThigh, RoleSide::kRight));
   m.height = m.hips_to_head > 0 ? (m.thigh + m.shin + m.hips_to_head) / (anthropometry::kChinHeight - anthropometry::kAnkleHeight)
                                 : (m.thigh + m.shin) / (anthropometry::kHipHeight - anthropometry::kAnkleHeight);
   return m;

@@ -12,9 +12,9 @@ namespace kine {
 struct BodyMeasure {
   // Rest bone lengths in metres (or the rig's units), averaged over both sides.
   float thigh = 0, shin = 0, upper_arm = 0, forearm = 0, hand = 0;  // hip-knee, knee-ankle, ...
-  float trunk = 0;           // along the bones from the hips joint to the upper arms' level
-  float shoulder_width = 0;  // between the upper arm joints
-  float hip_width = 0;       // between the hip (thigh) joints
+  float trunk = 0;           // along the bones from the hips joint to the chest (the joint above both arms)
+  float shoulder_width = 0;  // between the upper arm joints (not upright: along the bones)
+  float hip_width = 0;       // between the hip (thigh) joints (not upright: along the bones)
   float hips_to_head = 0;    // along the bones from the hips joint to the head joint; 0 without a head
   // The rest stands upright: both legs point down (-Y) and the trunk up, within 18 degrees.
   bool upright = false;
