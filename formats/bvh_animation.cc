@@ -87,12 +87,12 @@ std::string describeUnits(const BvhUnitsGuess& g) {
   char buf[200];
   const bool standard = g.name == "m" || g.name == "cm" || g.name == "mm" || g.name == "in";
   if (standard) {
-    std::snprintf(buf, sizeof buf, "units: %s (guessed from a %.1f-unit tall rig; --units to set)", g.name.c_str(), g.rig_size_units);
+    std::snprintf(buf, sizeof buf, "units: %s (guessed from a %.*f-unit tall rig; --units to set)", g.name.c_str(), g.rig_size_units < 10 ? 2 : 1, g.rig_size_units);
   } else {
     std::snprintf(buf, sizeof buf,
-                  "units: %s m per unit (guessed from a %.1f-unit tall rig, which no standard unit makes a human height; "
+                  "units: %s m per unit (guessed from a %.*f-unit tall rig, which no standard unit makes a human height; "
                   "scaled to 1.75 m; --units to set)",
-                  g.name.c_str(), g.rig_size_units);
+                  g.name.c_str(), g.rig_size_units < 10 ? 2 : 1, g.rig_size_units);
   }
   return buf;
 }

@@ -214,6 +214,16 @@ RawSkeleton bipedDescription(const BipedOptions& o) {
 
 Skeleton makeBiped(const BipedOptions& options) { return buildSkeleton(bipedDescription(options)); }
 
+namespace {
+// The proportions of a measured rig, whatever its height (the caller rescales a rig that is
+// not a human height before building a Biped from it).
+void validateProportions(const BipedOptions& measured) {
+  BipedOptions o = measured;
+  o.height = 1.75f;
+  validate(o);
+}
+}  // namespace
+
 BipedOptions bipedLike(const Skeleton& rig, const RoleMap& roles) {
   const BodyMeasure m = measureBody(rig, roles);
   BipedOptions o;
@@ -240,7 +250,7 @@ BipedOptions bipedLike(const Skeleton& rig, const RoleMap& roles) {
     p.shoulder_width = m.shoulder_width / H;
     p.hip_width = m.hip_width / H;
     if (m.hand > 0) p.hand = std::max(0.02f, m.hand / H);
-    validate(o);
+    validateProportions(o);
     return o;
   }
   // Any other rest (lying, bones along X): heights stacked along the bones from the standard
@@ -256,7 +266,7 @@ BipedOptions bipedLike(const Skeleton& rig, const RoleMap& roles) {
   p.shoulder_width = m.shoulder_width / H;
   p.hip_width = m.hip_width / H;
   if (m.hand > 0) p.hand = std::max(0.02f, m.hand / H);
-  validate(o);
+  validateProportions(o);
   return o;
 }
 

@@ -75,7 +75,8 @@ Skeleton makeBiped(const BipedOptions& options = {});
 // (measureBody: the height the bones imply, knee, hip, shoulder and chin heights stacked from
 // the standard ankle height by shin, thigh, trunk and hips-to-head lengths, arm segment
 // lengths, shoulder and hip widths), so any rest pose works: what the door task learns on for
-// that character. Throws std::invalid_argument when the rig lacks the body roles or gives
+// that character. The height is the rig's as measured, even one no Biped may have (the caller
+// rescales it). Throws std::invalid_argument when the rig lacks the body roles or gives
 // impossible proportions.
 BipedOptions bipedLike(const Skeleton& rig, const RoleMap& roles);
 

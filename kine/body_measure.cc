@@ -101,6 +101,8 @@ BodyMeasure measureBody(const Skeleton& s, const RoleMap& roles) {
     }
     m.ground = ground;
     m.height = top - ground;
+    // A head joint with nothing above it is the chin's level, not the top of the head.
+    if (head >= 0 && at(head).y >= top - 1e-6f * m.height) m.height = (top - ground) / anthropometry::kChinHeight;
     return m;
   }
   // Not standing: widths along the bones between the sides (the rest may fold them together).

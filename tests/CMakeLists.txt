@@ -49,6 +49,12 @@ if(KINE_BUILD_TOOLS)
                                                 KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_dependencies(tools_tests kine_cli)
   gtest_discover_tests(tools_tests DISCOVERY_TIMEOUT 60)
+  add_executable(rig_cli_tests tools/rig_cli_test.cc)
+  target_include_directories(rig_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(rig_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main kine_warnings)
+  target_compile_definitions(rig_cli_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_dependencies(rig_cli_tests kine_cli)
+  gtest_discover_tests(rig_cli_tests DISCOVERY_TIMEOUT 60)
 endif()
 
 # find_package(kine CONFIG) after cmake --install, from a separate project.

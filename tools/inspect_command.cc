@@ -122,14 +122,25 @@ Runner addInspectCommand(CLI::App& app) {
                     r.file.frames, r.file.frame_time, r.file.frames > 0 ? (r.file.frames - 1) * r.file.frame_time : 0.0,
                     r.file.joints[0].name.c_str());
         std::printf("  %s\n", units.c_str());
-        // Where the locomotion is: the joints with position channels that travel.
-        const std::vector<glm::vec3> w = worldPositions(anim.skeleton, anim.clip);
+        // Where the locomotion is: position channels whose values move, and how far the hips travel.
         const int n = anim.skeleton.jointCount(), last = anim.clip.frameCount() - 1;
+        std::string moving;
+        int withChannels = 0;
         for (int k = 0; k < n; ++k) {
           if (!anim.clip.hasTranslation(k)) continue;
-          const glm::vec3 d = w[static_cast<std::size_t>(last) * n + k] - w[static_cast<std::size_t>(k)];
-          const double travel = std::sqrt(d.x * d.x + d.z * d.z) * metresPerUnit;
-          std::printf("  position channels on %s: travels %.2f m over the ground\n", anim.skeleton.name(k).c_str(), travel);
+          ++withChannels;
+          bool moves = false;
+          for (int f = 1; f <= last && !moves; ++f) moves = glm::distance(anim.clip.translation(f, k), anim.clip.translation(0, k)) > 1e-9f;
+          if (moves) moving += (moving.empty() ? "" : ", ") + anim.skeleton.name(k);
+        }
+        const int hips = mapRoles(anim.skeleton).joint(Role::kHips);
+        std::printf("  position channels on %d joint%s; moving: %s\n", withChannels, withChannels == 1 ? "" : "s",
+                    moving.empty() ? "none" : moving.c_str());
+        if (hips >= 0) {
+          const std::vector<glm::vec3> w = worldPositions(anim.skeleton, anim.clip);
+          const glm::vec3 d = w[static_cast<std::size_t>(last) * n + hips] - w[static_cast<std::size_t>(hips)];
+          std::printf("  hips (%s) travel %.2f m over the ground\n", anim.skeleton.name(hips).c_str(),
+                      std::sqrt(d.x * d.x + d.z * d.z) * metresPerUnit);
         }
       }
       return kExitOk;

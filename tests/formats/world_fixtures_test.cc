@@ -266,7 +266,8 @@ TEST(WorldGltf, Fbx2GltfScaledRobotWithoutAHandJoint) {
   EXPECT_EQ(s.name(roles.joint(Role::kHand, RoleSide::kLeft)), "Palm1.L");  // the palm that parents the finger
   EXPECT_TRUE(roles.by_structure[roles.joint(Role::kHand, RoleSide::kLeft)]);
   EXPECT_FALSE(roles.by_structure[roles.joint(Role::kForearm, RoleSide::kLeft)]);
-  EXPECT_NEAR(measureBody(s, roles).height, truth["height_m"].get<float>(), 1e-4f);
+  // The head joint tops the rig: it stands at the chin's level, 0.870 of the height.
+  EXPECT_NEAR(measureBody(s, roles).height, truth["head_above_feet_m"].get<float>() / 0.870f, 1e-4f);
 }
 
 TEST(WorldRetarget, TheActionOntoALocomotionBelowTheRootRigMovesItsHips) {

@@ -331,7 +331,7 @@ def blender_like():
     arm_world = mat_trs((0, 0, 0), arm_q, (0.01, 0.01, 0.01))
     truth = {"skin": 1, "joints": [b[0] for b in bones],
              "rest_world": [[mmul(arm_world, m)[i][3] for i in range(3)] for m in rest],
-             "height_m": None}
+             "head_above_feet_m": None}
     g.write("blender_like.gltf", truth)
 
 
@@ -369,7 +369,7 @@ def robot_no_hand():
     g.child(root, skinned)
     root_world = mat_trs((0, 0, 0), (0, 0, 0, 1), (100.0, 100.0, 100.0))
     truth = {"skin": 0, "joints": [b[0] for b in bones],
-             "rest_world": [[mmul(root_world, m)[i][3] for i in range(3)] for m in rest], "height_m": 3.0}
+             "rest_world": [[mmul(root_world, m)[i][3] for i in range(3)] for m in rest], "head_above_feet_m": 3.0}
     g.write("robot_no_hand.gltf", truth)
 
 

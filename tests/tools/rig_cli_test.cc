@@ -1,0 +1,113 @@
+// The commands that read a rig, on the world's conventions (tests/data/world): what was
+// guessed is said, a role found by structure is marked, a contact that misses is exit 1.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/tools/cli_run.h"
+
+namespace {
+
+using kine_test::runKine;
+using kine_test::slurpFile;
+
+const std::string kWorld = std::string(KINE_TEST_DATA) + "/world/";
+
+std::string learnedAction() {
+  static const std::string dir = [] {
+    const std::string d = testing::TempDir() + "rig_cli_action_" + std::to_string(::getpid());
+    EXPECT_EQ(runKine("learn --out " + d).status, 0);
+    return d;
+  }();
+  return dir + "/action.json";
+}
+
+TEST(RigCli, InspectSaysTheGuessedUnitsAndWhereTheLocomotionIs) {
+  const auto r = runKine("inspect " + kWorld + "bandai_like.bvh");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("units: cm (guessed from a 173.0-unit tall rig; --units to set)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("moving: Hips\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("hips (Hips) travel 7.00 m over the ground"), std::string::npos) << r.out;
+  const auto in = runKine("inspect --json " + kWorld + "inches_rig.bvh");
+  ASSERT_EQ(in.status, 0) << in.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(in.out)["metres_per_unit"].get<double>(), 0.0254);
+  const auto told = runKine("inspect --json --units cm " + kWorld + "inches_rig.bvh");
+  EXPECT_NE(told.out.find("\"units\": \"units: cm (--units)\""), std::string::npos) << told.out;
+}
+
+TEST(RigCli, BadUnitsAndSkinsAreClearErrors) {
+  auto r = runKine("inspect --units furlongs " + kWorld + "bandai_like.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--units: expected m, cm, mm, in or metres per unit"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("got 'furlongs'"), std::string::npos) << r.err;
+  r = runKine("inspect --skin 3 " + kWorld + "blender_like.gltf");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--skin: expected a skin index from 0 to 1, found 3"), std::string::npos) << r.err;
+  r = runKine("retarget " + learnedAction() + " --to " + kWorld + "bandai_like.bvh --units 0 -o " + testing::TempDir() + "x.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("got '0'"), std::string::npos) << r.err;
+}
+
+TEST(RigCli, SeveralSkinsSayWhichWasRead) {
+  const auto r = runKine("inspect " + kWorld + "blender_like.gltf");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("skin 1 of 2: 23 joints (root Hips), 9 frames"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("skin 1 of 2 (\"Body\"), the first with the body roles; --skin to choose"), std::string::npos) << r.err;
+  const auto cape = runKine("inspect --skin 0 " + kWorld + "blender_like.gltf");
+  EXPECT_NE(cape.out.find("skin 0 of 2: 2 joints (root Cape1)"), std::string::npos) << cape.out;
+}
+
+TEST(RigCli, RolesFoundByStructureAreMarked) {
+  const auto r = runKine("inspect --roles " + kWorld + "robot_no_hand.gltf");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("Palm1.L -> left hand (by structure)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("LowerArm.L -> left forearm (by name)"), std::string::npos) << r.out;
+}
+
+TEST(RigCli, AContactMissedBeyondItsPromiseIsExitOneAndSaid) {
+  // The 3.45 m robot cannot bend down to a knob placed for a 1.75 m Biped.
+  const std::string out = testing::TempDir() + "robot_door.glb";
+  const auto r = runKine("retarget " + learnedAction() + " --to " + kWorld + "robot_no_hand.gltf --contacts --json -o " + out);
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(out));  // written all the same, for a look
+  EXPECT_NE(r.err.find("hand missed its contact by"), std::string::npos) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_FALSE(j["errors"].empty());
+  bool handMissed = false;
+  for (const auto& c : j["contacts"]) {
+    if (c["kind"] == "hand") handMissed = !c["kept"].get<bool>() && c["max_error_m"].get<double>() > 0.02;
+  }
+  EXPECT_TRUE(handMissed) << r.out;
+  EXPECT_EQ(j["root_motion_joint"], "Hips");
+  // A rig that can reach keeps its contacts: exit 0, no errors.
+  const auto ok = runKine("retarget " + learnedAction() + " --to " + kWorld + "blender_like.gltf --contacts --json -o " + testing::TempDir() +
+                          "blender_door.glb");
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  EXPECT_TRUE(nlohmann::json::parse(ok.out)["errors"].empty()) << ok.out;
+}
+
+TEST(RigCli, RetargetingAWalkBelowTheRootTravels) {
+  const std::string out = testing::TempDir() + "walk_cmu.bvh";
+  const auto r = runKine("retarget " + kWorld + "bandai_like.bvh --to " + std::string(KINE_TEST_DATA) + "/cmu_like.bvh -o " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("bandai_like.bvh: units: cm (guessed"), std::string::npos) << r.err;
+  const auto back = runKine("inspect " + out);
+  EXPECT_NE(back.out.find("hips (Hips) travel 7.0"), std::string::npos) << back.out;  // 7 m times the legs' ratio, 1.012
+}
+
+TEST(RigCli, LearningOnARigThatIsNotAHumanHeightScalesItAndSaysSo) {
+  const std::string dir = testing::TempDir() + "robot_learn";
+  const auto r = runKine("learn --character " + kWorld + "robot_no_hand.gltf --out " + dir);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("a 3.45 m tall rig is not a human height (1.0 to 2.3 m): learning on it scaled to 1.75 m"), std::string::npos)
+      << r.err;
+  EXPECT_NEAR(nlohmann::json::parse(slurpFile(dir + "/action.json"))["character"]["height"].get<double>(), 1.75, 1e-6);
+  // Bones along X: measured along the bones, not as heights at rest.
+  const auto x = runKine("learn --character " + kWorld + "bones_along_x.bvh --out " + dir + "x");
+  EXPECT_EQ(x.status, 0) << x.err;
+  const nlohmann::json c = nlohmann::json::parse(slurpFile(dir + "x/action.json"))["character"];
+  EXPECT_NEAR(c["proportions"]["upper_arm"].get<double>() * c["height"].get<double>(), 0.29, 1e-4);
+}
+
+}  // namespace
