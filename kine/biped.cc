@@ -237,8 +237,8 @@ BipedOptions bipedLike(const Skeleton& rig, const RoleMap& roles) {
   if (m.upright) {
     // Standing at rest: the landmark heights as they are, above the lowest joint.
     const Pose rest(rig);
-    auto at = [&](Role r, RoleSide side = RoleSide::kCenter) { return rest.world[roles.joint(r, side)].translation; };
-    auto both = [&](Role r) { return 0.5f * (at(r, RoleSide::kLeft) + at(r, RoleSide::kRight)); };
+    auto at = [&](Role r, Side side = Side::kCenter) { return rest.world[roles.joint(r, side)].translation; };
+    auto both = [&](Role r) { return 0.5f * (at(r, Side::kLeft) + at(r, Side::kRight)); };
     p.shoulder_height = (both(Role::kUpperArm).y - m.ground) / H;
     p.hip_height = (both(Role::kThigh).y - m.ground) / H;
     p.knee_height = (both(Role::kCalf).y - m.ground) / H;

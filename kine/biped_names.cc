@@ -3,7 +3,7 @@
 namespace kine {
 
 namespace {
-constexpr RoleSide kL = RoleSide::kLeft, kR = RoleSide::kRight, kC = RoleSide::kCenter;
+constexpr Side kL = Side::kLeft, kR = Side::kRight, kC = Side::kCenter;
 const BipedPart kParts[] = {
     {"Pelvis", "Hips", "#pelvis", 0, {Role::kHips, kC, 0}},
     {"Spine", "Chest", "#spine", 1, {Role::kSpine, kC, 0}},

@@ -29,10 +29,10 @@ BodyMeasure measureBody(const Skeleton& s, const RoleMap& roles) {
   requireBodyRoles(s, roles);
   const Pose rest(s);
   auto at = [&](int j) { return rest.world[j].translation; };
-  auto joint = [&](Role r, RoleSide side) { return roles.joint(r, side); };
+  auto joint = [&](Role r, Side side) { return roles.joint(r, side); };
   auto bone = [&](Role a, Role b) {
     float sum = 0;
-    for (const RoleSide side : {RoleSide::kLeft, RoleSide::kRight}) sum += glm::distance(at(joint(a, side)), at(joint(b, side)));
+    for (const Side side : {Side::kLeft, Side::kRight}) sum += glm::distance(at(joint(a, side)), at(joint(b, side)));
     return 0.5f * sum;
   };
   BodyMeasure m;
@@ -43,7 +43,7 @@ BodyMeasure measureBody(const Skeleton& s, const RoleMap& roles) {
   // The hand: to the tip of its first chain of children when the rig has fingers.
   float hand = 0;
   int hands = 0;
-  for (const RoleSide side : {RoleSide::kLeft, RoleSide::kRight}) {
+  for (const Side side : {Side::kLeft, Side::kRight}) {
     const int h = joint(Role::kHand, side);
     int tip = h;
     while (!s.children(tip).empty()) tip = s.children(tip).front();
@@ -53,11 +53,11 @@ BodyMeasure measureBody(const Skeleton& s, const RoleMap& roles) {
     }
   }
   m.hand = hands > 0 ? hand / static_cast<float>(hands) : 0.0f;
-  m.shoulder_width = glm::distance(at(joint(Role::kUpperArm, RoleSide::kLeft)), at(joint(Role::kUpperArm, RoleSide::kRight)));
-  m.hip_width = glm::distance(at(joint(Role::kThigh, RoleSide::kLeft)), at(joint(Role::kThigh, RoleSide::kRight)));
+  m.shoulder_width = glm::distance(at(joint(Role::kUpperArm, Side::kLeft)), at(joint(Role::kUpperArm, Side::kRight)));
+  m.hip_width = glm::distance(at(joint(Role::kThigh, Side::kLeft)), at(joint(Role::kThigh, Side::kRight)));
   // Trunk: the bone path from the hips up to the joint above both upper arms (the chest).
   const int hips = roles.joint(Role::kHips);
-  const int armL = joint(Role::kUpperArm, RoleSide::kLeft), armR = joint(Role::kUpperArm, RoleSide::kRight);
+  const int armL = joint(Role::kUpperArm, Side::kLeft), armR = joint(Role::kUpperArm, Side::kRight);
   std::vector<int> aboveL;
   for (int p = armL; p >= 0; p = s.parent(p)) aboveL.push_back(p);
   int chest = -1;
@@ -87,12 +87,12 @@ BodyMeasure measureBody(const Skeleton& s, const RoleMap& roles) {
   }
   m.hips_to_head = head >= 0 && headAboveHips ? toHead : 0.0f;
   // Upright or not.
-  auto down = [&](RoleSide side) {
+  auto down = [&](Side side) {
     const glm::vec3 d = at(joint(Role::kFoot, side)) - at(joint(Role::kThigh, side));
     return glm::length(d) > 1e-9f && glm::normalize(d).y < -0.95f;
   };
-  const glm::vec3 up = at(joint(Role::kUpperArm, RoleSide::kLeft)) + at(joint(Role::kUpperArm, RoleSide::kRight)) - 2.0f * at(hips);
-  m.upright = down(RoleSide::kLeft) && down(RoleSide::kRight) && glm::length(up) > 1e-9f && glm::normalize(up).y > 0.95f;
+  const glm::vec3 up = at(joint(Role::kUpperArm, Side::kLeft)) + at(joint(Role::kUpperArm, Side::kRight)) - 2.0f * at(hips);
+  m.upright = down(Side::kLeft) && down(Side::kRight) && glm::length(up) > 1e-9f && glm::normalize(up).y > 0.95f;
   if (m.upright) {
     float top = rest.world[0].translation.y, ground = top;
     for (const Transform& t : rest.world) {
@@ -107,7 +107,7 @@ BodyMeasure measureBody(const Skeleton& s, const RoleMap& roles) {
   }
   // Not standing: widths along the bones between the sides (the rest may fold them together).
   m.shoulder_width = pathLength(s, armL, armR);
-  m.hip_width = pathLength(s, joint(Role::kThigh, RoleSide::kLeft), joint(Role::kThigh, RoleSide::kRight));
+  m.hip_width = pathLength(s, joint(Role::kThigh, Side::kLeft), joint(Role::kThigh, Side::kRight));
   m.height = m.hips_to_head > 0 ? (m.thigh + m.shin + m.hips_to_head) / (anthropometry::kChinHeight - anthropometry::kAnkleHeight)
                                 : (m.thigh + m.shin) / (anthropometry::kHipHeight - anthropometry::kAnkleHeight);
   return m;

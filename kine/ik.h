@@ -7,6 +7,7 @@
 #include <glm/vec3.hpp>
 
 #include "kine/fk.h"
+#include "kine/side.h"
 #include "kine/skeleton.h"
 
 namespace kine {
@@ -19,8 +20,6 @@ struct TwoBoneChain {
   int middle = -1;
   int end = -1;
 };
-
-enum class Side { kLeft, kRight };
 
 // The arm (UpperArm > Forearm > Hand) or leg (Thigh > Calf > Foot) of a Biped-named skeleton
 // whose root is `root_name`. Throws std::invalid_argument if the joints are missing or not

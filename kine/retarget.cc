@@ -17,13 +17,13 @@ namespace {
 // The joint a mapped joint's bone points to: the next role down the body.
 RoleKey nextRole(const RoleKey& k, const RoleMap& roles) {
   switch (k.role) {
-    case Role::kHips: return {Role::kSpine, RoleSide::kCenter, 0};
+    case Role::kHips: return {Role::kSpine, Side::kCenter, 0};
     case Role::kSpine:
-      return roles.joint({Role::kSpine, RoleSide::kCenter, k.index + 1}) >= 0 ? RoleKey{Role::kSpine, RoleSide::kCenter, k.index + 1}
-                                                                              : RoleKey{Role::kNeck, RoleSide::kCenter, 0};
+      return roles.joint({Role::kSpine, Side::kCenter, k.index + 1}) >= 0 ? RoleKey{Role::kSpine, Side::kCenter, k.index + 1}
+                                                                              : RoleKey{Role::kNeck, Side::kCenter, 0};
     case Role::kNeck:
-      return roles.joint({Role::kNeck, RoleSide::kCenter, k.index + 1}) >= 0 ? RoleKey{Role::kNeck, RoleSide::kCenter, k.index + 1}
-                                                                             : RoleKey{Role::kHead, RoleSide::kCenter, 0};
+      return roles.joint({Role::kNeck, Side::kCenter, k.index + 1}) >= 0 ? RoleKey{Role::kNeck, Side::kCenter, k.index + 1}
+                                                                             : RoleKey{Role::kHead, Side::kCenter, 0};
     case Role::kClavicle: return {Role::kUpperArm, k.side, 0};
     case Role::kUpperArm: return {Role::kForearm, k.side, 0};
     case Role::kForearm: return {Role::kHand, k.side, 0};
@@ -94,7 +94,7 @@ void keepContacts(const Skeleton& src, const RoleMap& srcRoles, const MotionClip
   const int frames = transferred.frameCount();
   const std::vector<glm::vec3> ws = worldPositions(src, srcClip), wt = worldPositions(trg, transferred);
   const int ns = src.jointCount(), nt = trg.jointCount();
-  auto chainOf = [&](const RoleMap& roles, Role a, Role b, Role c, RoleSide side) {
+  auto chainOf = [&](const RoleMap& roles, Role a, Role b, Role c, Side side) {
     return TwoBoneChain{roles.joint(a, side), roles.joint(b, side), roles.joint(c, side)};
   };
   if (o.feet) {
@@ -103,7 +103,7 @@ void keepContacts(const Skeleton& src, const RoleMap& srcRoles, const MotionClip
     float floorY = ws.empty() ? 0.0f : ws[0].y;
     for (const glm::vec3& p : ws) floorY = std::min(floorY, p.y);
     const float hips = legLength(src, srcRoles);
-    for (const RoleSide side : {RoleSide::kLeft, RoleSide::kRight}) {
+    for (const Side side : {Side::kLeft, Side::kRight}) {
       const int sf = srcRoles.joint(Role::kFoot, side);
       const TwoBoneChain leg = chainOf(trgRoles, Role::kThigh, Role::kCalf, Role::kFoot, side);
       for (const Interval& i : stillIntervals(ws, ns, sf, frames, o.still_m, floorY, 0.1f * hips)) {
@@ -117,7 +117,7 @@ void keepContacts(const Skeleton& src, const RoleMap& srcRoles, const MotionClip
     std::vector<int> reach;
     if (trgRoles.joint(Role::kClavicle, h.side) >= 0) reach.push_back(trgRoles.joint(Role::kClavicle, h.side));
     for (int k = trgRoles.chainLength(Role::kSpine) - 1; k >= 0; --k) {
-      reach.push_back(trgRoles.joint(Role::kSpine, RoleSide::kCenter, k));
+      reach.push_back(trgRoles.joint(Role::kSpine, Side::kCenter, k));
     }
     goals.push_back({arm, {std::clamp(h.first_frame, 0, frames - 1), std::clamp(h.last_frame, 0, frames - 1)}, h.point, false, reach});
   }
@@ -125,7 +125,7 @@ void keepContacts(const Skeleton& src, const RoleMap& srcRoles, const MotionClip
   for (const Goal& g : goals) {
     ContactResult r;
     r.foot = g.foot;
-    r.side = trgRoles.role_of_joint[g.chain.end] ? trgRoles.role_of_joint[g.chain.end]->side : RoleSide::kCenter;
+    r.side = trgRoles.role_of_joint[g.chain.end] ? trgRoles.role_of_joint[g.chain.end]->side : Side::kCenter;
     r.first_frame = g.when.first;
     r.last_frame = g.when.last;
     r.point = g.point;
@@ -190,7 +190,7 @@ float legLength(const Skeleton& s, const RoleMap& roles) {
   float sum = 0.0f;
   int legs = 0;
   const Pose rest(s);
-  for (const RoleSide side : {RoleSide::kLeft, RoleSide::kRight}) {
+  for (const Side side : {Side::kLeft, Side::kRight}) {
     const int thigh = roles.joint(Role::kThigh, side), calf = roles.joint(Role::kCalf, side), foot = roles.joint(Role::kFoot, side);
     if (thigh < 0 || calf < 0 || foot < 0) continue;
     sum += glm::distance(rest.world[thigh].translation, rest.world[calf].translation) +

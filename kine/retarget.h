@@ -18,7 +18,7 @@ namespace kine {
 
 // A hand that must stay on a point of the world (the knob) over a range of frames.
 struct HandContact {
-  RoleSide side = RoleSide::kRight;
+  Side side = Side::kRight;
   int first_frame = 0, last_frame = 0;
   glm::vec3 point{0.0f};  // world, metres: where the source's hand joint is at first_frame
 };
@@ -37,7 +37,7 @@ struct ContactOptions {
 // One contact held after the transfer, and how well.
 struct ContactResult {
   bool foot = false;  // a stance foot; else a hand on its point
-  RoleSide side = RoleSide::kRight;
+  Side side = Side::kRight;
   int first_frame = 0, last_frame = 0;
   glm::vec3 point{0.0f};  // where it is held, target world, metres
   float max_error_m = 0.0f;  // largest distance of the end joint from the point within the contact

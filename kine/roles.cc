@@ -36,7 +36,7 @@ std::string lower(std::string s) {
 
 // The name without namespaces (mixamorig:), Biped root prefixes (Bip01, Bip001) and the side,
 // lowercased with separators removed; the side separately.
-std::pair<std::string, RoleSide> normalise(const std::string& name) {
+std::pair<std::string, Side> normalise(const std::string& name) {
   std::string s = name;
   const std::size_t colon = s.find_last_of(':');
   if (colon != std::string::npos) s = s.substr(colon + 1);
@@ -49,14 +49,14 @@ std::pair<std::string, RoleSide> normalise(const std::string& name) {
     }
   }
   while (!s.empty() && separator(s.front())) s.erase(s.begin());
-  RoleSide side = RoleSide::kCenter;
-  auto take = [&](std::size_t n, RoleSide sd) {
+  Side side = Side::kCenter;
+  auto take = [&](std::size_t n, Side sd) {
     side = sd;
     s = s.substr(n);
   };
   const std::string l = lower(s);
-  if (l.rfind("left", 0) == 0) take(4, RoleSide::kLeft);
-  else if (l.rfind("right", 0) == 0) take(5, RoleSide::kRight);
+  if (l.rfind("left", 0) == 0) take(4, Side::kLeft);
+  else if (l.rfind("right", 0) == 0) take(5, Side::kRight);
   else if (s.size() > 1 && (s[0] == 'L' || s[0] == 'l' || s[0] == 'R' || s[0] == 'r') &&
            (separator(s[1]) || (std::isupper(static_cast<unsigned char>(s[1])) && std::isupper(static_cast<unsigned char>(s[0]))) ||
             (std::islower(static_cast<unsigned char>(s[0])) && l.size() > 1 &&
@@ -64,13 +64,13 @@ std::pair<std::string, RoleSide> normalise(const std::string& name) {
               l.rfind("lfemur", 0) == 0 || l.rfind("rfemur", 0) == 0 || l.rfind("ltibia", 0) == 0 || l.rfind("rtibia", 0) == 0 ||
               l.rfind("lclavicle", 0) == 0 || l.rfind("rclavicle", 0) == 0 || l.rfind("lhand", 0) == 0 || l.rfind("rhand", 0) == 0 ||
               l.rfind("lfoot", 0) == 0 || l.rfind("rfoot", 0) == 0 || l.rfind("ltoes", 0) == 0 || l.rfind("rtoes", 0) == 0)))) {
-    take(1, std::tolower(static_cast<unsigned char>(s[0])) == 'l' ? RoleSide::kLeft : RoleSide::kRight);
+    take(1, std::tolower(static_cast<unsigned char>(s[0])) == 'l' ? Side::kLeft : Side::kRight);
   }
   // Suffix sides: upperarm.L, UpperArm_R, thigh_l.
-  if (side == RoleSide::kCenter && s.size() > 2 && separator(s[s.size() - 2])) {
+  if (side == Side::kCenter && s.size() > 2 && separator(s[s.size() - 2])) {
     const char c = static_cast<char>(std::tolower(static_cast<unsigned char>(s.back())));
     if (c == 'l' || c == 'r') {
-      side = c == 'l' ? RoleSide::kLeft : RoleSide::kRight;
+      side = c == 'l' ? Side::kLeft : Side::kRight;
       s = s.substr(0, s.size() - 2);
     }
   }
@@ -82,10 +82,10 @@ std::pair<std::string, RoleSide> normalise(const std::string& name) {
 }
 
 // Role of a normalised name; `csFamily`: LeftShoulder is the upper arm (there is a collar).
-std::optional<Role> roleOf(const std::string& n, RoleSide side, bool csFamily) {
+std::optional<Role> roleOf(const std::string& n, Side side, bool csFamily) {
   auto starts = [&](const char* p) { return n.rfind(p, 0) == 0; };
   auto digitsAfter = [&](std::size_t k) { return n.find_first_not_of("0123456789", k) == std::string::npos; };
-  if (side == RoleSide::kCenter) {
+  if (side == Side::kCenter) {
     if (n == "hips" || n == "pelvis" || n == "hip") return Role::kHips;
     if ((starts("spine") && digitsAfter(5)) || (starts("chest") && digitsAfter(5)) || n == "lowerback" || n == "upperback" ||
         n == "torso" || n == "abdomen" || n == "thorax")
@@ -146,7 +146,7 @@ void inferByStructure(const Skeleton& s, RoleMap& m) {
     m.role_of_joint[j] = k;
     m.by_structure[j] = true;
   };
-  for (const RoleSide side : {RoleSide::kLeft, RoleSide::kRight}) {
+  for (const Side side : {Side::kLeft, Side::kRight}) {
     // A thigh from a calf found by name.
     if (m.joint(Role::kThigh, side) < 0 && m.joint(Role::kCalf, side) >= 0) give(s.parent(m.joint(Role::kCalf, side)), {Role::kThigh, side, 0});
     // Down each limb: every missing link is the continuation of the one above it.
@@ -163,13 +163,13 @@ void inferByStructure(const Skeleton& s, RoleMap& m) {
   }
   // Hips: where both thighs meet.
   if (m.joint(Role::kHips) < 0) {
-    const int l = m.joint(Role::kThigh, RoleSide::kLeft), r = m.joint(Role::kThigh, RoleSide::kRight);
+    const int l = m.joint(Role::kThigh, Side::kLeft), r = m.joint(Role::kThigh, Side::kRight);
     if (l >= 0 && r >= 0) {
       for (int p = s.parent(l); p >= 0; p = s.parent(p)) {
         bool common = false;
         for (int q = s.parent(r); q >= 0 && !common; q = s.parent(q)) common = q == p;
         if (common) {
-          give(p, {Role::kHips, RoleSide::kCenter, 0});
+          give(p, {Role::kHips, Side::kCenter, 0});
           break;
         }
       }
@@ -177,20 +177,20 @@ void inferByStructure(const Skeleton& s, RoleMap& m) {
   }
   // A spine: the hips' child that leads to both upper arms.
   if (m.joint(Role::kSpine) < 0 && m.joint(Role::kHips) >= 0) {
-    const int l = m.joint(Role::kUpperArm, RoleSide::kLeft), r = m.joint(Role::kUpperArm, RoleSide::kRight);
+    const int l = m.joint(Role::kUpperArm, Side::kLeft), r = m.joint(Role::kUpperArm, Side::kRight);
     for (int c : s.children(m.joint(Role::kHips))) {
       bool toL = false, toR = false;
       for (int p = l; p >= 0 && !toL; p = s.parent(p)) toL = p == c;
       for (int p = r; p >= 0 && !toR; p = s.parent(p)) toR = p == c;
-      if (l >= 0 && r >= 0 && toL && toR) give(c, {Role::kSpine, RoleSide::kCenter, 0});
+      if (l >= 0 && r >= 0 && toL && toR) give(c, {Role::kSpine, Side::kCenter, 0});
     }
   }
   // Head: the continuation of the last neck link, else of the last spine link.
   if (m.joint(Role::kHead) < 0) {
     const int necks = m.chainLength(Role::kNeck), spines = m.chainLength(Role::kSpine);
-    const int top = necks > 0 ? m.joint(Role::kNeck, RoleSide::kCenter, necks - 1)
-                              : spines > 0 ? m.joint(Role::kSpine, RoleSide::kCenter, spines - 1) : -1;
-    if (top >= 0) give(continuation(s, m.role_of_joint, top), {Role::kHead, RoleSide::kCenter, 0});
+    const int top = necks > 0 ? m.joint(Role::kNeck, Side::kCenter, necks - 1)
+                              : spines > 0 ? m.joint(Role::kSpine, Side::kCenter, spines - 1) : -1;
+    if (top >= 0) give(continuation(s, m.role_of_joint, top), {Role::kHead, Side::kCenter, 0});
   }
 }
 
@@ -199,8 +199,8 @@ void inferByStructure(const Skeleton& s, RoleMap& m) {
 std::string roleName(const RoleKey& k) {
   std::string base = baseName(k.role);
   if (k.role == Role::kSpine || k.role == Role::kNeck) base += " " + std::to_string(k.index + 1);
-  if (k.side == RoleSide::kLeft) return "left " + base;
-  if (k.side == RoleSide::kRight) return "right " + base;
+  if (k.side == Side::kLeft) return "left " + base;
+  if (k.side == Side::kRight) return "right " + base;
   return base;
 }
 
@@ -208,10 +208,10 @@ RoleKey parseRole(const std::string& name) {
   std::string n = lower(name);
   RoleKey k;
   if (n.rfind("left ", 0) == 0) {
-    k.side = RoleSide::kLeft;
+    k.side = Side::kLeft;
     n = n.substr(5);
   } else if (n.rfind("right ", 0) == 0) {
-    k.side = RoleSide::kRight;
+    k.side = Side::kRight;
     n = n.substr(6);
   }
   for (int r = 0; r <= static_cast<int>(Role::kToe); ++r) {
@@ -229,7 +229,7 @@ RoleKey parseRole(const std::string& name) {
     }
     if (n == base) {
       const bool sided = r >= static_cast<int>(Role::kClavicle);
-      if (sided != (k.side != RoleSide::kCenter)) break;
+      if (sided != (k.side != Side::kCenter)) break;
       k.role = static_cast<Role>(r);
       return k;
     }
@@ -259,7 +259,7 @@ RoleMap mapRoles(const Skeleton& s, const std::vector<std::pair<std::string, std
   for (int j = 0; j < s.jointCount(); ++j) csFamily = csFamily || normalise(s.name(j)).first == "collar";
 
   std::vector<std::optional<Role>> found(s.jointCount());
-  std::vector<RoleSide> sides(s.jointCount(), RoleSide::kCenter);
+  std::vector<Side> sides(s.jointCount(), Side::kCenter);
   std::vector<bool> overridden(s.jointCount(), false);
   std::string missing;
   for (const auto& [jointName, roleText] : overrides) {
@@ -290,7 +290,7 @@ RoleMap mapRoles(const Skeleton& s, const std::vector<std::pair<std::string, std
     const bool chain = role == Role::kSpine || role == Role::kNeck;
     for (std::size_t k = 0; k < joints.size(); ++k) {
       if (!chain && k > 0) break;
-      RoleKey rk{role, static_cast<RoleSide>(key.second), chain ? static_cast<int>(k) : 0};
+      RoleKey rk{role, static_cast<Side>(key.second), chain ? static_cast<int>(k) : 0};
       if (m.joint(rk) >= 0) continue;  // an override already holds it
       m.role_of_joint[joints[k]] = rk;
     }
@@ -305,7 +305,7 @@ RoleMap mapRoles(const Skeleton& s, const std::vector<std::pair<std::string, std
 
 void requireBodyRoles(const Skeleton& s, const RoleMap& m) {
   std::vector<RoleKey> needed{{Role::kHips}, {Role::kSpine}};
-  for (const RoleSide side : {RoleSide::kLeft, RoleSide::kRight}) {
+  for (const Side side : {Side::kLeft, Side::kRight}) {
     for (const Role r : {Role::kUpperArm, Role::kForearm, Role::kHand, Role::kThigh, Role::kCalf, Role::kFoot}) needed.push_back({r, side});
   }
   // The role above each one in its chain, to list the candidates seen for a missing one.

@@ -11,16 +11,16 @@
 #include <utility>
 #include <vector>
 
+#include "kine/side.h"
 #include "kine/skeleton.h"
 
 namespace kine {
 
 enum class Role { kHips, kSpine, kNeck, kHead, kClavicle, kUpperArm, kForearm, kHand, kThigh, kCalf, kFoot, kToe };
-enum class RoleSide { kCenter, kLeft, kRight };
 
 struct RoleKey {
   Role role = Role::kHips;
-  RoleSide side = RoleSide::kCenter;
+  Side side = Side::kCenter;
   int index = 0;  // position in the spine or neck chain, from the hips up
 
   bool operator==(const RoleKey&) const = default;
@@ -36,7 +36,7 @@ struct RoleMap {
   std::vector<int> left_over;                         // joints with no role
   // The joint with this role, or -1.
   int joint(const RoleKey& key) const;
-  int joint(Role role, RoleSide side = RoleSide::kCenter, int index = 0) const { return joint({role, side, index}); }
+  int joint(Role role, Side side = Side::kCenter, int index = 0) const { return joint({role, side, index}); }
   int chainLength(Role role) const;  // spine or neck links found
 };
 

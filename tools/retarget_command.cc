@@ -46,7 +46,7 @@ struct RetargetArgs {
 // What --contacts promises: a hand within 2 cm of its point, a stance foot sliding at most 1 cm.
 constexpr float kHandPromiseM = 0.02f, kFootPromiseM = 0.01f;
 
-const char* sideName(RoleSide s) { return s == RoleSide::kLeft ? "left" : s == RoleSide::kRight ? "right" : "centre"; }
+const char* sideName(Side s) { return s == Side::kLeft ? "left" : s == Side::kRight ? "right" : "centre"; }
 
 }  // namespace
 
@@ -93,7 +93,7 @@ Runner addRetargetCommand(CLI::App& app) {
         // The hand holds the knob from the touch until the door has swung open.
         Pose pose(source);
         poseAtFrame(source, motion, bake.touch_frame, pose);
-        const RoleSide side = action->task_options.arm == Side::kLeft ? RoleSide::kLeft : RoleSide::kRight;
+        const Side side = action->task_options.arm;
         contacts.hands.push_back({side, bake.touch_frame, bake.door_open_frame >= 0 ? bake.door_open_frame : bake.touch_frame,
                                   pose.world[action->task->arm().end].translation});
       }

@@ -80,7 +80,7 @@ TEST(Retarget, FixtureRigsKeepTheirBoneLengthsAndBendTheirLimbsInTheSourcesPlane
     // Elbows and knees bend in the source's planes (no twisted limbs), and the upper arms and
     // thighs point where the source's do.
     int bent = 0;
-    for (const RoleSide side : {RoleSide::kLeft, RoleSide::kRight}) {
+    for (const Side side : {Side::kLeft, Side::kRight}) {
       for (const auto& limb : {std::array<Role, 3>{Role::kUpperArm, Role::kForearm, Role::kHand}, std::array<Role, 3>{Role::kThigh, Role::kCalf, Role::kFoot}}) {
         const int su = srcRoles.joint(limb[0], side), sm = srcRoles.joint(limb[1], side), se = srcRoles.joint(limb[2], side);
         const int tu = roles.joint(limb[0], side), tm = roles.joint(limb[1], side), te = roles.joint(limb[2], side);
@@ -109,7 +109,7 @@ TEST(Retarget, ContactsKeepTheHandOnTheKnobAndTheStanceFeetPlanted) {
   Pose pose(src.skeleton());
   poseAtFrame(src.skeleton(), clip, bake.touch_frame, pose);
   ContactOptions contacts;
-  contacts.hands.push_back({RoleSide::kRight, bake.touch_frame, bake.door_open_frame, pose.world[src.task.arm().end].translation});
+  contacts.hands.push_back({Side::kRight, bake.touch_frame, bake.door_open_frame, pose.world[src.task.arm().end].translation});
   for (const char* fixture : {"cmu_like.bvh", "mixamo_apose.bvh", "bones_along_x.glb"}) {
     const Target t = loadFixture(fixture);
     const RoleMap roles = mapRoles(t.skeleton);
@@ -121,7 +121,7 @@ TEST(Retarget, ContactsKeepTheHandOnTheKnobAndTheStanceFeetPlanted) {
     // Measured independently of the report: the hand at the touch frame.
     Pose p(t.skeleton);
     poseAtFrame(t.skeleton, out, bake.touch_frame, p);
-    const float e = glm::distance(p.world[roles.joint(Role::kHand, RoleSide::kRight)].translation, contacts.hands[0].point);
+    const float e = glm::distance(p.world[roles.joint(Role::kHand, Side::kRight)].translation, contacts.hands[0].point);
     EXPECT_LE(e, 0.02f) << fixture;
     std::printf("[ contacts ] %s: hand %.4f m from the knob contact, foot slide %.4f m over %d stances\n", fixture, e,
                 report.max_foot_slide_m, report.stances);

@@ -262,10 +262,10 @@ TEST(WorldGltf, Fbx2GltfScaledRobotWithoutAHandJoint) {
   // The clip is the node pose, as Assimp shows it.
   EXPECT_EQ(expectAssimpAgrees("robot_no_hand.gltf", s, a.clip), 23);
   const RoleMap roles = mapRoles(s);
-  ASSERT_GE(roles.joint(Role::kHand, RoleSide::kLeft), 0);
-  EXPECT_EQ(s.name(roles.joint(Role::kHand, RoleSide::kLeft)), "Palm1.L");  // the palm that parents the finger
-  EXPECT_TRUE(roles.by_structure[roles.joint(Role::kHand, RoleSide::kLeft)]);
-  EXPECT_FALSE(roles.by_structure[roles.joint(Role::kForearm, RoleSide::kLeft)]);
+  ASSERT_GE(roles.joint(Role::kHand, Side::kLeft), 0);
+  EXPECT_EQ(s.name(roles.joint(Role::kHand, Side::kLeft)), "Palm1.L");  // the palm that parents the finger
+  EXPECT_TRUE(roles.by_structure[roles.joint(Role::kHand, Side::kLeft)]);
+  EXPECT_FALSE(roles.by_structure[roles.joint(Role::kForearm, Side::kLeft)]);
   // The head joint tops the rig: it stands at the chin's level, 0.870 of the height.
   EXPECT_NEAR(measureBody(s, roles).height, truth["head_above_feet_m"].get<float>() / 0.870f, 1e-4f);
 }
@@ -283,8 +283,8 @@ TEST(WorldRetarget, TheActionOntoALocomotionBelowTheRootRigMovesItsHips) {
   ContactOptions contacts;
   Pose pose(task.skeleton());
   poseAtFrame(task.skeleton(), clip, bake.touch_frame, pose);
-  contacts.hands.push_back({RoleSide::kLeft, bake.touch_frame, bake.door_open_frame, pose.world[task.arm().end].translation});
-  if (task.arm().end == armChain(task.skeleton(), Side::kRight).end) contacts.hands.back().side = RoleSide::kRight;
+  contacts.hands.push_back({Side::kLeft, bake.touch_frame, bake.door_open_frame, pose.world[task.arm().end].translation});
+  if (task.arm().end == armChain(task.skeleton(), Side::kRight).end) contacts.hands.back().side = Side::kRight;
   o.contacts = &contacts;
   RetargetReport report;
   const MotionClip out = retargetClip(task.skeleton(), mapRoles(task.skeleton()), clip, target.skeleton, roles, o, &report);
