@@ -329,9 +329,12 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
 }
 
 void writeGltf(const Skeleton& s, const MotionClip& clip, const Scene* scene, const std::string& path, const GltfWriteOptions& o) {
-  const GltfBytes bytes = gltfBytes(s, clip, scene, path, o);
-  if (!bytes.bin.empty()) writeFileAtomically(replaceExtension(path, ".bin"), bytes.bin);
-  writeFileAtomically(path, bytes.main);
+  // Through a symlink, the .bin goes beside the file the JSON lands in, named as it says.
+  const std::string target = resolveOutputPath(path);
+  const GltfBytes bytes = gltfBytes(s, clip, scene, target, o);
+  if (o.binary) return writeFileAtomically(path, bytes.main);
+  // The .bin first: a reader never meets a new .gltf without its buffer.
+  writeFilesAtomically({{replaceExtension(target, ".bin"), bytes.bin}, {path, bytes.main}});
 }
 
 }  // namespace kine::formats

@@ -25,6 +25,7 @@ gtest_discover_tests(learn_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(formats_tests
   formats/action_json_test.cc
+  formats/atomic_file_test.cc
   formats/bvh_test.cc
   formats/curve_test.cc
   formats/gltf_test.cc
