@@ -2,9 +2,57 @@
 #include <algorithm>
 #include <iostream>
 #include <stdexcept>
+#include <string>
 
+#include "formats/atomic_file.h"
 #include "formats/input_error.h"
 #include "tools/commands.h"
+
+namespace {
+
+// Every error is exactly one line on stderr, whatever the message holds: libraries end
+// theirs with blank lines (tinygltf) or list several on separate lines, and names from
+// files or arguments may carry control characters. Lines are joined with "; ", other
+// control characters are shown as \xNN, and the ends are trimmed.
+std::string oneLine(const std::string& message) {
+  std::string out;
+  bool pendingBreak = false;
+  for (const char c : message) {
+    if (c == '\n' || c == '\r') {
+      pendingBreak = true;
+      continue;
+    }
+    if (pendingBreak) {
+      while (!out.empty() && (out.back() == ' ' || out.back() == '\t')) out.pop_back();
+      if (!out.empty() && out.back() != ';' && out.back() != ':') out += ';';
+      if (!out.empty()) out += ' ';
+      pendingBreak = false;
+      if (c == ' ' || c == '\t') continue;
+    }
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\t') {
+      out += ' ';
+    } else if (u < 0x20 || u == 0x7f) {
+      static const char* const kHex = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 15];
+    } else {
+      out += c;
+    }
+  }
+  const std::size_t begin = out.find_first_not_of(' ');
+  if (begin == std::string::npos) return "";
+  const std::size_t end = out.find_last_not_of(' ');
+  return out.substr(begin, end - begin + 1);
+}
+
+int fail(const std::string& where, const std::string& message, int status) {
+  std::cerr << oneLine(where + ": " + message) << "\n";
+  return status;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"kine: learned character actions on a Biped-compatible skeleton", "kine"};
@@ -27,8 +75,8 @@ int main(int argc, char** argv) {
     isKnown = isKnown || (argc > 1 && sub->get_name() == argv[1]);
   }
   if (argc > 1 && argv[1][0] != '-' && !isKnown) {
-    std::cerr << "kine: unknown command '" << argv[1] << "': expected one of " << known << " (see kine --help)\n";
-    return kine::cli::kExitBadInput;
+    return fail("kine", std::string("unknown command '") + argv[1] + "': expected one of " + known + " (see kine --help)",
+                kine::cli::kExitBadInput);
   }
   std::string where = "kine";
   try {
@@ -41,8 +89,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     for (const CLI::App* sub : app.get_subcommands()) where += " " + sub->get_name();
-    std::cerr << where << ": " << e.what() << " (see " << where << " --help)\n";
-    return kine::cli::kExitBadInput;
+    return fail(where, std::string(e.what()) + " (see " + where + " --help)", kine::cli::kExitBadInput);
   }
   try {
     for (const auto& [name, run] : commands) {
@@ -52,17 +99,15 @@ int main(int argc, char** argv) {
       }
     }
   } catch (const std::invalid_argument& e) {
-    std::cerr << where << ": " << e.what() << "\n";
-    return kine::cli::kExitBadInput;
+    return fail(where, e.what(), kine::cli::kExitBadInput);
   } catch (const kine::formats::InputError& e) {
-    std::cerr << where << ": " << e.what() << "\n";
-    return kine::cli::kExitBadInput;
+    return fail(where, e.what(), kine::cli::kExitBadInput);
+  } catch (const kine::formats::WriteError& e) {
+    return fail(where, e.what(), kine::cli::kExitBadInput);
   } catch (const kine::cli::OutputError& e) {
-    std::cerr << where << ": " << e.what() << "\n";
-    return kine::cli::kExitBadInput;
+    return fail(where, e.what(), kine::cli::kExitBadInput);
   } catch (const std::exception& e) {
-    std::cerr << where << ": " << e.what() << "\n";
-    return kine::cli::kExitFailed;
+    return fail(where, e.what(), kine::cli::kExitFailed);
   }
   return kine::cli::kExitBadInput;
 }

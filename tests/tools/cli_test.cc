@@ -321,6 +321,22 @@ TEST(Cli, FailedExportLeavesNoFile) {
   EXPECT_NE(r.err.find("rotation order"), std::string::npos) << r.err;
 }
 
+TEST(Cli, LibraryMessagesAndOddArgumentsStillGiveOneLine) {
+  // tinygltf ends its errors with blank lines.
+  const std::string gltf = testing::TempDir() + "one_line_" + std::to_string(::getpid()) + ".gltf";
+  std::ofstream(gltf) << R"({"asset": {"version": "2.0"}, "buffers": [{"byteLength": 10, "uri": "missing.bin"}]})";
+  CommandResult r = run("inspect " + gltf);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("kine inspect: " + gltf + ": ", 0), 0u) << r.err;
+  std::remove(gltf.c_str());
+  // A newline inside an argument joins the line, it does not end it.
+  r = run("\"$(printf 'fro\\nbnicate')\"");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("unknown command 'fro; bnicate'"), std::string::npos) << r.err;
+}
+
 TEST(Cli, DemoWritesTheActionAndCurve) {
   const std::string dir = testing::TempDir() + "demo";
   const CommandResult r = run("demo --out " + dir);
