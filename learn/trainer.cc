@@ -9,16 +9,25 @@ namespace kine::learn {
 
 void validate(const TrainingOptions& o) {
   auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
-  if (o.max_epochs <= 0) fail("epochs: expected a positive number of epochs, got " + std::to_string(o.max_epochs));
-  if (o.step_cap <= 0) fail("step_cap: expected a positive number of steps, got " + std::to_string(o.step_cap));
+  auto count = [&](const char* name, int value, int min, int max) {
+    if (value < min || value > max) {
+      fail(std::string(name) + ": expected an integer from " + std::to_string(min) + " to " + std::to_string(max) + ", got " +
+           std::to_string(value));
+    }
+  };
+  count("epochs", o.max_epochs, 1, kMaxEpochs);
+  count("step_cap", o.step_cap, 1, kMaxStepCap);
   if (!(o.gamma >= 0.0f && o.gamma < 1.0f)) fail("gamma: expected [0, 1), got " + std::to_string(o.gamma));
   if (!(o.alpha > 0.0f && o.alpha <= 1.0f)) fail("alpha: expected (0, 1], got " + std::to_string(o.alpha));
   if (!(o.exploration.start >= 0.0 && o.exploration.start <= 1.0 && o.exploration.end >= 0.0 && o.exploration.end <= 1.0)) {
-    fail("epsilon: expected values in [0, 1]");
+    fail("epsilon: expected values in [0, 1], got " + std::to_string(o.exploration.start) + " to " + std::to_string(o.exploration.end));
   }
-  if (!(o.exploration.decay_epochs > 0.0)) fail("epsilon decay: expected a positive number of epochs");
-  if (o.stable_epochs <= 0) fail("stable_epochs: expected a positive number, got " + std::to_string(o.stable_epochs));
-  if (o.average_window <= 0) fail("average_window: expected a positive number, got " + std::to_string(o.average_window));
+  if (!(o.exploration.decay_epochs > 0.0)) {
+    fail("epsilon decay: expected a positive number of epochs, got " + std::to_string(o.exploration.decay_epochs));
+  }
+  count("random_starts", o.random_start_epochs, -1, kMaxEpochs);
+  count("stable_epochs", o.stable_epochs, 1, kMaxEpochs);
+  count("average_window", o.average_window, 1, 1'000'000);  // a ring of this many ints
 }
 
 void greedyRollout(const DoorTask& task, TaskData& data, const QTable& q, int stepCap, Solution& sol) {
@@ -216,7 +225,10 @@ int editDistance(const std::vector<int>& a, const std::vector<int>& b) {
 }
 
 std::vector<TrainingResult> learnVariants(const DoorTask& task, const TrainingOptions& options, int variants) {
-  if (variants < 1) throw std::invalid_argument("variants: expected at least 1, got " + std::to_string(variants));
+  if (variants < 1 || variants > kMaxVariants) {
+    throw std::invalid_argument("variants: expected an integer from 1 to " + std::to_string(kMaxVariants) + ", got " +
+                                std::to_string(variants));
+  }
   std::vector<TrainingResult> found;
   TrainingOptions o = options;
   for (int run = 0; run < 8 * variants && static_cast<int>(found.size()) < variants; ++run) {

@@ -22,16 +22,22 @@ struct TrainingProgress {
   double elapsed_seconds = 0.0;
 };
 
+// Upper limits of the counts below: past them a run would take days or allocate without
+// bound, so they are errors rather than silent hours of work.
+inline constexpr int kMaxEpochs = 100'000'000;
+inline constexpr int kMaxStepCap = 1'000'000;
+inline constexpr int kMaxVariants = 1000;
+
 struct TrainingOptions {
-  int max_epochs = 20000;
-  int step_cap = 200;            // low-level actions per epoch before it is cut off
-  float gamma = 0.95f;           // discount (paper: 0.95)
-  float alpha = 1.0f;            // 1: the deterministic update; < 1: the stochastic one
-  EpsilonGreedy exploration;
-  int random_start_epochs = -1;  // epochs started in random states; -1: 500 for fk6, else 0
-  int stable_epochs = 20;        // solved once the greedy length is unchanged this long
-  int average_window = 20;       // moving average of actions per epoch, for the curve
-  std::uint64_t seed = 1;
+  int max_epochs = 20000;        // 1 to kMaxEpochs
+  int step_cap = 200;            // low-level actions per epoch before it is cut off, 1 to kMaxStepCap
+  float gamma = 0.95f;           // discount (paper: 0.95), [0, 1)
+  float alpha = 1.0f;            // (0, 1]; 1: the deterministic update; < 1: the stochastic one
+  EpsilonGreedy exploration;     // start and end in [0, 1], decay_epochs > 0
+  int random_start_epochs = -1;  // epochs started in random states, 0 to kMaxEpochs; -1: 500 for fk6, else 0
+  int stable_epochs = 20;        // solved once the greedy length is unchanged this long, 1 to kMaxEpochs
+  int average_window = 20;       // moving average of actions per epoch, for the curve, 1 to 10^6
+  std::uint64_t seed = 1;        // any value
   std::function<void(const TrainingProgress&)> progress;  // called every 16 epochs, if set
 };
 // Throws std::invalid_argument naming the option when out of range.
@@ -85,7 +91,8 @@ bool validateSolution(const DoorTask& task, const std::vector<int>& actions, std
 // Levenshtein distance between two action sequences.
 int editDistance(const std::vector<int>& a, const std::vector<int>& b);
 
-// K distinct valid solutions from seeds seed, seed + 1, ... (at most 8 K runs). Each is
+// K distinct valid solutions from seeds seed, seed + 1, ... (at most 8 K runs), K from 1 to
+// kMaxVariants (std::invalid_argument otherwise). Each is
 // validated by re-simulation. Results in the order found; fewer than K if no more distinct
 // solutions turned up.
 std::vector<TrainingResult> learnVariants(const DoorTask& task, const TrainingOptions& options, int variants);

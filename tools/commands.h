@@ -2,6 +2,10 @@
 // the function that runs it. Exit status: 0 success, 1 the job failed, 2 bad usage or input.
 #pragma once
 
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -22,6 +26,55 @@ class OutputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// Ranges of number options, checked on the text before CLI11 converts it (so that "-1" never
+// wraps into an unsigned and "300000000" never overflows an int), before any work starts.
+// CLI11 prefixes the option: "--variants: expected an integer from 1 to 1000, got 300000000".
+inline CLI::Validator integerIn(long long min, long long max) {
+  const std::string range = "an integer from " + std::to_string(min) + " to " + std::to_string(max);
+  return CLI::Validator(
+      [min, max, range](std::string& text) -> std::string {
+        long long v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (ec == std::errc() && end == text.data() + text.size() && v >= min && v <= max) return "";
+        return "expected " + range + ", got " + text;
+      },
+      std::to_string(min) + ".." + std::to_string(max));
+}
+
+// A seed: any integer from 0 to 2^64 - 1, without a sign.
+inline CLI::Validator unsigned64() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (ec == std::errc() && end == text.data() + text.size()) return "";
+        return "expected an integer from 0 to 18446744073709551615, got " + text;
+      },
+      "0..2^64-1");
+}
+
+// A finite number between min and max, each end included or not; `what` says what it is
+// ("frames per second").
+inline CLI::Validator numberIn(double min, double max, bool min_included, bool max_included, const std::string& what) {
+  auto text = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return std::string(buf);
+  };
+  const std::string interval = (min_included ? "[" : "(") + text(min) + ", " + text(max) + (max_included ? "]" : ")");
+  return CLI::Validator(
+      [min, max, min_included, max_included, what, interval](std::string& value) -> std::string {
+        double v = 0;
+        const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+        if (ec == std::errc() && end == value.data() + value.size() && std::isfinite(v) && (min_included ? v >= min : v > min) &&
+            (max_included ? v <= max : v < max)) {
+          return "";
+        }
+        return "expected " + what + " in " + interval + ", got " + value;
+      },
+      interval);
+}
 
 Runner addSkeletonCommand(CLI::App& app);
 Runner addLearnCommand(CLI::App& app);

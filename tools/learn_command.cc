@@ -41,15 +41,24 @@ Runner addLearnCommand(CLI::App& app) {
   cmd->add_option("--control", a->control, "Control: fk, ik or fk6")->capture_default_str();
   cmd->add_option("--character", a->character_file, "The character: a rig (.bvh, .gltf, .glb) measured by joint role, or a Biped JSON {\"height\": 1.6, ...}");
   cmd->add_option("--scene", a->scene_file, "Door scene JSON: {\"wall_distance\": 0.5, \"knob_height\": 1.0, ...}");
-  cmd->add_option("--seed", a->job.training.seed, "Random seed")->capture_default_str();
-  cmd->add_option("--variants", a->job.variants, "Distinct solutions to learn (seed, seed+1, ...)")->capture_default_str();
+  cmd->add_option("--seed", a->job.training.seed, "Random seed, 0 to 2^64-1")->check(unsigned64())->capture_default_str();
+  cmd->add_option("--variants", a->job.variants, "Distinct solutions to learn (seed, seed+1, ...), 1 to 1000")
+      ->check(integerIn(1, learn::kMaxVariants))
+      ->capture_default_str();
   cmd->add_option("--out", a->job.out, "Output folder")->capture_default_str();
-  cmd->add_option("--epochs", a->job.training.max_epochs, "Maximum epochs before giving up")->capture_default_str();
+  cmd->add_option("--epochs", a->job.training.max_epochs, "Maximum epochs before giving up, 1 to 10^8")
+      ->check(integerIn(1, learn::kMaxEpochs))
+      ->capture_default_str();
   cmd->add_option("--door", a->door, "Door state: external (as in the paper) or markov (a state bit)")->capture_default_str();
-  cmd->add_option("--gamma", a->job.training.gamma, "Discount factor, [0, 1)")->capture_default_str();
-  cmd->add_option("--alpha", a->job.training.alpha, "Learning rate; 1 is the deterministic update")->capture_default_str();
+  cmd->add_option("--gamma", a->job.training.gamma, "Discount factor, [0, 1)")
+      ->check(numberIn(0, 1, true, false, "a discount factor"))
+      ->capture_default_str();
+  cmd->add_option("--alpha", a->job.training.alpha, "Learning rate, (0, 1]; 1 is the deterministic update")
+      ->check(numberIn(0, 1, false, true, "a learning rate"))
+      ->capture_default_str();
   cmd->add_option("--random-starts", a->job.training.random_start_epochs,
-                  "Epochs started in random states (-1: 500 for fk6, 0 otherwise)")
+                  "Epochs started in random states, 0 to 10^8 (-1: 500 for fk6, 0 otherwise)")
+      ->check(integerIn(-1, learn::kMaxEpochs))
       ->capture_default_str();
   cmd->add_flag("--json", a->job.json, "Print a JSON summary on stdout");
   return [a]() {

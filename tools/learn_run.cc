@@ -66,7 +66,10 @@ void endProgress() {
 
 int runLearnJob(const LearnJob& job) {
   learn::validate(job.training);
-  if (job.variants < 1) throw std::invalid_argument("--variants: expected at least 1, got " + std::to_string(job.variants));
+  if (job.variants < 1 || job.variants > learn::kMaxVariants) {
+    throw std::invalid_argument("--variants: expected an integer from 1 to " + std::to_string(learn::kMaxVariants) + ", got " +
+                                std::to_string(job.variants));
+  }
   prepareOutputFolder(job.out);
 
   const Skeleton skeleton = makeBiped(job.character);

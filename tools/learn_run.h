@@ -16,7 +16,7 @@ struct LearnJob {
   DoorSceneOptions scene;
   learn::DoorTaskOptions task;
   learn::TrainingOptions training;
-  int variants = 1;
+  int variants = 1;  // 1 to learn::kMaxVariants
   std::string out = "out";
   bool json = false;
   std::string label = "kine learn";  // how the summary and messages start

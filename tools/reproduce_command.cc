@@ -53,7 +53,7 @@ Runner addReproduceCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("reproduce", "Run the paper's fk, ik and fk6 experiments; our numbers beside the paper's");
   auto a = std::make_shared<ReproduceArgs>();
   cmd->add_option("--out", a->out, "Folder for the learning curves")->capture_default_str();
-  cmd->add_option("--seed", a->seed, "Seed of every run")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Seed of every run, 0 to 2^64-1")->check(unsigned64())->capture_default_str();
   cmd->add_flag("--json", a->json, "Print the table as JSON");
   return [a]() {
     prepareOutputFolder(a->out);

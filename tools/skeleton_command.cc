@@ -79,12 +79,12 @@ Runner addSkeletonCommand(CLI::App& app) {
         return "expected a height in metres in (0, 3], got " + v;
       })
       ->capture_default_str();
-  cmd->add_option("--spine-links", options->spine_links, "Spine links, 1-4")->check(CLI::Range(1, 4))->capture_default_str();
-  cmd->add_option("--neck-links", options->neck_links, "Neck links, 1-4")->check(CLI::Range(1, 4))->capture_default_str();
-  cmd->add_option("--fingers", options->fingers, "Fingers per hand, 0-5")->check(CLI::Range(0, 5))->capture_default_str();
-  cmd->add_option("--finger-links", options->finger_links, "Links per finger, 1-3")->check(CLI::Range(1, 3))->capture_default_str();
-  cmd->add_option("--toes", options->toes, "Toes per foot, 0-5")->check(CLI::Range(0, 5))->capture_default_str();
-  cmd->add_option("--toe-links", options->toe_links, "Links per toe, 1-3")->check(CLI::Range(1, 3))->capture_default_str();
+  cmd->add_option("--spine-links", options->spine_links, "Spine links, 1-4")->check(integerIn(1, 4))->capture_default_str();
+  cmd->add_option("--neck-links", options->neck_links, "Neck links, 1-4")->check(integerIn(1, 4))->capture_default_str();
+  cmd->add_option("--fingers", options->fingers, "Fingers per hand, 0-5")->check(integerIn(0, 5))->capture_default_str();
+  cmd->add_option("--finger-links", options->finger_links, "Links per finger, 1-3")->check(integerIn(1, 3))->capture_default_str();
+  cmd->add_option("--toes", options->toes, "Toes per foot, 0-5")->check(integerIn(0, 5))->capture_default_str();
+  cmd->add_option("--toe-links", options->toe_links, "Links per toe, 1-3")->check(integerIn(1, 3))->capture_default_str();
   cmd->add_option("--root-name", options->root_name, "Root name without spaces (Bip01, Bip001)")->capture_default_str();
   cmd->add_flag("--json", *json, "Print JSON instead of a tree");
   return [options, json]() {

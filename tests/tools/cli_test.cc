@@ -112,6 +112,25 @@ TEST(Cli, BadOptionsGiveOneLineAndExitTwo) {
       {"inspect /nonexistent.bvh", "/nonexistent.bvh: cannot open"},
       {"inspect notes.txt", "expected a .bvh, .gltf, .glb or action .json file"},
       {"", "subcommand"},
+      // Limits on options, checked before any work: a regression that ran the job instead
+      // would fail on the unwritable --out and name it, not the option.
+      {"learn --variants 300000000 --out /proc/kine-cannot-exist", "--variants: expected an integer from 1 to 1000, got 300000000"},
+      {"learn --variants 1001 --epochs 1 --out /proc/kine-cannot-exist", "--variants: expected an integer from 1 to 1000, got 1001"},
+      {"learn --variants -1 --out /proc/kine-cannot-exist", "--variants: expected an integer from 1 to 1000, got -1"},
+      {"learn --seed -1 --out /proc/kine-cannot-exist", "--seed: expected an integer from 0 to 18446744073709551615, got -1"},
+      {"learn --seed 18446744073709551616 --out /proc/kine-cannot-exist", "got 18446744073709551616"},
+      {"learn --seed 1.5 --out /proc/kine-cannot-exist", "--seed: expected an integer"},
+      {"learn --epochs 100000001 --out /proc/kine-cannot-exist", "--epochs: expected an integer from 1 to 100000000, got 100000001"},
+      {"learn --epochs 30000000000 --out /proc/kine-cannot-exist", "got 30000000000"},
+      {"learn --epochs -5 --out /proc/kine-cannot-exist", "--epochs: expected an integer from 1 to 100000000, got -5"},
+      {"learn --random-starts -5 --out /proc/kine-cannot-exist", "--random-starts: expected an integer from -1 to 100000000, got -5"},
+      {"learn --gamma 1 --out /proc/kine-cannot-exist", "--gamma: expected a discount factor in [0, 1), got 1"},
+      {"learn --alpha nan --out /proc/kine-cannot-exist", "--alpha: expected a learning rate in (0, 1], got nan"},
+      {"reproduce --seed -1 --out /proc/kine-cannot-exist", "--seed: expected an integer from 0 to 18446744073709551615, got -1"},
+      {"skeleton --spine-links 4294967298", "--spine-links: expected an integer from 1 to 4, got 4294967298"},
+      {"skeleton --toes -1", "--toes: expected an integer from 0 to 5, got -1"},
+      {"export /nonexistent.json --format bvh -o x.bvh --fps 0", "--fps: expected frames per second in (0, 1000], got 0"},
+      {"export /nonexistent.json --format bvh -o x.bvh --fps 1e9", "--fps: expected frames per second in (0, 1000], got 1e9"},
   };
   for (const BadCase& c : cases) {
     const CommandResult r = run(c.args);
