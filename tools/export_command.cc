@@ -1,5 +1,5 @@
-// `kine export ACTION.json --format bvh|gltf|glb|ms -o FILE`: bake the learned action into a
-// clip and write it.
+// `kine export ACTION.json [--format bvh|gltf|glb|ms] -o FILE`: bake the learned action into a
+// clip and write it. Without --format, the format is the output's extension.
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -11,6 +11,7 @@
 #include "formats/maxscript.h"
 #include "learn/bake.h"
 #include "tools/commands.h"
+#include "tools/output_path.h"
 
 namespace kine::cli {
 
@@ -20,13 +21,7 @@ struct ExportArgs {
   float fps = 30.0f;
 };
 
-void writeOrFail(const std::string& path, const std::string& text) {
-  try {
-    formats::writeFileAtomically(path, text);
-  } catch (const std::runtime_error& e) {
-    throw OutputError(e.what());
-  }
-}
+const std::vector<std::string> kExportFormats = {"bvh", "gltf", "glb", "ms"};
 }  // namespace
 
 std::string exportAction(const formats::LoadedAction& a, const std::string& format, const std::string& out, float fps,
@@ -42,26 +37,18 @@ std::string exportAction(const formats::LoadedAction& a, const std::string& form
     o.units = formats::parseBvhUnits(units);
     o.rotation_order = order;
     // Streamed to the file; bad options throw before the first byte, and no file is left.
-    try {
-      formats::writeFileAtomically(out, [&](std::ostream& stream) { formats::writeBvh(stream, skeleton, clip, o); });
-    } catch (const std::runtime_error& e) {
-      throw OutputError(e.what());
-    }
+    formats::writeFileAtomically(out, [&](std::ostream& stream) { formats::writeBvh(stream, skeleton, clip, o); });
   } else if (format == "gltf" || format == "glb") {
     formats::GltfWriteOptions o;
     o.binary = format == "glb";
     o.generator = std::string("kine ") + KINE_VERSION;
-    try {
-      formats::writeGltf(skeleton, clip, &a.task->world().scene(), out, o);
-    } catch (const std::runtime_error& e) {
-      throw OutputError(e.what());
-    }
+    formats::writeGltf(skeleton, clip, &a.task->world().scene(), out, o);
   } else if (format == "ms") {
     formats::MaxScriptOptions o;
     o.mode = formats::MaxScriptMode::kBiped;
     o.biped = a.character;
     o.title = std::string("kine ") + learn::controlName(a.task_options.control) + " door action";
-    writeOrFail(out, formats::writeMaxScript(skeleton, clip, &a.task->world().scene(), o));
+    formats::writeFileAtomically(out, formats::writeMaxScript(skeleton, clip, &a.task->world().scene(), o));
   } else {
     throw std::invalid_argument("--format: expected bvh, gltf, glb or ms, got '" + format + "'");
   }
@@ -76,16 +63,18 @@ Runner addExportCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("export", "Bake a learned action.json and write it as BVH, glTF, GLB or MAXScript");
   auto a = std::make_shared<ExportArgs>();
   cmd->add_option("action", a->action, "The action.json that kine learn wrote")->required();
-  cmd->add_option("--format", a->format, "bvh, gltf, glb or ms")->required();
-  cmd->add_option("-o,--out", a->out, "Output file")->required();
+  cmd->add_option("--format", a->format, "bvh, gltf, glb or ms; when not given, the output's extension; when given, the extension must agree");
+  cmd->add_option("-o,--out", a->out, "Output file (not the input; a device or FIFO is written through and needs --format)")->required();
   cmd->add_option("--fps", a->fps, "Frames per second, (0, 1000]")->check(numberIn(0, 1000, false, true, "frames per second"))->capture_default_str();
   cmd->add_option("--names", a->names, "BVH joint names: biped (Bip01_L_UpperArm) or cs (Character Studio: Hips, LeftHip, ...)")
       ->capture_default_str();
   cmd->add_option("--units", a->units, "BVH units: cm or m")->capture_default_str();
   cmd->add_option("--rotation-order", a->order, "BVH rotation channel order: ZXY, XYZ, ...")->capture_default_str();
   return [a]() {
+    const std::string format = checkOutputFormat("-o", a->out, a->format, kExportFormats);
+    checkOutputsAreNotInputs("-o", filesWritten(a->out, format), {a->action});
     const formats::LoadedAction action = formats::readActionJson(a->action);
-    const std::string summary = exportAction(action, a->format, a->out, a->fps, a->names, a->units, a->order);
+    const std::string summary = exportAction(action, format, a->out, a->fps, a->names, a->units, a->order);
     std::cout << "kine export: wrote " << a->out << ": " << summary << "\n";
     return summary.find("COLLISION") == std::string::npos ? kExitOk : kExitFailed;
   };

@@ -64,6 +64,7 @@ Runner addLearnCommand(CLI::App& app) {
   return [a]() {
     a->job.task.control = learn::parseControl(a->control);
     a->job.task.door = learn::parseDoorModel(a->door);
+    a->job.inputs = {a->character_file, a->scene_file};
     if (!a->character_file.empty()) a->job.character = loadCharacter(a->character_file);
     if (!a->scene_file.empty()) a->job.scene = formats::readSceneJson(a->scene_file);
     return runLearnJob(a->job);

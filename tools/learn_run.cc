@@ -12,11 +12,16 @@
 #include "formats/atomic_file.h"
 #include "formats/curve.h"
 #include "tools/commands.h"
+#include "tools/output_path.h"
 
 namespace kine::cli {
 
 namespace {
 bool progressShown = false;
+
+std::string actionFileName(std::size_t variant) {
+  return variant == 0 ? "action.json" : "action-" + std::to_string(variant + 1) + ".json";
+}
 
 std::string secondsText(double s) {
   char buf[32];
@@ -34,6 +39,14 @@ std::string actionList(const learn::DoorTask& task, const learn::Solution& sol) 
   return out;
 }
 }  // namespace
+
+std::vector<std::string> learnOutputFiles(const LearnJob& job) {
+  std::vector<std::string> files;
+  for (int v = 0; v < job.variants; ++v) files.push_back(job.out + "/" + actionFileName(static_cast<std::size_t>(v)));
+  files.push_back(job.out + "/curve.csv");
+  files.push_back(job.out + "/curve.svg");
+  return files;
+}
 
 void prepareOutputFolder(const std::string& dir) {
   std::error_code ec;
@@ -70,6 +83,7 @@ int runLearnJob(const LearnJob& job) {
     throw std::invalid_argument("--variants: expected an integer from 1 to " + std::to_string(learn::kMaxVariants) + ", got " +
                                 std::to_string(job.variants));
   }
+  checkOutputsAreNotInputs("--out", learnOutputFiles(job), job.inputs);
   prepareOutputFolder(job.out);
 
   const Skeleton skeleton = makeBiped(job.character);
@@ -90,7 +104,7 @@ int runLearnJob(const LearnJob& job) {
     learn::TrainingOptions seeded = job.training;
     seeded.seed = results[v].seed;
     formats::ActionRecord record{&task, &job.character, &job.scene, &seeded, &results[v], static_cast<int>(v) + 1, shortestLength};
-    const std::string name = v == 0 ? "action.json" : "action-" + std::to_string(v + 1) + ".json";
+    const std::string name = actionFileName(v);
     formats::writeFileAtomically(job.out + "/" + name, formats::actionToJson(record).dump(2) + "\n");
     files.push_back(job.out + "/" + name);
   }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "kine/biped.h"
 #include "kine/scene.h"
@@ -16,8 +17,9 @@ struct LearnJob {
   DoorSceneOptions scene;
   learn::DoorTaskOptions task;
   learn::TrainingOptions training;
-  int variants = 1;  // 1 to learn::kMaxVariants
+  int variants = 1;                 // 1 to learn::kMaxVariants
   std::string out = "out";
+  std::vector<std::string> inputs;  // files the job was read from: never written over
   bool json = false;
   std::string label = "kine learn";  // how the summary and messages start
 };
@@ -26,6 +28,9 @@ struct LearnJob {
 // Throws std::invalid_argument for bad options and std::runtime_error for unwritable output
 // (the caller maps both to exit 2).
 int runLearnJob(const LearnJob& job);
+
+// The files runLearnJob writes into job.out.
+std::vector<std::string> learnOutputFiles(const LearnJob& job);
 
 // Creates the folder if needed and checks that a file can be written there; throws
 // std::runtime_error("cannot write to DIR: reason") otherwise.

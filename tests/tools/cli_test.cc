@@ -1,11 +1,19 @@
 // The kine executable as a user runs it: exit status, stdout and stderr.
+#include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include <sys/mount.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -129,8 +137,16 @@ TEST(Cli, BadOptionsGiveOneLineAndExitTwo) {
       {"reproduce --seed -1 --out /proc/kine-cannot-exist", "--seed: expected an integer from 0 to 18446744073709551615, got -1"},
       {"skeleton --spine-links 4294967298", "--spine-links: expected an integer from 1 to 4, got 4294967298"},
       {"skeleton --toes -1", "--toes: expected an integer from 0 to 5, got -1"},
-      {"export /nonexistent.json --format bvh -o x.bvh --fps 0", "--fps: expected frames per second in (0, 1000], got 0"},
-      {"export /nonexistent.json --format bvh -o x.bvh --fps 1e9", "--fps: expected frames per second in (0, 1000], got 1e9"},
+      // Output paths, checked before the input is read (none of these inputs exist).
+      {"export /nonexistent.json --format bvh -o x.glb", "-o: expected a .bvh file for --format bvh, got 'x.glb'"},
+      {"export /nonexistent.json --format glb -o x.gltf", "-o: expected a .glb file for --format glb, got 'x.gltf'"},
+      {"export /nonexistent.json -o x.txt", "-o: expected a file ending in .bvh, .gltf, .glb or .ms (or --format), got 'x.txt'"},
+      {"export /nonexistent.json --format fbx -o x.fbx", "--format: expected bvh, gltf, glb or ms, got 'fbx'"},
+      {"export /nonexistent.json -o /dev/null", "--format: expected bvh, gltf, glb or ms for the device or FIFO '/dev/null'"},
+      {"export /nonexistent.json --format gltf -o /dev/null", "-o: expected a regular file for --format gltf"},
+      {"export /nonexistent.json -o /tmp", "-o: expected a file, got the folder '/tmp'"},
+      {"export /nonexistent.json -o x.bvh --fps 0", "--fps: expected frames per second in (0, 1000], got 0"},
+      {"export /nonexistent.json -o x.bvh --fps 1e9", "--fps: expected frames per second in (0, 1000], got 1e9"},
   };
   for (const BadCase& c : cases) {
     const CommandResult r = run(c.args);
@@ -354,6 +370,112 @@ TEST(Cli, LibraryMessagesAndOddArgumentsStillGiveOneLine) {
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("unknown command 'fro; bnicate'"), std::string::npos) << r.err;
+}
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> listing(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(Cli, OutputsNeverDestroyInputsLinksOrDevices) {
+  const std::string dir = testing::TempDir() + "safe_output_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  ASSERT_EQ(run("learn --out " + dir).status, 0);
+  const std::string action = dir + "/action.json", original = slurp(action);
+  // -o the input itself, through a symlink or a hard link: refused, the input untouched.
+  fs::create_symlink("action.json", dir + "/soft.bvh");
+  fs::create_hard_link(action, dir + "/hard.bvh");
+  for (const char* out : {"/soft.bvh", "/hard.bvh"}) {
+    const CommandResult r = run("export " + action + " -o " + dir + out);
+    EXPECT_EQ(r.status, 2) << out;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("the same file as the input '" + action + "'"), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(action), original) << out;
+  }
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir + "/soft.bvh")));
+  // A mismatched extension writes nothing.
+  EXPECT_EQ(run("export " + action + " --format bvh -o " + dir + "/x.glb").status, 2);
+  EXPECT_FALSE(fs::exists(dir + "/x.glb"));
+  // The format from the extension.
+  CommandResult r = run("export " + action + " -o " + dir + "/door.ms");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(slurp(dir + "/door.ms").find("biped.createNew"), std::string::npos);
+  // -o a symlink writes the file it points to; the link stays a link. For .gltf, the .bin
+  // goes beside the real file, under the name the JSON gives it.
+  fs::create_directories(dir + "/real");
+  std::ofstream(dir + "/real/door.bvh") << "old";
+  fs::create_symlink("real/door.bvh", dir + "/link.bvh");
+  fs::create_symlink("real/door.gltf", dir + "/link.gltf");
+  r = run("export " + action + " -o " + dir + "/link.bvh");
+  EXPECT_EQ(r.status, 0) << r.err;
+  r = run("export " + action + " -o " + dir + "/link.gltf");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir + "/link.bvh")));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir + "/link.gltf")));
+  EXPECT_EQ(slurp(dir + "/real/door.bvh").rfind("HIERARCHY", 0), 0u);
+  EXPECT_EQ(listing(dir + "/real"), (std::vector<std::string>{"door.bin", "door.bvh", "door.gltf"}));
+  EXPECT_NE(slurp(dir + "/real/door.gltf").find("\"uri\": \"door.bin\""), std::string::npos);
+  // learn's --out folder may not hold its own inputs.
+  fs::create_directories(dir + "/character");
+  std::ofstream(dir + "/character/action.json") << R"({"height": 1.2})";
+  r = run("learn --character " + dir + "/character/action.json --out " + dir + "/character");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("--out: expected an output that is not an input"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(dir + "/character/action.json"), R"({"height": 1.2})");
+  EXPECT_EQ(listing(dir + "/character"), std::vector<std::string>{"action.json"});
+  // Devices are written through: our own /dev/null and /dev/full nodes (so that a regression
+  // replaces these and not the system's).
+  if (::mknod((dir + "/full").c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0 ||
+      ::mknod((dir + "/null").c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0) {
+    GTEST_SKIP() << "cannot make device nodes here (needs CAP_MKNOD); the device cases did not run";
+  }
+  for (const char* format : {"bvh", "glb", "ms"}) {
+    r = run("export " + action + " --format " + format + " -o " + dir + "/full");
+    EXPECT_EQ(r.status, 2) << format;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_EQ(r.err, "kine export: cannot write " + dir + "/full: No space left on device\n") << format;
+    r = run("export " + action + " --format " + format + " -o " + dir + "/null");
+    EXPECT_EQ(r.status, 0) << format << ": " << r.err;
+  }
+  EXPECT_TRUE(fs::is_character_file(fs::symlink_status(dir + "/full")));
+  EXPECT_TRUE(fs::is_character_file(fs::symlink_status(dir + "/null")));
+}
+
+TEST(Cli, AGltfExportThatFillsTheDiskLeavesTheOldFilesAndNothingNew) {
+  const std::string dir = testing::TempDir() + "full_disk_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  ASSERT_EQ(run("learn --out " + dir).status, 0);
+  // A disk with room for the old files and the new .bin but not also the new .gltf: writing
+  // the .bin alone would succeed, so a writer that renamed it before writing the .gltf leaves
+  // a new .bin beside the old .gltf.
+  fs::create_directories(dir + "/measure");
+  ASSERT_EQ(run("export " + dir + "/action.json -o " + dir + "/measure/door.gltf").status, 0);
+  const auto pages = [](std::uintmax_t bytes) { return (bytes + 4095) / 4096; };
+  const std::uintmax_t binPages = pages(fs::file_size(dir + "/measure/door.bin"));
+  ASSERT_GT(pages(fs::file_size(dir + "/measure/door.gltf")), 2u);
+  const std::string disk = dir + "/small";
+  fs::create_directories(disk);
+  const std::string size = "size=" + std::to_string((binPages + 3) * 4096);
+  if (::mount("tmpfs", disk.c_str(), "tmpfs", 0, size.c_str()) != 0) {
+    GTEST_SKIP() << "cannot mount a small tmpfs here (needs root and CAP_SYS_ADMIN): " << std::strerror(errno);
+  }
+  std::ofstream(disk + "/door.gltf") << "old json";
+  std::ofstream(disk + "/door.bin") << "old bin";
+  const CommandResult r = run("export " + dir + "/action.json -o " + disk + "/door.gltf");
+  const std::vector<std::string> left = listing(disk);
+  const std::string json = slurp(disk + "/door.gltf"), bin = slurp(disk + "/door.bin");
+  ::umount2(disk.c_str(), MNT_DETACH);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_TRUE(json == "old json") << "the .gltf was replaced (" << json.size() << " bytes)";
+  EXPECT_TRUE(bin == "old bin") << "the .bin was replaced (" << bin.size() << " bytes)";
+  EXPECT_EQ(left, (std::vector<std::string>{"door.bin", "door.gltf"}));
 }
 
 TEST(Cli, DemoWritesTheActionAndCurve) {
