@@ -374,6 +374,15 @@ TEST(Cli, LibraryMessagesAndOddArgumentsStillGiveOneLine) {
 
 namespace fs = std::filesystem;
 
+// Removes a test's folder (named by its process, so not reused) however the test ends.
+struct RemovedAtEnd {
+  std::string dir;
+  ~RemovedAtEnd() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
 std::vector<std::string> listing(const std::string& dir) {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
@@ -384,6 +393,7 @@ std::vector<std::string> listing(const std::string& dir) {
 TEST(Cli, OutputsNeverDestroyInputsLinksOrDevices) {
   const std::string dir = testing::TempDir() + "safe_output_" + std::to_string(::getpid());
   fs::remove_all(dir);
+  const RemovedAtEnd cleanup{dir};
   ASSERT_EQ(run("learn --out " + dir).status, 0);
   const std::string action = dir + "/action.json", original = slurp(action);
   // -o the input itself, through a symlink or a hard link: refused, the input untouched.
@@ -449,6 +459,7 @@ TEST(Cli, OutputsNeverDestroyInputsLinksOrDevices) {
 TEST(Cli, AGltfExportThatFillsTheDiskLeavesTheOldFilesAndNothingNew) {
   const std::string dir = testing::TempDir() + "full_disk_" + std::to_string(::getpid());
   fs::remove_all(dir);
+  const RemovedAtEnd cleanup{dir};
   ASSERT_EQ(run("learn --out " + dir).status, 0);
   // A disk with room for the old files and the new .bin but not also the new .gltf: writing
   // the .bin alone would succeed, so a writer that renamed it before writing the .gltf leaves
