@@ -14,6 +14,7 @@
 #include "kine/retarget.h"
 #include "learn/bake.h"
 #include "tools/commands.h"
+#include "tools/output_path.h"
 #include "tools/rig_file.h"
 
 #include <nlohmann/json.hpp>
@@ -76,7 +77,8 @@ Runner addRetargetCommand(CLI::App& app) {
   addRigOptions(*cmd, a->target_rig, "", "the target");
   addRigOptions(*cmd, a->source_rig, "source-", "a BVH or glTF source");
   return [a]() {
-    if (!endsWith(a->out, ".bvh") && !endsWith(a->out, ".glb")) throw std::invalid_argument("-o: expected a .bvh or .glb file, got '" + a->out + "'");
+    const std::string format = checkOutputFormat("-o", a->out, "", {"bvh", "glb"});
+    checkOutputsAreNotInputs("-o", {a->out}, {a->source, a->target, a->map});
     // The source motion.
     Skeleton source = makeBiped();
     MotionClip motion;
@@ -118,7 +120,7 @@ Runner addRetargetCommand(CLI::App& app) {
       throw formats::InputError(std::string(e.what()));
     }
     try {
-      if (endsWith(a->out, ".glb")) {
+      if (format == "glb") {
         formats::GltfWriteOptions o;
         o.binary = true;
         o.generator = std::string("kine ") + KINE_VERSION;

@@ -6,6 +6,7 @@
 #include "formats/detail/json_text.h"
 #include "formats/gltf.h"
 #include "formats/input_error.h"
+#include "tools/commands.h"
 
 namespace kine::cli {
 
@@ -17,7 +18,7 @@ void addRigOptions(CLI::App& cmd, RigOptions& o, const std::string& prefix, cons
   cmd.add_option("--" + prefix + "units", o.units,
                  "BVH units of " + what + ": m, cm, mm, in or metres per unit (default: guessed from a human height, and said)");
   cmd.add_option("--" + prefix + "skin", o.skin, "glTF skin of " + what + " (default: the first with the body roles)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(integerIn(0, 1 << 20));
 }
 
 Rig loadRig(const std::string& path, bool wantMotion, const RigOptions& options) {
