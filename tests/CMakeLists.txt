@@ -28,6 +28,7 @@ add_executable(formats_tests
   formats/bvh_test.cc
   formats/curve_test.cc
   formats/gltf_test.cc
+  formats/json_input_test.cc
   formats/maxscript_test.cc
   formats/options_json_test.cc
   formats/skeleton_json_test.cc
