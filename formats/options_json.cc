@@ -11,114 +11,128 @@ namespace kine::formats {
 
 namespace {
 
-std::string typeName(const nlohmann::json& v) { return v.type_name(); }
+using detail::JsonNode;
+using Setter = std::function<void(const JsonNode&)>;
 
-using Setter = std::function<void(const nlohmann::json&, const std::string& where)>;
+std::string known(const std::map<std::string, Setter>& fields) {
+  std::string names;
+  for (const auto& [k, _] : fields) names += (names.empty() ? "" : ", ") + k;
+  return names;
+}
 
-void readObject(const std::string& path, const std::string& what, const std::map<std::string, Setter>& fields) {
-  const std::string text = detail::readText(path);
-  const nlohmann::json j = detail::parseJson(text, path);
-  if (!j.is_object()) throw InputError(path + ":1:1: expected a JSON object describing " + what + ", found " + typeName(j));
-  std::string known;
-  for (const auto& [k, _] : fields) known += (known.empty() ? "" : ", ") + k;
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    const std::string where = path + ":" + detail::keyPosition(text, it.key());
-    const auto f = fields.find(it.key());
-    if (f == fields.end()) throw InputError(where + ": expected one of " + known + ", found '" + it.key() + "'");
-    f->second(it.value(), where);
+// Applies each member of the object to its setter; a member without one is an error.
+void readObject(const JsonNode& object, const std::string& what, const std::map<std::string, Setter>& fields,
+                detail::OptionFields& options, const std::string& prefix = "") {
+  object.expectObject("a JSON object describing " + what);
+  for (const std::string& key : object.keys()) {
+    const JsonNode value = object[key];
+    const auto f = fields.find(key);
+    if (f == fields.end()) {
+      throw InputError(value.keyWhere() + ": expected one of " + known(fields) + ", found " + detail::describeJson(key));
+    }
+    f->second(value);
+    options.add(prefix + key, value);
   }
 }
 
 Setter number(float& out) {
-  return [&out](const nlohmann::json& v, const std::string& where) {
-    if (!v.is_number()) throw InputError(where + ": expected a number, found " + typeName(v));
-    out = v.get<float>();
-  };
+  return [&out](const JsonNode& v) { out = v.real(); };
 }
 Setter integer(int& out) {
-  return [&out](const nlohmann::json& v, const std::string& where) {
-    if (!v.is_number_integer()) throw InputError(where + ": expected an integer, found " + typeName(v));
-    out = v.get<int>();
-  };
+  return [&out](const JsonNode& v) { out = v.integer(); };
 }
 Setter boolean(bool& out) {
-  return [&out](const nlohmann::json& v, const std::string& where) {
-    if (!v.is_boolean()) throw InputError(where + ": expected true or false, found " + typeName(v));
-    out = v.get<bool>();
-  };
+  return [&out](const JsonNode& v) { out = v.boolean(); };
 }
 Setter text(std::string& out) {
-  return [&out](const nlohmann::json& v, const std::string& where) {
-    if (!v.is_string()) throw InputError(where + ": expected a string, found " + typeName(v));
-    out = v.get<std::string>();
-  };
+  return [&out](const JsonNode& v) { out = v.string(); };
+}
+
+// The JSON library's own exceptions should not get here; if one does, it is still bad input.
+template <class Read>
+auto guarded(const std::string& path, Read read) {
+  try {
+    return read();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": expected a valid file, found an error (" + detail::describeJson(e.what()) + ")");
+  }
 }
 
 }  // namespace
 
 BipedOptions readBipedJson(const std::string& path) {
-  BipedOptions o;
-  std::string type = "biped";
-  readObject(path, "a Biped character",
-             {{"type", text(type)},
-              {"height", number(o.height)},
-              {"spine_links", integer(o.spine_links)},
-              {"neck_links", integer(o.neck_links)},
-              {"fingers", integer(o.fingers)},
-              {"finger_links", integer(o.finger_links)},
-              {"toes", integer(o.toes)},
-              {"toe_links", integer(o.toe_links)},
-              {"root_name", text(o.root_name)},
-              {"proportions", [&o, &path](const nlohmann::json& v, const std::string& where) {
-                 if (!v.is_object()) throw InputError(where + ": expected an object of fractions of the height, found " + typeName(v));
-                 BipedProportions& p = o.proportions;
-                 const std::map<std::string, float*> fields = {
-                     {"shoulder_height", &p.shoulder_height}, {"chin_height", &p.chin_height}, {"hip_height", &p.hip_height},
-                     {"knee_height", &p.knee_height},         {"ankle_height", &p.ankle_height}, {"upper_arm", &p.upper_arm},
-                     {"forearm", &p.forearm},                 {"hand", &p.hand},                 {"shoulder_width", &p.shoulder_width},
-                     {"hip_width", &p.hip_width},             {"foot_length", &p.foot_length}};
-                 for (auto it = v.begin(); it != v.end(); ++it) {
-                   const auto f = fields.find(it.key());
-                   if (f == fields.end()) throw InputError(where + ": expected a proportion (shoulder_height, hip_height, upper_arm, ...), found '" + it.key() + "'");
-                   if (!it.value().is_number()) throw InputError(where + ": expected a number for '" + it.key() + "', found " + typeName(it.value()));
-                   *f->second = it.value().get<float>();
-                 }
-                 (void)path;
-               }}});
-  if (type != "biped") throw InputError(path + ":" + "1:1: expected \"type\": \"biped\", found \"" + type + "\"");
-  try {
-    validate(o);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(path + ": " + e.what());
-  }
-  return o;
+  return guarded(path, [&] {
+    const detail::JsonDocument document(path);
+    detail::OptionFields options(document);
+    BipedOptions o;
+    std::string type = "biped";
+    BipedProportions& p = o.proportions;
+    const std::map<std::string, Setter> proportions = {
+        {"shoulder_height", number(p.shoulder_height)}, {"chin_height", number(p.chin_height)},
+        {"hip_height", number(p.hip_height)},           {"knee_height", number(p.knee_height)},
+        {"ankle_height", number(p.ankle_height)},       {"upper_arm", number(p.upper_arm)},
+        {"forearm", number(p.forearm)},                 {"hand", number(p.hand)},
+        {"shoulder_width", number(p.shoulder_width)},   {"hip_width", number(p.hip_width)},
+        {"foot_length", number(p.foot_length)}};
+    readObject(document.root(), "a Biped character",
+               {{"type", [&](const JsonNode& v) {
+                   type = v.string();
+                   if (type != "biped") v.fail("\"biped\"", v.describe());
+                 }},
+                {"height", [&](const JsonNode& v) { o.height = v.real(kMinCharacterHeightM, kMaxCharacterHeightM, "metres"); }},
+                {"spine_links", integer(o.spine_links)},
+                {"neck_links", integer(o.neck_links)},
+                {"fingers", integer(o.fingers)},
+                {"finger_links", integer(o.finger_links)},
+                {"toes", integer(o.toes)},
+                {"toe_links", integer(o.toe_links)},
+                {"root_name", text(o.root_name)},
+                {"proportions", [&](const JsonNode& v) {
+                   readObject(v, "fractions of the height (shoulder_height, hip_height, upper_arm, ...)", proportions, options,
+                              "proportions.");
+                 }}},
+               options);
+    try {
+      validate(o);
+    } catch (const std::invalid_argument& e) {
+      options.rethrow(e);
+    }
+    return o;
+  });
 }
 
 DoorSceneOptions readSceneJson(const std::string& path) {
-  DoorSceneOptions o;
-  std::string type = "door";
-  readObject(path, "a door scene",
-             {{"type", text(type)},
-              {"wall_distance", number(o.wall_distance)},
-              {"wall_thickness", number(o.wall_thickness)},
-              {"wall_width", number(o.wall_width)},
-              {"wall_height", number(o.wall_height)},
-              {"door_width", number(o.door_width)},
-              {"door_height", number(o.door_height)},
-              {"door_thickness", number(o.door_thickness)},
-              {"door_clearance", number(o.door_clearance)},
-              {"knob_height", number(o.knob_height)},
-              {"knob_inset", number(o.knob_inset)},
-              {"knob_size", number(o.knob_size)},
-              {"hinge_on_left", boolean(o.hinge_on_left)},
-              {"max_open_degrees", number(o.max_open_degrees)}});
-  if (type != "door") throw InputError(path + ":1:1: expected \"type\": \"door\", found \"" + type + "\"");
-  try {
-    makeDoorScene(o);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(path + ": " + e.what());
-  }
-  return o;
+  return guarded(path, [&] {
+    const detail::JsonDocument document(path);
+    detail::OptionFields options(document);
+    DoorSceneOptions o;
+    std::map<std::string, Setter> fields = {
+        {"type",
+         [](const JsonNode& v) {
+           if (v.string() != "door") v.fail("\"door\"", v.describe());
+         }},
+        {"wall_distance", number(o.wall_distance)},
+        {"wall_thickness", number(o.wall_thickness)},
+        {"wall_width", number(o.wall_width)},
+        {"wall_height", number(o.wall_height)},
+        {"door_width", number(o.door_width)},
+        {"door_height", number(o.door_height)},
+        {"door_thickness", number(o.door_thickness)},
+        {"door_clearance", number(o.door_clearance)},
+        {"knob_height", number(o.knob_height)},
+        {"knob_inset", number(o.knob_inset)},
+        {"knob_size", number(o.knob_size)},
+        {"hinge_on_left", boolean(o.hinge_on_left)},
+        {"max_open_degrees", number(o.max_open_degrees)}};
+    readObject(document.root(), "a door scene", fields, options, "door scene ");
+    options.add("door scene", document.root());  // "door scene: expected the doorway to fit inside the wall"
+    try {
+      makeDoorScene(o);
+    } catch (const std::invalid_argument& e) {
+      options.rethrow(e);
+    }
+    return o;
+  });
 }
 
 }  // namespace kine::formats

@@ -1,6 +1,7 @@
 #include "kine/scene.h"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include <glm/gtc/quaternion.hpp>
@@ -42,26 +43,34 @@ Obb boxFromBounds(glm::vec3 lo, glm::vec3 hi) {
   b.half_extents = 0.5f * (hi - lo);
   return b;
 }
-void positive(const char* option, float value) {
-  if (!(value > 0.0f) || !std::isfinite(value)) {
-    throw std::invalid_argument(std::string("door scene ") + option + ": expected a positive size in metres, got " +
-                                std::to_string(value));
+std::string number(float v) {
+  std::ostringstream s;
+  s << v;  // 1e-30 stays 1e-30 (std::to_string would print 0.000000)
+  return s.str();
+}
+// Sizes of a room and a door a person walks through: small enough to stay in the task's reach,
+// large enough that a box stays a box (a 1e-30 m wall cannot be hit by a swept step).
+void inRange(const char* option, float value, float lo, float hi) {
+  if (!(value >= lo && value <= hi)) {
+    throw std::invalid_argument(std::string("door scene ") + option + ": expected " + number(lo) + " to " + number(hi) +
+                                " metres, got " + number(value));
   }
 }
 }  // namespace
 
 Scene makeDoorScene(const DoorSceneOptions& o) {
-  positive("wall_distance", o.wall_distance);
-  positive("wall_thickness", o.wall_thickness);
-  positive("wall_width", o.wall_width);
-  positive("wall_height", o.wall_height);
-  positive("door_width", o.door_width);
-  positive("door_height", o.door_height);
-  positive("door_thickness", o.door_thickness);
-  positive("knob_size", o.knob_size);
-  if (!(o.door_clearance >= 0.0f)) throw std::invalid_argument("door scene door_clearance: expected >= 0 metres");
+  inRange("wall_distance", o.wall_distance, 0.05f, 10.0f);
+  inRange("wall_thickness", o.wall_thickness, 0.02f, 2.0f);
+  inRange("wall_width", o.wall_width, 0.5f, 50.0f);
+  inRange("wall_height", o.wall_height, 0.5f, 20.0f);
+  inRange("door_width", o.door_width, 0.3f, 5.0f);
+  inRange("door_height", o.door_height, 0.5f, 5.0f);
+  inRange("door_thickness", o.door_thickness, 0.005f, 0.5f);
+  inRange("door_clearance", o.door_clearance, 0.0f, 0.1f);
+  inRange("knob_size", o.knob_size, 0.01f, 0.3f);
   if (!(o.door_thickness <= o.wall_thickness)) {
-    throw std::invalid_argument("door scene door_thickness: expected at most the wall thickness " + std::to_string(o.wall_thickness));
+    throw std::invalid_argument("door scene door_thickness: expected at most the wall thickness " + number(o.wall_thickness) +
+                                " metres, got " + number(o.door_thickness));
   }
   const float openingWidth = o.door_width + 2.0f * o.door_clearance;
   const float openingHeight = o.door_height + o.door_clearance;
@@ -70,13 +79,13 @@ Scene makeDoorScene(const DoorSceneOptions& o) {
                                 std::to_string(openingHeight) + " m) to fit inside the wall");
   }
   if (!(o.knob_inset - 0.5f * o.knob_size >= 0.0f && o.knob_inset + 0.5f * o.knob_size <= o.door_width)) {
-    throw std::invalid_argument("door scene knob_inset: expected the knob on the panel, got " + std::to_string(o.knob_inset));
+    throw std::invalid_argument("door scene knob_inset: expected the knob on the panel, got " + number(o.knob_inset));
   }
   if (!(o.knob_height - 0.5f * o.knob_size >= 0.0f && o.knob_height + 0.5f * o.knob_size <= o.door_height)) {
-    throw std::invalid_argument("door scene knob_height: expected the knob on the panel, got " + std::to_string(o.knob_height));
+    throw std::invalid_argument("door scene knob_height: expected the knob on the panel, got " + number(o.knob_height));
   }
   if (!(o.max_open_degrees > 0.0f && o.max_open_degrees <= 180.0f)) {
-    throw std::invalid_argument("door scene max_open_degrees: expected (0, 180], got " + std::to_string(o.max_open_degrees));
+    throw std::invalid_argument("door scene max_open_degrees: expected (0, 180], got " + number(o.max_open_degrees));
   }
 
   const float zNear = o.wall_distance, zFar = o.wall_distance + o.wall_thickness;

@@ -61,8 +61,11 @@ struct DoorSceneOptions {
   float max_open_degrees = 100.0f;
 };
 
-// Throws std::invalid_argument naming the option when sizes are not positive, the knob is
-// off the panel, or the door does not fit the wall.
+// Throws std::invalid_argument naming the option when a size is outside its range (metres:
+// wall_distance 0.05-10, wall_thickness 0.02-2, wall_width 0.5-50, wall_height 0.5-20,
+// door_width 0.3-5, door_height 0.5-5, door_thickness 0.005-0.5 and at most the wall's,
+// door_clearance 0-0.1, knob_size 0.01-0.3), the knob is off the panel, the door does not fit
+// the wall, or max_open_degrees is outside (0, 180].
 Scene makeDoorScene(const DoorSceneOptions& options = {});
 
 }  // namespace kine

@@ -1,6 +1,7 @@
 #include "formats/options_json.h"
 
 #include <fstream>
+#include <functional>
 
 #include <gtest/gtest.h>
 
@@ -22,6 +23,39 @@ std::string error(const std::function<void()>& f) {
   return "no error";
 }
 
+// A malformed file, written with "@" where the error must point (the "@" is removed).
+struct BadFile {
+  const char* name;
+  std::string text;
+  std::string message;  // what follows "file:line:column: "
+};
+
+// "line:column" of the "@", counted here, independently of the reader.
+std::string markedPosition(const std::string& text) {
+  int line = 1, column = 1;
+  for (const char c : text.substr(0, text.find('@'))) {
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return std::to_string(line) + ":" + std::to_string(column);
+}
+
+void expectErrors(const char* reader, const std::function<void(const std::string&)>& read, std::span<const BadFile> cases) {
+  for (const BadFile& c : cases) {
+    ASSERT_NE(c.text.find('@'), std::string::npos) << c.name;
+    std::string text = c.text;
+    text.erase(text.find('@'), 1);
+    const std::string path = write(std::string(reader) + "-" + c.name + ".json", text);
+    const std::string message = error([&] { read(path); });
+    EXPECT_EQ(message, path + ":" + markedPosition(c.text) + ": " + c.message) << c.name;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << c.name;
+  }
+}
+
 TEST(OptionsJson, ReadsABipedAndASceneFile) {
   const BipedOptions b = readBipedJson(write("c.json", R"({"type": "biped", "height": 1.6, "spine_links": 3, "root_name": "Bip001"})"));
   EXPECT_FLOAT_EQ(b.height, 1.6f);
@@ -31,21 +65,85 @@ TEST(OptionsJson, ReadsABipedAndASceneFile) {
   const DoorSceneOptions s = readSceneJson(write("s.json", R"({"wall_distance": 0.5, "knob_height": 0.95})"));
   EXPECT_FLOAT_EQ(s.wall_distance, 0.5f);
   EXPECT_FLOAT_EQ(s.knob_height, 0.95f);
+  // The ends of the documented height range are accepted.
+  EXPECT_FLOAT_EQ(readBipedJson(write("short.json", R"({"height": 0.5})")).height, 0.5f);
+  EXPECT_FLOAT_EQ(readBipedJson(write("tall.json", R"({"height": 3})")).height, 3.0f);
 }
 
-TEST(OptionsJson, ErrorsNameFileLineColumnExpectedAndFound) {
-  const std::string p1 = write("e1.json", "{\n  \"height\": 1.6,\n  \"fingrs\": 2\n}");
-  EXPECT_EQ(error([&] { readBipedJson(p1); }),
-            p1 + ":3:3: expected one of finger_links, fingers, height, neck_links, proportions, root_name, spine_links, toe_links, toes, "
-                 "type, found 'fingrs'");
-  const std::string p2 = write("e2.json", "{\n  \"height\": \"tall\"\n}");
-  EXPECT_EQ(error([&] { readBipedJson(p2); }), p2 + ":2:3: expected a number, found string");
-  const std::string p3 = write("e3.json", "{\n  \"height\": 1.6,\n  \"fingers\": }");
-  EXPECT_EQ(error([&] { readBipedJson(p3); }).rfind(p3 + ":3:14: expected valid JSON", 0), 0u) << error([&] { readBipedJson(p3); });
-  const std::string p4 = write("e4.json", R"({"height": 9})");
-  EXPECT_NE(error([&] { readBipedJson(p4); }).find("height: expected metres in (0, 3]"), std::string::npos);
-  EXPECT_NE(error([&] { readSceneJson(write("e5.json", R"({"knob_inset": 2})")); }).find("knob_inset"), std::string::npos);
-  EXPECT_NE(error([&] { readBipedJson("/nonexistent/c.json"); }).find("cannot open"), std::string::npos);
+TEST(OptionsJson, MalformedBipedFiles) {
+  const std::string heights = "a number of metres from 0.5 to 3 for \"height\", found ";
+  const BadFile cases[] = {
+      {"unknown field", "{\n  \"height\": 1.6,\n  @\"fingrs\": 2\n}",
+       "expected one of finger_links, fingers, height, neck_links, proportions, root_name, spine_links, toe_links, toes, type, "
+       "found \"fingrs\""},
+      {"height is text", "{\n  \"height\": @\"tall\"\n}", "expected " + heights + "\"tall\""},
+      {"height too small", "{\"height\": @1e-30}", "expected " + heights + "1e-30"},
+      {"height too large", "{\"height\": @9}", "expected " + heights + "9"},
+      {"height negative", "{\"height\": @-1.75}", "expected " + heights + "-1.75"},
+      {"height overflows a double", "{\"height\": @1e400}", "expected a number a double can hold, found 1e400"},
+      {"height duplicated: the last counts", "{\"height\": 1.6, \"height\": @null}", "expected " + heights + "null"},
+      {"spine links past an int", "{\"spine_links\": @4294967298}",
+       "expected a whole number from -2147483648 to 2147483647 for \"spine_links\", found 4294967298"},
+      {"spine links out of range", "{\"spine_links\": @5}", "spine_links: expected 1 to 4, got 5"},
+      {"spine links a fraction", "{\"spine_links\": @2.5}",
+       "expected a whole number from -2147483648 to 2147483647 for \"spine_links\", found 2.5"},
+      {"fingers negative", "{\"fingers\": @-1}", "fingers: expected 0 to 5, got -1"},
+      {"toes as text", "{\"toes\": @\"3\"}", "expected a whole number from -2147483648 to 2147483647 for \"toes\", found \"3\""},
+      {"root name with a space", "{\"root_name\": @\"Bip 01\"}",
+       "root_name: expected a non-empty name without spaces (Bip01, Bip001), got 'Bip 01'"},
+      {"root name a number", "{\"root_name\": @7}", "expected a string for \"root_name\", found 7"},
+      {"type", "{\"type\": @\"robot\"}", "expected \"biped\" for \"type\", found \"robot\""},
+      {"not an object", "@[1.75]", "expected a JSON object describing a Biped character, found [1.75]"},
+      {"syntax", "{\"height\": 1.6,\n @}", "expected valid JSON, found a syntax error (syntax error while parsing object key - "
+                                          "unexpected '}'; expected string literal)"},
+      {"proportions not an object", "{\"proportions\": @[0.5]}",
+       "expected a JSON object describing fractions of the height (shoulder_height, hip_height, upper_arm, ...) for "
+       "\"proportions\", found [0.5]"},
+      {"unknown proportion", "{\"proportions\": {\"hand\": 0.1, @\"neck\": 0.1}}",
+       "expected one of ankle_height, chin_height, foot_length, forearm, hand, hip_height, hip_width, knee_height, shoulder_height, "
+       "shoulder_width, upper_arm, found \"neck\""},
+      {"proportion above 1", "{\"proportions\": {\"upper_arm\": @2}}",
+       "proportions.upper_arm: expected a fraction of the height in (0, 1), got 2.000000"},
+      {"proportion a float cannot hold", "{\"proportions\": {\"hand\": @1e-300}}",
+       "expected a number a float can hold (0, or a magnitude from 1.2e-38 to 3.4e38) for \"proportions.hand\", found 1e-300"},
+      {"knee above the hips", "{\"proportions\": @{\"knee_height\": 0.6}}",
+       "proportions: expected ankle < knee < hip < shoulder < chin heights"},
+  };
+  expectErrors("biped", [](const std::string& p) { readBipedJson(p); }, cases);
+}
+
+TEST(OptionsJson, MalformedSceneFiles) {
+  const std::string floats = "a number a float can hold (0, or a magnitude from 1.2e-38 to 3.4e38)";
+  const BadFile cases[] = {
+      {"unknown field", "{@\"wall\": 1}",
+       "expected one of door_clearance, door_height, door_thickness, door_width, hinge_on_left, knob_height, knob_inset, knob_size, "
+       "max_open_degrees, type, wall_distance, wall_height, wall_thickness, wall_width, found \"wall\""},
+      {"knob height is text", "{\n  \"knob_height\": @\"high\"\n}", "expected a number for \"knob_height\", found \"high\""},
+      {"wall distance too small", "{\"wall_distance\": @0.001}", "door scene wall_distance: expected 0.05 to 10 metres, got 0.001"},
+      {"wall distance a float cannot hold", "{\"wall_distance\": @1e-40}", "expected " + floats + " for \"wall_distance\", found 1e-40"},
+      {"wall distance 1e-30", "{\"wall_distance\": @1e-30}", "door scene wall_distance: expected 0.05 to 10 metres, got 1e-30"},
+      {"wall distance past a float", "{\"wall_distance\": @1e39}", "expected " + floats + " for \"wall_distance\", found 1e+39"},
+      {"wall distance too far", "{\"wall_distance\": @100}", "door scene wall_distance: expected 0.05 to 10 metres, got 100"},
+      {"wall thickness zero", "{\"wall_thickness\": @0}", "door scene wall_thickness: expected 0.02 to 2 metres, got 0"},
+      {"door width huge", "{\"door_width\": @100, \"wall_width\": 40}", "door scene door_width: expected 0.3 to 5 metres, got 100"},
+      {"negative clearance", "{\"door_clearance\": @-0.01}", "door scene door_clearance: expected 0 to 0.1 metres, got -0.01"},
+      {"knob off the panel", "{\"knob_inset\": @2}", "door scene knob_inset: expected the knob on the panel, got 2"},
+      {"knob above the door", "{\"knob_height\": @2.5}", "door scene knob_height: expected the knob on the panel, got 2.5"},
+      {"door thicker than the wall", "{\"door_thickness\": @0.3}",
+       "door scene door_thickness: expected at most the wall thickness 0.15 metres, got 0.3"},
+      {"doorway wider than the wall", "@{\"wall_width\": 0.9}",
+       "door scene: expected the doorway (0.920000 x 2.010000 m) to fit inside the wall"},
+      {"hinge side a number", "{\"hinge_on_left\": @1}", "expected true or false for \"hinge_on_left\", found 1"},
+      {"open too far", "{\"max_open_degrees\": @500}", "door scene max_open_degrees: expected (0, 180], got 500"},
+      {"type", "{\"type\": @\"window\"}", "expected \"door\" for \"type\", found \"window\""},
+      {"not an object", "@\"door\"", "expected a JSON object describing a door scene, found \"door\""},
+  };
+  expectErrors("scene", [](const std::string& p) { readSceneJson(p); }, cases);
+}
+
+TEST(OptionsJson, NotAFileIsAnError) {
+  EXPECT_NE(error([&] { readBipedJson("/nonexistent/c.json"); }).find("/nonexistent/c.json: cannot open"), std::string::npos);
+  EXPECT_EQ(error([&] { readSceneJson("/dev/null"); }), "/dev/null: expected a regular file, found a character device");
 }
 
 }  // namespace
