@@ -1,9 +1,12 @@
 #include "formats/action_json.h"
 
 #include <cmath>
+#include <optional>
+#include <sstream>
 
 #include "formats/detail/json_text.h"
 #include "formats/input_error.h"
+#include "formats/options_json.h"
 
 namespace kine::formats {
 
@@ -137,60 +140,117 @@ namespace kine::formats {
 
 namespace {
 
-struct Reader {
-  std::string path, text;
-  [[noreturn]] void fail(const std::string& key, const std::string& expected, const std::string& found) const {
-    throw InputError(path + ":" + detail::keyPosition(text, key) + ": expected " + expected + ", found " + found);
-  }
-  const nlohmann::json& field(const nlohmann::json& o, const std::string& key, const std::string& where) const {
-    if (!o.is_object() || !o.contains(key)) fail(where, "a \"" + key + "\" field in \"" + where + "\"", "none");
-    return o[key];
-  }
-  double number(const nlohmann::json& o, const std::string& key, const std::string& where) const {
-    const nlohmann::json& v = field(o, key, where);
-    if (!v.is_number()) fail(key, "a number for \"" + key + "\"", v.type_name());
-    return v.get<double>();
-  }
-  int integer(const nlohmann::json& o, const std::string& key, const std::string& where) const {
-    const nlohmann::json& v = field(o, key, where);
-    if (!v.is_number_integer()) fail(key, "an integer for \"" + key + "\"", v.type_name());
-    return v.get<int>();
-  }
-  std::string string(const nlohmann::json& o, const std::string& key, const std::string& where) const {
-    const nlohmann::json& v = field(o, key, where);
-    if (!v.is_string()) fail(key, "a string for \"" + key + "\"", v.type_name());
-    return v.get<std::string>();
-  }
-  bool boolean(const nlohmann::json& o, const std::string& key, const std::string& where) const {
-    const nlohmann::json& v = field(o, key, where);
-    if (!v.is_boolean()) fail(key, "true or false for \"" + key + "\"", v.type_name());
-    return v.get<bool>();
-  }
-};
+using detail::JsonNode;
 
-}  // namespace
+std::string quoted(const std::string& s) { return detail::describeJson(s); }
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
 
-LoadedAction readActionJson(const std::string& path) {
-  Reader r{path, detail::readText(path)};
-  const nlohmann::json j = detail::parseJson(r.text, path);
-  if (!j.is_object()) throw InputError(path + ":1:1: expected a kine-action JSON object, found " + std::string(j.type_name()));
-  if (r.string(j, "format", "format") != "kine-action") r.fail("format", "\"format\": \"kine-action\"", "\"" + j["format"].get<std::string>() + "\"");
-  const int version = r.integer(j, "version", "version");
-  if (version != kActionFormatVersion) r.fail("version", "version " + std::to_string(kActionFormatVersion), std::to_string(version));
+double degreesOf(float radians) { return degrees(radians); }  // as written: rounded to 1e-4
 
+// Recorded values are rounded to 1e-4 degrees and 1e-6 metres; what is further off was not
+// written by this task.
+constexpr double kDegreesTolerance = 1e-3;
+constexpr double kMetresTolerance = 1e-4;
+
+// A recorded pose, {"joint": {"dof": degrees}}: every joint is the Biped's, every DOF is the
+// joint's, and every value lies within the DOF's limits.
+void checkLimits(const Skeleton& s, const JsonNode& joints, const std::string& context) {
+  joints.expectObject("an object of joints and their degrees of freedom");
+  for (const std::string& name : joints.keys()) {
+    const JsonNode joint = joints[name];
+    const int j = s.find(name);
+    if (j < 0) throw InputError(joint.keyWhere() + ": expected a joint of this Biped (" + context + "), found " + quoted(name));
+    joint.expectObject("an object of degrees of freedom in degrees");
+    const std::span<const Dof> dofs = s.dofs(j);
+    std::string names;
+    for (const Dof& d : dofs) names += (names.empty() ? "" : ", ") + d.name;
+    for (const std::string& dofName : joint.keys()) {
+      const JsonNode value = joint[dofName];
+      const Dof* dof = nullptr;
+      for (const Dof& d : dofs) {
+        if (d.name == dofName) dof = &d;
+      }
+      if (dof == nullptr) {
+        throw InputError(value.keyWhere() + ": expected a degree of freedom of " + name + " (" + (names.empty() ? "none" : names) + ") (" +
+                         context + "), found " + quoted(dofName));
+      }
+      const double lo = degreesOf(dof->min_radians), hi = degreesOf(dof->max_radians);
+      if (!value.json().is_number()) value.fail("a number of degrees", value.describe());
+      const double v = value.json().get<double>();
+      if (!(v >= lo - kDegreesTolerance && v <= hi + kDegreesTolerance)) {
+        value.failPlain(name + " " + dofName + " within its limits, " + number(lo) + " to " + number(hi) + " degrees (" + context + ")",
+                        value.describe());
+      }
+    }
+  }
+}
+
+// The acting arm's recorded angles are the ones the task simulates for the state.
+void checkArm(const learn::DoorTask& task, int state, const JsonNode& joints, const std::string& context) {
+  const Skeleton& s = task.skeleton();
+  float upper[3], middle, hand[3];
+  task.armAngles(state, upper, middle, hand);
+  const std::pair<int, const float*> arm[] = {{task.arm().upper, upper}, {task.arm().middle, &middle}, {task.arm().end, hand}};
+  for (const auto& [joint, radians] : arm) {
+    const JsonNode recorded = joints[s.name(joint)];
+    const std::span<const Dof> dofs = s.dofs(joint);
+    for (std::size_t k = 0; k < dofs.size(); ++k) {
+      const JsonNode value = recorded[dofs[k].name];
+      const double simulated = degreesOf(radians[k]);
+      if (std::fabs(value.json().get<double>() - simulated) > kDegreesTolerance) {
+        value.failPlain(s.name(joint) + " " + dofs[k].name + " at " + number(simulated) + " degrees as the task simulates it (" + context + ")",
+                        value.describe());
+      }
+    }
+  }
+}
+
+void checkRoot(const JsonNode& root, const glm::vec3& simulated, const std::string& context) {
+  root.expectArray("[x, y, z] in metres", 3);
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (std::fabs(root[k].real() - simulated[static_cast<int>(k)]) > kMetresTolerance) {
+      root.failPlain("the root at [" + number(simulated.x) + ", " + number(simulated.y) + ", " + number(simulated.z) +
+                         "] as the task simulates it (" + context + ")",
+                     root.describe());
+    }
+  }
+}
+
+LoadedAction readAction(const detail::JsonDocument& document) {
+  const JsonNode j = document.root();
+  j.expectObject("a kine-action JSON object");
+  const JsonNode format = j["format"];
+  if (format.string() != "kine-action") format.fail("\"kine-action\"", format.describe());
+  const JsonNode version = j["version"];
+  const std::string thisVersion = "version " + std::to_string(kActionFormatVersion);
+  if (!version.json().is_number_integer()) version.fail(thisVersion, version.describe());
+  if (version.json().is_number_unsigned() && version.json().get<std::uint64_t>() > static_cast<std::uint64_t>(kActionFormatVersion)) {
+    version.fail(thisVersion + " (the file is from a newer kine: this one reads up to " + thisVersion + ")", version.describe());
+  }
+  if (version.json().get<std::int64_t>() != kActionFormatVersion) version.fail(thisVersion, version.describe());
+
+  detail::OptionFields options(document);
   LoadedAction a;
-  const nlohmann::json& ch = r.field(j, "character", "character");
-  if (r.string(ch, "type", "character") != "biped") r.fail("type", "a biped character", "\"" + ch["type"].get<std::string>() + "\"");
-  a.character.height = static_cast<float>(r.number(ch, "height", "character"));
-  a.character.root_name = r.string(ch, "root_name", "character");
-  a.character.spine_links = r.integer(ch, "spine_links", "character");
-  a.character.neck_links = r.integer(ch, "neck_links", "character");
-  a.character.fingers = r.integer(ch, "fingers", "character");
-  a.character.finger_links = r.integer(ch, "finger_links", "character");
-  a.character.toes = r.integer(ch, "toes", "character");
-  a.character.toe_links = r.integer(ch, "toe_links", "character");
-  if (ch.contains("proportions")) {
-    const nlohmann::json& pj = ch["proportions"];
+  const JsonNode ch = j["character"];
+  ch.expectObject("an object describing the Biped");
+  if (ch["type"].string() != "biped") ch["type"].fail("\"biped\"", ch["type"].describe());
+  a.character.height = ch["height"].real(kMinCharacterHeightM, kMaxCharacterHeightM, "metres");
+  a.character.root_name = ch["root_name"].string();
+  const std::pair<const char*, int*> counts[] = {{"spine_links", &a.character.spine_links}, {"neck_links", &a.character.neck_links},
+                                                 {"fingers", &a.character.fingers},         {"finger_links", &a.character.finger_links},
+                                                 {"toes", &a.character.toes},               {"toe_links", &a.character.toe_links}};
+  for (const auto& [name, field] : counts) {
+    *field = ch[name].integer();
+    options.add(name, ch[name]);
+  }
+  for (const char* name : {"height", "root_name"}) options.add(name, ch[name]);
+  if (const std::optional<JsonNode> pj = ch.find("proportions")) {
+    pj->expectObject("an object of fractions of the height");
+    options.add("proportions", *pj);
     BipedProportions& p = a.character.proportions;
     const std::pair<const char*, float*> fields[] = {{"shoulder_height", &p.shoulder_height}, {"chin_height", &p.chin_height},
                                                      {"hip_height", &p.hip_height},           {"knee_height", &p.knee_height},
@@ -198,95 +258,144 @@ LoadedAction readActionJson(const std::string& path) {
                                                      {"forearm", &p.forearm},                 {"hand", &p.hand},
                                                      {"shoulder_width", &p.shoulder_width},   {"hip_width", &p.hip_width},
                                                      {"foot_length", &p.foot_length}};
-    for (const auto& [name, field] : fields) *field = static_cast<float>(r.number(pj, name, "proportions"));
+    for (const auto& [name, field] : fields) {
+      *field = (*pj)[name].real();
+      options.add(std::string("proportions.") + name, (*pj)[name]);
+    }
   }
-  const std::string arm = r.string(ch, "arm", "character");
-  if (arm != "left" && arm != "right") r.fail("arm", "\"left\" or \"right\"", "\"" + arm + "\"");
+  const JsonNode armNode = ch["arm"];
+  const std::string arm = armNode.string();
+  if (arm != "left" && arm != "right") armNode.fail("\"left\" or \"right\"", armNode.describe());
 
-  const nlohmann::json& sc = r.field(j, "scene", "scene");
-  if (r.string(sc, "type", "scene") != "door") r.fail("type", "a door scene", "\"" + sc["type"].get<std::string>() + "\"");
-  a.scene.wall_distance = static_cast<float>(r.number(sc, "wall_distance", "scene"));
-  a.scene.wall_thickness = static_cast<float>(r.number(sc, "wall_thickness", "scene"));
-  a.scene.wall_width = static_cast<float>(r.number(sc, "wall_width", "scene"));
-  a.scene.wall_height = static_cast<float>(r.number(sc, "wall_height", "scene"));
-  const nlohmann::json& size = r.field(sc, "door_size", "scene");
-  if (!size.is_array() || size.size() != 3 || !size[0].is_number() || !size[1].is_number() || !size[2].is_number()) {
-    r.fail("door_size", "[width, height, thickness]", size.dump());
+  const JsonNode sc = j["scene"];
+  sc.expectObject("an object describing the door scene");
+  if (sc["type"].string() != "door") sc["type"].fail("\"door\"", sc["type"].describe());
+  const std::pair<const char*, float*> distances[] = {{"wall_distance", &a.scene.wall_distance},   {"wall_thickness", &a.scene.wall_thickness},
+                                                      {"wall_width", &a.scene.wall_width},         {"wall_height", &a.scene.wall_height},
+                                                      {"door_clearance", &a.scene.door_clearance}, {"knob_size", &a.scene.knob_size}};
+  for (const auto& [name, field] : distances) {
+    *field = sc[name].real();
+    options.add(std::string("door scene ") + name, sc[name]);
   }
-  a.scene.door_width = size[0].get<float>();
-  a.scene.door_height = size[1].get<float>();
-  a.scene.door_thickness = size[2].get<float>();
-  a.scene.door_clearance = static_cast<float>(r.number(sc, "door_clearance", "scene"));
-  a.scene.knob_size = static_cast<float>(r.number(sc, "knob_size", "scene"));
-  a.scene.hinge_on_left = r.boolean(sc, "hinge_on_left", "scene");
-  const nlohmann::json& knob = r.field(sc, "knob", "scene");
-  if (!knob.is_array() || knob.size() != 3 || !knob[1].is_number()) r.fail("knob", "[x, y, z]", knob.dump());
-  a.scene.knob_height = knob[1].get<float>();
+  const JsonNode size = sc["door_size"];
+  size.expectArray("[width, height, thickness] in metres", 3);
+  a.scene.door_width = size[0].real();
+  a.scene.door_height = size[1].real();
+  a.scene.door_thickness = size[2].real();
+  options.add("door scene door_width", size[0]);
+  options.add("door scene door_height", size[1]);
+  options.add("door scene door_thickness", size[2]);
+  a.scene.hinge_on_left = sc["hinge_on_left"].boolean();
+  const JsonNode knob = sc["knob"];
+  knob.expectArray("[x, y, z] in metres", 3);
+  a.scene.knob_height = knob[1].real();
   // The knob's inset from the free edge follows from its x and the door's width.
-  a.scene.knob_inset = 0.5f * a.scene.door_width - std::fabs(knob[0].get<float>());
+  a.scene.knob_inset = 0.5f * a.scene.door_width - std::fabs(knob[0].real());
+  (void)knob[2].real();
+  options.add("door scene knob_height", knob[1]);
+  options.add("door scene knob_inset", knob[0]);
+  options.add("door scene", sc);
 
-  const nlohmann::json& t = r.field(j, "task", "task");
+  const JsonNode t = j["task"];
+  t.expectObject("an object of task options");
   learn::DoorTaskOptions& to = a.task_options;
+  const JsonNode control = j["control"], doorModel = t["door_model"];
   try {
-    to.control = learn::parseControl(r.string(j, "control", "control"));
-    to.door = learn::parseDoorModel(r.string(t, "door_model", "task"));
-  } catch (const std::invalid_argument& e) {
-    throw InputError(path + ": " + e.what());
+    to.control = learn::parseControl(control.string());
+  } catch (const std::invalid_argument&) {
+    control.fail("fk, ik or fk6", control.describe());
+  }
+  try {
+    to.door = learn::parseDoorModel(doorModel.string());
+  } catch (const std::invalid_argument&) {
+    doorModel.fail("external or markov", doorModel.describe());
   }
   to.arm = arm == "left" ? Side::kLeft : Side::kRight;
   to.root_name = a.character.root_name;
-  to.step_degrees = static_cast<float>(r.number(t, "step_degrees", "task"));
-  to.walk_step_m = static_cast<float>(r.number(t, "walk_step_cm", "task") / 100.0);
-  to.palm_step_m = static_cast<float>(r.number(t, "palm_step_cm", "task") / 100.0);
-  to.grasp_margin_m = static_cast<float>(r.number(t, "grasp_margin_cm", "task") / 100.0);
-  to.walk_positions = r.integer(t, "walk_positions", "task");
-  to.open_degrees = static_cast<float>(r.number(sc, "open_degrees", "scene"));
-  a.solved = r.boolean(j, "solved", "solved");
-  a.seed = j.contains("seed") && j["seed"].is_number_unsigned() ? j["seed"].get<std::uint64_t>() : 0;
+  to.step_degrees = t["step_degrees"].real();
+  to.walk_step_m = static_cast<float>(t["walk_step_cm"].real() / 100.0);
+  to.palm_step_m = static_cast<float>(t["palm_step_cm"].real() / 100.0);
+  to.grasp_margin_m = static_cast<float>(t["grasp_margin_cm"].real() / 100.0);
+  to.walk_positions = t["walk_positions"].integer();
+  to.open_degrees = sc["open_degrees"].real();
+  const std::pair<const char*, JsonNode> taskFields[] = {{"step_degrees", t["step_degrees"]},     {"walk_step_m", t["walk_step_cm"]},
+                                                         {"palm_step_m", t["palm_step_cm"]},       {"grasp_margin_m", t["grasp_margin_cm"]},
+                                                         {"walk_positions", t["walk_positions"]}, {"open_degrees", sc["open_degrees"]}};
+  for (const auto& [name, node] : taskFields) options.add(name, node);
+  a.solved = j["solved"].boolean();
+  if (const std::optional<JsonNode> seed = j.find("seed")) a.seed = seed->unsignedInteger();
   try {
     a.task = std::make_unique<learn::DoorTask>(makeBiped(a.character), to, a.scene);
   } catch (const std::invalid_argument& e) {
-    throw InputError(path + ": " + e.what());
+    options.rethrow(e);
+  }
+  const learn::DoorTask& task = *a.task;
+  const glm::vec3 knobAt = task.knobPosition();
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (std::fabs(knob[k].real() - knobAt[static_cast<int>(k)]) > kMetresTolerance) {
+      knob.failPlain("\"scene.knob\" at [" + number(knobAt.x) + ", " + number(knobAt.y) + ", " + number(knobAt.z) +
+                         "], where the scene puts the knob",
+                     knob.describe());
+    }
+  }
+
+  // Recorded poses: within the joints' limits, and the acting arm where the simulation puts it.
+  const Skeleton& skeleton = task.skeleton();
+  if (const std::optional<JsonNode> fixed = j.find("fixed_joints")) checkLimits(skeleton, *fixed, "in fixed_joints");
+  learn::TaskData data(task);
+  int state = learn::reset(task, data, task.startState());
+  if (const std::optional<JsonNode> start = j.find("start")) {
+    start->expectObject("an object with the start pose");
+    checkLimits(skeleton, (*start)["joints"], "at the start");
+    checkArm(task, state, (*start)["joints"], "at the start");
+    checkRoot((*start)["root"], task.rootPosition(state), "at the start");
   }
 
   // Re-simulate the actions by name and check each recorded pose against the simulation.
-  const learn::DoorTask& task = *a.task;
-  learn::TaskData data(task);
-  int state = learn::reset(task, data, task.startState());
   a.solution.states.push_back(state);
   a.solution.door_open.push_back(0);
-  const nlohmann::json& actions = r.field(j, "actions", "actions");
-  if (!actions.is_array()) r.fail("actions", "an array of actions", actions.type_name());
+  const JsonNode actions = j["actions"];
+  actions.expectArray("an array of actions");
   std::string names;
   for (int k = 0; k < task.actionCount(); ++k) names += (k ? ", " : "") + task.action(k).name;
   for (std::size_t k = 0; k < actions.size(); ++k) {
-    const std::string where = "action " + std::to_string(k + 1);
-    const std::string name = r.string(actions[k], "name", "actions");
+    const JsonNode action = actions[k];
+    action.expectObject("an object {\"name\", \"root\", \"joints\", ...}");
+    const JsonNode nameNode = action["name"];
+    const std::string name = nameNode.string();
     int index = -1;
     for (int m = 0; m < task.actionCount(); ++m) {
       if (task.action(m).name == name) index = m;
     }
-    if (index < 0) r.fail("\"" + name, "one of the " + std::string(learn::controlName(to.control)) + " actions (" + names + ")", "'" + name + "'");
+    if (index < 0) nameNode.fail("one of the " + std::string(learn::controlName(to.control)) + " actions (" + names + ")", nameNode.describe());
+    const std::string context = "action " + std::to_string(k + 1) + ", '" + name + "'";
     const learn::StepResult step = learn::step(task, data, state, index);
     const bool last = k + 1 == actions.size();
     if (step.terminal && step.outcome != learn::Outcome::kGoal) {
-      throw InputError(path + ": " + where + " ('" + name + "') is an illegal move for this task (a collision or a forbidden state)");
+      nameNode.failPlain("a legal move (" + context + ")", "a collision or a forbidden state");
     }
-    if (step.terminal && !last) throw InputError(path + ": " + where + " ('" + name + "') already reaches the goal; expected it last");
+    if (step.terminal && !last) nameNode.failPlain("the move that reaches the goal last (" + context + ")", "more actions after it");
     state = step.next;
     a.solution.actions.push_back(index);
     a.solution.states.push_back(state);
     a.solution.door_open.push_back(data.door_open ? 1 : 0);
     if (last) a.solution.reaches_goal = step.outcome == learn::Outcome::kGoal;
-    // The recorded root must be where the simulation put it.
-    const nlohmann::json& root = r.field(actions[k], "root", "actions");
-    const glm::vec3 sim = task.rootPosition(state);
-    if (!root.is_array() || root.size() != 3 || std::fabs(root[2].get<double>() - sim.z) > 1e-4) {
-      throw InputError(path + ": " + where + " ('" + name + "'): expected the root at z = " + std::to_string(sim.z) +
-                       " as the task simulates it, found " + root.dump());
-    }
+    checkLimits(skeleton, action["joints"], "in " + context);
+    checkArm(task, state, action["joints"], "in " + context);
+    checkRoot(action["root"], task.rootPosition(state), "in " + context);
   }
   return a;
+}
+
+}  // namespace
+
+LoadedAction readActionJson(const std::string& path) {
+  try {
+    const detail::JsonDocument document(path);
+    return readAction(document);
+  } catch (const nlohmann::json::exception& e) {  // not expected: every value is checked before use
+    throw InputError(path + ": expected a kine-action file, found an error (" + detail::describeJson(e.what()) + ")");
+  }
 }
 
 }  // namespace kine::formats

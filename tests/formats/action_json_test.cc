@@ -1,15 +1,28 @@
 #include "formats/action_json.h"
 
+#include <fstream>
+#include <functional>
+#include <regex>
+
 #include <gtest/gtest.h>
+
+#include "formats/input_error.h"
 
 namespace kine::formats {
 namespace {
 
+learn::DoorTaskOptions withControl(learn::Control control) {
+  learn::DoorTaskOptions o;
+  o.control = control;
+  return o;
+}
+
 struct Learned {
+  explicit Learned(learn::Control control = learn::Control::kFk) : task{makeBiped(), withControl(control), DoorSceneOptions{}} {}
   BipedOptions character;
   DoorSceneOptions scene;
   learn::TrainingOptions training;
-  learn::DoorTask task{makeBiped(), learn::DoorTaskOptions{}, DoorSceneOptions{}};
+  learn::DoorTask task;
   learn::TrainingResult result = learn::train(task, training);
   nlohmann::ordered_json json() const { return actionToJson({&task, &character, &scene, &training, &result, 1, 5}); }
 };
@@ -73,6 +86,178 @@ TEST(ActionJson, JointValuesFollowTheActions) {
     EXPECT_EQ(changed, 1) << a["name"];
     previous = a;
   }
+}
+
+std::string writeFile(const std::string& name, const std::string& text) {
+  const std::string path = testing::TempDir() + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+std::string readError(const std::string& path) {
+  try {
+    readActionJson(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ActionJson, ReadsBackWhatEachControlWrote) {
+  for (const learn::Control control : {learn::Control::kFk, learn::Control::kIk, learn::Control::kFk6}) {
+    const Learned l(control);
+    ASSERT_TRUE(l.result.solved) << learn::controlName(control);
+    const std::string path = writeFile(std::string("roundtrip-") + learn::controlName(control) + ".json", l.json().dump(2));
+    const LoadedAction a = readActionJson(path);
+    EXPECT_EQ(a.task_options.control, control);
+    EXPECT_EQ(a.solution.actions, l.result.solution.actions) << learn::controlName(control);
+    EXPECT_TRUE(a.solution.reaches_goal);
+    EXPECT_EQ(a.seed, 1u);
+  }
+}
+
+// A malformed action.json: the learned file edited at one place. The edit writes "@@" where the
+// error must point; raw then replaces it in the text (so that it can be what a writer of JSON
+// would never produce: 1e400, a duplicate key). An "@" in raw moves the expected position there
+// (and is removed). With raw empty, only "file:line:column: " is checked for the position.
+struct ActionEdit {
+  const char* name;
+  std::function<void(nlohmann::ordered_json&)> edit;
+  std::string raw;
+  std::vector<std::string> fragments;
+};
+
+nlohmann::ordered_json& at(nlohmann::ordered_json& j, const std::string& pointer) {
+  return j[nlohmann::ordered_json::json_pointer(pointer)];
+}
+std::function<void(nlohmann::ordered_json&)> mark(const std::string& pointer) {
+  return [pointer](nlohmann::ordered_json& j) { at(j, pointer) = "@@"; };
+}
+std::string position(const std::string& text, std::size_t offset) {
+  int line = 1, column = 1;
+  for (std::size_t i = 0; i < offset; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return std::to_string(line) + ":" + std::to_string(column);
+}
+
+TEST(ActionJson, MalformedFilesAreRefusedAtTheirField) {
+  const Learned l;
+  ASSERT_TRUE(l.result.solved);
+  const nlohmann::ordered_json original = l.json();
+  const std::string first = original["actions"][0]["name"];  // "arm up": abduction -90 -> -70
+  ASSERT_EQ(original["actions"][0]["joints"]["Bip01 R UpperArm"]["abduction"], -70.0);
+  ASSERT_EQ(original["actions"][0]["joints"]["Bip01 R Forearm"]["flexion"], 0.0);
+  const std::string a1 = "(in action 1, '" + first + "')";
+  std::string deep;
+  for (int k = 0; k < 200; ++k) deep += k == 127 ? "@[" : "[";  // the root object is the first level
+  for (int k = 0; k < 200; ++k) deep += "]";
+  const nlohmann::ordered_json knob = original["scene"]["knob"];
+  const nlohmann::ordered_json root = original["actions"][0]["root"];
+
+  const ActionEdit cases[] = {
+      {"version past 32 bits", mark("/version"), "4294967297", {"expected version 1", "for \"version\", found 4294967297"}},
+      {"version from the future", mark("/version"), "2", {"newer kine", "found 2"}},
+      {"version zero", mark("/version"), "0", {"expected version 1 for \"version\", found 0"}},
+      {"version as text", mark("/version"), "\"1\"", {"expected version 1 for \"version\", found \"1\""}},
+      {"format", mark("/format"), "\"kine-motion\"", {"expected \"kine-action\" for \"format\", found \"kine-motion\""}},
+      {"spine links past 32 bits", mark("/character/spine_links"), "4294967298",
+       {"expected a whole number from -2147483648 to 2147483647 for \"character.spine_links\", found 4294967298"}},
+      {"spine links out of range", mark("/character/spine_links"), "5", {"spine_links: expected 1 to 4, got 5"}},
+      {"fingers negative", mark("/character/fingers"), "-1", {"fingers: expected 0 to 5, got -1"}},
+      {"height 1e-30", mark("/character/height"), "1e-30",
+       {"expected a number of metres from 0.5 to 3 for \"character.height\", found 1e-30"}},
+      {"height overflows a double", mark("/character/height"), "1e400", {"expected a number a double can hold, found 1e400"}},
+      {"height duplicated: the last counts", [](nlohmann::ordered_json& j) { j["character"]["@@"] = 1.75; }, "\"height\": @9, \"x\"",
+       {"expected a number of metres from 0.5 to 3 for \"character.height\", found 9"}},
+      {"proportion out of range", mark("/character/proportions/upper_arm"), "1.5",
+       {"proportions.upper_arm: expected a fraction of the height in (0, 1), got 1.500000"}},
+      {"arm", mark("/character/arm"), "\"middle\"", {"expected \"left\" or \"right\" for \"character.arm\", found \"middle\""}},
+      {"wall distance past a float", mark("/scene/wall_distance"), "1e39",
+       {"a number a float can hold", "for \"scene.wall_distance\", found 1e+39"}},
+      {"wall distance too close", mark("/scene/wall_distance"), "0.001", {"door scene wall_distance: expected 0.05 to 10 metres, got 0.001"}},
+      {"door width", mark("/scene/door_size/0"), "50", {"door scene door_width: expected 0.3 to 5 metres, got 50"}},
+      {"door size short", mark("/scene/door_size"), "[0.9, 2]",
+       {"expected [width, height, thickness] in metres for \"scene.door_size\", found [0.9,2]"}},
+      {"knob not an array", mark("/scene/knob"), "\"x\"", {"expected [x, y, z] in metres for \"scene.knob\", found \"x\""}},
+      {"knob off the panel", mark("/scene/knob/1"), "2.5", {"door scene knob_height: expected the knob on the panel, got 2.5"}},
+      {"knob not where the scene puts it", mark("/scene/knob"),
+       "[" + knob[0].dump() + ", " + knob[1].dump() + ", 9]", {"expected \"scene.knob\" at [", "], where the scene puts the knob, found ["}},
+      {"open degrees past the hinge", mark("/scene/open_degrees"), "170", {"open_degrees: expected (0, 100.000000], got 170"}},
+      {"control", mark("/control"), "\"fk7\"", {"expected fk, ik or fk6 for \"control\", found \"fk7\""}},
+      {"door model", mark("/task/door_model"), "\"ajar\"", {"expected external or markov for \"task.door_model\", found \"ajar\""}},
+      {"step degrees zero", mark("/task/step_degrees"), "0", {"step_degrees: expected (0, 90], got 0"}},
+      {"walk positions past 32 bits", mark("/task/walk_positions"), "4294967296", {"for \"task.walk_positions\", found 4294967296"}},
+      {"seed negative", mark("/seed"), "-1", {"expected a whole number from 0 to 18446744073709551615 for \"seed\", found -1"}},
+      {"solved as a number", mark("/solved"), "1", {"expected true or false for \"solved\", found 1"}},
+      {"abduction 999", mark("/actions/0/joints/Bip01 R UpperArm/abduction"), "999",
+       {"expected Bip01 R UpperArm abduction within its limits, -90 to 90 degrees " + a1 + ", found 999"}},
+      {"forearm below its limit", mark("/actions/0/joints/Bip01 R Forearm/flexion"), "-5",
+       {"expected Bip01 R Forearm flexion within its limits, 0 to 150 degrees " + a1 + ", found -5"}},
+      {"angle not the simulated one", mark("/actions/0/joints/Bip01 R Forearm/flexion"), "40",
+       {"expected Bip01 R Forearm flexion at 0 degrees as the task simulates it " + a1 + ", found 40"}},
+      {"joint value as text", mark("/actions/0/joints/Bip01 R Forearm/flexion"), "\"bent\"",
+       {"expected a number of degrees for \"actions[0].joints.Bip01 R Forearm.flexion\", found \"bent\""}},
+      {"unknown joint", [](nlohmann::ordered_json& j) { j["actions"][0]["joints"]["@@"] = {{"abduction", 0}}; }, "\"Bip01 R Wing\"",
+       {"expected a joint of this Biped " + a1 + ", found \"Bip01 R Wing\""}},
+      {"unknown degree of freedom", [](nlohmann::ordered_json& j) { j["actions"][0]["joints"]["Bip01 R Forearm"]["@@"] = 0; }, "\"twist\"",
+       {"expected a degree of freedom of Bip01 R Forearm (flexion) " + a1 + ", found \"twist\""}},
+      {"missing degree of freedom", [](nlohmann::ordered_json& j) { j["actions"][0]["joints"]["Bip01 R Forearm"].erase("flexion"); }, "",
+       {"expected a \"flexion\" field in \"actions[0].joints.Bip01 R Forearm\", found none"}},
+      {"unknown action", mark("/actions/0/name"), "\"fly\"", {"expected one of the fk actions (", "for \"actions[0].name\", found \"fly\""}},
+      {"illegal move", mark("/actions/0/name"), "\"arm down\"",
+       {"expected a legal move (action 1, 'arm down'), found a collision or a forbidden state"}},
+      {"actions not an array", mark("/actions"), "{}", {"expected an array of actions for \"actions\", found an empty object"}},
+      {"action not an object", mark("/actions/0"), "7", {"for \"actions[0]\", found 7"}},
+      {"root moved", mark("/actions/0/root"), "[" + root[0].dump() + ", " + root[1].dump() + ", 5]",
+       {"as the task simulates it " + a1 + ", found [0.0,0.9275,5]"}},
+      {"root as text", mark("/actions/0/root"), "\"here\"", {"expected [x, y, z] in metres for \"actions[0].root\", found \"here\""}},
+      {"fixed joint past its limit", mark("/fixed_joints/Bip01 L UpperArm/abduction"), "-91",
+       {"expected Bip01 L UpperArm abduction within its limits, -90 to 90 degrees (in fixed_joints), found -91"}},
+      {"start past a limit", mark("/start/joints/Bip01 R UpperArm/flexion"), "181",
+       {"expected Bip01 R UpperArm flexion within its limits, -90 to 180 degrees (at the start), found 181"}},
+      {"start not the task's", mark("/start/joints/Bip01 R UpperArm/abduction"), "-70",
+       {"expected Bip01 R UpperArm abduction at -90 degrees as the task simulates it (at the start), found -70"}},
+      {"missing knob", [](nlohmann::ordered_json& j) { j["scene"].erase("knob"); }, "", {"expected a \"knob\" field in \"scene\", found none"}},
+      {"nested too deep", [&](nlohmann::ordered_json& j) { j["stats"] = "@@"; }, deep, {"expected at most 128 nested arrays and objects"}},
+  };
+  const std::regex positioned(R"(^[^\n]*\.json:[0-9]+:[0-9]+: [^\n]*$)");
+  int index = 0;
+  for (const ActionEdit& c : cases) {
+    nlohmann::ordered_json j = original;
+    c.edit(j);
+    std::string text = j.dump(2);
+    std::size_t marker = text.find("\"@@\"");
+    if (!c.raw.empty()) {
+      ASSERT_NE(marker, std::string::npos) << c.name;
+      std::string raw = c.raw;
+      if (const std::size_t shift = raw.find('@'); shift != std::string::npos) {
+        raw.erase(shift, 1);
+        text.replace(marker, 4, raw);
+        marker += shift;
+      } else {
+        text.replace(marker, 4, raw);
+      }
+    }
+    const std::string path = writeFile("bad-action-" + std::to_string(index++) + ".json", text);
+    const std::string message = readError(path);
+    EXPECT_TRUE(std::regex_match(message, positioned)) << c.name << ": " << message;
+    if (!c.raw.empty()) {
+      EXPECT_EQ(message.rfind(path + ":" + position(text, marker) + ": ", 0), 0u) << c.name << ": " << message;
+    }
+    for (const std::string& f : c.fragments) EXPECT_NE(message.find(f), std::string::npos) << c.name << ": " << message;
+  }
+}
+
+TEST(ActionJson, TheSameFileUnchangedReadsBack) {
+  // The table above edits this file; unedited, it must read (else every case proves nothing).
+  const Learned l;
+  EXPECT_EQ(readError(writeFile("unedited-action.json", l.json().dump(2))), "no error");
 }
 
 }  // namespace
