@@ -138,6 +138,8 @@ TEST(JsonSyntax, ErrorsGiveLineColumnAndWhat) {
       {"negative overflow", "[-1.5e999]", "1:2: expected a number a double can hold, found -1.5e999"},
       {"too deep", "{\"a\": " + deep, "1:" + std::to_string(6 + kMaxJsonDepth) + ": expected at most " +
                                            std::to_string(kMaxJsonDepth) + " nested arrays and objects, found more"},
+      {"NaN is not JSON", "{\"height\": NaN}", "1:12: expected valid JSON, found a syntax error"},
+      {"Infinity is not JSON", "[1, -Infinity]", "1:6: expected valid JSON, found a syntax error"},
       {"control character in a string", "[\"a\nb\"]", "1:4: expected valid JSON, found a syntax error"},
   };
   for (const SyntaxCase& c : cases) {
