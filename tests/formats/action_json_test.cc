@@ -1,5 +1,7 @@
 #include "formats/action_json.h"
 
+#include <unistd.h>
+
 #include <fstream>
 #include <functional>
 #include <regex>
@@ -89,7 +91,7 @@ TEST(ActionJson, JointValuesFollowTheActions) {
 }
 
 std::string writeFile(const std::string& name, const std::string& text) {
-  const std::string path = testing::TempDir() + name;
+  const std::string path = testing::TempDir() + "kine-" + std::to_string(::getpid()) + "-" + name;  // runs in parallel do not share files
   std::ofstream(path, std::ios::binary) << text;
   return path;
 }

@@ -1,5 +1,7 @@
 #include "formats/options_json.h"
 
+#include <unistd.h>
+
 #include <fstream>
 #include <functional>
 
@@ -9,7 +11,7 @@ namespace kine::formats {
 namespace {
 
 std::string write(const std::string& name, const std::string& text) {
-  const std::string path = testing::TempDir() + name;
+  const std::string path = testing::TempDir() + "kine-" + std::to_string(::getpid()) + "-" + name;  // runs in parallel do not share files
   std::ofstream(path) << text;
   return path;
 }
