@@ -66,6 +66,36 @@ TEST(Rotation, StableNearGimbalLock) {
   }
 }
 
+// The writers' float decomposition against the exact one, in every BVH channel order: same
+// branches as the exact one finds for the same float input, to 1e-6 rad away from gimbal lock,
+// and a pair that rebuilds R near it.
+TEST(Rotation, FastEulerAgreesWithTheExactDecomposition) {
+  auto axis = [](char c) { return c == 'X' ? glm::dvec3(1, 0, 0) : c == 'Y' ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1); };
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> a(-std::numbers::pi, std::numbers::pi), m(-1.5, 1.5);
+  for (const char* order : {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"}) {
+    const FastEulerOrder fast = fastEulerOrder(order);
+    const glm::dvec3 u0 = axis(order[0]), u1 = axis(order[1]), u2 = axis(order[2]);
+    for (int k = 0; k < 2000; ++k) {
+      const glm::dvec3 angles(a(rng), k % 50 == 0 ? std::numbers::pi / 2 : m(rng), a(rng));
+      const glm::dmat3 R = composeRotation(angles, u0, u1, u2);
+      const glm::quat q = glm::quat_cast(glm::mat3(R));
+      float first[3], second[3];
+      fastEuler(fast, q, first, second);
+      const glm::dvec3 f(first[0], first[1], first[2]), g(second[0], second[1], second[2]);
+      // Both branches rebuild the rotation (float precision).
+      EXPECT_LT(maxDiff(composeRotation(f, u0, u1, u2), R), 2e-6) << order << " seed 29 case " << k;
+      EXPECT_LT(maxDiff(composeRotation(g, u0, u1, u2), R), 2e-6) << order << " seed 29 case " << k;
+      if (k % 50 == 0) continue;  // at the lock only the sum is defined
+      const EulerAngles exact = decomposeRotation(glm::dmat3(glm::mat3_cast(q)), u0, u1, u2);  // the same float input
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(wrapAngle(f[c] - exact.first[c]), 0.0, 1e-6) << order << " case " << k;
+        EXPECT_NEAR(wrapAngle(g[c] - exact.second[c]), 0.0, 1e-6) << order << " case " << k;
+      }
+    }
+  }
+}
+
 TEST(Rotation, WrapAngle) {
   EXPECT_NEAR(wrapAngle(3 * std::numbers::pi), std::numbers::pi, 1e-12);
   EXPECT_NEAR(wrapAngle(-std::numbers::pi), std::numbers::pi, 1e-12);
