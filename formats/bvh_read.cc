@@ -6,12 +6,22 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <exception>
 #include <stdexcept>
+#include <thread>
 
 #include "formats/detail/json_text.h"
 
 namespace kine::formats {
+
+namespace {
+// Past this a value is no motion (and 1e308 would overflow once scaled into floats).
+constexpr double kLargestValue = 1e30;
+// A frame time from a megahertz to an hour: sub-normal and absurd times are errors.
+constexpr double kShortestFrameTime = 1e-6, kLongestFrameTime = 3600.0;
+}  // namespace
 
 namespace {
 
@@ -75,6 +85,7 @@ class Parser {
     const auto r = std::from_chars(b, end, v);
     if (r.ec != std::errc() || (r.ptr < end && !std::isspace(static_cast<unsigned char>(*r.ptr)))) fail(a, "a number", describe(a));
     if (!std::isfinite(v)) fail(a, "a finite number", describe(a));
+    if (!(std::fabs(v) <= kLargestValue)) fail(a, "a number of at most 1e30", describe(a));
     p_ = static_cast<std::size_t>(r.ptr - t_.data());
     return v;
   }
@@ -130,7 +141,14 @@ void parseJoint(Parser& in, BvhFile& f, int parent, bool endSite, const std::str
     const std::size_t countAt = in.at();
     const int n = in.integer();
     if (n < 0 || n > 6) in.fail(countAt, "0 to 6 channels", std::to_string(n));
-    for (int k = 0; k < n; ++k) j.channels.push_back(channelOf(in));
+    for (int k = 0; k < n; ++k) {
+      const std::size_t channelAt = in.at();
+      const BvhChannel c = channelOf(in);
+      if (std::find(j.channels.begin(), j.channels.end(), c) != j.channels.end()) {
+        in.fail(channelAt, "each channel once in " + name, "a repeated " + std::string(in.text().substr(channelAt, 9)));
+      }
+      j.channels.push_back(c);
+    }
   }
   j.first_value = f.channel_count;
   f.channel_count += static_cast<int>(j.channels.size());
@@ -163,6 +181,105 @@ void parseJoint(Parser& in, BvhFile& f, int parent, bool endSite, const std::str
   }
 }
 
+bool blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+// The common motion value, [-]digits[.digits] with at most 15 significant digits, parsed as an
+// integer over a power of ten: both are exact doubles, so the one division rounds correctly
+// (Clinger's fast path) and the value equals std::from_chars's. Anything else (exponents,
+// long mantissas, inf, nan) returns false and goes to std::from_chars.
+bool simpleDecimal(const char*& p, const char* end, double& out) {
+  static constexpr double kPowers[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+  const char* q = p;
+  const bool negative = q < end && *q == '-';
+  if (negative) ++q;
+  std::uint64_t mantissa = 0;
+  int digits = 0, fraction = 0;
+  const char* first = q;
+  while (q < end && *q >= '0' && *q <= '9') {
+    mantissa = mantissa * 10 + static_cast<unsigned>(*q - '0');
+    digits += mantissa != 0;
+    ++q;
+  }
+  const bool integerPart = q > first;
+  if (q < end && *q == '.') {
+    ++q;
+    const char* f0 = q;
+    while (q < end && *q >= '0' && *q <= '9') {
+      mantissa = mantissa * 10 + static_cast<unsigned>(*q - '0');
+      digits += mantissa != 0;
+      ++q;
+    }
+    fraction = static_cast<int>(q - f0);
+    if (!integerPart && fraction == 0) return false;
+  } else if (!integerPart) {
+    return false;
+  }
+  if (digits > 15 || fraction > 15 || (q < end && !blank(*q) && *q != '\n')) return false;
+  const double v = static_cast<double>(mantissa) / kPowers[fraction];
+  out = negative ? -v : v;
+  p = q;
+  return true;
+}
+
+// Lines holding anything but blanks in [from, to), `to` at a line start or the end.
+int countMotionLines(const char* from, const char* to) {
+  int n = 0;
+  for (const char* p = from; p < to;) {
+    const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(to - p)));
+    if (!eol) eol = to;
+    const char* q = p;
+    while (q < eol && blank(*q)) ++q;
+    n += q < eol;
+    p = eol + 1;
+  }
+  return n;
+}
+
+// Parses the motion lines in [from, to) (`from` at a line start) into `out`, `channels`
+// values each, at most `max_lines` of them; returns how many. The tight loop: this is where
+// the bytes are. Throws through in.fail with the line and column of what is wrong.
+int parseMotionLines(const Parser& in, const char* from, const char* to, int maxLines, int channels, double* out) {
+  const char* const begin = in.text().data();
+  int lines = 0;
+  for (const char* p = from; p < to;) {
+    const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(to - p)));
+    if (!eol) eol = to;
+    const char* q = p;
+    while (q < eol && blank(*q)) ++q;
+    if (q < eol) {
+      if (lines == maxLines) in.fail(static_cast<std::size_t>(q - begin), std::to_string(maxLines) + " motion lines (Frames:)", "more");
+      double* row = out + static_cast<std::size_t>(lines) * channels;
+      for (int k = 0; k < channels; ++k) {
+        while (q < eol && blank(*q)) ++q;
+        if (q >= eol) {
+          in.fail(static_cast<std::size_t>(q - begin), std::to_string(channels) + " values on this motion line",
+                  std::to_string(k) + " (a truncated frame)");
+        }
+        const char* start = q;
+        if (*q == '+') ++q;
+        double v = 0;
+        if (simpleDecimal(q, eol, v)) {
+          row[k] = v;
+          continue;
+        }
+        const auto r = std::from_chars(q, eol, v);
+        if (r.ec != std::errc() || (r.ptr < eol && !blank(*r.ptr))) in.fail(static_cast<std::size_t>(start - begin), "a number", in.describe(static_cast<std::size_t>(start - begin)));
+        if (!(std::fabs(v) <= kLargestValue)) {
+          in.fail(static_cast<std::size_t>(start - begin), std::isfinite(v) ? "a number of at most 1e30" : "a finite number",
+                  in.describe(static_cast<std::size_t>(start - begin)));
+        }
+        row[k] = v;
+        q = r.ptr;
+      }
+      while (q < eol && blank(*q)) ++q;
+      if (q < eol) in.fail(static_cast<std::size_t>(q - begin), std::to_string(channels) + " values on this motion line", "more");
+      ++lines;
+    }
+    p = eol + 1;
+  }
+  return lines;
+}
+
 }  // namespace
 
 BvhParseResult parseBvh(std::string_view text, const std::string& name) {
@@ -190,46 +307,58 @@ BvhParseResult parseBvh(std::string_view text, const std::string& name) {
     const std::size_t timeAt = in.at();
     f.frame_time = in.number();
     if (!(f.frame_time > 0.0)) in.fail(timeAt, "a Frame Time > 0", in.describe(timeAt));
-    // Motion lines: one frame per line, channel_count values each. A tight loop: this is
-    // where the bytes are.
-    f.values.resize(static_cast<std::size_t>(f.frames) * f.channel_count);
+    if (!(f.frame_time >= kShortestFrameTime && f.frame_time <= kLongestFrameTime)) {
+      in.fail(timeAt, "a Frame Time from 1e-6 to 3600 seconds", in.describe(timeAt));
+    }
+    // Motion lines: one frame per line, channel_count values each. Every value takes two
+    // bytes at least, so the storage is sized by the bytes left, never by Frames: alone
+    // (Frames: 100000000 in a 160-byte file is a line-count error, not 2 GB).
     const std::string_view t = in.text();
     const char* const begin = t.data();
     const char* const end = begin + t.size();
-    const char* p = begin + in.position();
-    p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));  // the rest of the Frame Time line
-    if (!p) p = end;
-    int lines = 0;
-    auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
-    while (p < end) {
-      ++p;  // past '\n'
-      const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
-      if (!eol) eol = end;
-      const char* q = p;
-      while (q < eol && blank(*q)) ++q;
-      if (q < eol) {
-        if (lines == f.frames) in.fail(static_cast<std::size_t>(q - begin), std::to_string(f.frames) + " motion lines (Frames:)", "more");
-        double* out = f.values.data() + static_cast<std::size_t>(lines) * f.channel_count;
-        for (int k = 0; k < f.channel_count; ++k) {
-          while (q < eol && blank(*q)) ++q;
-          if (q >= eol) {
-            in.fail(static_cast<std::size_t>(q - begin), std::to_string(f.channel_count) + " values on this motion line",
-                    std::to_string(k) + " (a truncated frame)");
-          }
-          const char* start = q;
-          if (*q == '+') ++q;
-          double v = 0;
-          const auto r = std::from_chars(q, eol, v);
-          if (r.ec != std::errc() || (r.ptr < eol && !blank(*r.ptr))) in.fail(static_cast<std::size_t>(start - begin), "a number", in.describe(static_cast<std::size_t>(start - begin)));
-          if (!std::isfinite(v)) in.fail(static_cast<std::size_t>(start - begin), "a finite number", in.describe(static_cast<std::size_t>(start - begin)));
-          out[k] = v;
-          q = r.ptr;
-        }
-        while (q < eol && blank(*q)) ++q;
-        if (q < eol) in.fail(static_cast<std::size_t>(q - begin), std::to_string(f.channel_count) + " values on this motion line", "more");
-        ++lines;
+    const char* body = static_cast<const char*>(std::memchr(begin + in.position(), '\n', static_cast<std::size_t>(end - begin - in.position())));
+    body = body ? body + 1 : end;  // past the rest of the Frame Time line
+    const std::size_t bytes = static_cast<std::size_t>(end - body);
+    const std::size_t most = f.channel_count > 0 ? bytes / (2 * static_cast<std::size_t>(f.channel_count)) + 1 : bytes / 2 + 1;
+    // A line holds a frame only in two bytes a value: no more rows than that are allocated,
+    // whatever Frames: says (a short file then fails on its line count below).
+    f.values.resize(std::min(static_cast<std::size_t>(f.frames), most) * f.channel_count);
+    // Long files: two threads, each on half the lines; the first half's lines are counted
+    // first so each writes its frames in place.
+    const char* mid = end;
+    int linesBefore = 0;
+    if (bytes > (std::size_t{4} << 20)) {
+      const char* nl = static_cast<const char*>(std::memchr(body + bytes / 2, '\n', static_cast<std::size_t>(end - body - bytes / 2)));
+      if (nl) {
+        mid = nl + 1;
+        linesBefore = countMotionLines(body, mid);
+        if (linesBefore > f.frames) mid = end;  // too many lines: the one-thread pass says where
       }
-      p = eol;
+    }
+    int lines = 0;
+    if (mid == end) {
+      lines = parseMotionLines(in, body, end, f.frames, f.channel_count, f.values.data());
+    } else {
+      std::exception_ptr second;
+      int secondLines = 0;
+      std::thread other([&] {
+        try {
+          secondLines = parseMotionLines(in, mid, end, f.frames - linesBefore, f.channel_count,
+                                         f.values.data() + static_cast<std::size_t>(linesBefore) * f.channel_count);
+        } catch (...) {
+          second = std::current_exception();
+        }
+      });
+      std::exception_ptr first;
+      try {
+        lines = parseMotionLines(in, body, mid, linesBefore, f.channel_count, f.values.data());
+      } catch (...) {
+        first = std::current_exception();
+      }
+      other.join();
+      if (first) std::rethrow_exception(first);  // the earlier error is the one to report
+      if (second) std::rethrow_exception(second);
+      lines += secondLines;
     }
     f.values.resize(static_cast<std::size_t>(lines) * f.channel_count);
     if (lines != f.frames) in.fail(t.size(), std::to_string(f.frames) + " motion lines (Frames:)", std::to_string(lines));

@@ -137,8 +137,11 @@ Runner addInspectCommand(CLI::App& app) {
         std::printf("  position channels on %d joint%s; moving: %s\n", withChannels, withChannels == 1 ? "" : "s",
                     moving.empty() ? "none" : moving.c_str());
         if (hips >= 0) {
-          const std::vector<glm::vec3> w = worldPositions(anim.skeleton, anim.clip);
-          const glm::vec3 d = w[static_cast<std::size_t>(last) * n + hips] - w[static_cast<std::size_t>(hips)];
+          Pose pose(anim.skeleton);
+          poseAtFrame(anim.skeleton, anim.clip, 0, pose);
+          const glm::vec3 start = pose.world[hips].translation;
+          poseAtFrame(anim.skeleton, anim.clip, last, pose);
+          const glm::vec3 d = pose.world[hips].translation - start;
           std::printf("  hips (%s) travel %.2f m over the ground\n", anim.skeleton.name(hips).c_str(),
                       std::sqrt(d.x * d.x + d.z * d.z) * metresPerUnit);
         }

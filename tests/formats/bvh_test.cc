@@ -5,6 +5,10 @@
 #include <random>
 #include <sstream>
 
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
 #include <gtest/gtest.h>
 
 #include "kine/biped.h"
@@ -214,12 +218,71 @@ TEST(Bvh, MalformedFilesAreRejectedWithLineAndColumn) {
       {"too many channels", "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 7\n}\n", "bad.bvh:5:12: expected 0 to 6 channels, found 7"},
       {"not a number", head + "Frames: 1\nFrame Time: 0.1\n1 two 3\n", "bad.bvh:10:3: expected a number, found 'two'"},
       {"empty", "", "bad.bvh:1:1: expected 'HIERARCHY', found the end of the file"},
+      {"a frame count no file this size holds", head + "Frames: 100000000\nFrame Time: 0.1\n1 2 3\n", "expected 100000000 motion lines (Frames:), found 1"},
+      {"a sub-normal frame time", head + "Frames: 1\nFrame Time: 1e-320\n1 2 3\n", "bad.bvh:9:13: expected a Frame Time from 1e-6 to 3600 seconds, found '1e-320'"},
+      {"a value past any motion", head + "Frames: 1\nFrame Time: 0.1\n1 1e308 3\n", "bad.bvh:10:3: expected a number of at most 1e30, found '1e308'"},
+      {"an offset past any body", "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 1e31 0\n}\n", "bad.bvh:4:12: expected a number of at most 1e30"},
+      {"a repeated channel", "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xrotation Xrotation Xrotation\n}\n",
+       "bad.bvh:5:24: expected each channel once in Hips, found a repeated Xrotation"},
   };
   for (const Malformed& c : cases) {
     const BvhParseResult r = parseBvh(c.text, "bad.bvh");
     EXPECT_FALSE(r.ok) << c.name;
     EXPECT_NE(r.error.find(c.expected), std::string::npos) << c.name << ": " << r.error;
+    EXPECT_EQ(r.error.find('\n'), std::string::npos) << c.name << ": one line";
   }
+}
+
+// Motion values take a fast decimal path; it must give std::from_chars's double exactly, for
+// short and long mantissas, signs, leading dots and zeros, and exponents (which take the slow path).
+TEST(Bvh, MotionValuesEqualFromChars) {
+  std::mt19937_64 rng(31);
+  std::vector<std::string> words = {"0", "-0", ".5", "-.0083333", "1E-16", "12345678901234567", "0.1234567890123456", "+3.25", "100."};
+  for (int k = 0; k < 3000; ++k) {
+    char buf[64];
+    const double v = std::uniform_real_distribution<double>(-1000, 1000)(rng);
+    std::snprintf(buf, sizeof buf, "%.*f", static_cast<int>(rng() % 14), v);
+    words.push_back(buf);
+  }
+  std::string text = "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 1 Xposition\n}\nMOTION\nFrames: " + std::to_string(words.size()) +
+                     "\nFrame Time: 0.1\n";
+  for (const std::string& w : words) text += w + "\n";
+  const BvhParseResult r = parseBvh(text, "values.bvh");
+  ASSERT_TRUE(r.ok) << r.error;
+  for (std::size_t k = 0; k < words.size(); ++k) {
+    const char* b = words[k].data() + (words[k][0] == '+');
+    double expected = 0;
+    std::from_chars(b, words[k].data() + words[k].size(), expected);
+    ASSERT_EQ(r.file.values[k], expected) << words[k] << " (seed 31)";
+    ASSERT_EQ(std::signbit(r.file.values[k]), std::signbit(expected)) << words[k];
+  }
+}
+
+// Long motions are parsed on two threads, each half in place: the values and an error's
+// line and column must be those of the one-thread pass.
+TEST(Bvh, LongFilesParseTheSameOnTwoThreads) {
+  std::string text = "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposition Yposition Zrotation\n}\nMOTION\n";
+  const int frames = 300000;  // about 6 MB, past the two-thread threshold
+  text += "Frames: " + std::to_string(frames) + "\nFrame Time: 0.01\n";
+  for (int f = 0; f < frames; ++f) text += std::to_string(f) + " " + std::to_string(f % 7) + ".5 -" + std::to_string(f % 13) + "\n";
+  const BvhParseResult r = parseBvh(text, "long.bvh");
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.file.values.size(), static_cast<std::size_t>(frames) * 3);
+  for (int f = 0; f < frames; f += 997) {
+    ASSERT_EQ(r.file.values[static_cast<std::size_t>(f) * 3], f);
+    ASSERT_EQ(r.file.values[static_cast<std::size_t>(f) * 3 + 1], f % 7 + 0.5);
+    ASSERT_EQ(r.file.values[static_cast<std::size_t>(f) * 3 + 2], -(f % 13));
+  }
+  // A bad value in the second half and another in the first: the first is reported.
+  std::string bad = text;
+  const std::size_t late = bad.rfind("\n", bad.size() - 100);
+  bad.insert(late + 1, "x");
+  const BvhParseResult second = parseBvh(bad, "long.bvh");
+  EXPECT_NE(second.error.find("long.bvh:300003:1: expected a number, found 'x299993'"), std::string::npos) << second.error;  // frame f on line 10 + f
+  const std::size_t early = bad.find("\n100 ");
+  bad.insert(early + 1, "y");
+  const BvhParseResult first = parseBvh(bad, "long.bvh");
+  EXPECT_NE(first.error.find("long.bvh:110:1: expected a number, found 'y100'"), std::string::npos) << first.error;
 }
 
 TEST(Bvh, BadOptionsAreRejected) {
