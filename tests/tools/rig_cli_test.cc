@@ -1,6 +1,8 @@
 // The commands that read a rig, on the world's conventions (tests/data/world): what was
 // guessed is said, a role found by structure is marked, a contact that misses is exit 1.
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -108,6 +110,35 @@ TEST(RigCli, LearningOnARigThatIsNotAHumanHeightScalesItAndSaysSo) {
   EXPECT_EQ(x.status, 0) << x.err;
   const nlohmann::json c = nlohmann::json::parse(slurpFile(dir + "x/action.json"))["character"];
   EXPECT_NEAR(c["proportions"]["upper_arm"].get<double>() * c["height"].get<double>(), 0.29, 1e-4);
+}
+
+TEST(RigCli, ARigWithNoHumanReadingIsRefusedWithWhatWasMeasured) {
+  // Every joint at one point: no size to guess units from.
+  const std::string dir = testing::TempDir() + "no_body_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  std::string point = slurpFile(kWorld + "metres_rig.bvh");
+  std::string flat;
+  std::istringstream in(point);
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t at = line.find("OFFSET");
+    flat += (at == std::string::npos ? line : line.substr(0, at) + "OFFSET 0 0 0") + "\n";
+  }
+  std::ofstream(dir + "/point.bvh") << flat;
+  auto r = runKine("inspect " + dir + "/point.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("point.bvh: BVH: expected a rig with a size, found all joints at one point"), std::string::npos) << r.err;
+  // Units told, but the legs have no length: learning refuses with the measurement.
+  r = runKine("learn --character " + dir + "/point.bvh --units cm --out " + dir + "/o");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("expected legs that make a rig taller than 5 cm, measured 0"), std::string::npos) << r.err;
+  // Too few roles: the missing ones, and what was below where each was expected.
+  std::ofstream(dir + "/stub.bvh") << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  JOINT Spine\n  {\n"
+                                      "    OFFSET 0 10 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n    End Site\n    {\n      OFFSET 0 10 0\n    }\n  }\n}\n"
+                                      "MOTION\nFrames: 1\nFrame Time: 0.1\n0 0 0 0 0 0\n";
+  r = runKine("learn --character " + dir + "/stub.bvh --units cm --out " + dir + "/o");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("missing roles the action needs: left upper arm"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
