@@ -43,4 +43,13 @@ const BipedPart* findBipedPart(std::string_view part) {
   return nullptr;
 }
 
+const BipedPart* bipedPartFor(const RoleKey& role) {
+  for (const BipedPart& p : kParts) {
+    if (p.role == role) return &p;
+  }
+  return nullptr;
+}
+
+std::string bipedJointName(const std::string& root, const BipedPart& part) { return root + " " + std::string(part.part); }
+
 }  // namespace kine

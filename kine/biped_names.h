@@ -5,6 +5,7 @@
 #pragma once
 
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "kine/roles.h"
@@ -22,5 +23,9 @@ struct BipedPart {
 std::span<const BipedPart> bipedParts();
 // The part with this name, or nullptr.
 const BipedPart* findBipedPart(std::string_view part);
+// The part with this role, or nullptr.
+const BipedPart* bipedPartFor(const RoleKey& role);
+// The full joint name of a part under a root: "Bip01" + " " + "L UpperArm".
+std::string bipedJointName(const std::string& root_name, const BipedPart& part);
 
 }  // namespace kine

@@ -1,5 +1,7 @@
 #include "kine/ik.h"
 
+#include "kine/biped_names.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -180,11 +182,18 @@ void validateChain(const Skeleton& s, const TwoBoneChain& c) {
 }
 
 namespace {
-TwoBoneChain namedChain(const Skeleton& s, const std::string& prefix, const char* a, const char* b, const char* c) {
-  TwoBoneChain chain{s.find(prefix + a), s.find(prefix + b), s.find(prefix + c)};
+// The Biped's chain of three roles on one side, by the vocabulary's names.
+TwoBoneChain namedChain(const Skeleton& s, const std::string& root, Side side, Role a, Role b, Role c) {
+  std::string names[3];
+  int joints[3];
+  const Role roles[3] = {a, b, c};
+  for (int k = 0; k < 3; ++k) {
+    names[k] = bipedJointName(root, *bipedPartFor({roles[k], side, 0}));
+    joints[k] = s.find(names[k]);
+  }
+  const TwoBoneChain chain{joints[0], joints[1], joints[2]};
   if (chain.upper < 0 || chain.middle < 0 || chain.end < 0) {
-    throw std::invalid_argument("two-bone chain: expected joints '" + prefix + a + "', '" + prefix + b + "', '" +
-                                prefix + c + "' in the skeleton");
+    throw std::invalid_argument("two-bone chain: expected joints '" + names[0] + "', '" + names[1] + "', '" + names[2] + "' in the skeleton");
   }
   validateChain(s, chain);
   return chain;
@@ -192,11 +201,11 @@ TwoBoneChain namedChain(const Skeleton& s, const std::string& prefix, const char
 }  // namespace
 
 TwoBoneChain armChain(const Skeleton& s, Side side, const std::string& root) {
-  return namedChain(s, root + (side == Side::kLeft ? " L " : " R "), "UpperArm", "Forearm", "Hand");
+  return namedChain(s, root, side, Role::kUpperArm, Role::kForearm, Role::kHand);
 }
 
 TwoBoneChain legChain(const Skeleton& s, Side side, const std::string& root) {
-  return namedChain(s, root + (side == Side::kLeft ? " L " : " R "), "Thigh", "Calf", "Foot");
+  return namedChain(s, root, side, Role::kThigh, Role::kCalf, Role::kFoot);
 }
 
 void jointAngles(const Skeleton& s, const Pose& pose, int joint, float* radians) {
