@@ -44,7 +44,10 @@ bool guardedFileExists(const std::string& path, void* user) {
   const fs::path p = fs::weakly_canonical(fs::path(path), ec);
   if (ec) return false;
   const auto rel = p.lexically_relative(g->folder);
-  if (rel.empty() || *rel.begin() == "..") return false;
+  if (rel.empty() || *rel.begin() == "..") {
+    g->error = "expected an external file inside the glTF's folder, found '" + path + "'";
+    return false;
+  }
   return fs::is_regular_file(p, ec);
 }
 

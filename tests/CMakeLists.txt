@@ -28,6 +28,7 @@ add_executable(formats_tests
   formats/atomic_file_test.cc
   formats/bvh_test.cc
   formats/curve_test.cc
+  formats/gltf_read_test.cc
   formats/gltf_test.cc
   formats/json_input_test.cc
   formats/maxscript_test.cc
