@@ -5,6 +5,7 @@ add_library(kine_formats
   bvh_read.cc
   bvh_write.cc
   curve.cc
+  detail/input_file.cc
   detail/json_text.cc
   detail/number_text.cc
   gltf.cc

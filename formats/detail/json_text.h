@@ -1,7 +1,6 @@
-// Helpers shared by the readers of user files: reading a file safely (regular files only, at
-// most KINE_MAX_INPUT_BYTES), turning byte offsets into "line:column", and JSON documents whose
-// values know where they are written, so that every error reads
-// "file:line:column: expected X for "field", found Y" on one line.
+// JSON for the readers of user files: strict parsing, and documents whose values know where
+// they are written, so that every error reads "file:line:column: expected X for "field",
+// found Y" on one line. Reading the file itself is input_file.h's job.
 #pragma once
 
 #include <cstddef>
@@ -13,19 +12,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "formats/detail/input_file.h"
+
 namespace kine::formats::detail {
 
-inline constexpr std::uint64_t kDefaultMaxInputBytes = std::uint64_t{2} << 30;  // 2 GiB
-// The size cap on input files: KINE_MAX_INPUT_BYTES (a whole number of bytes, at least 1) or
-// the default. Throws InputError when the variable is set to anything else.
-std::uint64_t maxInputBytes();
-
-// The whole file. Only regular files are read (a symlink counts as its target): a FIFO, a
-// device, a directory or a socket is an InputError naming what it is, as is a file larger than
-// maxInputBytes(). The checks are made on the opened descriptor, so nothing can swap the file
-// between the check and the read, and opening never blocks (a FIFO without a writer).
-std::string readText(const std::string& path);                              // throws InputError
-std::string position(const std::string& text, std::size_t offset);          // "line:column", 1-based
 std::string keyPosition(const std::string& text, const std::string& key);   // where "key" is first written
 // Parses strictly (nothing after the value, at most kMaxJsonDepth nested arrays and objects);
 // every error of the JSON library becomes an InputError "file:line:column: expected ..., found ...".
