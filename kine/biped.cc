@@ -244,23 +244,17 @@ BipedOptions bipedLike(const Skeleton& rig, const RoleMap& roles) {
     p.knee_height = (both(Role::kCalf).y - m.ground) / H;
     p.ankle_height = std::max(0.01f, (both(Role::kFoot).y - m.ground) / H);
     p.chin_height = roles.joint(Role::kHead) >= 0 ? (at(Role::kHead).y - m.ground) / H : p.shoulder_height + 0.052f;
-    p.chin_height = std::max(p.chin_height, p.shoulder_height + 0.01f);
-    p.upper_arm = m.upper_arm / H;
-    p.forearm = m.forearm / H;
-    p.shoulder_width = m.shoulder_width / H;
-    p.hip_width = m.hip_width / H;
-    if (m.hand > 0) p.hand = std::max(0.02f, m.hand / H);
-    validateProportions(o);
-    return o;
+  } else {
+    // Any other rest (lying, bones along X): heights stacked along the bones from the standard
+    // ankle height.
+    p.ankle_height = anthropometry::kAnkleHeight;
+    p.knee_height = p.ankle_height + m.shin / H;
+    p.hip_height = p.knee_height + m.thigh / H;
+    p.shoulder_height = p.hip_height + m.trunk / H;
+    p.chin_height = m.hips_to_head > 0 ? p.hip_height + m.hips_to_head / H : p.shoulder_height + 0.052f;
   }
-  // Any other rest (lying, bones along X): heights stacked along the bones from the standard
-  // ankle height.
-  p.ankle_height = anthropometry::kAnkleHeight;
-  p.knee_height = p.ankle_height + m.shin / H;
-  p.hip_height = p.knee_height + m.thigh / H;
-  p.shoulder_height = p.hip_height + m.trunk / H;
-  p.chin_height = m.hips_to_head > 0 ? p.hip_height + m.hips_to_head / H : p.shoulder_height + 0.052f;
   p.chin_height = std::max(p.chin_height, p.shoulder_height + 0.01f);
+  // Lengths and widths along the bones, whatever the rest.
   p.upper_arm = m.upper_arm / H;
   p.forearm = m.forearm / H;
   p.shoulder_width = m.shoulder_width / H;

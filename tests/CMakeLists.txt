@@ -40,6 +40,7 @@ target_link_libraries(formats_tests PRIVATE kine::formats GTest::gtest_main kine
 # Independent readers of our files.
 find_package(assimp CONFIG REQUIRED)
 add_executable(reader_tests formats/assimp_test.cc formats/retarget_test.cc formats/world_fixtures_test.cc)
+target_include_directories(reader_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(reader_tests PRIVATE kine::formats assimp::assimp GTest::gtest_main kine_warnings)
 target_compile_definitions(reader_tests PRIVATE KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(reader_tests DISCOVERY_TIMEOUT 60)
@@ -47,6 +48,7 @@ gtest_discover_tests(formats_tests DISCOVERY_TIMEOUT 60)
 
 if(KINE_BUILD_TOOLS)
   add_executable(tools_tests tools/cli_test.cc)
+  target_include_directories(tools_tests PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main kine_warnings)
   target_compile_definitions(tools_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_VERSION="${PROJECT_VERSION}"
                                                 KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

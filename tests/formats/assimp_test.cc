@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "formats/bvh.h"
+#include "tests/formats/assimp_world.h"
 #include "formats/gltf.h"
 #include "kine/biped.h"
 #include "learn/bake.h"
@@ -17,49 +18,13 @@
 namespace kine::formats {
 namespace {
 
-// The key in effect at `time` (ticks): keys sit on frame times, so no interpolation is needed.
-template <typename Key>
-const Key& keyAt(const Key* keys, unsigned count, double time, double slack) {
-  unsigned k = 0;
-  while (k + 1 < count && keys[k + 1].mTime <= time + slack) ++k;
-  return keys[k];
-}
-
 // World positions per frame of every node Assimp built, by node name.
 std::map<std::string, std::vector<glm::dvec3>> assimpWorld(const std::string& text, int frames, const char* hint = "bvh",
                                                            double frameTime = 1.0 / 30.0) {
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFileFromMemory(text.data(), text.size(), aiProcess_ValidateDataStructure, hint);
   EXPECT_TRUE(scene) << importer.GetErrorString();
-  std::map<std::string, std::vector<glm::dvec3>> out;
-  if (!scene || scene->mNumAnimations == 0) return out;
-  const aiAnimation* anim = scene->mAnimations[0];
-  std::map<std::string, const aiNodeAnim*> channels;
-  for (unsigned c = 0; c < anim->mNumChannels; ++c) channels[anim->mChannels[c]->mNodeName.C_Str()] = anim->mChannels[c];
-  for (int f = 0; f < frames; ++f) {
-    std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene->mRootNode, aiMatrix4x4()}};
-    while (!stack.empty()) {
-      auto [node, parent] = stack.back();
-      stack.pop_back();
-      aiMatrix4x4 local = node->mTransformation;
-      const auto it = channels.find(node->mName.C_Str());
-      if (it != channels.end()) {
-        const aiNodeAnim* ch = it->second;
-        const double ticks = anim->mTicksPerSecond > 0 ? anim->mTicksPerSecond : 1.0;
-        const double time = f * frameTime * ticks;
-        aiVector3D scaling(1, 1, 1), p;
-        aiQuaternion q;
-        node->mTransformation.Decompose(scaling, q, p);
-        if (ch->mNumPositionKeys) p = keyAt(ch->mPositionKeys, ch->mNumPositionKeys, time, 0.25 * frameTime * ticks).mValue;
-        if (ch->mNumRotationKeys) q = keyAt(ch->mRotationKeys, ch->mNumRotationKeys, time, 0.25 * frameTime * ticks).mValue;
-        local = aiMatrix4x4(scaling, q, p);
-      }
-      const aiMatrix4x4 world = parent * local;
-      out[node->mName.C_Str()].push_back(glm::dvec3(world.a4, world.b4, world.c4));
-      for (unsigned k = 0; k < node->mNumChildren; ++k) stack.push_back({node->mChildren[k], world});
-    }
-  }
-  return out;
+  return test::assimpWorld(scene, frames, frameTime);
 }
 
 void expectSameWorld(const Skeleton& s, const MotionClip& clip, const std::string& label) {

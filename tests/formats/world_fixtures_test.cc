@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "formats/bvh.h"
+#include "tests/formats/assimp_world.h"
 #include "formats/gltf.h"
 #include "kine/biped.h"
 #include "kine/body_measure.h"
@@ -33,66 +34,11 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-// Assimp's key interpolation at `ticks`: linear for positions, slerp for rotations.
-aiVector3D vectorAt(const aiVectorKey* keys, unsigned n, double ticks) {
-  if (n == 1 || ticks <= keys[0].mTime) return keys[0].mValue;
-  for (unsigned k = 0; k + 1 < n; ++k) {
-    if (ticks <= keys[k + 1].mTime) {
-      const double u = (ticks - keys[k].mTime) / (keys[k + 1].mTime - keys[k].mTime);
-      return keys[k].mValue + (keys[k + 1].mValue - keys[k].mValue) * static_cast<float>(u);
-    }
-  }
-  return keys[n - 1].mValue;
-}
-aiQuaternion rotationAt(const aiQuatKey* keys, unsigned n, double ticks) {
-  if (n == 1 || ticks <= keys[0].mTime) return keys[0].mValue;
-  for (unsigned k = 0; k + 1 < n; ++k) {
-    if (ticks <= keys[k + 1].mTime) {
-      aiQuaternion q;
-      aiQuaternion::Interpolate(q, keys[k].mValue, keys[k + 1].mValue,
-                                static_cast<float>((ticks - keys[k].mTime) / (keys[k + 1].mTime - keys[k].mTime)));
-      return q;
-    }
-  }
-  return keys[n - 1].mValue;
-}
-
-// World positions of every node, per frame at `frame_time`, keyed by "parent/name" (names
-// repeat in real files: a helmet mesh node named like its bone).
 std::map<std::string, std::vector<glm::dvec3>> assimpWorld(const std::string& path, int frames, double frameTime) {
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
   EXPECT_TRUE(scene) << importer.GetErrorString();
-  std::map<std::string, std::vector<glm::dvec3>> out;
-  if (!scene) return out;
-  const aiAnimation* anim = scene->mNumAnimations ? scene->mAnimations[0] : nullptr;
-  std::map<std::string, const aiNodeAnim*> channels;
-  for (unsigned c = 0; anim && c < anim->mNumChannels; ++c) channels[anim->mChannels[c]->mNodeName.C_Str()] = anim->mChannels[c];
-  for (int f = 0; f < frames; ++f) {
-    std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene->mRootNode, aiMatrix4x4()}};
-    while (!stack.empty()) {
-      auto [node, parent] = stack.back();
-      stack.pop_back();
-      aiMatrix4x4 local = node->mTransformation;
-      const auto it = channels.find(node->mName.C_Str());
-      if (it != channels.end()) {
-        const aiNodeAnim* ch = it->second;
-        const double ticks = f * frameTime * (anim->mTicksPerSecond > 0 ? anim->mTicksPerSecond : 1.0);
-        aiVector3D scaling(1, 1, 1), p;
-        aiQuaternion q;
-        node->mTransformation.Decompose(scaling, q, p);
-        if (ch->mNumPositionKeys) p = vectorAt(ch->mPositionKeys, ch->mNumPositionKeys, ticks);
-        if (ch->mNumRotationKeys) q = rotationAt(ch->mRotationKeys, ch->mNumRotationKeys, ticks);
-        if (ch->mNumScalingKeys) scaling = vectorAt(ch->mScalingKeys, ch->mNumScalingKeys, ticks);
-        local = aiMatrix4x4(scaling, q, p);
-      }
-      const aiMatrix4x4 world = parent * local;
-      const std::string key = std::string(node->mParent ? node->mParent->mName.C_Str() : "") + "/" + node->mName.C_Str();
-      out[key].push_back(glm::dvec3(world.a4, world.b4, world.c4));
-      for (unsigned k = 0; k < node->mNumChildren; ++k) stack.push_back({node->mChildren[k], world});
-    }
-  }
-  return out;
+  return test::assimpWorld(scene, frames, frameTime, true);
 }
 
 // Ours against Assimp's, joint by joint (end sites excepted: Assimp names them its own way),

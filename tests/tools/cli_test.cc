@@ -19,33 +19,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/tools/cli_run.h"
+
 namespace {
 
-struct CommandResult {
-  int status = -1;
-  std::string out, err;
-};
-
-CommandResult run(const std::string& args) {
-  // One stderr file per call and process: ctest runs test cases in parallel processes.
-  static int calls = 0;
-  const std::string errFile = testing::TempDir() + "kine_cli_stderr_" + std::to_string(::getpid()) + "_" + std::to_string(++calls) + ".txt";
-  const std::string command = std::string(KINE_BINARY) + " " + args + " 2>" + errFile;
-  CommandResult r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream in(errFile);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  std::remove(errFile.c_str());
-  return r;
-}
+using kine_test::CommandResult;
+CommandResult run(const std::string& args) { return kine_test::runKine(args); }
 
 int lines(const std::string& s) {
   int n = 0;
