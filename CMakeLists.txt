@@ -16,6 +16,26 @@ option(KINE_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(KINE_BUILD_TOOLS "Build the kine command line" ${PROJECT_IS_TOP_LEVEL})
 option(KINE_BUILD_BENCH "Build the benchmarks in tools/bench" ${PROJECT_IS_TOP_LEVEL})
 option(KINE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(KINE_SANITIZE "Build the project's own targets with AddressSanitizer and UBSan (make sanitize)" OFF)
+option(KINE_FUZZ "Build the libFuzzer targets in tools/fuzz (clang only; make fuzz)" OFF)
+
+# Sanitizers apply to everything compiled from here down (our libraries, tools and tests);
+# the Debian libraries we link against are not rebuilt. UBSan findings abort instead of
+# printing and going on, so a test that trips one fails.
+set(KINE_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+if(KINE_SANITIZE)
+  add_compile_options(${KINE_SANITIZE_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(KINE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "KINE_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14, or use make fuzz")
+endif()
+if(KINE_FUZZ)
+  # The libraries under test get coverage instrumentation and the sanitizers; the fuzz
+  # targets themselves add -fsanitize=fuzzer (the one with main) in tools/fuzz.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(glm CONFIG REQUIRED)
 find_package(Eigen3 3.3 CONFIG REQUIRED)
@@ -49,6 +69,17 @@ if(KINE_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)
   find_package(fcl CONFIG REQUIRED)
   add_subdirectory(tools/bench)
+endif()
+
+if(KINE_FUZZ)
+  add_subdirectory(tools/fuzz)
+endif()
+
+# An installed sanitized build needs its consumers to link the sanitizer runtimes too.
+if(KINE_SANITIZE OR KINE_FUZZ)
+  foreach(lib kine_kine kine_learn kine_formats)
+    target_link_options(${lib} INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>)
+  endforeach()
 endif()
 
 # Installation and find_package(kine CONFIG).

@@ -5,7 +5,7 @@ MAKEFLAGS += --no-print-directory
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps configure build test demo bench sanitize fuzz clean
 
 all: build
 
@@ -27,5 +27,34 @@ demo: build
 bench: build
 	@./$(BUILD_DIR)/kine_bench
 
+# The whole test suite again, built with AddressSanitizer and UBSan into build-asan/
+# (RelWithDebInfo, so reports have lines). Any report fails its test: ASan and UBSan abort
+# on the first error, LeakSanitizer reports leaks at exit.
+SANITIZE_DIR ?= build-asan
+SANITIZE_OPTIONS = ASAN_OPTIONS=abort_on_error=1:halt_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1:detect_invalid_pointer_pairs=0 \
+                   UBSAN_OPTIONS=halt_on_error=1:abort_on_error=1:print_stacktrace=1
+# ctest -E pattern of tests left to the Release run (none today; see docs/fuzzing.md).
+SANITIZE_EXCLUDE ?=
+
+sanitize: deps
+	@cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKINE_SANITIZE=ON -DKINE_BUILD_BENCH=OFF $(CMAKE_FLAGS) > $(SANITIZE_DIR).configure.log 2>&1 || (cat $(SANITIZE_DIR).configure.log; exit 1)
+	@cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	@cd $(SANITIZE_DIR) && $(SANITIZE_OPTIONS) ctest --output-on-failure -j $(JOBS) $(if $(SANITIZE_EXCLUDE),-E '$(SANITIZE_EXCLUDE)')
+
+# libFuzzer targets (tools/fuzz, docs/fuzzing.md) built with clang into build-fuzz/, each run
+# for FUZZ_SECONDS (FUZZ_TARGETS to choose); seeds come from tests/data and from files
+# build/kine writes. Not part of make test: it installs clang itself.
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?=
+
+fuzz: configure
+	@bash scripts/install-deps.sh --fuzz
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target kine_cli
+	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 -DKINE_FUZZ=ON \
+	  -DKINE_BUILD_TESTS=OFF -DKINE_BUILD_TOOLS=OFF -DKINE_BUILD_BENCH=OFF > $(FUZZ_DIR).configure.log 2>&1 || (cat $(FUZZ_DIR).configure.log; exit 1)
+	@cmake --build $(FUZZ_DIR) -j $(JOBS)
+	@bash tools/fuzz/run.sh $(FUZZ_DIR) $(BUILD_DIR)/kine $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
 clean:
-	@rm -rf $(BUILD_DIR) $(BUILD_DIR).configure.log
+	@rm -rf $(BUILD_DIR) $(BUILD_DIR).configure.log $(SANITIZE_DIR) $(SANITIZE_DIR).configure.log $(FUZZ_DIR) $(FUZZ_DIR).configure.log

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what kine needs to build and test on Debian 12, and nothing that is already there.
 # Idempotent; runs as root (no sudo). apt-get update runs only when something is missing.
+# With --fuzz: only what make fuzz adds (clang 14 and its libFuzzer/sanitizer runtimes).
 set -euo pipefail
 
 packages=(
@@ -8,6 +9,11 @@ packages=(
   libglm-dev libeigen3-dev libopenmesh-dev libtinygltf-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev libfcl-dev libassimp-dev
 )
+fuzz=0
+if [ "${1:-}" = "--fuzz" ]; then
+  fuzz=1
+  packages=(clang-14 libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -17,7 +23,7 @@ for p in "${packages[@]}"; do
 done
 
 # Node.js runs the Khronos glTF-Validator in the tests; take Debian's unless one is on PATH.
-if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+if [ $fuzz -eq 0 ] && ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
   for p in nodejs npm; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
@@ -36,7 +42,7 @@ fi
 
 # The glTF-Validator (npm package gltf-validator), pinned by tools/gltf-validator/package-lock.json.
 here=$(cd "$(dirname "$0")/.." && pwd)
-if [ ! -f "$here/tools/gltf-validator/node_modules/gltf-validator/package.json" ]; then
+if [ $fuzz -eq 0 ] && [ ! -f "$here/tools/gltf-validator/node_modules/gltf-validator/package.json" ]; then
   echo "install-deps: installing the glTF-Validator (npm)"
   npm ci --prefix "$here/tools/gltf-validator" --no-audit --no-fund --loglevel=error
 fi

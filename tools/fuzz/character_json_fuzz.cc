@@ -1,0 +1,21 @@
+// libFuzzer target: a character file for kine learn --character (formats::readBipedJson).
+// The structure-aware JSON mutator (tools/fuzz/json_mutator.h) changes values, not bytes.
+#include <cstddef>
+#include <cstdint>
+
+#include "formats/options_json.h"
+#include "tools/fuzz/fuzz_input.h"
+#include "tools/fuzz/json_mutator.h"
+
+extern "C" std::size_t LLVMFuzzerMutate(std::uint8_t* data, std::size_t size, std::size_t max_size);
+
+extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t size, std::size_t max_size,
+                                               unsigned int seed) {
+  return kine::fuzz::mutateJsonOrGlb(data, size, max_size, seed, LLVMFuzzerMutate);
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string path = kine::fuzz::writeScratchInput(data, size, ".json");
+  kine::fuzz::expectCleanRejection([&] { (void)kine::formats::readBipedJson(path); });
+  return 0;
+}
