@@ -14,7 +14,7 @@ shift 3 || shift $#
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(bvh gltf action_json character_json scene_json)
 
-# Seeds: the repository's test data, the regressions, and files the program writes.
+# Seeds: the repository's test data and files the program writes.
 seeds=$build/seeds
 rm -rf "$seeds"
 mkdir -p "$seeds"/{bvh,gltf,action_json,character_json,scene_json} "$build/written"
@@ -36,9 +36,8 @@ cp "$here"/tests/data/*.bvh "$seeds/bvh/"
 cp "$here"/tests/data/*.glb "$seeds/gltf/"
 cp "$here"/tools/fuzz/seeds/character_json/* "$seeds/character_json/"
 cp "$here"/tools/fuzz/seeds/scene_json/* "$seeds/scene_json/"
-for t in bvh gltf action_json character_json scene_json; do
-  if [ -d "$here/tests/data/regress/$t" ]; then cp "$here/tests/data/regress/$t"/* "$seeds/$t/" 2>/dev/null || true; fi
-done
+# tests/data/regress is left out on purpose: an input that still crashes stops libFuzzer
+# while it loads its seeds, before any fuzzing.
 
 # Reports go to the log; every finding aborts so libFuzzer keeps the input.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:symbolize=1}
