@@ -290,9 +290,15 @@ GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options) 
   std::string err, warn;
   const bool glb = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
   const std::string base = guard.folder.string();
-  const bool ok = glb ? loader.LoadBinaryFromMemory(&m, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                                    static_cast<unsigned int>(bytes.size()), base)
-                      : loader.LoadASCIIFromString(&m, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), base);
+  bool ok = false;
+  try {
+    ok = glb ? loader.LoadBinaryFromMemory(&m, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                           static_cast<unsigned int>(bytes.size()), base)
+             : loader.LoadASCIIFromString(&m, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), base);
+  } catch (const std::exception& e) {
+    // tinygltf indexes some of the file's numbers with at() (a GLB buffer of length 0).
+    throw InputError(path + ": expected a glTF 2.0 file, found one tinygltf could not read (" + oneLine(e.what()) + ")");
+  }
   if (!ok) {
     const std::string why = !guard.error.empty() ? guard.error : err.empty() ? std::string("one tinygltf could not read") : oneLine(err);
     throw InputError(path + ": expected a glTF 2.0 file, found " + why);

@@ -47,22 +47,13 @@ gtest_discover_tests(reader_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(formats_tests DISCOVERY_TIMEOUT 60)
 
 # Fuzz findings (tests/data/regress/<reader>/, tools/fuzz): each file must be read or
-# rejected with InputError/std::invalid_argument. The cases that still crash or hang the
-# readers today are registered DISABLED and labelled known-crash, so the suite stays green;
-# run one with build/tests/regress_tests --gtest_filter='*NAME*', and take its pattern out
-# of this list once the reader is fixed. Discovery runs at ctest time (PRE_TEST), so a new
+# rejected with InputError/std::invalid_argument. A new finding that a reader cannot yet
+# handle may be registered DISABLED (labelled known-crash) by naming it in KINE_REGRESS_KNOWN
+# below, so the suite stays green until it is fixed; run one with
+# build/tests/regress_tests --gtest_filter='*NAME*'. Discovery runs at ctest time (PRE_TEST), so a new
 # file in tests/data/regress is picked up without a rebuild.
-set(KINE_REGRESS_KNOWN
-  # formats/gltf.cc: indices and counts from the file used unchecked (issue 9).
-  *gltf_accessor_buffer_view_past_end_glb *gltf_buffer_length_zero_glb *gltf_channel_sampler_past_end_glb
-  *gltf_channel_target_node_past_end_glb *gltf_child_index_negative_glb *gltf_child_index_past_end_glb
-  *gltf_inverse_bind_count_short_glb *gltf_joint_index_past_end_glb *gltf_parent_cycle_above_joints_glb
-  *gltf_sampler_input_count_zero_glb *gltf_sampler_output_short_glb
-  # formats/bvh.cc: Frames: 100000000 allocates 2.4 GB before counting the lines.
-  *bvh_frames_huge_bvh
-  # JSON readers: nlohmann's out_of_range/type_error escape instead of InputError.
-  *action_json_knob_x_null_json *action_json_number_overflow_json *character_json_number_overflow_json
-  *scene_json_number_overflow_json)
+# Every finding so far is fixed: none is left to the known-crash list.
+set(KINE_REGRESS_KNOWN)
 add_executable(regress_tests formats/regress_test.cc)
 target_link_libraries(regress_tests PRIVATE kine::formats GTest::gtest_main kine_warnings)
 target_compile_definitions(regress_tests PRIVATE KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
