@@ -1,5 +1,6 @@
 #include "tools/fuzz/fuzz_input.h"
 
+#include <cxxabi.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -48,7 +49,11 @@ std::string writeScratchInput(const std::uint8_t* data, std::size_t size, const 
 }
 
 void reportEscapedException(const char* type, const char* what) {
-  std::fprintf(stderr, "fuzz: a reader let an exception other than InputError/invalid_argument escape: %s: %s\n", type, what);
+  int status = 0;
+  char* readable = abi::__cxa_demangle(type, nullptr, nullptr, &status);
+  std::fprintf(stderr, "fuzz: a reader let an exception other than InputError/invalid_argument escape: %s: %s\n",
+               status == 0 && readable ? readable : type, what);
+  std::free(readable);
   std::abort();
 }
 
