@@ -102,7 +102,12 @@ double interestingNumber(Rng& rng, double v) {
 }
 
 void mutateValue(Rng& rng, Json& root, std::vector<Json*>& all) {
-  Json& v = *pick(rng, all);
+  // Half the time an integer: in glTF nearly every integer is an index or a count, the
+  // values a reader must check, and they are few among the document's floats and names.
+  std::vector<Json*> ints;
+  for (Json* x : all)
+    if (x->is_number_integer()) ints.push_back(x);
+  Json& v = !ints.empty() && std::uniform_int_distribution<int>(0, 1)(rng) == 0 ? *pick(rng, ints) : *pick(rng, all);
   const int how = std::uniform_int_distribution<int>(0, 9)(rng);
   if (how == 0) {  // a value from elsewhere in the document, often of the wrong type
     v = Json(*pick(rng, all));
@@ -116,9 +121,6 @@ void mutateValue(Rng& rng, Json& root, std::vector<Json*>& all) {
     if (how < 5) {
       v = interestingInteger(rng, v.is_number_unsigned() ? static_cast<std::int64_t>(v.get<std::uint64_t>()) : v.get<std::int64_t>());
     } else {  // swap with another integer: an index pointing somewhere else
-      std::vector<Json*> ints;
-      for (Json* x : all)
-        if (x->is_number_integer()) ints.push_back(x);
       std::swap(v, *pick(rng, ints));
     }
   } else if (v.is_number_float()) {
