@@ -15,8 +15,9 @@ targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(bvh gltf action_json character_json scene_json)
 
 # Seeds: the repository's test data and files the program writes.
-seeds=$build/seeds
+seeds=$build/seeds-$$  # per run, so two runs may go side by side
 rm -rf "$seeds"
+trap 'rm -rf "$seeds"' EXIT
 mkdir -p "$seeds"/{bvh,gltf,action_json,character_json,scene_json} "$build/written"
 written=$build/written
 if [ ! -f "$written/demo/action.json" ]; then
@@ -36,8 +37,12 @@ cp "$here"/tests/data/*.bvh "$seeds/bvh/"
 cp "$here"/tests/data/*.glb "$seeds/gltf/"
 cp "$here"/tools/fuzz/seeds/character_json/* "$seeds/character_json/"
 cp "$here"/tools/fuzz/seeds/scene_json/* "$seeds/scene_json/"
-# tests/data/regress is left out on purpose: an input that still crashes stops libFuzzer
-# while it loads its seeds, before any fuzzing.
+# The fuzz findings kept as regression inputs seed the next runs (they are all read or
+# refused now; one that crashed again would stop libFuzzer while it loads its seeds, which
+# regress_tests in make test would already have said).
+for t in bvh gltf action_json character_json scene_json; do
+  [ -d "$here/tests/data/regress/$t" ] && cp "$here/tests/data/regress/$t"/* "$seeds/$t/"
+done
 
 # Reports go to the log; every finding aborts so libFuzzer keeps the input.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:symbolize=1}
