@@ -247,9 +247,12 @@ glm::dvec4 evaluate(const Keyed& k, double t) {
     for (int c = 0; c < w; ++c) out[c] = v[c];
     return out;
   };
-  if (n == 1 || t <= k.times.front()) return value(0);
-  if (t >= k.times.back()) return value(n - 1);
-  const std::size_t hi = static_cast<std::size_t>(std::upper_bound(k.times.begin(), k.times.end(), static_cast<float>(t)) - k.times.begin());
+  // Compared in float, as the keys are: a double just below the last key can round onto it.
+  const float tf = static_cast<float>(t);
+  if (n == 1 || tf <= k.times.front()) return value(0);
+  if (tf >= k.times.back()) return value(n - 1);
+  const std::size_t found = static_cast<std::size_t>(std::upper_bound(k.times.begin(), k.times.end(), tf) - k.times.begin());
+  const std::size_t hi = std::clamp<std::size_t>(found, 1, n - 1);
   const std::size_t lo = hi - 1;
   const double span = static_cast<double>(k.times[hi]) - k.times[lo];
   const double u = span > 0 ? std::clamp((t - k.times[lo]) / span, 0.0, 1.0) : 0.0;
