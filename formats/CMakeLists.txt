@@ -5,10 +5,12 @@ add_library(kine_formats
   bvh_read.cc
   bvh_write.cc
   curve.cc
+  detail/gltf_model.cc
   detail/input_file.cc
   detail/json_text.cc
   detail/number_text.cc
   gltf.cc
+  gltf_character.cc
   gltf_read.cc
   maxscript.cc
   options_json.cc

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "formats/input_error.h"
 #include "kine/motion_clip.h"
@@ -50,6 +51,8 @@ GltfBytes gltfBytes(const Skeleton& skeleton, const MotionClip& clip, const Scen
 struct GltfReadOptions {
   int skin = -1;       // -1: the first skin whose joints have the body roles, else skin 0
   int animation = 0;   // which animation to sample
+  std::string animation_name;  // non-empty: the first animation with this name (else `animation`);
+                               // a name the file lacks is an InputError listing those it has
 };
 
 struct GltfAnimation {
@@ -62,5 +65,13 @@ struct GltfAnimation {
   std::vector<int> joint_nodes;  // the node index of each joint (-1 for a synthetic root)
 };
 GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options = {});
+
+// The animations a glTF holds, in order: name, channel count, and the last key time.
+struct GltfAnimationInfo {
+  std::string name;
+  int channels = 0;
+  float duration_s = 0.0f;
+};
+std::vector<GltfAnimationInfo> listGltfAnimations(const std::string& path);
 
 }  // namespace kine::formats

@@ -21,6 +21,7 @@
 #define TINYGLTF_USE_CPP14
 #include <tiny_gltf.h>
 
+#include "formats/detail/gltf_model.h"
 #include "formats/detail/json_text.h"
 #include "formats/gltf.h"
 #include "formats/input_error.h"
@@ -29,69 +30,6 @@
 namespace kine::formats {
 
 namespace {
-
-namespace fs = std::filesystem;
-
-// Guards the external files tinygltf asks for: inside the glTF's folder, regular, capped.
-struct UriGuard {
-  fs::path folder;  // canonical
-  std::string error;
-};
-
-bool guardedFileExists(const std::string& path, void* user) {
-  auto* g = static_cast<UriGuard*>(user);
-  std::error_code ec;
-  const fs::path p = fs::weakly_canonical(fs::path(path), ec);
-  if (ec) return false;
-  const auto rel = p.lexically_relative(g->folder);
-  if (rel.empty() || *rel.begin() == "..") {
-    g->error = "expected an external file inside the glTF's folder, found '" + path + "'";
-    return false;
-  }
-  return fs::is_regular_file(p, ec);
-}
-
-std::string guardedExpand(const std::string& path, void*) { return path; }
-
-bool guardedRead(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
-  auto* g = static_cast<UriGuard*>(user);
-  std::error_code ec;
-  const fs::path p = fs::weakly_canonical(fs::path(path), ec);
-  const auto rel = ec ? fs::path() : p.lexically_relative(g->folder);
-  if (rel.empty() || *rel.begin() == "..") {
-    g->error = "expected an external file inside the glTF's folder, found '" + path + "'";
-    if (err) *err = g->error;
-    return false;
-  }
-  try {
-    const std::string text = detail::readText(p.string());
-    out->assign(text.begin(), text.end());
-    return true;
-  } catch (const std::exception& e) {
-    g->error = e.what();
-    if (err) *err = g->error;
-    return false;
-  }
-}
-
-bool refuseWrite(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
-  if (err) *err = "writing is not allowed while reading";
-  return false;
-}
-
-// One line from tinygltf's messages (they hold several, and end with blank lines).
-std::string oneLine(std::string s) {
-  for (char& c : s) {
-    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
-  }
-  std::string out;
-  for (char c : s) {
-    if (c == ' ' && (out.empty() || out.back() == ' ')) continue;
-    out += c;
-  }
-  while (!out.empty() && out.back() == ' ') out.pop_back();
-  return out;
-}
 
 class Reader {
  public:
@@ -276,33 +214,8 @@ glm::dvec4 evaluate(const Keyed& k, double t) {
 }  // namespace
 
 GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options) {
-  // The bytes through the project's reader (regular files only, size cap), then tinygltf.
-  const std::string bytes = detail::readText(path);
-  if (bytes.size() > std::numeric_limits<unsigned int>::max()) throw InputError(path + ": expected a glTF under 4 GB, found " + std::to_string(bytes.size()) + " bytes");
-  std::error_code ec;
-  UriGuard guard;
-  guard.folder = fs::weakly_canonical(fs::absolute(fs::path(path)).parent_path(), ec);
   tinygltf::Model m;
-  tinygltf::TinyGLTF loader;
-  loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; },
-                        nullptr);
-  loader.SetFsCallbacks(tinygltf::FsCallbacks{guardedFileExists, guardedExpand, guardedRead, refuseWrite, &guard});
-  std::string err, warn;
-  const bool glb = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
-  const std::string base = guard.folder.string();
-  bool ok = false;
-  try {
-    ok = glb ? loader.LoadBinaryFromMemory(&m, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                           static_cast<unsigned int>(bytes.size()), base)
-             : loader.LoadASCIIFromString(&m, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), base);
-  } catch (const std::exception& e) {
-    // tinygltf indexes some of the file's numbers with at() (a GLB buffer of length 0).
-    throw InputError(path + ": expected a glTF 2.0 file, found one tinygltf could not read (" + oneLine(e.what()) + ")");
-  }
-  if (!ok) {
-    const std::string why = !guard.error.empty() ? guard.error : err.empty() ? std::string("one tinygltf could not read") : oneLine(err);
-    throw InputError(path + ": expected a glTF 2.0 file, found " + why);
-  }
+  detail::loadGltfModel(path, m);
   const Reader r(m, path);
   const int nodeCount = static_cast<int>(m.nodes.size());
 
@@ -515,16 +428,29 @@ GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options) 
 
   // The animation: its channels on any node, checked; those on a joint or above one count.
   std::vector<Keyed> keyed;
-  if (!m.animations.empty()) {
-    if (options.animation < 0 || options.animation >= static_cast<int>(m.animations.size())) {
-      r.fail("--animation: expected an index from 0 to " + std::to_string(m.animations.size() - 1) + ", found " + std::to_string(options.animation));
+  int animationIndex = options.animation;
+  if (!options.animation_name.empty()) {
+    animationIndex = -1;
+    std::string names;
+    for (std::size_t a = 0; a < m.animations.size(); ++a) {
+      if (m.animations[a].name == options.animation_name && animationIndex < 0) animationIndex = static_cast<int>(a);
+      names += (a ? ", '" : "'") + m.animations[a].name + "'";
     }
-    const tinygltf::Animation& anim = m.animations[options.animation];
+    if (animationIndex < 0) {
+      r.fail("--animation: expected the name of one of its animations (" + (names.empty() ? std::string("it has none") : names) + "), found '" +
+             options.animation_name + "'");
+    }
+  }
+  if (!m.animations.empty()) {
+    if (animationIndex < 0 || animationIndex >= static_cast<int>(m.animations.size())) {
+      r.fail("--animation: expected an index from 0 to " + std::to_string(m.animations.size() - 1) + ", found " + std::to_string(animationIndex));
+    }
+    const tinygltf::Animation& anim = m.animations[animationIndex];
     std::vector<bool> relevant(nodeCount, false);
     for (int node : jointNodes) {
       for (int p = node; p >= 0; p = parentNode[p]) relevant[p] = true;
     }
-    const std::string where = "animation " + std::to_string(options.animation);
+    const std::string where = "animation " + std::to_string(animationIndex);
     for (std::size_t c = 0; c < anim.channels.size(); ++c) {
       const tinygltf::AnimationChannel& ch = anim.channels[c];
       const std::string name = where + " channel " + std::to_string(c);
@@ -663,6 +589,25 @@ GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options) 
     out.clip = buildClip(s, std::move(clip));
   } catch (const std::invalid_argument& e) {
     r.fail(std::string("expected a usable animation, found ") + e.what());
+  }
+  return out;
+}
+
+std::vector<GltfAnimationInfo> listGltfAnimations(const std::string& path) {
+  tinygltf::Model m;
+  detail::loadGltfModel(path, m);
+  const Reader r(m, path);
+  std::vector<GltfAnimationInfo> out;
+  for (std::size_t a = 0; a < m.animations.size(); ++a) {
+    const tinygltf::Animation& anim = m.animations[a];
+    GltfAnimationInfo info;
+    info.name = anim.name;
+    info.channels = static_cast<int>(anim.channels.size());
+    for (std::size_t c = 0; c < anim.samplers.size(); ++c) {
+      const std::vector<float> times = r.floats(anim.samplers[c].input, 1, "animation " + std::to_string(a) + " sampler " + std::to_string(c) + " times");
+      for (float t : times) info.duration_s = std::max(info.duration_s, t);
+    }
+    out.push_back(std::move(info));
   }
   return out;
 }

@@ -39,7 +39,7 @@ target_link_libraries(formats_tests PRIVATE kine::formats GTest::gtest_main kine
 
 # Independent readers of our files.
 find_package(assimp CONFIG REQUIRED)
-add_executable(reader_tests formats/assimp_test.cc formats/retarget_test.cc formats/world_fixtures_test.cc)
+add_executable(reader_tests formats/assimp_test.cc formats/gltf_character_test.cc formats/retarget_test.cc formats/world_fixtures_test.cc)
 target_include_directories(reader_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(reader_tests PRIVATE kine::formats assimp::assimp GTest::gtest_main kine_warnings)
 target_compile_definitions(reader_tests PRIVATE KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -42,14 +42,15 @@ inline aiQuaternion rotationAt(const aiQuatKey* keys, unsigned n, double ticks, 
   return keys[n - 1].mValue;
 }
 
-// World positions per frame (frame f at f * frame_time seconds) of every node of the scene's
-// first animation, keyed by node name, or by "parent/name" when `parent_keys` (names repeat in
-// real files: a helmet mesh node named like its bone).
+// World positions per frame (frame f at f * frame_time seconds) of every node under one of the
+// scene's animations (the first unless `animation` says), keyed by node name, or by
+// "parent/name" when `parent_keys` (names repeat in real files: a helmet mesh node named like
+// its bone).
 inline std::map<std::string, std::vector<glm::dvec3>> assimpWorld(const aiScene* scene, int frames, double frameTime,
-                                                                  bool parentKeys = false) {
+                                                                  bool parentKeys = false, unsigned animation = 0) {
   std::map<std::string, std::vector<glm::dvec3>> out;
   if (!scene) return out;
-  const aiAnimation* anim = scene->mNumAnimations ? scene->mAnimations[0] : nullptr;
+  const aiAnimation* anim = scene->mNumAnimations > animation ? scene->mAnimations[animation] : nullptr;
   std::map<std::string, const aiNodeAnim*> channels;
   for (unsigned c = 0; anim && c < anim->mNumChannels; ++c) channels[anim->mChannels[c]->mNodeName.C_Str()] = anim->mChannels[c];
   for (int f = 0; f < frames; ++f) {

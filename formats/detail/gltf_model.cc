@@ -1,0 +1,127 @@
+#include "formats/detail/gltf_model.h"
+
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <vector>
+
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#define TINYGLTF_USE_CPP14
+#include <tiny_gltf.h>
+
+#include "formats/detail/input_file.h"
+#include "formats/input_error.h"
+
+namespace kine::formats::detail {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Guards the external files tinygltf asks for: inside the glTF's folder, regular, capped.
+struct UriGuard {
+  fs::path folder;  // canonical
+  std::string error;
+};
+
+bool guardedFileExists(const std::string& path, void* user) {
+  auto* g = static_cast<UriGuard*>(user);
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(fs::path(path), ec);
+  if (ec) return false;
+  const auto rel = p.lexically_relative(g->folder);
+  if (rel.empty() || *rel.begin() == "..") {
+    g->error = "expected an external file inside the glTF's folder, found '" + path + "'";
+    return false;
+  }
+  return fs::is_regular_file(p, ec);
+}
+
+std::string guardedExpand(const std::string& path, void*) { return path; }
+
+bool guardedRead(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  auto* g = static_cast<UriGuard*>(user);
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(fs::path(path), ec);
+  const auto rel = ec ? fs::path() : p.lexically_relative(g->folder);
+  if (rel.empty() || *rel.begin() == "..") {
+    g->error = "expected an external file inside the glTF's folder, found '" + path + "'";
+    if (err) *err = g->error;
+    return false;
+  }
+  try {
+    const std::string text = readText(p.string());
+    out->assign(text.begin(), text.end());
+    return true;
+  } catch (const std::exception& e) {
+    g->error = e.what();
+    if (err) *err = g->error;
+    return false;
+  }
+}
+
+bool refuseWrite(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err = "writing is not allowed while reading";
+  return false;
+}
+
+// One line from tinygltf's messages (they hold several, and end with blank lines).
+std::string oneLine(std::string s) {
+  for (char& c : s) {
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+  }
+  std::string out;
+  for (char c : s) {
+    if (c == ' ' && (out.empty() || out.back() == ' ')) continue;
+    out += c;
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
+// Images decoded by tinygltf (data URIs, buffer views): keep the encoded bytes as they are.
+bool keepImageBytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes, int size, void*) {
+  image->image.assign(bytes, bytes + size);
+  image->as_is = true;
+  return true;
+}
+
+bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; }
+
+}  // namespace
+
+std::string gltfFolder(const std::string& path) {
+  std::error_code ec;
+  return fs::weakly_canonical(fs::absolute(fs::path(path)).parent_path(), ec).string();
+}
+
+void loadGltfModel(const std::string& path, tinygltf::Model& m, bool keepImages) {
+  // The bytes through the project's reader (regular files only, size cap), then tinygltf.
+  const std::string bytes = readText(path);
+  if (bytes.size() > std::numeric_limits<unsigned int>::max()) throw InputError(path + ": expected a glTF under 4 GB, found " + std::to_string(bytes.size()) + " bytes");
+  UriGuard guard;
+  guard.folder = fs::path(gltfFolder(path));
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(keepImages ? keepImageBytes : skipImage, nullptr);
+  loader.SetFsCallbacks(tinygltf::FsCallbacks{guardedFileExists, guardedExpand, guardedRead, refuseWrite, &guard});
+  std::string err, warn;
+  const bool glb = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
+  const std::string base = guard.folder.string();
+  bool ok = false;
+  try {
+    ok = glb ? loader.LoadBinaryFromMemory(&m, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                           static_cast<unsigned int>(bytes.size()), base)
+             : loader.LoadASCIIFromString(&m, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), base);
+  } catch (const std::exception& e) {
+    // tinygltf indexes some of the file's numbers with at() (a GLB buffer of length 0).
+    throw InputError(path + ": expected a glTF 2.0 file, found one tinygltf could not read (" + oneLine(e.what()) + ")");
+  }
+  if (!ok) {
+    const std::string why = !guard.error.empty() ? guard.error : err.empty() ? std::string("one tinygltf could not read") : oneLine(err);
+    throw InputError(path + ": expected a glTF 2.0 file, found " + why);
+  }
+}
+
+}  // namespace kine::formats::detail
