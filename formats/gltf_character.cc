@@ -300,12 +300,12 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character, 
       rig.joint_nodes.size() != static_cast<std::size_t>(rig.skeleton.jointCount())) {
     throw std::invalid_argument("glTF character: expected a motion of the character's " + std::to_string(rig.skeleton.jointCount()) + " joints");
   }
-  const bool binary = startsWithGlbMagic(character);
   const std::string target = resolveOutputPath(outPath);
   const std::string ext = lower(fs::path(target).extension().string());
-  if (binary ? ext != ".glb" && !isSpecialFile(outPath) : ext != ".gltf") {
-    throw std::invalid_argument(std::string("-o: expected a ") + (binary ? ".glb" : ".gltf") + " like the character '" + character +
-                                "', got '" + outPath + "'");
+  // The output's container is its extension's (a device takes the character's).
+  const bool binary = ext == ".glb" || (ext != ".gltf" && isSpecialFile(outPath) && startsWithGlbMagic(character));
+  if (!binary && ext != ".gltf") {
+    throw std::invalid_argument("-o: expected a file ending in .glb or .gltf for the character '" + character + "', got '" + outPath + "'");
   }
 
   tinygltf::Model m;
@@ -329,17 +329,14 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character, 
 
   // The data goes at the end of buffer 0: a GLB's BIN chunk, a .gltf's first buffer (a file or a
   // data URI, as it was); a file without buffers gets one.
-  if (m.buffers.empty()) {
-    m.buffers.emplace_back();
-    if (!binary) m.buffers[0].uri = fs::path(target).stem().string() + ".bin";
-  } else if (binary && !m.buffers[0].uri.empty()) {
-    throw InputError(character + ": expected buffer 0 of a GLB in its BIN chunk, found it at '" + m.buffers[0].uri + "'");
-  }
+  if (m.buffers.empty()) m.buffers.emplace_back();
   const std::vector<std::string> originalUris = [&] {
     std::vector<std::string> u;
     for (const tinygltf::Buffer& b : m.buffers) u.push_back(b.uri);
     return u;
   }();
+  // In a GLB, buffer 0 is the BIN chunk (whatever it was); the other buffers tinygltf embeds.
+  if (binary) m.buffers[0].uri.clear();
 
   tinygltf::Animation anim = buildAnimation(m, character, rig, clip, options.name);
   if (replaced >= 0) m.animations[replaced] = std::move(anim);
@@ -350,23 +347,21 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character, 
   std::ostringstream stream;
   if (!writer.WriteGltfSceneToStream(&m, stream, !binary, binary)) throw std::runtime_error("glTF: tinygltf could not serialise the model");
   std::vector<FileContents> files;
-  if (binary) {
-    files.push_back({outPath, stream.str()});
-    return files;
-  }
-  // tinygltf writes every buffer of a stream as a data URI: files go back to being files.
   const fs::path inFolder(detail::gltfFolder(character));
   const fs::path outFolder = fs::weakly_canonical(fs::absolute(fs::path(target)).parent_path());
-  nlohmann::ordered_json j = nlohmann::ordered_json::parse(stream.str());
   std::vector<FileContents> beside;
-  for (std::size_t k = 0; k < m.buffers.size(); ++k) {
+  nlohmann::ordered_json j;
+  if (!binary) j = nlohmann::ordered_json::parse(stream.str());
+  // tinygltf writes every buffer of a .gltf stream as a data URI: files go back to being files
+  // (buffer 0, a file or a GLB's BIN chunk, as OUT.bin).
+  for (std::size_t k = 0; k < m.buffers.size() && !binary; ++k) {
     const std::string& uri = originalUris[k];
     if (isDataUri(uri)) continue;
     if (k == 0) {
       const std::string bin = fileStem(target) + ".bin";
       j["buffers"][0]["uri"] = bin;
       beside.push_back({(outFolder / bin).string(), std::string(m.buffers[0].data.begin(), m.buffers[0].data.end())});
-    } else {
+    } else if (!uri.empty()) {
       j["buffers"][k]["uri"] = uri;
       if (outFolder != inFolder) {
         beside.push_back({(outFolder / percentDecoded(uri)).string(), std::string(m.buffers[k].data.begin(), m.buffers[k].data.end())});
@@ -384,7 +379,7 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character, 
       beside.push_back({(outFolder / rel).string(), detail::readText((inFolder / rel).string())});
     }
   }
-  files.push_back({outPath, j.dump(2) + "\n"});
+  files.push_back({outPath, binary ? stream.str() : j.dump(2) + "\n"});
   files.insert(files.end(), beside.begin(), beside.end());
   return files;
 }

@@ -20,9 +20,9 @@ struct CharacterAnimationOptions {
 };
 
 // The files writeCharacterAnimation writes, main file first: `out_path` (a GLB, or the .gltf's
-// JSON), for a .gltf whose buffer 0 is a file the new buffer beside it (OUT.bin), and when
-// `out_path` is in another folder than the character, copies of the other files the .gltf
-// names (buffers, images) at the same relative paths.
+// JSON), for a .gltf whose buffer 0 is not a data URI the new buffer beside it (OUT.bin), and
+// when `out_path` is in another folder than the character, copies of the other files the
+// character names (buffers, images) at the same relative paths.
 std::vector<FileContents> characterAnimationFiles(const std::string& character_path, const GltfAnimation& rig, const MotionClip& clip,
                                                   const std::string& out_path, const CharacterAnimationOptions& options);
 
@@ -35,11 +35,13 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character_p
 // where the joint is the root, has a translation track, or moves off the node's translation;
 // scale only where it leaves the node's scale. Keys at every frame from time 0, LINEAR, unit
 // quaternions with a continuous sign, min/max of the times from the float32 values written.
-// The output keeps the character's container: a .glb for a GLB, a .gltf for a .gltf.
+// The output's extension is its container: a .glb holds buffer 0 in its BIN chunk, a .gltf
+// keeps data URIs as they were and writes buffer 0 as OUT.bin when it was a file or a BIN
+// chunk; images stay where they were (a buffer view, a data URI, a file).
 // Throws InputError for a character that does not fit (an animation name that exists without
 // `replace`, or is missing with it; a joint node given by a matrix, which no channel can
-// drive), std::invalid_argument for a clip that is not of rig.skeleton or an output of the
-// other container, WriteError when writing fails. Nothing is written on any error.
+// drive), std::invalid_argument for a clip that is not of rig.skeleton or an output that is
+// neither .glb nor .gltf, WriteError when writing fails. Nothing is written on any error.
 void writeCharacterAnimation(const std::string& character_path, const GltfAnimation& rig, const MotionClip& clip,
                              const std::string& out_path, const CharacterAnimationOptions& options);
 

@@ -75,7 +75,7 @@ if(KINE_BUILD_TOOLS)
                                                 KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_dependencies(tools_tests kine_cli)
   gtest_discover_tests(tools_tests DISCOVERY_TIMEOUT 60)
-  add_executable(rig_cli_tests tools/rig_cli_test.cc)
+  add_executable(rig_cli_tests tools/rig_cli_test.cc tools/character_cli_test.cc)
   target_include_directories(rig_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(rig_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main kine_warnings)
   target_compile_definitions(rig_cli_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -94,6 +94,11 @@ if(KINE_BUILD_TOOLS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/gltf_validator_test.sh $<TARGET_FILE:kine_cli>
             ${PROJECT_SOURCE_DIR}/tools/gltf-validator)
   set_tests_properties(GltfValidator.EveryControlsGltfAndGlbHaveNoErrorsOrWarnings PROPERTIES TIMEOUT 300)
+  # The same validator on the user's character before and after an action is written into it.
+  add_test(NAME GltfValidator.CharacterKeepsNoErrorsAndGainsNoWarnings
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/gltf_character_validator_test.sh $<TARGET_FILE:kine_cli>
+            ${PROJECT_SOURCE_DIR}/tools/gltf-validator ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  set_tests_properties(GltfValidator.CharacterKeepsNoErrorsAndGainsNoWarnings PROPERTIES TIMEOUT 300)
 endif()
 
 # The generator of the rigs in tests/data (run by hand; its output is committed).

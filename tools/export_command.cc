@@ -1,5 +1,7 @@
 // `kine export ACTION.json [--format bvh|gltf|glb|ms] -o FILE`: bake the learned action into a
-// clip and write it. Without --format, the format is the output's extension.
+// clip and write it. Without --format, the format is the output's extension. With --character
+// (the glTF the action was learned on), the action goes back onto that character: its file
+// written whole with the action as one more animation.
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -8,16 +10,22 @@
 #include "formats/atomic_file.h"
 #include "formats/bvh.h"
 #include "formats/gltf.h"
+#include "formats/gltf_character.h"
+#include "formats/input_error.h"
+#include "kine/retarget.h"
+#include "kine/roles.h"
 #include "formats/maxscript.h"
 #include "learn/bake.h"
 #include "tools/commands.h"
 #include "tools/output_path.h"
+#include "tools/rig_file.h"
 
 namespace kine::cli {
 
 namespace {
 struct ExportArgs {
-  std::string action, format, out, names = "biped", units = "cm", order = "ZXY";
+  std::string action, format, out, names = "biped", units = "cm", order = "ZXY", character, name, replace;
+  RigOptions rig;
   float fps = 30.0f;
 };
 
@@ -59,6 +67,39 @@ std::string exportAction(const formats::LoadedAction& a, const std::string& form
   return buf;
 }
 
+namespace {
+// The learned action on its Biped, moved by role onto the character's own skeleton and written
+// into the character's file.
+std::string exportOntoCharacter(const formats::LoadedAction& a, const std::string& characterPath, const RigOptions& rigOptions,
+                                const std::string& out, float fps, const formats::CharacterAnimationOptions& options) {
+  learn::BakeOptions bake;
+  bake.fps = fps;
+  learn::BakeReport report;
+  const MotionClip clip = learn::bakeSolution(*a.task, a.solution, bake, &report);
+  const Skeleton& biped = a.task->skeleton();
+  const Rig character = loadRig(characterPath, false, rigOptions);
+  printNotes(characterPath, character);
+  const RoleMap bipedRoles = mapRoles(biped), characterRoles = mapRoles(character.skeleton);
+  RetargetOptions ro;
+  ro.motion_joint = rootMotionJoint(character.skeleton, characterRoles, &character.clip);
+  MotionClip moved;
+  try {
+    moved = retargetClip(biped, bipedRoles, clip, character.skeleton, characterRoles, ro);
+  } catch (const std::invalid_argument& e) {
+    throw formats::InputError(characterPath + ": " + e.what());
+  }
+  formats::GltfAnimation rig;
+  rig.skeleton = character.skeleton;
+  rig.joint_nodes = character.joint_nodes;
+  formats::writeCharacterAnimation(characterPath, rig, moved, out, options);
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%d frames at %g fps (%.2f s) onto %s as '%s', %s", report.frames, fps, report.duration_seconds,
+                characterPath.c_str(), options.name.c_str(),
+                report.first_collision_frame < 0 ? "collision-free" : ("COLLISION at frame " + std::to_string(report.first_collision_frame) + ": " + report.first_collision).c_str());
+  return buf;
+}
+}  // namespace
+
 Runner addExportCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("export", "Bake a learned action.json and write it as BVH, glTF, GLB or MAXScript");
   auto a = std::make_shared<ExportArgs>();
@@ -70,11 +111,34 @@ Runner addExportCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--units", a->units, "BVH units: cm or m")->capture_default_str();
   cmd->add_option("--rotation-order", a->order, "BVH rotation channel order: ZXY, XYZ, ...")->capture_default_str();
+  cmd->add_option("--character", a->character,
+                  "The .glb or .gltf the action was learned on (kine learn --character): written back whole with the action added (-o of the same kind)");
+  addRigOptions(*cmd, a->rig, "character-", "the --character");
+  auto* name = cmd->add_option("--name", a->name, "With --character: the new animation's name (default: 'open door')");
+  auto* replace = cmd->add_option("--replace", a->replace, "With --character: replace the animation of this name, which must exist, in its place");
+  name->excludes(replace);
   return [a]() {
     const std::string format = checkOutputFormat("-o", a->out, a->format, kExportFormats);
-    checkOutputsAreNotInputs("-o", filesWritten(a->out, format), {a->action});
+    const bool onto = !a->character.empty();
+    if (!onto && (!a->name.empty() || !a->replace.empty())) {
+      throw std::invalid_argument(std::string(a->name.empty() ? "--replace" : "--name") + ": expected --character with it, got none");
+    }
+    if (onto) {
+      if (!endsWith(a->character, ".glb") && !endsWith(a->character, ".gltf")) {
+        throw std::invalid_argument("--character: expected a .glb or .gltf to export onto, got '" + a->character + "'");
+      }
+      if (format != "glb" && format != "gltf") {
+        throw std::invalid_argument("-o: expected a .glb or .gltf for the --character '" + a->character + "', got '" + a->out + "'");
+      }
+    }
+    const std::string characterBin = onto ? a->character.substr(0, a->character.find_last_of('.')) + ".bin" : std::string();
+    checkOutputsAreNotInputs("-o", filesWritten(a->out, format), {a->action, a->character, characterBin});
     const formats::LoadedAction action = formats::readActionJson(a->action);
-    const std::string summary = exportAction(action, format, a->out, a->fps, a->names, a->units, a->order);
+    formats::CharacterAnimationOptions options;
+    options.name = !a->replace.empty() ? a->replace : !a->name.empty() ? a->name : "open door";
+    options.replace = !a->replace.empty();
+    const std::string summary = onto ? exportOntoCharacter(action, a->character, a->rig, a->out, a->fps, options)
+                                     : exportAction(action, format, a->out, a->fps, a->names, a->units, a->order);
     std::cout << "kine export: wrote " << a->out << ": " << summary << "\n";
     return summary.find("COLLISION") == std::string::npos ? kExitOk : kExitFailed;
   };

@@ -154,6 +154,7 @@ Runner addInspectCommand(CLI::App& app) {
       const formats::GltfAnimation anim = formats::readGltf(a->file, go);
       if (!anim.skin_note.empty()) std::cerr << a->file << ": " << anim.skin_note << "\n";
       if (printRequested(*a, anim.skeleton, anim.clip)) return kExitOk;
+      const std::vector<formats::GltfAnimationInfo> animations = formats::listGltfAnimations(a->file);
       if (a->json) {
         nlohmann::ordered_json j;
         j["format"] = endsWith(a->file, ".glb") ? "glb" : "gltf";
@@ -163,12 +164,21 @@ Runner addInspectCommand(CLI::App& app) {
         j["frame_time"] = anim.clip.frameTime();
         j["skin"] = anim.skin;
         j["skins"] = anim.skins;
+        nlohmann::ordered_json list = nlohmann::ordered_json::array();
+        for (const formats::GltfAnimationInfo& info : animations) {
+          list.push_back({{"name", info.name}, {"duration_seconds", info.duration_s}, {"channels", info.channels}});
+        }
+        j["animations"] = list;
         std::cout << j.dump(2) << "\n";
       } else {
         std::printf("%s: glTF, skin %d of %d: %d joints (root %s), %s\n", a->file.c_str(), anim.skin, anim.skins, anim.skeleton.jointCount(),
                     anim.skeleton.name(0).c_str(),
                     anim.animated ? (std::to_string(anim.clip.frameCount()) + " frames at " + std::to_string(anim.clip.frameTime()) + " s").c_str()
                                   : "no animation");
+        std::printf("  %zu animation%s%s\n", animations.size(), animations.size() == 1 ? "" : "s", animations.empty() ? "" : ":");
+        for (std::size_t k = 0; k < animations.size(); ++k) {
+          std::printf("    %zu '%s': %.2f s, %d channels\n", k, animations[k].name.c_str(), animations[k].duration_s, animations[k].channels);
+        }
       }
       return kExitOk;
     }

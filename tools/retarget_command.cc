@@ -1,5 +1,6 @@
-// `kine retarget SOURCE --to TARGET -o OUT.bvh|.glb [--map FILE]`: move a learned action (or a
-// BVH motion) onto another skeleton, mapping joints by role.
+// `kine retarget SOURCE --to TARGET -o OUT.bvh|.glb|.gltf [--map FILE]`: move a learned action (or a
+// BVH or glTF motion) onto another skeleton, mapping joints by role. A glTF target is the
+// user's character: the output is that file whole with the motion as one more animation.
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -9,6 +10,7 @@
 #include "formats/bvh.h"
 #include "formats/detail/json_text.h"
 #include "formats/gltf.h"
+#include "formats/gltf_character.h"
 #include "formats/input_error.h"
 #include "kine/biped.h"
 #include "kine/retarget.h"
@@ -39,13 +41,25 @@ std::vector<std::pair<std::string, std::string>> readMapping(const std::string& 
 }
 
 struct RetargetArgs {
-  std::string source, target, out, map = "auto";
+  std::string source, target, out, map = "auto", name, replace;
   bool contacts = false, json = false;
   RigOptions target_rig, source_rig;
 };
 
 // What --contacts promises: a hand within 2 cm of its point, a stance foot sliding at most 1 cm.
 constexpr float kHandPromiseM = 0.02f, kFootPromiseM = 0.01f;
+
+std::string replaceExtension(const std::string& path, const std::string& ext) {
+  const std::size_t slash = path.find_last_of('/'), dot = path.find_last_of('.');
+  return (dot == std::string::npos || (slash != std::string::npos && dot < slash) ? path : path.substr(0, dot)) + ext;
+}
+
+std::string stemOf(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
+  const std::size_t dot = base.find_last_of('.');
+  return dot == std::string::npos || dot == 0 ? base : base.substr(0, dot);
+}
 
 const char* sideName(Side s) { return s == Side::kLeft ? "left" : s == Side::kRight ? "right" : "centre"; }
 
@@ -76,9 +90,23 @@ Runner addRetargetCommand(CLI::App& app) {
   cmd->add_flag("--json", a->json, "Print the report as JSON: mapped joints, root scale, contacts in the target's world, errors");
   addRigOptions(*cmd, a->target_rig, "", "the target");
   addRigOptions(*cmd, a->source_rig, "source-", "a BVH or glTF source");
+  cmd->add_option("--animation", a->source_rig.animation, "glTF source: the animation to retarget, by name or index (default: the first)");
+  auto* name = cmd->add_option("--name", a->name,
+                               "glTF target: the new animation's name (default: 'open door' for an action, else the source animation's or file's name)");
+  auto* replace = cmd->add_option("--replace", a->replace, "glTF target: replace the animation of this name, which must exist, in its place");
+  name->excludes(replace);
   return [a]() {
-    const std::string format = checkOutputFormat("-o", a->out, "", {"bvh", "glb"});
-    checkOutputsAreNotInputs("-o", {a->out}, {a->source, a->target, a->map});
+    const std::string format = checkOutputFormat("-o", a->out, "", {"bvh", "glb", "gltf"});
+    const bool gltfTarget = endsWith(a->target, ".gltf") || endsWith(a->target, ".glb");
+    if ((!a->name.empty() || !a->replace.empty()) && !gltfTarget) {
+      throw std::invalid_argument(std::string(a->name.empty() ? "--replace" : "--name") + ": expected a glTF --to target (the animation goes into it), got '" +
+                                  a->target + "'");
+    }
+    if (gltfTarget && format == "bvh") {
+      throw std::invalid_argument("-o: expected a .glb or .gltf for the glTF target '" + a->target + "' (its character is written back whole), got '" +
+                                  a->out + "'");
+    }
+    checkOutputsAreNotInputs("-o", filesWritten(a->out, format), {a->source, a->target, a->map, replaceExtension(a->target, ".bin")});
     // The source motion.
     Skeleton source = makeBiped();
     MotionClip motion;
@@ -105,10 +133,26 @@ Runner addRetargetCommand(CLI::App& app) {
       source = std::move(r.skeleton);
       motion = std::move(r.clip);
     }
+    std::string animationName = a->replace.empty() ? a->name : a->replace;
+    if (animationName.empty() && action) animationName = "open door";
+    if (animationName.empty() && (endsWith(a->source, ".gltf") || endsWith(a->source, ".glb"))) {
+      // The source animation's own name (--animation by name, or by index, or the first).
+      const std::vector<formats::GltfAnimationInfo> list = formats::listGltfAnimations(a->source);
+      const std::string& pick = a->source_rig.animation;
+      const bool index = !pick.empty() && pick.find_first_not_of("0123456789") == std::string::npos && pick.size() < 9;
+      const std::size_t k = index ? static_cast<std::size_t>(std::stoi(pick)) : 0;
+      animationName = !pick.empty() && !index ? pick : k < list.size() ? list[k].name : std::string();
+    }
+    if (animationName.empty()) animationName = stemOf(a->source);
     const Rig target = loadRig(a->target, false, a->target_rig);
     printNotes(a->target, target);
     const RoleMap sourceRoles = mapRoles(source);
     const RoleMap targetRoles = a->map == "auto" ? mapRoles(target.skeleton) : mapRoles(target.skeleton, readMapping(a->map));
+    try {
+      requireBodyRoles(target.skeleton, targetRoles);
+    } catch (const std::invalid_argument& e) {
+      throw formats::InputError(a->target + ": " + e.what());
+    }
     RetargetReport report;
     RetargetOptions options;
     options.motion_joint = rootMotionJoint(target.skeleton, targetRoles, &target.clip);
@@ -120,8 +164,17 @@ Runner addRetargetCommand(CLI::App& app) {
       throw formats::InputError(std::string(e.what()));
     }
     try {
-      if (format == "glb") {
+      if (gltfTarget) {
+        formats::GltfAnimation character;
+        character.skeleton = target.skeleton;
+        character.joint_nodes = target.joint_nodes;
+        formats::CharacterAnimationOptions o;
+        o.name = animationName;
+        o.replace = !a->replace.empty();
+        formats::writeCharacterAnimation(a->target, character, out, a->out, o);
+      } else if (format == "glb" || format == "gltf") {
         formats::GltfWriteOptions o;
+        o.binary = format == "glb";
         o.binary = true;
         o.generator = std::string("kine ") + KINE_VERSION;
         formats::writeGltf(target.skeleton, out, scene, a->out, o);
@@ -130,6 +183,10 @@ Runner addRetargetCommand(CLI::App& app) {
       } else {
         formats::writeFileAtomically(a->out, formats::writeBvh(target.skeleton, out));
       }
+    } catch (const formats::InputError&) {
+      throw;  // the character does not take the animation (its name): bad input, nothing written
+    } catch (const formats::WriteError&) {
+      throw;
     } catch (const std::runtime_error& e) {
       throw OutputError(e.what());
     }
@@ -146,6 +203,7 @@ Runner addRetargetCommand(CLI::App& app) {
     if (a->json) {
       nlohmann::ordered_json j;
       j["output"] = a->out;
+      if (gltfTarget) j["animation"] = animationName;
       j["frames"] = out.frameCount();
       j["root_scale"] = report.root_scale;
       j["root_motion_joint"] = target.skeleton.name(report.motion_joint);
@@ -169,6 +227,10 @@ Runner addRetargetCommand(CLI::App& app) {
     } else {
       std::printf("kine retarget: %d target joints mapped by role, root motion on %s scaled by %.3f (leg lengths); wrote %s (%d frames)\n",
                   report.mapped_joints, target.skeleton.name(report.motion_joint).c_str(), report.root_scale, a->out.c_str(), out.frameCount());
+      if (gltfTarget) {
+        std::printf("  the character of %s kept whole, animation '%s' %s\n", a->target.c_str(), animationName.c_str(),
+                    a->replace.empty() ? "added" : "replaced");
+      }
       if (a->contacts) {
         std::printf("  contacts: %d foot stances held, foot slide at most %.4f m; hand on the knob within %.4f m\n", report.stances,
                     report.max_foot_slide_m, report.max_hand_error_m);

@@ -33,16 +33,21 @@ Rig loadRig(const std::string& path, bool wantMotion, const RigOptions& options)
     } catch (const std::invalid_argument& e) {
       throw formats::InputError(path + ": " + e.what());
     }
-    Rig rig{std::move(a.skeleton), std::move(a.clip), r.file, a.metres_per_unit, true, {}};
+    Rig rig{std::move(a.skeleton), std::move(a.clip), r.file, a.metres_per_unit, true, {}, {}};
     if (a.units_guessed) rig.notes.push_back(a.units_note);
     return rig;
   }
   if (endsWith(path, ".gltf") || endsWith(path, ".glb")) {
     formats::GltfReadOptions go;
     go.skin = options.skin;
+    if (!options.animation.empty()) {
+      const bool index = options.animation.find_first_not_of("0123456789") == std::string::npos && options.animation.size() < 9;
+      if (index) go.animation = std::stoi(options.animation);
+      else go.animation_name = options.animation;
+    }
     formats::GltfAnimation a = formats::readGltf(path, go);
     if (wantMotion && !a.animated) throw formats::InputError(path + ": expected an animation to retarget, found none");
-    Rig rig{std::move(a.skeleton), std::move(a.clip), std::nullopt, 1.0, a.animated, {}};
+    Rig rig{std::move(a.skeleton), std::move(a.clip), std::nullopt, 1.0, a.animated, std::move(a.joint_nodes), {}};
     if (!a.skin_note.empty()) rig.notes.push_back(a.skin_note);
     return rig;
   }

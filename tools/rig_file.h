@@ -20,6 +20,7 @@ bool endsWith(const std::string& s, const std::string& suffix);
 struct RigOptions {
   std::string units;  // BVH: m, cm, mm, in or metres per unit; empty: guessed from the rig's height
   int skin = -1;      // glTF: which skin; -1: the first with the body roles
+  std::string animation;  // glTF: the animation to read, by name or index; empty: the first
 };
 
 // Adds --units and --skin (with `prefix`, e.g. "source-") to a command.
@@ -31,6 +32,7 @@ struct Rig {
   std::optional<formats::BvhFile> bvh;  // the shape to write back, for a BVH rig
   double metres_per_unit = 1.0;
   bool animated = true;
+  std::vector<int> joint_nodes;  // glTF: the node of each joint (-1 for a synthetic root); empty for BVH
   std::vector<std::string> notes;  // what was guessed, one line each ("units: cm (guessed ...)")
 };
 

@@ -231,8 +231,10 @@ class CharacterRoundTrip : public testing::TestWithParam<Fixture> {
   MotionClip clip_;
 };
 
-TEST_P(CharacterRoundTrip, EveryOriginalObjectIsKeptWithItsDecodedData) {
-  const Decoded a = decode(in_), b = decode(out_);
+// Every object of the character `in` kept in `out`, its accessors' decoded data the same.
+void expectKept(const std::string& in, const std::string& out) {
+  SCOPED_TRACE(in + " -> " + out);
+  const Decoded a = decode(in), b = decode(out);
   for (const char* key : {"asset", "scene", "scenes", "nodes", "materials", "textures", "samplers", "cameras", "extensions", "extensionsUsed"}) {
     EXPECT_EQ(normalised(a.doc.value(key, json())), normalised(b.doc.value(key, json()))) << key;
   }
@@ -257,10 +259,21 @@ TEST_P(CharacterRoundTrip, EveryOriginalObjectIsKeptWithItsDecodedData) {
   EXPECT_EQ(imageBytes(a, 0), png);
   EXPECT_EQ(imageBytes(b, 0), png);
   EXPECT_EQ(b.doc["images"][0]["name"], "skin");
-  // A .gltf keeps one external buffer, now beside the output; a GLB one BIN chunk.
+  // A .gltf has one external buffer beside it; a GLB one BIN chunk.
   ASSERT_EQ(b.doc["buffers"].size(), 1u);
-  if (GetParam().ext == "gltf") EXPECT_EQ(b.doc["buffers"][0]["uri"], "out.bin");
+  if (fs::path(out).extension() == ".gltf") EXPECT_EQ(b.doc["buffers"][0]["uri"], fs::path(out).stem().string() + ".bin");
   else EXPECT_FALSE(b.doc["buffers"][0].contains("uri"));
+}
+
+TEST_P(CharacterRoundTrip, EveryOriginalObjectIsKeptWithItsDecodedData) { expectKept(in_, out_); }
+
+// The output's extension chooses the container: a GLB from the .gltf, a .gltf from the GLB.
+TEST_P(CharacterRoundTrip, TheOtherContainerKeepsEverythingToo) {
+  const std::string other = (dir_ / (GetParam().ext == "glb" ? "other.gltf" : "other.glb")).string();
+  CharacterAnimationOptions o;
+  o.name = "open door";
+  writeCharacterAnimation(in_, rig_, clip_, other, o);
+  expectKept(in_, other);
 }
 
 TEST_P(CharacterRoundTrip, NewAnimationViewsAndKeysAreWhatTheValidatorAsks) {
@@ -407,8 +420,7 @@ TEST_P(CharacterRoundTrip, NamesThatClashOrAreMissingAreRefusedAndNothingIsWritt
   }
   CharacterAnimationOptions fine;
   fine.name = "x";
-  EXPECT_THROW(writeCharacterAnimation(in_, rig_, clip_, (dir_ / (GetParam().ext == "glb" ? "x.gltf" : "x.glb")).string(), fine),
-               std::invalid_argument);
+  EXPECT_THROW(writeCharacterAnimation(in_, rig_, clip_, (dir_ / "x.fbx").string(), fine), std::invalid_argument);
   EXPECT_FALSE(fs::exists(bad));
   EXPECT_FALSE(fs::exists(dir_ / "bad.bin"));
 }

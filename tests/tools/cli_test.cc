@@ -288,7 +288,7 @@ TEST(Cli, RetargetBadInputsSayWhatIsWrong) {
   EXPECT_NE(r.err.find("mapping file names joints the skeleton does not have: 'NoSuchJoint'"), std::string::npos) << r.err;
   r = run("retarget " + dir + "/action.json --to " + std::string(KINE_TEST_DATA) + "/cmu_like.bvh -o " + dir + "/o.fbx");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("-o: expected a file ending in .bvh or .glb"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("-o: expected a file ending in .bvh, .glb or .gltf"), std::string::npos) << r.err;
   EXPECT_TRUE(slurp(dir + "/o.bvh").empty());
 }
 
