@@ -337,6 +337,20 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character, 
   }();
   // In a GLB, buffer 0 is the BIN chunk (whatever it was); the other buffers tinygltf embeds.
   if (binary) m.buffers[0].uri.clear();
+  // An image that was a data URI goes into a buffer view of a GLB (the validator warns of data
+  // URIs in a GLB), its bytes as they were.
+  for (tinygltf::Image& image : m.images) {
+    if (!binary || !image.uri.empty() || image.bufferView >= 0 || !image.as_is || image.image.empty()) continue;
+    std::vector<unsigned char>& b = m.buffers[0].data;
+    while (b.size() % 4) b.push_back(0);
+    tinygltf::BufferView v;
+    v.buffer = 0;
+    v.byteOffset = b.size();
+    v.byteLength = image.image.size();
+    b.insert(b.end(), image.image.begin(), image.image.end());
+    m.bufferViews.push_back(v);
+    image.bufferView = static_cast<int>(m.bufferViews.size()) - 1;
+  }
 
   tinygltf::Animation anim = buildAnimation(m, character, rig, clip, options.name);
   if (replaced >= 0) m.animations[replaced] = std::move(anim);

@@ -37,7 +37,8 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character_p
 // quaternions with a continuous sign, min/max of the times from the float32 values written.
 // The output's extension is its container: a .glb holds buffer 0 in its BIN chunk, a .gltf
 // keeps data URIs as they were and writes buffer 0 as OUT.bin when it was a file or a BIN
-// chunk; images stay where they were (a buffer view, a data URI, a file).
+// chunk; images stay where they were (a buffer view, a data URI, a file), except that a data
+// URI image goes into a buffer view of a GLB.
 // Throws InputError for a character that does not fit (an animation name that exists without
 // `replace`, or is missing with it; a joint node given by a matrix, which no channel can
 // drive), std::invalid_argument for a clip that is not of rig.skeleton or an output that is

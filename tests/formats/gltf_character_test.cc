@@ -255,7 +255,9 @@ void expectKept(const std::string& in, const std::string& out) {
   const json truth = json::parse(slurp(kCharacter + "textured_character.truth.json"));
   const std::string png = base64Decoded(truth["image_png_base64"].get<std::string>());
   ASSERT_EQ(b.doc["images"].size(), 1u);
-  EXPECT_EQ(a.doc["images"][0].contains("bufferView"), b.doc["images"][0].contains("bufferView"));
+  // Where it was (a buffer view, a data URI), except that a GLB holds it in a buffer view.
+  const bool glb = fs::path(out).extension() == ".glb";
+  EXPECT_EQ(a.doc["images"][0].contains("bufferView") || glb, b.doc["images"][0].contains("bufferView"));
   EXPECT_EQ(imageBytes(a, 0), png);
   EXPECT_EQ(imageBytes(b, 0), png);
   EXPECT_EQ(b.doc["images"][0]["name"], "skin");

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The Khronos glTF-Validator on the user's character before and after kine writes an action
-# into it (retarget onto the GLB and the .gltf, export --character): 0 errors, and no warning
+# into it (retarget onto the GLB and the .gltf, each also into the other container, export --character): 0 errors, and no warning
 # the character did not already have. Usage: gltf_character_validator_test.sh KINE VALIDATOR_DIR DATA_DIR
 set -euo pipefail
 kine=$1
@@ -28,6 +28,9 @@ for ext in glb gltf; do
   check "$character" "$work/door.$ext"
   "$kine" retarget "$work/learned/action.json" --to "$character" -o "$work/idle.$ext" --replace Idle > /dev/null 2>&1
   check "$character" "$work/idle.$ext"
+  other=$([ "$ext" = glb ] && echo gltf || echo glb)
+  "$kine" retarget "$work/learned/action.json" --to "$character" -o "$work/cross_from_$ext.$other" > /dev/null 2>&1
+  check "$character" "$work/cross_from_$ext.$other"
 done
 "$kine" learn --character "$data/character/textured_character.glb" --out "$work/on_character" > /dev/null 2>&1 || true
 "$kine" export "$work/on_character/action.json" --character "$data/character/textured_character.glb" -o "$work/exported.glb" > /dev/null 2>&1
