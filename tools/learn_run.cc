@@ -171,7 +171,14 @@ int runLearnJob(const LearnJob& job) {
   }
   if (!main.solved) {
     std::cerr << job.label << ": not solved within " << job.training.max_epochs << " epochs; wrote the best attempt, marked unsolved, to "
-              << files.front() << "\n";
+              << files.front();
+    // The breadth-first search over every state tells a body that cannot do it from one that
+    // needed more epochs.
+    if (shortestLength < 0) {
+      std::cerr << "; no sequence of these actions reaches the goal for this body in this scene (searched every state): "
+                   "try another --control or a --scene with the knob within reach";
+    }
+    std::cerr << "\n";
     return 1;
   }
   return 0;
