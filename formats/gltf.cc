@@ -20,6 +20,7 @@
 #include <tiny_gltf.h>
 
 #include "formats/atomic_file.h"
+#include "formats/detail/gltf_scene.h"
 
 namespace kine::formats {
 
@@ -30,7 +31,9 @@ using Mesh = OpenMesh::TriMesh_ArrayKernelT<>;
 // Appends raw values to the single buffer, 4-byte aligned, and makes a view and accessor.
 class Packer {
  public:
-  explicit Packer(tinygltf::Model& m) : m_(m) { m_.buffers.resize(1); }
+  explicit Packer(tinygltf::Model& m) : m_(m) {
+    if (m_.buffers.empty()) m_.buffers.resize(1);
+  }
 
   int view(const void* data, std::size_t bytes, int target) {
     std::vector<unsigned char>& b = m_.buffers[0].data;
@@ -137,6 +140,84 @@ std::string baseName(const std::string& path) {
   return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
+// The scene objects (wall, door, knob) as box meshes in nodes of their own under root nodes of
+// scene `sceneIndex`, hinged objects under a node per hinge at its pivot; returns the hinge
+// nodes. Data at the end of buffer 0.
+std::vector<int> addSceneObjects(tinygltf::Model& m, Packer& pack, const Scene& scene, int sceneIndex) {
+  std::vector<int> hingeNodes;
+  for (const SceneHinge& h : scene.hinges) {
+    tinygltf::Node n;
+    n.name = h.name;
+    n.translation = {h.pivot.x, h.pivot.y, h.pivot.z};
+    m.nodes.push_back(n);
+    hingeNodes.push_back(static_cast<int>(m.nodes.size()) - 1);
+    m.scenes[sceneIndex].nodes.push_back(hingeNodes.back());
+  }
+  const int wallMaterial = material(m, "wall", {0.85f, 0.84f, 0.80f, 1.0f}, 0.0, 0.9);
+  const int doorMaterial = material(m, "door", {0.55f, 0.36f, 0.20f, 1.0f}, 0.0, 0.6);
+  const int knobMaterial = material(m, "knob", {0.83f, 0.69f, 0.22f, 1.0f}, 1.0, 0.3);
+  for (const SceneObject& obj : scene.objects) {
+    // The mesh is the box centred at its node, the node carries the box's pose.
+    Obb local = obj.box;
+    local.center = glm::vec3(0.0f);
+    local.axes = glm::mat3(1.0f);
+    std::vector<float> positions, normals;
+    appendBox(local, glm::mat4(1.0f), 0, positions, normals, nullptr, nullptr);
+    tinygltf::Primitive p;
+    p.attributes["POSITION"] = pack.floats(positions, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+    p.attributes["NORMAL"] = pack.floats(normals, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+    p.material = obj.name == "knob" ? knobMaterial : obj.name == "door" ? doorMaterial : wallMaterial;
+    p.mode = TINYGLTF_MODE_TRIANGLES;
+    tinygltf::Mesh mesh;
+    mesh.name = obj.name;
+    mesh.primitives.push_back(p);
+    m.meshes.push_back(mesh);
+    tinygltf::Node n;
+    n.name = obj.name;
+    n.mesh = static_cast<int>(m.meshes.size()) - 1;
+    const glm::vec3 origin = obj.hinge >= 0 ? scene.hinges[obj.hinge].pivot : glm::vec3(0.0f);
+    const glm::vec3 t = obj.box.center - origin;
+    n.translation = {t.x, t.y, t.z};
+    const glm::quat q = glm::normalize(glm::quat_cast(obj.box.axes));
+    if (std::fabs(q.w) < 1.0f - 1e-7f) n.rotation = quatValues(q);
+    m.nodes.push_back(n);
+    const int index = static_cast<int>(m.nodes.size()) - 1;
+    if (obj.hinge >= 0) m.nodes[hingeNodes[obj.hinge]].children.push_back(index);
+    else m.scenes[sceneIndex].nodes.push_back(index);
+  }
+  return hingeNodes;
+}
+
+// The hinges' swing as rotation channels of `anim` keyed at `input` (one key per clip frame);
+// a hinge that never moves gets none.
+void addHingeChannels(tinygltf::Model& m, Packer& pack, tinygltf::Animation& anim, int input, const Scene& scene, const MotionClip& clip,
+                      const std::vector<int>& hingeNodes) {
+  const int frames = clip.frameCount();
+  for (std::size_t h = 0; h < scene.hinges.size() && static_cast<int>(h) < clip.hingeCount(); ++h) {
+    std::vector<float> values;
+    bool moves = false;
+    for (int f = 0; f < frames; ++f) {
+      const float angle = clip.hinge(f, static_cast<int>(h));
+      moves = moves || angle != clip.hinge(0, static_cast<int>(h));
+      const glm::quat q = glm::angleAxis(angle, scene.hinges[h].axis);
+      values.insert(values.end(), {q.x, q.y, q.z, q.w});
+    }
+    if (!moves) continue;
+    const float a0 = clip.hinge(0, static_cast<int>(h));
+    if (a0 != 0.0f) m.nodes[hingeNodes[h]].rotation = quatValues(glm::angleAxis(a0, scene.hinges[h].axis));
+    tinygltf::AnimationSampler sampler;
+    sampler.input = input;
+    sampler.output = pack.floats(values, 4, TINYGLTF_TYPE_VEC4, 0, false);
+    sampler.interpolation = "LINEAR";
+    anim.samplers.push_back(sampler);
+    tinygltf::AnimationChannel c;
+    c.sampler = static_cast<int>(anim.samplers.size()) - 1;
+    c.target_node = hingeNodes[h];
+    c.target_path = "rotation";
+    anim.channels.push_back(c);
+  }
+}
+
 }  // namespace
 
 GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scene, const std::string& fileName,
@@ -211,49 +292,7 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
   }
 
   // Scene objects: a box mesh each, in its own node; hinged objects under their hinge node.
-  std::vector<int> hingeNodes;
-  if (scene) {
-    for (const SceneHinge& h : scene->hinges) {
-      tinygltf::Node n;
-      n.name = h.name;
-      n.translation = {h.pivot.x, h.pivot.y, h.pivot.z};
-      m.nodes.push_back(n);
-      hingeNodes.push_back(static_cast<int>(m.nodes.size()) - 1);
-      m.scenes[0].nodes.push_back(hingeNodes.back());
-    }
-    const int wallMaterial = material(m, "wall", {0.85f, 0.84f, 0.80f, 1.0f}, 0.0, 0.9);
-    const int doorMaterial = material(m, "door", {0.55f, 0.36f, 0.20f, 1.0f}, 0.0, 0.6);
-    const int knobMaterial = material(m, "knob", {0.83f, 0.69f, 0.22f, 1.0f}, 1.0, 0.3);
-    for (const SceneObject& obj : scene->objects) {
-      // The mesh is the box centred at its node, the node carries the box's pose.
-      Obb local = obj.box;
-      local.center = glm::vec3(0.0f);
-      local.axes = glm::mat3(1.0f);
-      std::vector<float> positions, normals;
-      appendBox(local, glm::mat4(1.0f), 0, positions, normals, nullptr, nullptr);
-      tinygltf::Primitive p;
-      p.attributes["POSITION"] = pack.floats(positions, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
-      p.attributes["NORMAL"] = pack.floats(normals, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
-      p.material = obj.name == "knob" ? knobMaterial : obj.name == "door" ? doorMaterial : wallMaterial;
-      p.mode = TINYGLTF_MODE_TRIANGLES;
-      tinygltf::Mesh mesh;
-      mesh.name = obj.name;
-      mesh.primitives.push_back(p);
-      m.meshes.push_back(mesh);
-      tinygltf::Node n;
-      n.name = obj.name;
-      n.mesh = static_cast<int>(m.meshes.size()) - 1;
-      const glm::vec3 origin = obj.hinge >= 0 ? scene->hinges[obj.hinge].pivot : glm::vec3(0.0f);
-      const glm::vec3 t = obj.box.center - origin;
-      n.translation = {t.x, t.y, t.z};
-      const glm::quat q = glm::normalize(glm::quat_cast(obj.box.axes));
-      if (std::fabs(q.w) < 1.0f - 1e-7f) n.rotation = quatValues(q);
-      m.nodes.push_back(n);
-      const int index = static_cast<int>(m.nodes.size()) - 1;
-      if (obj.hinge >= 0) m.nodes[hingeNodes[obj.hinge]].children.push_back(index);
-      else m.scenes[0].nodes.push_back(index);
-    }
-  }
+  const std::vector<int> hingeNodes = scene ? addSceneObjects(m, pack, *scene, 0) : std::vector<int>();
 
   // Animation: times from 0, strictly increasing; rotations with continuous sign.
   const int frames = clip.frameCount();
@@ -299,22 +338,7 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
       }
       channel(firstJointNode + j, "rotation", values, TINYGLTF_TYPE_VEC4);
     }
-    if (scene) {
-      for (std::size_t h = 0; h < scene->hinges.size() && static_cast<int>(h) < clip.hingeCount(); ++h) {
-        std::vector<float> values;
-        bool moves = false;
-        for (int f = 0; f < frames; ++f) {
-          const float angle = clip.hinge(f, static_cast<int>(h));
-          moves = moves || angle != clip.hinge(0, static_cast<int>(h));
-          const glm::quat q = glm::angleAxis(angle, scene->hinges[h].axis);
-          values.insert(values.end(), {q.x, q.y, q.z, q.w});
-        }
-        if (!moves) continue;
-        const float a0 = clip.hinge(0, static_cast<int>(h));
-        if (a0 != 0.0f) m.nodes[hingeNodes[h]].rotation = quatValues(glm::angleAxis(a0, scene->hinges[h].axis));
-        channel(hingeNodes[h], "rotation", values, TINYGLTF_TYPE_VEC4);
-      }
-    }
+    if (scene) addHingeChannels(m, pack, anim, input, *scene, clip, hingeNodes);
     m.animations.push_back(anim);
   }
 
@@ -345,5 +369,21 @@ void writeGltf(const Skeleton& s, const MotionClip& clip, const Scene* scene, co
   // The .bin first: a reader never meets a new .gltf without its buffer.
   writeFilesAtomically({{replaceExtension(target, ".bin"), bytes.bin}, {path, bytes.main}});
 }
+
+namespace detail {
+
+void addDoorScene(tinygltf::Model& m, const Scene& scene, const MotionClip& clip, tinygltf::Animation& anim) {
+  Packer pack(m);
+  if (m.scenes.empty()) m.scenes.resize(1);
+  const int sceneIndex = m.defaultScene >= 0 && m.defaultScene < static_cast<int>(m.scenes.size()) ? m.defaultScene : 0;
+  const std::vector<int> hingeNodes = addSceneObjects(m, pack, scene, sceneIndex);
+  if (clip.frameCount() < 2) return;
+  std::vector<float> times(clip.frameCount());
+  for (int f = 0; f < clip.frameCount(); ++f) times[f] = static_cast<float>(static_cast<double>(f) * clip.frameTime());
+  const int input = pack.floats(times, 1, TINYGLTF_TYPE_SCALAR, 0, true);
+  addHingeChannels(m, pack, anim, input, scene, clip, hingeNodes);
+}
+
+}  // namespace detail
 
 }  // namespace kine::formats

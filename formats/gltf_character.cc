@@ -1,5 +1,7 @@
 #include "formats/gltf_character.h"
 
+#include "formats/detail/gltf_scene.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -353,6 +355,7 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character, 
   }
 
   tinygltf::Animation anim = buildAnimation(m, character, rig, clip, options.name);
+  if (options.scene) detail::addDoorScene(m, *options.scene, clip, anim);
   if (replaced >= 0) m.animations[replaced] = std::move(anim);
   else m.animations.push_back(std::move(anim));
 

@@ -11,12 +11,17 @@
 #include "formats/atomic_file.h"
 #include "formats/gltf.h"
 #include "kine/motion_clip.h"
+#include "kine/scene.h"
 
 namespace kine::formats {
 
 struct CharacterAnimationOptions {
   std::string name;      // the new animation's name; not empty
   bool replace = false;  // replace the animation called `name` (which must exist), in its place
+  // Also add the door scene (wall, door, knob as meshes, the door's swing from the clip's hinge
+  // tracks in the new animation), at the place the action had it in the world: the clip's
+  // world is the file's, so a hand kept on the knob by retargeting meets it there.
+  const Scene* scene = nullptr;
 };
 
 // The files writeCharacterAnimation writes, main file first: `out_path` (a GLB, or the .gltf's

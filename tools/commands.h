@@ -110,3 +110,19 @@ std::string exportAction(const formats::LoadedAction& action, const std::string&
                          const std::string& names, const std::string& units, const std::string& order);
 
 }  // namespace kine::cli
+
+namespace kine {
+struct ContactOptions;
+class MotionClip;
+}
+namespace kine::learn {
+struct BakeReport;
+}
+
+namespace kine::cli {
+
+// The contact a baked door action promises: its hand on the knob from the touch until the door
+// has swung open (none when the action never touches it).
+ContactOptions knobContacts(const formats::LoadedAction& action, const MotionClip& baked, const learn::BakeReport& bake);
+
+}  // namespace kine::cli

@@ -27,6 +27,7 @@ struct ExportArgs {
   std::string action, format, out, names = "biped", units = "cm", order = "ZXY", character, name, replace;
   RigOptions rig;
   float fps = 30.0f;
+  bool with_scene = false;
 };
 
 const std::vector<std::string> kExportFormats = {"bvh", "gltf", "glb", "ms"};
@@ -82,6 +83,9 @@ std::string exportOntoCharacter(const formats::LoadedAction& a, const std::strin
   const RoleMap bipedRoles = mapRoles(biped), characterRoles = mapRoles(character.skeleton);
   RetargetOptions ro;
   ro.motion_joint = rootMotionJoint(character.skeleton, characterRoles, &character.clip);
+  // With the scene, the character's hand must meet its knob: the contacts are kept by IK.
+  const ContactOptions contacts = knobContacts(a, clip, report);
+  if (options.scene) ro.contacts = &contacts;
   MotionClip moved;
   try {
     moved = retargetClip(biped, bipedRoles, clip, character.skeleton, characterRoles, ro);
@@ -116,6 +120,8 @@ Runner addExportCommand(CLI::App& app) {
   addRigOptions(*cmd, a->rig, "character-", "the --character");
   auto* name = cmd->add_option("--name", a->name, "With --character: the new animation's name (default: 'open door')");
   auto* replace = cmd->add_option("--replace", a->replace, "With --character: replace the animation of this name, which must exist, in its place");
+  cmd->add_flag("--with-scene", a->with_scene,
+                "With --character: add the door scene (wall, door, knob, its swing) where the action had it, the hand kept on the knob by IK");
   name->excludes(replace);
   return [a]() {
     const std::string format = checkOutputFormat("-o", a->out, a->format, kExportFormats);
@@ -137,6 +143,8 @@ Runner addExportCommand(CLI::App& app) {
     formats::CharacterAnimationOptions options;
     options.name = !a->replace.empty() ? a->replace : !a->name.empty() ? a->name : "open door";
     options.replace = !a->replace.empty();
+    if (a->with_scene && !onto) throw std::invalid_argument("--with-scene: expected --character with it, got none");
+    if (a->with_scene) options.scene = &action.task->world().scene();
     const std::string summary = onto ? exportOntoCharacter(action, a->character, a->rig, a->out, a->fps, options)
                                      : exportAction(action, format, a->out, a->fps, a->names, a->units, a->order);
     std::cout << "kine export: wrote " << a->out << ": " << summary << "\n";

@@ -42,7 +42,7 @@ std::vector<std::pair<std::string, std::string>> readMapping(const std::string& 
 
 struct RetargetArgs {
   std::string source, target, out, map = "auto", name, replace;
-  bool contacts = false, json = false;
+  bool contacts = false, json = false, with_scene = false;
   RigOptions target_rig, source_rig;
 };
 
@@ -64,6 +64,18 @@ std::string stemOf(const std::string& path) {
 const char* sideName(Side s) { return s == Side::kLeft ? "left" : s == Side::kRight ? "right" : "centre"; }
 
 }  // namespace
+
+ContactOptions knobContacts(const formats::LoadedAction& action, const MotionClip& baked, const learn::BakeReport& bake) {
+  ContactOptions contacts;
+  if (bake.touch_frame < 0) return contacts;
+  // The hand holds the knob from the touch until the door has swung open.
+  const Skeleton& s = action.task->skeleton();
+  Pose pose(s);
+  poseAtFrame(s, baked, bake.touch_frame, pose);
+  contacts.hands.push_back({action.task_options.arm, bake.touch_frame, bake.door_open_frame >= 0 ? bake.door_open_frame : bake.touch_frame,
+                            pose.world[action.task->arm().end].translation});
+  return contacts;
+}
 
 // Describes a rig's roles for `kine inspect --roles`.
 std::string describeRoles(const Skeleton& s, const RoleMap& roles) {
@@ -87,6 +99,8 @@ Runner addRetargetCommand(CLI::App& app) {
   cmd->add_option("--map", a->map, "auto, or a JSON file {\"target joint\": \"role\"} that overrides the names")->capture_default_str();
   cmd->add_flag("--contacts", a->contacts,
                 "Keep the hand on the knob (within 2 cm) and the stance feet planted (sliding at most 1 cm) by IK; a miss is exit 1");
+  cmd->add_flag("--with-scene", a->with_scene,
+                "glTF target and an action.json source: add the door scene (wall, door, knob, its swing) where the action had it");
   cmd->add_flag("--json", a->json, "Print the report as JSON: mapped joints, root scale, contacts in the target's world, errors");
   addRigOptions(*cmd, a->target_rig, "", "the target");
   addRigOptions(*cmd, a->source_rig, "source-", "a BVH or glTF source");
@@ -106,6 +120,10 @@ Runner addRetargetCommand(CLI::App& app) {
       throw std::invalid_argument("-o: expected a .glb or .gltf for the glTF target '" + a->target + "' (its character is written back whole), got '" +
                                   a->out + "'");
     }
+    if (a->with_scene && (!gltfTarget || !endsWith(a->source, ".json"))) {
+      throw std::invalid_argument("--with-scene: expected an action.json source (it has the scene) and a glTF --to target, got '" + a->source +
+                                  "' onto '" + a->target + "'");
+    }
     checkOutputsAreNotInputs("-o", filesWritten(a->out, format), {a->source, a->target, a->map, replaceExtension(a->target, ".bin")});
     // The source motion.
     Skeleton source = makeBiped();
@@ -119,14 +137,7 @@ Runner addRetargetCommand(CLI::App& app) {
       learn::BakeReport bake;
       motion = learn::bakeSolution(*action->task, action->solution, {}, &bake);
       scene = &action->task->world().scene();
-      if (bake.touch_frame >= 0) {
-        // The hand holds the knob from the touch until the door has swung open.
-        Pose pose(source);
-        poseAtFrame(source, motion, bake.touch_frame, pose);
-        const Side side = action->task_options.arm;
-        contacts.hands.push_back({side, bake.touch_frame, bake.door_open_frame >= 0 ? bake.door_open_frame : bake.touch_frame,
-                                  pose.world[action->task->arm().end].translation});
-      }
+      contacts = knobContacts(*action, motion, bake);
     } else {
       Rig r = loadRig(a->source, true, a->source_rig);
       printNotes(a->source, r);
@@ -171,11 +182,11 @@ Runner addRetargetCommand(CLI::App& app) {
         formats::CharacterAnimationOptions o;
         o.name = animationName;
         o.replace = !a->replace.empty();
+        o.scene = a->with_scene ? scene : nullptr;
         formats::writeCharacterAnimation(a->target, character, out, a->out, o);
       } else if (format == "glb" || format == "gltf") {
         formats::GltfWriteOptions o;
         o.binary = format == "glb";
-        o.binary = true;
         o.generator = std::string("kine ") + KINE_VERSION;
         formats::writeGltf(target.skeleton, out, scene, a->out, o);
       } else if (target.bvh) {

@@ -23,7 +23,10 @@
 #include "formats/gltf.h"
 #include "formats/gltf_character.h"
 #include "formats/input_error.h"
+#include "kine/biped.h"
+#include "kine/ik.h"
 #include "kine/retarget.h"
+#include "learn/bake.h"
 #include "kine/roles.h"
 #include "tests/formats/assimp_world.h"
 
@@ -459,6 +462,64 @@ TEST(CharacterRetarget, ABvhMotionOnTheCharacterPlaysWhereKineSays) {
   }
   std::cout << "  bandai_like.bvh (a walk) on the character: right hand within " << worst << " m of kine's FK over " << clip.frameCount() << " frames\n";
   EXPECT_LT(worst, 1e-3);
+  fs::remove(out);
+}
+
+// --with-scene: the door action retargeted onto the character with its hand kept on the knob,
+// and the door scene added. Assimp (independent) finds the knob where kine's scene has it, the
+// character's hand on it at the touch, and the door swung open by the end.
+TEST(CharacterWithScene, TheHandMeetsTheKnobWhereTheSceneIsAdded) {
+  const learn::DoorTask task(makeBiped(), learn::DoorTaskOptions{});
+  const learn::TrainingResult trained = learn::train(task, learn::TrainingOptions{});
+  ASSERT_TRUE(trained.solved);
+  learn::BakeReport bake;
+  const MotionClip baked = learn::bakeSolution(task, trained.solution, {}, &bake);
+  ASSERT_GE(bake.touch_frame, 0);
+  Pose pose(task.skeleton());
+  poseAtFrame(task.skeleton(), baked, bake.touch_frame, pose);
+  const glm::vec3 touch = pose.world[task.arm().end].translation;
+  const Side side = task.arm().end == armChain(task.skeleton(), Side::kLeft).end ? Side::kLeft : Side::kRight;
+  ContactOptions contacts;
+  contacts.hands.push_back({side, bake.touch_frame, bake.door_open_frame, touch});
+
+  const GltfAnimation rig = readGltf(kCharacter + "textured_character.glb");
+  const RoleMap targetRoles = mapRoles(rig.skeleton);
+  RetargetOptions ro;
+  ro.motion_joint = rootMotionJoint(rig.skeleton, targetRoles, &rig.clip);
+  ro.contacts = &contacts;
+  RetargetReport report;
+  const MotionClip clip = retargetClip(task.skeleton(), mapRoles(task.skeleton()), baked, rig.skeleton, targetRoles, ro, &report);
+  ASSERT_LT(report.max_hand_error_m, 0.02f);
+  const fs::path out = fs::path(testing::TempDir()) / ("kine_character_scene_" + std::to_string(::getpid()) + ".glb");
+  CharacterAnimationOptions o;
+  o.name = "open door";
+  o.scene = &task.world().scene();
+  writeCharacterAnimation(kCharacter + "textured_character.glb", rig, clip, out.string(), o);
+
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(out.string(), aiProcess_ValidateDataStructure);
+  ASSERT_TRUE(scene) << importer.GetErrorString();
+  unsigned index = scene->mNumAnimations;
+  for (unsigned k = 0; k < scene->mNumAnimations; ++k) {
+    if (std::string(scene->mAnimations[k]->mName.C_Str()) == "open door") index = k;
+  }
+  ASSERT_LT(index, scene->mNumAnimations);
+  const auto world = test::assimpWorld(scene, clip.frameCount(), clip.frameTime(), false, index);
+  glm::vec3 knob(0.0f);
+  for (const SceneObject& obj : task.world().scene().objects) {
+    if (obj.name == "knob") knob = obj.box.center;
+  }
+  ASSERT_TRUE(world.count("knob"));
+  // Closed at the start: the knob where kine's scene has it.
+  EXPECT_LT(glm::distance(world.at("knob")[0], glm::dvec3(knob)), 1e-5);
+  // At the touch the character's hand joint (the wrist) is where the Biped's was, so it stands
+  // off the knob as the Biped's did (its palm on the knob), within the 2 cm promise.
+  const int hand = targetRoles.joint(Role::kHand, side);
+  const glm::dvec3 handAtTouch = world.at(rig.skeleton.name(hand))[bake.touch_frame];
+  EXPECT_LT(glm::distance(handAtTouch, glm::dvec3(touch)), 0.02);
+  EXPECT_NEAR(glm::distance(handAtTouch, world.at("knob")[bake.touch_frame]), glm::distance(glm::dvec3(touch), glm::dvec3(knob)), 0.02);
+  // The door swings: by the end the knob has moved with it.
+  EXPECT_GT(glm::distance(world.at("knob")[clip.frameCount() - 1], glm::dvec3(knob)), 0.2);
   fs::remove(out);
 }
 

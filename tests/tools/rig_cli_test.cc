@@ -112,6 +112,17 @@ TEST(RigCli, LearningOnARigThatIsNotAHumanHeightScalesItAndSaysSo) {
   EXPECT_NEAR(c["proportions"]["upper_arm"].get<double>() * c["height"].get<double>(), 0.29, 1e-4);
 }
 
+TEST(RigCli, WithSceneNeedsAnActionAndAGltfTarget) {
+  const std::string out = testing::TempDir() + "with_scene.glb";
+  const auto r = runKine("retarget " + kWorld + "bandai_like.bvh --to " + std::string(KINE_TEST_DATA) + "/character/textured_character.glb --with-scene -o " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--with-scene: expected an action.json source (it has the scene) and a glTF --to target"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const auto e = runKine("export " + learnedAction() + " --with-scene -o " + out);
+  EXPECT_EQ(e.status, 2);
+  EXPECT_NE(e.err.find("--with-scene: expected --character with it"), std::string::npos) << e.err;
+}
+
 TEST(RigCli, ARigWithNoHumanReadingIsRefusedWithWhatWasMeasured) {
   // Every joint at one point: no size to guess units from.
   const std::string dir = testing::TempDir() + "no_body_" + std::to_string(::getpid());
