@@ -20,6 +20,7 @@
 #include <tiny_gltf.h>
 
 #include "formats/atomic_file.h"
+#include "formats/detail/gltf_pack.h"
 #include "formats/detail/gltf_scene.h"
 
 namespace kine::formats {
@@ -28,61 +29,7 @@ namespace {
 
 using Mesh = OpenMesh::TriMesh_ArrayKernelT<>;
 
-// Appends raw values to the single buffer, 4-byte aligned, and makes a view and accessor.
-class Packer {
- public:
-  explicit Packer(tinygltf::Model& m) : m_(m) {
-    if (m_.buffers.empty()) m_.buffers.resize(1);
-  }
-
-  int view(const void* data, std::size_t bytes, int target) {
-    std::vector<unsigned char>& b = m_.buffers[0].data;
-    while (b.size() % 4) b.push_back(0);
-    tinygltf::BufferView v;
-    v.buffer = 0;
-    v.byteOffset = b.size();
-    v.byteLength = bytes;
-    if (target) v.target = target;
-    const unsigned char* p = static_cast<const unsigned char*>(data);
-    b.insert(b.end(), p, p + bytes);
-    m_.bufferViews.push_back(v);
-    return static_cast<int>(m_.bufferViews.size()) - 1;
-  }
-
-  // Float data with `components` per element; min/max from the values as written.
-  int floats(const std::vector<float>& values, int components, int type, int target, bool minMax) {
-    tinygltf::Accessor a;
-    a.bufferView = view(values.data(), values.size() * sizeof(float), target);
-    a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-    a.count = values.size() / components;
-    a.type = type;
-    if (minMax) {
-      a.minValues.assign(components, std::numeric_limits<double>::infinity());
-      a.maxValues.assign(components, -std::numeric_limits<double>::infinity());
-      for (std::size_t i = 0; i < values.size(); ++i) {
-        const double v = values[i];  // the float32 value, widened exactly
-        a.minValues[i % components] = std::min(a.minValues[i % components], v);
-        a.maxValues[i % components] = std::max(a.maxValues[i % components], v);
-      }
-    }
-    m_.accessors.push_back(a);
-    return static_cast<int>(m_.accessors.size()) - 1;
-  }
-
-  template <typename T>
-  int integers(const std::vector<T>& values, int componentType, int type, std::size_t components, int target) {
-    tinygltf::Accessor a;
-    a.bufferView = view(values.data(), values.size() * sizeof(T), target);
-    a.componentType = componentType;
-    a.count = values.size() / components;
-    a.type = type;
-    m_.accessors.push_back(a);
-    return static_cast<int>(m_.accessors.size()) - 1;
-  }
-
- private:
-  tinygltf::Model& m_;
-};
+using Packer = detail::GltfPacker;
 
 // Flat-shaded triangles of a box (OpenMesh builds the faces and their normals), in `frame`.
 void appendBox(const Obb& box, const glm::mat4& frame, int joint, std::vector<float>& positions, std::vector<float>& normals,
@@ -205,16 +152,7 @@ void addHingeChannels(tinygltf::Model& m, Packer& pack, tinygltf::Animation& ani
     if (!moves) continue;
     const float a0 = clip.hinge(0, static_cast<int>(h));
     if (a0 != 0.0f) m.nodes[hingeNodes[h]].rotation = quatValues(glm::angleAxis(a0, scene.hinges[h].axis));
-    tinygltf::AnimationSampler sampler;
-    sampler.input = input;
-    sampler.output = pack.floats(values, 4, TINYGLTF_TYPE_VEC4, 0, false);
-    sampler.interpolation = "LINEAR";
-    anim.samplers.push_back(sampler);
-    tinygltf::AnimationChannel c;
-    c.sampler = static_cast<int>(anim.samplers.size()) - 1;
-    c.target_node = hingeNodes[h];
-    c.target_path = "rotation";
-    anim.channels.push_back(c);
+    detail::addLinearChannel(anim, input, pack.floats(values, 4, TINYGLTF_TYPE_VEC4, 0, false), hingeNodes[h], "rotation");
   }
 }
 
@@ -273,7 +211,7 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
       tinygltf::Primitive p;
       p.attributes["POSITION"] = pack.floats(positions, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
       p.attributes["NORMAL"] = pack.floats(normals, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
-      p.attributes["JOINTS_0"] = pack.integers(joints, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 4,
+      p.attributes["JOINTS_0"] = pack.integers(joints.data(), joints.size() / 4, 4, 1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4,
                                                TINYGLTF_TARGET_ARRAY_BUFFER);
       p.attributes["WEIGHTS_0"] = pack.floats(weights, 4, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false);
       p.material = bodyMaterial;
@@ -303,16 +241,7 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
     for (int f = 0; f < frames; ++f) times[f] = static_cast<float>(static_cast<double>(f) * clip.frameTime());
     const int input = pack.floats(times, 1, TINYGLTF_TYPE_SCALAR, 0, true);
     auto channel = [&](int node, const char* path, const std::vector<float>& values, int type) {
-      tinygltf::AnimationSampler sampler;
-      sampler.input = input;
-      sampler.output = pack.floats(values, type == TINYGLTF_TYPE_VEC4 ? 4 : 3, type, 0, false);
-      sampler.interpolation = "LINEAR";
-      anim.samplers.push_back(sampler);
-      tinygltf::AnimationChannel c;
-      c.sampler = static_cast<int>(anim.samplers.size()) - 1;
-      c.target_node = node;
-      c.target_path = path;
-      anim.channels.push_back(c);
+      detail::addLinearChannel(anim, input, pack.floats(values, type == TINYGLTF_TYPE_VEC4 ? 4 : 3, type, 0, false), node, path);
     };
     // Translation channels: the root always, and every joint with a translation track.
     for (int j = 0; j < s.jointCount(); ++j) {
@@ -371,6 +300,67 @@ void writeGltf(const Skeleton& s, const MotionClip& clip, const Scene* scene, co
 }
 
 namespace detail {
+
+GltfPacker::GltfPacker(tinygltf::Model& m) : m_(m) {
+  if (m_.buffers.empty()) m_.buffers.resize(1);
+}
+
+int GltfPacker::view(const void* data, std::size_t bytes, int target) {
+  std::vector<unsigned char>& b = m_.buffers[0].data;
+  while (b.size() % 4) b.push_back(0);
+  tinygltf::BufferView v;
+  v.buffer = 0;
+  v.byteOffset = b.size();
+  v.byteLength = bytes;
+  if (target) v.target = target;
+  const unsigned char* p = static_cast<const unsigned char*>(data);
+  b.insert(b.end(), p, p + bytes);
+  m_.bufferViews.push_back(v);
+  return static_cast<int>(m_.bufferViews.size()) - 1;
+}
+
+int GltfPacker::floats(const std::vector<float>& values, int components, int type, int target, bool minMax) {
+  tinygltf::Accessor a;
+  a.bufferView = view(values.data(), values.size() * sizeof(float), target);
+  a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  a.count = values.size() / static_cast<std::size_t>(components);
+  a.type = type;
+  if (minMax) {
+    a.minValues.assign(components, std::numeric_limits<double>::infinity());
+    a.maxValues.assign(components, -std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const double v = values[i];  // the float32 value, widened exactly
+      a.minValues[i % components] = std::min(a.minValues[i % components], v);
+      a.maxValues[i % components] = std::max(a.maxValues[i % components], v);
+    }
+  }
+  m_.accessors.push_back(a);
+  return static_cast<int>(m_.accessors.size()) - 1;
+}
+
+int GltfPacker::integers(const void* data, std::size_t count, std::size_t components, int componentBytes, int componentType, int type,
+                         int target) {
+  tinygltf::Accessor a;
+  a.bufferView = view(data, count * components * static_cast<std::size_t>(componentBytes), target);
+  a.componentType = componentType;
+  a.count = count;
+  a.type = type;
+  m_.accessors.push_back(a);
+  return static_cast<int>(m_.accessors.size()) - 1;
+}
+
+void addLinearChannel(tinygltf::Animation& anim, int input, int output, int node, const std::string& path) {
+  tinygltf::AnimationSampler sampler;
+  sampler.input = input;
+  sampler.output = output;
+  sampler.interpolation = "LINEAR";
+  anim.samplers.push_back(sampler);
+  tinygltf::AnimationChannel c;
+  c.sampler = static_cast<int>(anim.samplers.size()) - 1;
+  c.target_node = node;
+  c.target_path = path;
+  anim.channels.push_back(c);
+}
 
 void addDoorScene(tinygltf::Model& m, const Scene& scene, const MotionClip& clip, tinygltf::Animation& anim) {
   Packer pack(m);

@@ -1,5 +1,6 @@
 #include "formats/gltf_character.h"
 
+#include "formats/detail/gltf_pack.h"
 #include "formats/detail/gltf_scene.h"
 
 #include <algorithm>
@@ -83,15 +84,6 @@ bool writeImageAsItWas(const std::string*, const std::string*, const tinygltf::I
   return true;
 }
 
-glm::dmat4 trs(const glm::dvec3& t, const glm::dquat& q, const glm::dvec3& s) {
-  const double n = glm::length(q);
-  const glm::dmat3 r = glm::mat3_cast(n > 1e-12 ? q / n : glm::dquat(1, 0, 0, 0));
-  glm::dmat4 m(1.0);
-  for (int c = 0; c < 3; ++c) m[c] = glm::dvec4(r[c] * s[c], 0.0);
-  m[3] = glm::dvec4(t, 1.0);
-  return m;
-}
-
 struct NodeTrs {
   glm::dvec3 t{0.0};
   glm::dquat q{1, 0, 0, 0};
@@ -106,33 +98,6 @@ NodeTrs nodeTrs(const tinygltf::Node& n) {
   return out;
 }
 
-glm::dmat4 localMatrix(const tinygltf::Node& n) {
-  if (n.matrix.size() == 16) {
-    glm::dmat4 m;
-    for (int k = 0; k < 16; ++k) m[k / 4][k % 4] = n.matrix[k];
-    return m;
-  }
-  const NodeTrs v = nodeTrs(n);
-  return trs(v.t, v.q, v.s);
-}
-
-// The rigid part of a world matrix, as readGltf takes it (columns made orthonormal, x first).
-glm::dmat4 rigidPart(const glm::dmat4& m) {
-  glm::dvec3 x(m[0]), y(m[1]);
-  if (glm::length(x) < 1e-12) x = glm::dvec3(1, 0, 0);
-  x = glm::normalize(x);
-  y -= glm::dot(y, x) * x;
-  if (glm::length(y) < 1e-12) y = std::fabs(x.y) < 0.9 ? glm::cross(glm::dvec3(0, 1, 0), x) : glm::cross(glm::dvec3(1, 0, 0), x);
-  y = glm::normalize(y);
-  const glm::dvec3 z = glm::cross(x, y);
-  glm::dmat4 r(1.0);
-  r[0] = glm::dvec4(x, 0);
-  r[1] = glm::dvec4(y, 0);
-  r[2] = glm::dvec4(z, 0);
-  r[3] = m[3];
-  return r;
-}
-
 // A local matrix as translation, rotation and (per axis, sign on z for a mirror) scale.
 NodeTrs decompose(const glm::dmat4& m) {
   NodeTrs out;
@@ -140,47 +105,18 @@ NodeTrs decompose(const glm::dmat4& m) {
   glm::dvec3 c[3] = {glm::dvec3(m[0]), glm::dvec3(m[1]), glm::dvec3(m[2])};
   for (int k = 0; k < 3; ++k) out.s[k] = glm::length(c[k]);
   if (glm::dot(glm::cross(c[0], c[1]), c[2]) < 0) out.s.z = -out.s.z;
-  const glm::dmat4 r = rigidPart(glm::dmat4(glm::dvec4(c[0], 0), glm::dvec4(c[1], 0), glm::dvec4(c[2] * (out.s.z < 0 ? -1.0 : 1.0), 0),
+  const glm::dmat4 r = detail::rigidPart(glm::dmat4(glm::dvec4(c[0], 0), glm::dvec4(c[1], 0), glm::dvec4(c[2] * (out.s.z < 0 ? -1.0 : 1.0), 0),
                                             glm::dvec4(0, 0, 0, 1)));
   out.q = glm::normalize(glm::quat_cast(glm::dmat3(r)));
   return out;
 }
 
 glm::dmat4 matrixOf(const Transform& t) {
-  return trs(glm::dvec3(t.translation), glm::dquat(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z), glm::dvec3(1.0));
+  return detail::trsMatrix(glm::dvec3(t.translation), glm::dquat(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z), glm::dvec3(1.0));
 }
 
 std::string fileStem(const std::string& path) { return fs::path(path).stem().string(); }
 
-// Appends float data to buffer 0 in its own 4-byte aligned view (no byteStride, no target:
-// animation data), with min/max from the float32 values when asked.
-int appendFloats(tinygltf::Model& m, const std::vector<float>& values, int components, int type, bool minMax) {
-  std::vector<unsigned char>& b = m.buffers[0].data;
-  while (b.size() % 4) b.push_back(0);
-  tinygltf::BufferView v;
-  v.buffer = 0;
-  v.byteOffset = b.size();
-  v.byteLength = values.size() * sizeof(float);
-  const auto* p = reinterpret_cast<const unsigned char*>(values.data());
-  b.insert(b.end(), p, p + v.byteLength);
-  m.bufferViews.push_back(v);
-  tinygltf::Accessor a;
-  a.bufferView = static_cast<int>(m.bufferViews.size()) - 1;
-  a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-  a.count = values.size() / static_cast<std::size_t>(components);
-  a.type = type;
-  if (minMax) {
-    a.minValues.assign(components, std::numeric_limits<double>::infinity());
-    a.maxValues.assign(components, -std::numeric_limits<double>::infinity());
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      const double x = values[i];
-      a.minValues[i % components] = std::min(a.minValues[i % components], x);
-      a.maxValues[i % components] = std::max(a.maxValues[i % components], x);
-    }
-  }
-  m.accessors.push_back(a);
-  return static_cast<int>(m.accessors.size()) - 1;
-}
 
 // The new animation's channels for the joint nodes (see gltf_character.h).
 tinygltf::Animation buildAnimation(tinygltf::Model& m, const std::string& character, const GltfAnimation& rig, const MotionClip& clip,
@@ -219,12 +155,12 @@ tinygltf::Animation buildAnimation(tinygltf::Model& m, const std::string& charac
   }
 
   std::vector<glm::dmat4> staticLocal(nodeCount), staticWorld(nodeCount);
-  for (int n = 0; n < nodeCount; ++n) staticLocal[n] = localMatrix(m.nodes[n]);
+  for (int n = 0; n < nodeCount; ++n) staticLocal[n] = detail::nodeMatrix(m.nodes[n]);
   for (int n : byDepth) staticWorld[n] = parentNode[n] < 0 ? staticLocal[n] : staticWorld[parentNode[n]] * staticLocal[n];
   // S_n: what is left of the node's world once its rigid part is taken out (scale).
   std::vector<glm::dmat4> residual(nodeCount, glm::dmat4(1.0));
   for (int n = 0; n < nodeCount; ++n) {
-    if (jointOfNode[n] >= 0) residual[n] = glm::inverse(rigidPart(staticWorld[n])) * staticWorld[n];
+    if (jointOfNode[n] >= 0) residual[n] = glm::inverse(detail::rigidPart(staticWorld[n])) * staticWorld[n];
   }
 
   const int frames = clip.frameCount();
@@ -249,18 +185,10 @@ tinygltf::Animation buildAnimation(tinygltf::Model& m, const std::string& charac
   anim.name = name;
   std::vector<float> times(frames);
   for (int f = 0; f < frames; ++f) times[f] = static_cast<float>(static_cast<double>(f) * clip.frameTime());
-  const int input = appendFloats(m, times, 1, TINYGLTF_TYPE_SCALAR, true);
+  detail::GltfPacker pack(m);
+  const int input = pack.floats(times, 1, TINYGLTF_TYPE_SCALAR, 0, true);
   auto channel = [&](int node, const char* path, const std::vector<float>& values, int components, int type) {
-    tinygltf::AnimationSampler sampler;
-    sampler.input = input;
-    sampler.output = appendFloats(m, values, components, type, false);
-    sampler.interpolation = "LINEAR";
-    anim.samplers.push_back(sampler);
-    tinygltf::AnimationChannel c;
-    c.sampler = static_cast<int>(anim.samplers.size()) - 1;
-    c.target_node = node;
-    c.target_path = path;
-    anim.channels.push_back(c);
+    detail::addLinearChannel(anim, input, pack.floats(values, components, type, 0, false), node, path);
   };
   // In joint order (root first), so that the file reads in the skeleton's order.
   for (int j = 0; j < s.jointCount(); ++j) {
@@ -343,15 +271,7 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character, 
   // URIs in a GLB), its bytes as they were.
   for (tinygltf::Image& image : m.images) {
     if (!binary || !image.uri.empty() || image.bufferView >= 0 || !image.as_is || image.image.empty()) continue;
-    std::vector<unsigned char>& b = m.buffers[0].data;
-    while (b.size() % 4) b.push_back(0);
-    tinygltf::BufferView v;
-    v.buffer = 0;
-    v.byteOffset = b.size();
-    v.byteLength = image.image.size();
-    b.insert(b.end(), image.image.begin(), image.image.end());
-    m.bufferViews.push_back(v);
-    image.bufferView = static_cast<int>(m.bufferViews.size()) - 1;
+    image.bufferView = detail::GltfPacker(m).view(image.image.data(), image.image.size(), 0);
   }
 
   tinygltf::Animation anim = buildAnimation(m, character, rig, clip, options.name);

@@ -118,15 +118,6 @@ class Reader {
   std::string path_;
 };
 
-glm::dmat4 trs(const glm::dvec3& t, const glm::dquat& q, const glm::dvec3& s) {
-  const double n = glm::length(q);
-  const glm::dmat3 r = glm::mat3_cast(n > 1e-12 ? q / n : glm::dquat(1, 0, 0, 0));
-  glm::dmat4 m(1.0);
-  for (int c = 0; c < 3; ++c) m[c] = glm::dvec4(r[c] * s[c], 0.0);
-  m[3] = glm::dvec4(t, 1.0);
-  return m;
-}
-
 // A node's static local transform, TRS or matrix, in double; values checked finite.
 glm::dmat4 localMatrix(const Reader& r, const tinygltf::Node& n, int index) {
   auto finite = [&](const std::vector<double>& v, std::size_t size, const char* what) {
@@ -139,31 +130,15 @@ glm::dmat4 localMatrix(const Reader& r, const tinygltf::Node& n, int index) {
   finite(n.translation, 3, "translation");
   finite(n.rotation, 4, "rotation");
   finite(n.scale, 3, "scale");
-  if (n.matrix.size() == 16) {
-    glm::dmat4 m;
-    for (int k = 0; k < 16; ++k) m[k / 4][k % 4] = n.matrix[k];
-    return m;
-  }
-  const glm::dvec3 t = n.translation.size() == 3 ? glm::dvec3(n.translation[0], n.translation[1], n.translation[2]) : glm::dvec3(0.0);
-  glm::dquat q(1, 0, 0, 0);
-  if (n.rotation.size() == 4) q = glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]);
-  const glm::dvec3 s = n.scale.size() == 3 ? glm::dvec3(n.scale[0], n.scale[1], n.scale[2]) : glm::dvec3(1.0);
-  return trs(t, q, s);
+  return detail::nodeMatrix(n);
 }
 
 // The rigid part of a world matrix: its translation and the rotation nearest its 3x3 part
 // (columns normalised and made orthogonal; a scale is thereby folded out, and positions,
 // which the translation carries exactly, are what a reader sees).
 Transform rigid(const glm::dmat4& m) {
-  glm::dvec3 x(m[0]), y(m[1]);
-  if (glm::length(x) < 1e-12) x = glm::dvec3(1, 0, 0);
-  x = glm::normalize(x);
-  y -= glm::dot(y, x) * x;
-  if (glm::length(y) < 1e-12) y = std::fabs(x.y) < 0.9 ? glm::cross(glm::dvec3(0, 1, 0), x) : glm::cross(glm::dvec3(1, 0, 0), x);
-  y = glm::normalize(y);
-  const glm::dvec3 z = glm::cross(x, y);
-  const glm::dquat q = glm::quat_cast(glm::dmat3(x, y, z));
-  return Transform{glm::normalize(glm::quat(q)), glm::vec3(m[3])};
+  const glm::dmat4 r = detail::rigidPart(m);
+  return Transform{glm::normalize(glm::quat(glm::quat_cast(glm::dmat3(r)))), glm::vec3(m[3])};
 }
 
 struct Keyed {
@@ -559,7 +534,7 @@ GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options) 
         else if (k.path == 1) q = glm::dquat(v.w, v.x, v.y, v.z);
         else sc = glm::dvec3(v);
       }
-      for (const auto& [node, tr, q, sc] : trsOf) local[node] = trs(tr, q, sc);
+      for (const auto& [node, tr, q, sc] : trsOf) local[node] = detail::trsMatrix(tr, q, sc);
     }
     worlds(local, world);
     for (int j = 0; j < s.jointCount(); ++j) {

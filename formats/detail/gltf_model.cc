@@ -1,5 +1,6 @@
 #include "formats/detail/gltf_model.h"
 
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -122,6 +123,43 @@ void loadGltfModel(const std::string& path, tinygltf::Model& m, bool keepImages)
     const std::string why = !guard.error.empty() ? guard.error : err.empty() ? std::string("one tinygltf could not read") : oneLine(err);
     throw InputError(path + ": expected a glTF 2.0 file, found " + why);
   }
+}
+
+glm::dmat4 trsMatrix(const glm::dvec3& t, const glm::dquat& q, const glm::dvec3& s) {
+  const double n = glm::length(q);
+  const glm::dmat3 r = glm::mat3_cast(n > 1e-12 ? q / n : glm::dquat(1, 0, 0, 0));
+  glm::dmat4 m(1.0);
+  for (int c = 0; c < 3; ++c) m[c] = glm::dvec4(r[c] * s[c], 0.0);
+  m[3] = glm::dvec4(t, 1.0);
+  return m;
+}
+
+glm::dmat4 nodeMatrix(const tinygltf::Node& n) {
+  if (n.matrix.size() == 16) {
+    glm::dmat4 m;
+    for (int k = 0; k < 16; ++k) m[k / 4][k % 4] = n.matrix[k];
+    return m;
+  }
+  const glm::dvec3 t = n.translation.size() == 3 ? glm::dvec3(n.translation[0], n.translation[1], n.translation[2]) : glm::dvec3(0.0);
+  const glm::dquat q = n.rotation.size() == 4 ? glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]) : glm::dquat(1, 0, 0, 0);
+  const glm::dvec3 s = n.scale.size() == 3 ? glm::dvec3(n.scale[0], n.scale[1], n.scale[2]) : glm::dvec3(1.0);
+  return trsMatrix(t, q, s);
+}
+
+glm::dmat4 rigidPart(const glm::dmat4& m) {
+  glm::dvec3 x(m[0]), y(m[1]);
+  if (glm::length(x) < 1e-12) x = glm::dvec3(1, 0, 0);
+  x = glm::normalize(x);
+  y -= glm::dot(y, x) * x;
+  if (glm::length(y) < 1e-12) y = std::fabs(x.y) < 0.9 ? glm::cross(glm::dvec3(0, 1, 0), x) : glm::cross(glm::dvec3(1, 0, 0), x);
+  y = glm::normalize(y);
+  const glm::dvec3 z = glm::cross(x, y);
+  glm::dmat4 r(1.0);
+  r[0] = glm::dvec4(x, 0);
+  r[1] = glm::dvec4(y, 0);
+  r[2] = glm::dvec4(z, 0);
+  r[3] = m[3];
+  return r;
 }
 
 }  // namespace kine::formats::detail

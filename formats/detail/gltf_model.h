@@ -6,8 +6,12 @@
 
 #include <string>
 
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat4x4.hpp>
+
 namespace tinygltf {
 class Model;
+class Node;
 }
 
 namespace kine::formats::detail {
@@ -19,5 +23,13 @@ void loadGltfModel(const std::string& path, tinygltf::Model& model, bool keep_im
 
 // The file's folder, as loadGltfModel resolves external URIs against it.
 std::string gltfFolder(const std::string& path);
+
+// Node transforms as glTF composes them (T * R * S, column vectors), in double, the rotation
+// normalised; and the rigid part of a world matrix as kine's skeleton takes it (translation
+// kept, columns made orthonormal, x first). The reader and the character writer must agree on
+// both, so both call these.
+glm::dmat4 trsMatrix(const glm::dvec3& t, const glm::dquat& q, const glm::dvec3& s);
+glm::dmat4 nodeMatrix(const tinygltf::Node& node);  // its matrix, or its TRS (missing parts: identity)
+glm::dmat4 rigidPart(const glm::dmat4& m);
 
 }  // namespace kine::formats::detail
