@@ -7,12 +7,7 @@
 #include "tools/fuzz/fuzz_input.h"
 #include "tools/fuzz/json_mutator.h"
 
-extern "C" std::size_t LLVMFuzzerMutate(std::uint8_t* data, std::size_t size, std::size_t max_size);
-
-extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t size, std::size_t max_size,
-                                               unsigned int seed) {
-  return kine::fuzz::mutateJsonOrGlb(data, size, max_size, seed, LLVMFuzzerMutate);
-}
+KINE_FUZZ_USE_JSON_MUTATOR()
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = kine::fuzz::writeScratchInput(data, size, ".json");

@@ -20,3 +20,12 @@ std::size_t mutateJsonOrGlb(std::uint8_t* data, std::size_t size, std::size_t ma
                             ByteMutator bytes);
 
 }  // namespace kine::fuzz
+
+// Makes mutateJsonOrGlb the fuzz binary's custom mutator (libFuzzer looks these two symbols
+// up by name; one use per target).
+#define KINE_FUZZ_USE_JSON_MUTATOR()                                                                              \
+  extern "C" std::size_t LLVMFuzzerMutate(std::uint8_t* data, std::size_t size, std::size_t max_size);          \
+  extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t size, std::size_t max_size,     \
+                                                 unsigned int seed) {                                            \
+    return kine::fuzz::mutateJsonOrGlb(data, size, max_size, seed, LLVMFuzzerMutate);                            \
+  }
