@@ -81,7 +81,8 @@ float contactWeight(const Interval& c, int f, int blend) {
   return u * u * (3.0f - 2.0f * u);
 }
 
-void keepContacts(const Skeleton& src, const RoleMap& srcRoles, const MotionClip& srcClip, const Skeleton& trg,
+// `ws`: the source's world joint positions per frame; `floorY`: the lowest any of them comes.
+void keepContacts(const Skeleton& src, const RoleMap& srcRoles, const std::vector<glm::vec3>& ws, float floorY, const Skeleton& trg,
                   const RoleMap& trgRoles, const ContactOptions& o, const MotionClip& transferred, RawClip& out, RetargetReport& rep) {
   struct Goal {
     TwoBoneChain chain;
@@ -92,16 +93,13 @@ void keepContacts(const Skeleton& src, const RoleMap& srcRoles, const MotionClip
   };
   std::vector<Goal> goals;
   const int frames = transferred.frameCount();
-  const std::vector<glm::vec3> ws = worldPositions(src, srcClip), wt = worldPositions(trg, transferred);
+  const std::vector<glm::vec3> wt = worldPositions(trg, transferred);
   const int ns = src.jointCount(), nt = trg.jointCount();
   auto chainOf = [&](const RoleMap& roles, Role a, Role b, Role c, Side side) {
     return TwoBoneChain{roles.joint(a, side), roles.joint(b, side), roles.joint(c, side)};
   };
   if (o.feet) {
-    // The floor: the lowest any joint comes in the motion; near it means within a tenth of the
-    // leg's length.
-    float floorY = ws.empty() ? 0.0f : ws[0].y;
-    for (const glm::vec3& p : ws) floorY = std::min(floorY, p.y);
+    // Near the floor means within a tenth of the leg's length.
     const float hips = legLength(src, srcRoles);
     for (const Side side : {Side::kLeft, Side::kRight}) {
       const int sf = srcRoles.joint(Role::kFoot, side);
@@ -249,14 +247,9 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
                                 std::to_string(legT) + " m (target)");
   }
   const float scale = legT / legS;
+  const std::vector<glm::vec3> ws = worldPositions(src, clip);
   float floorS = std::numeric_limits<float>::max();
-  {
-    Pose p(src);
-    for (int f = 0; f < clip.frameCount(); ++f) {
-      poseAtFrame(src, clip, f, p);
-      for (int j = 0; j < src.jointCount(); ++j) floorS = std::min(floorS, p.world[j].translation.y);
-    }
-  }
+  for (const glm::vec3& p : ws) floorS = std::min(floorS, p.y);
   float lowestT = trgRest.world[0].translation.y;
   for (int j = 0; j < n; ++j) lowestT = std::min(lowestT, trgRest.world[j].translation.y);
   const float floorT = lowestT >= -0.01f * legT ? lowestT : floorS * scale;
@@ -303,7 +296,7 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
   rep.motion_joint = carrier;
   MotionClip built = buildClip(trg, out);
   if (options.contacts) {
-    keepContacts(src, srcRoles, clip, trg, trgRoles, *options.contacts, built, out, rep);
+    keepContacts(src, srcRoles, ws, floorS, trg, trgRoles, *options.contacts, built, out, rep);
     built = buildClip(trg, std::move(out));
   }
   if (report) *report = rep;
