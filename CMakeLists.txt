@@ -42,6 +42,9 @@ find_package(Eigen3 3.3 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+# cairo draws the PNG filmstrips (formats/render.cc); Debian ships it with a pkg-config file.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # Warnings for the project's own targets only.
 add_library(kine_warnings INTERFACE)

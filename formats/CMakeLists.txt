@@ -14,6 +14,7 @@ add_library(kine_formats
   gltf_read.cc
   maxscript.cc
   options_json.cc
+  render.cc
   skeleton_json.cc
 )
 add_library(kine::formats ALIAS kine_formats)
@@ -22,6 +23,6 @@ target_include_directories(kine_formats PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(kine_formats PUBLIC kine_learn kine_kine nlohmann_json::nlohmann_json
-  PRIVATE OpenMeshCore Threads::Threads $<BUILD_INTERFACE:kine_warnings>)
+  PRIVATE OpenMeshCore Threads::Threads PkgConfig::CAIRO $<BUILD_INTERFACE:kine_warnings>)
 # tinygltf is header-only and used inside gltf.cc only.
 target_compile_definitions(kine_formats PRIVATE _USE_MATH_DEFINES)

@@ -8,6 +8,7 @@ packages=(
   cmake g++ make pkg-config
   libglm-dev libeigen3-dev libopenmesh-dev libtinygltf-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev libfcl-dev libassimp-dev
+  libcairo2-dev fonts-dejavu-core librsvg2-bin
 )
 fuzz=0
 if [ "${1:-}" = "--fuzz" ]; then

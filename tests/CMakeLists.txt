@@ -33,9 +33,10 @@ add_executable(formats_tests
   formats/json_input_test.cc
   formats/maxscript_test.cc
   formats/options_json_test.cc
+  formats/render_test.cc
   formats/skeleton_json_test.cc
 )
-target_link_libraries(formats_tests PRIVATE kine::formats GTest::gtest_main kine_warnings)
+target_link_libraries(formats_tests PRIVATE kine::formats PkgConfig::CAIRO GTest::gtest_main kine_warnings)
 
 # Independent readers of our files.
 find_package(assimp CONFIG REQUIRED)
@@ -81,6 +82,15 @@ if(KINE_BUILD_TOOLS)
   target_compile_definitions(rig_cli_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_dependencies(rig_cli_tests kine_cli)
   gtest_discover_tests(rig_cli_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+if(KINE_BUILD_TOOLS)
+  add_executable(render_cli_tests tools/render_cli_test.cc)
+  target_include_directories(render_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(render_cli_tests PRIVATE glm::glm PkgConfig::CAIRO GTest::gtest_main kine_warnings)
+  target_compile_definitions(render_cli_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_dependencies(render_cli_tests kine_cli)
+  gtest_discover_tests(render_cli_tests DISCOVERY_TIMEOUT 60)
 endif()
 
 # find_package(kine CONFIG) after cmake --install, from a separate project.

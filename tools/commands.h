@@ -79,6 +79,7 @@ inline CLI::Validator numberIn(double min, double max, bool min_included, bool m
 Runner addSkeletonCommand(CLI::App& app);
 Runner addLearnCommand(CLI::App& app);
 Runner addDemoCommand(CLI::App& app);
+Runner addRenderCommand(CLI::App& app);
 Runner addReproduceCommand(CLI::App& app);
 Runner addExportCommand(CLI::App& app);
 Runner addInspectCommand(CLI::App& app);

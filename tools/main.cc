@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
       {"export", kine::cli::addExportCommand(app)},
       {"inspect", kine::cli::addInspectCommand(app)},
       {"retarget", kine::cli::addRetargetCommand(app)},
+      {"render", kine::cli::addRenderCommand(app)},
       {"demo", kine::cli::addDemoCommand(app)},
   };
 
