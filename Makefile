@@ -5,7 +5,7 @@ MAKEFLAGS += --no-print-directory
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test demo bench sanitize fuzz clean
+.PHONY: all deps configure build test demo pictures bench sanitize fuzz clean
 
 all: build
 
@@ -23,6 +23,15 @@ test: build
 
 demo: build
 	@./$(BUILD_DIR)/kine demo
+
+# The README's pictures (docs/images), from the demo's seeded run: regenerate after a change
+# to learning, baking or drawing, and commit them.
+pictures: build
+	@./$(BUILD_DIR)/kine demo --out $(BUILD_DIR)/pictures > /dev/null
+	@mkdir -p docs/images
+	@cp $(BUILD_DIR)/pictures/strip.png docs/images/door-strip.png
+	@cp $(BUILD_DIR)/pictures/curve.svg docs/images/door-curve.svg
+	@echo "wrote docs/images/door-strip.png and docs/images/door-curve.svg"
 
 bench: build
 	@./$(BUILD_DIR)/kine_bench

@@ -5,10 +5,12 @@
 #include <iostream>
 
 #include "formats/action_json.h"
+#include "formats/atomic_file.h"
 #include "formats/options_json.h"
 #include "kine/biped.h"
 #include "tools/commands.h"
 #include "tools/learn_run.h"
+#include "tools/render_file.h"
 #include "tools/rig_file.h"
 
 namespace kine::cli {
@@ -102,6 +104,11 @@ Runner addDemoCommand(CLI::App& app) {
       const std::string summary = exportAction(action, format, path, 30.0f, "biped", "cm", "ZXY");
       std::cout << "  wrote " << path << ": " << summary << "\n";
     }
+    // And a picture of it: the filmstrip.
+    const std::string strip = job->out + "/strip.png";
+    const RenderResult picture = renderFile(job->out + "/action.json", RenderRequest{});
+    formats::writeFileAtomically(strip, picture.bytes);
+    std::cout << "  wrote " << strip << ": " << picture.frames << " frames, touch at frame " << picture.touch_frame << "\n";
     return kExitOk;
   };
 }
