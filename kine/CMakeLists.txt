@@ -3,6 +3,7 @@ add_library(kine_kine
   biped_names.cc
   body_measure.cc
   collision_world.cc
+  contact.cc
   fk.cc
   ik.cc
   motion_clip.cc

@@ -149,13 +149,10 @@ MotionClip bakeSolution(const DoorTask& task, const Solution& sol, const BakeOpt
       cs.hinge_angles[0] = doorAngle;
       updateSceneBoxes(task.world(), cs);
       updateBodyBoxes(task.world(), pose, cs);
-      findCollisions(task.world(), cs);
-      for (const Contact& c : cs.contacts) {
-        const bool palmOnDoor = task.isPalmBox(c.body) && (c.other == task.knob() || c.other == task.door());
-        if (palmOnDoor && palmMayTouch) continue;
+      const ContactReport r = queryContacts(task.world(), cs, task.contactRules(palmMayTouch ? DoorPhase::kSwinging : DoorPhase::kOpen));
+      if (r.collision) {
         rep.first_collision_frame = f;
-        rep.first_collision = describe(task.world(), c);
-        break;
+        rep.first_collision = describe(task.world(), r.first);
       }
     }
   };

@@ -106,6 +106,7 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& o, const Doo
       if (j == arm_.end) palm_box_[b] = 1;
     }
   }
+  buildContactRules();
 
   const int W = o.walk_positions != 0 ? o.walk_positions
                                       : (o.control == Control::kFk ? 6 : o.control == Control::kIk ? 8 : 10);
@@ -234,6 +235,28 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& o, const Doo
   start_state_ = space_.pack(coords);
 }
 
+void DoorTask::buildContactRules() {
+  for (ContactRules& r : rules_) r = obstacleRules(world_);
+  // Closed: the palm within the grasp margin of the knob touches it (the fingers close the
+  // rest) and may rest on the panel while it does: a hand on a knob touches the door too.
+  ObjectRule& knob = rules_[static_cast<int>(DoorPhase::kClosed)].objects[knob_];
+  knob.role = ContactRole::kSensor;
+  knob.bodies = palm_box_;
+  knob.margin = options_.grasp_margin_m;
+  ObjectRule& door = rules_[static_cast<int>(DoorPhase::kClosed)].objects[door_];
+  door.bodies = palm_box_;
+  door.only_while_sensing = knob_;
+  // A walking step with the door closed: the knob is a target, not an obstacle, and the palm
+  // may rest on the panel.
+  rules_[static_cast<int>(DoorPhase::kClosedSweep)].objects[knob_].role = ContactRole::kIgnored;
+  rules_[static_cast<int>(DoorPhase::kClosedSweep)].objects[door_].bodies = palm_box_;
+  // Swinging: the palm goes with the knob and the panel.
+  rules_[static_cast<int>(DoorPhase::kSwinging)].objects[knob_].bodies = palm_box_;
+  rules_[static_cast<int>(DoorPhase::kSwinging)].objects[door_].bodies = palm_box_;
+  for (const ContactRules& r : rules_) validate(world_, r);
+  knob_bit_ = std::uint64_t{1} << sensorBit(rules_[static_cast<int>(DoorPhase::kClosed)], knob_);
+}
+
 void DoorTask::buildIkGrid() {
   const int n = options_.palm_grid;
   const int points = n * n * n;
@@ -332,8 +355,6 @@ TaskData::TaskData(const DoorTask& task)
   open.body_body = false;
   open.hinge_angles[0] = task.doorOpenRadians();
   updateSceneBoxes(task.world(), open);
-  grasp_zone = closed.scene[task.knob()];
-  grasp_zone.half_extents += glm::vec3(task.options().grasp_margin_m);
 }
 
 Outcome evaluateState(const DoorTask& task, TaskData& data, int state, bool doorOpen) {
@@ -343,29 +364,12 @@ Outcome evaluateState(const DoorTask& task, TaskData& data, int state, bool door
   CollisionState& cs = doorOpen ? data.open : data.closed;
   const CollisionWorld& world = task.world();
   updateBodyBoxes(world, data.pose, cs);
-  // The palm (hand and fingers) touches the knob when it comes within the grasp margin of it
-  // (the fingers close the rest), and may rest on the closed panel while it does: a hand on a
-  // knob touches the door too. While the door is closed the knob is only a target; once open
-  // it is part of the door. Anything else touching the scene is a collision.
-  bool touch = false, palmOnDoor = false;
-  if (!doorOpen) {
-    for (std::size_t b = 0; b < cs.body.size(); ++b) {
-      if (task.isPalmBox(static_cast<int>(b)) && overlaps(cs.body[b], data.grasp_zone)) touch = true;
-    }
-  }
-  for (std::size_t o = 0; o < cs.scene.size(); ++o) {
-    const bool knob = static_cast<int>(o) == task.knob(), door = static_cast<int>(o) == task.door();
-    if (knob && !doorOpen) continue;
-    for (std::size_t b = 0; b < cs.body.size(); ++b) {
-      if (!overlaps(cs.body[b], cs.scene[o])) continue;
-      if (door && !doorOpen && task.isPalmBox(static_cast<int>(b))) {
-        palmOnDoor = true;
-      } else {
-        return Outcome::kCollision;
-      }
-    }
-  }
-  if (palmOnDoor && !touch) return Outcome::kCollision;
+  // The door's rules (contactRules): closed, the knob is a target for the palm, which may rest
+  // on the panel while it touches the knob; once open the knob is part of the door. Anything
+  // else touching the scene is a collision.
+  const ContactReport r = queryContacts(world, cs, task.contactRules(doorOpen ? DoorPhase::kOpen : DoorPhase::kClosed));
+  if (r.collision) return Outcome::kCollision;
+  const bool touch = !doorOpen && (r.sensed & task.knobSensed()) != 0;
   if (task.space().coordinate(state, task.walkDimension()) >= task.goalWalkIndex()) return Outcome::kGoal;
   return touch ? Outcome::kTouch : Outcome::kFree;
 }
@@ -392,22 +396,9 @@ Outcome evaluateWalkSweep(const DoorTask& task, TaskData& data, int lower, bool 
   const float step = static_cast<float>(space.dimension(walk).step);
   const int pieces = std::max(2, static_cast<int>(std::ceil(step / 0.05f)));  // every 5 cm
   CollisionState& cs = doorOpen ? data.open : data.closed;
-  const glm::vec3 root = data.pose.local_translations[0];
-  for (int k = 1; k < pieces; ++k) {
-    data.pose.local_translations[0] = root + glm::vec3(0.0f, 0.0f, step * static_cast<float>(k) / static_cast<float>(pieces));
-    forwardKinematics(task.skeleton(), data.pose);
-    updateBodyBoxes(task.world(), data.pose, cs);
-    for (std::size_t o = 0; o < cs.scene.size(); ++o) {
-      if (static_cast<int>(o) == task.knob() && !doorOpen) continue;  // a target, not an obstacle, while closed
-      for (std::size_t b = 0; b < cs.body.size(); ++b) {
-        if (!overlaps(cs.body[b], cs.scene[o])) continue;
-        // The palm may rest on the closed door at the knob (as in evaluateState); anything else collides.
-        if (!doorOpen && static_cast<int>(o) == task.door() && task.isPalmBox(static_cast<int>(b))) continue;
-        return Outcome::kCollision;
-      }
-    }
-  }
-  return Outcome::kFree;
+  const ContactReport r = sweptContacts(task.world(), task.skeleton(), data.pose, cs,
+                                        task.contactRules(doorOpen ? DoorPhase::kOpen : DoorPhase::kClosedSweep), glm::vec3(0.0f, 0.0f, step), pieces);
+  return r.collision ? Outcome::kCollision : Outcome::kFree;
 }
 
 int reset(const DoorTask& task, TaskData& data, int state) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "kine/collision_world.h"
+#include "kine/contact.h"
 #include "kine/fk.h"
 #include "kine/ik.h"
 #include "kine/scene.h"
@@ -64,6 +65,12 @@ struct StepResult {
   bool door_opened = false;  // this step unlatched the door
 };
 
+// Which contact rules hold: the door closed (the knob a sensor for the palm, which may rest
+// on the panel while it senses the knob), the closed door during a walking step (the knob
+// ignored, the palm may rest on the panel), the door swinging after the touch (the palm may
+// stay on the knob and the panel) and the door open (everything an obstacle).
+enum class DoorPhase { kClosed, kClosedSweep, kSwinging, kOpen };
+
 struct TaskAction {
   std::string name;  // "arm up", "walk forward", "palm left", ...
   int dimension = 0;
@@ -108,10 +115,14 @@ class DoorTask {
 
   // Body boxes that count as the palm touching the knob (hand and fingers of the arm).
   bool isPalmBox(int box) const { return palm_box_[box] != 0; }
+  // The contact rules of a phase (kine/contact.h), and the sensor bit of the knob in them.
+  const ContactRules& contactRules(DoorPhase phase) const { return rules_[static_cast<int>(phase)]; }
+  std::uint64_t knobSensed() const { return knob_bit_; }
 
  private:
   friend struct TaskData;
   void buildIkGrid();
+  void buildContactRules();
 
   Skeleton skeleton_;
   DoorTaskOptions options_;
@@ -130,6 +141,8 @@ class DoorTask {
   int knob_ = -1;
   int door_ = -1;
   std::vector<unsigned char> palm_box_;
+  ContactRules rules_[4];
+  std::uint64_t knob_bit_ = 0;
   glm::vec3 root_start_{0.0f};
   glm::vec3 palm_origin_{0.0f};                 // IK grid point (0,0,0), relative to the root
   std::vector<float> ik_angles_;                // per grid point: upper DOFs (3) + hinge
@@ -147,7 +160,6 @@ struct TaskData {
   std::vector<Outcome> memo;        // 2 * states: [door][state]
   std::vector<Outcome> sweep_memo;  // 2 * states: [door][state at the lower end of a walking step]
   std::vector<int> coords;
-  Obb grasp_zone;  // the knob grown by the grasp margin, door closed
   std::size_t evaluations = 0;  // uncached state evaluations, for statistics
 };
 

@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(kine_tests
   kine/biped_test.cc
   kine/collision_world_test.cc
+  kine/contact_test.cc
   kine/fk_test.cc
   kine/ik_test.cc
   kine/obb_test.cc
