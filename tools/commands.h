@@ -83,6 +83,7 @@ Runner addReproduceCommand(CLI::App& app);
 Runner addExportCommand(CLI::App& app);
 Runner addInspectCommand(CLI::App& app);
 Runner addRetargetCommand(CLI::App& app);
+Runner addViewCommand(CLI::App& app);
 
 }  // namespace kine::cli
 

@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
       {"inspect", kine::cli::addInspectCommand(app)},
       {"retarget", kine::cli::addRetargetCommand(app)},
       {"demo", kine::cli::addDemoCommand(app)},
+      {"view", kine::cli::addViewCommand(app)},
   };
 
   std::string known;

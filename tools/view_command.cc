@@ -1,0 +1,175 @@
+// `kine view FILE -o DIR/`: a folder that plays FILE in a web browser. FILE is a learned
+// action.json (baked and written as GLB, with the learning curve from the curve.csv beside it),
+// a .glb, a .gltf (packed into one GLB with its .bin and images) or a .bvh. DIR/index.html is
+// self-contained (script, model and curve inline) so that it plays from file:// and from any
+// static server; the model file and three.js's LICENSE sit beside it.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <system_error>
+
+#include "formats/action_json.h"
+#include "formats/atomic_file.h"
+#include "formats/detail/input_file.h"
+#include "formats/gltf.h"
+#include "formats/input_error.h"
+#include "learn/bake.h"
+#include "learn/door_task.h"
+#include "tools/commands.h"
+#include "tools/output_path.h"
+#include "tools/rig_file.h"
+#include "tools/view/glb_pack.h"
+#include "tools/view/page.h"
+#include "tools/view/view_assets.h"
+
+namespace kine::cli {
+
+namespace {
+namespace fs = std::filesystem;
+
+struct ViewArgs {
+  std::string input, out;
+  float fps = 0.0f;
+  RigOptions rig;
+};
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+std::string frameSummary(int frames, double fps) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%d frames at %g fps (%.2f s)", frames, fps, frames > 1 ? (frames - 1) / fps : 0.0);
+  return buf;
+}
+
+// The learned action baked (as kine export does) into an in-memory GLB with its door scene,
+// and its learning curve when kine learn's curve.csv lies beside it.
+view::PageInput actionPage(const std::string& path, float fps, view::Curve& curve) {
+  const formats::LoadedAction a = formats::readActionJson(path);
+  learn::BakeOptions bake;
+  bake.fps = fps;
+  learn::BakeReport report;
+  const MotionClip clip = learn::bakeSolution(*a.task, a.solution, bake, &report);
+  formats::GltfWriteOptions o;
+  o.binary = true;
+  o.generator = std::string("kine ") + KINE_VERSION;
+  view::PageInput page;
+  page.kind = "glb";
+  page.model = formats::gltfBytes(a.task->skeleton(), clip, &a.task->world().scene(), "model.glb", o).main;
+  page.fps = fps;
+  page.touch_frame = report.touch_frame;
+  page.door_open_frame = report.door_open_frame;
+  page.summary = std::string(learn::controlName(a.task_options.control)) + " control, seed " + std::to_string(a.seed) + ", " +
+                 std::to_string(a.solution.actions.size()) + " actions" + (a.solved ? "" : " (not solved)") + "; " +
+                 frameSummary(report.frames, fps);
+  if (report.touch_frame >= 0) page.summary += "; touches the knob at frame " + std::to_string(report.touch_frame);
+  const std::string curvePath = (fs::path(path).parent_path() / "curve.csv").string();
+  std::error_code ec;
+  if (fs::exists(curvePath, ec)) {
+    try {
+      curve = view::parseCurveCsv(formats::detail::readText(curvePath));
+      page.curve = &curve;
+    } catch (const std::exception& e) {
+      std::cerr << "kine view: " << curvePath << ": " << e.what() << "; the page shows no learning curve\n";
+    }
+  }
+  return page;
+}
+
+view::PageInput rigPage(const std::string& path, const std::string& ext, const RigOptions& rigOptions) {
+  // kine's own reader first: a clear "file: expected X, found Y" for a malformed file, and every
+  // index checked before the browser sees it.
+  const Rig rig = loadRig(path, false, rigOptions);
+  printNotes(path, rig);
+  view::PageInput page;
+  if (ext == ".bvh") {
+    page.kind = "bvh";
+    page.model = formats::detail::readText(path);
+    page.metres_per_unit = rig.metres_per_unit;
+    page.fps = rig.bvh && rig.bvh->frame_time > 0 ? 1.0 / rig.bvh->frame_time : 0.0;
+    page.summary = "BVH, " + std::to_string(rig.skeleton.jointCount()) + " joints; " + frameSummary(rig.bvh ? rig.bvh->frames : 0, page.fps);
+    return page;
+  }
+  page.kind = "glb";
+  if (ext == ".glb") {
+    page.model = formats::detail::readText(path);
+    if (!view::looksLikeGlb(page.model)) throw formats::InputError(path + ": expected a GLB (glTF 2.0 binary), found another file");
+  } else {
+    page.model = view::packGltfAsGlb(path);
+  }
+  const std::vector<formats::GltfAnimationInfo> animations = formats::listGltfAnimations(path);
+  page.summary = "glTF, " + std::to_string(rig.skeleton.jointCount()) + " joints; " + std::to_string(animations.size()) +
+                 (animations.size() == 1 ? " animation" : " animations");
+  for (std::size_t i = 0; i < animations.size() && i < 4; ++i) page.summary += (i == 0 ? ": " : ", ") + animations[i].name;
+  if (animations.size() > 4) page.summary += ", ...";
+  return page;
+}
+}  // namespace
+
+Runner addViewCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand(
+      "view",
+      "Write a folder whose index.html plays FILE in a web browser, opened from disk or from any static server");
+  cmd->footer(
+      "FILE is a learned action.json (baked as for kine export --format glb, the door scene included; the touch of the knob "
+      "is marked on the timeline and kine learn's curve.csv beside it is plotted), a .glb, a .gltf (packed into one GLB with "
+      "its .bin and images) or a .bvh (the skeleton drawn). The page has play/pause, a timeline with frame and time, speed, "
+      "the file's animations, orbiting (drag; wheel to zoom) and a toggle for kine's collision boxes. Nothing is fetched from "
+      "the network when it plays. The folder DIR (-o) is made if missing; DIR/index.html, DIR/model.glb or DIR/model.bvh and "
+      "DIR/LICENSE.three.txt are replaced whole or not at all.");
+  auto a = std::make_shared<ViewArgs>();
+  cmd->add_option("file", a->input, "action.json (from kine learn), .glb, .gltf or .bvh")->required();
+  cmd->add_option("-o,--out", a->out, "Output folder (made if missing)")->required();
+  cmd->add_option("--fps", a->fps, "For an action.json: frames per second of the bake, (0, 1000] (default 30)")
+      ->check(numberIn(0, 1000, false, true, "frames per second"));
+  cmd->add_option("--units", a->rig.units,
+                  "For a .bvh: its units, m, cm, mm, in or metres per unit (default: guessed from a human height, and said)");
+  return [a]() {
+    const std::string ext = lowerExtension(a->input);
+    const bool isAction = ext == ".json";
+    if (!isAction && ext != ".glb" && ext != ".gltf" && ext != ".bvh") {
+      throw std::invalid_argument("FILE: expected an action.json, .glb, .gltf or .bvh, got '" + a->input + "'");
+    }
+    if (ext != ".bvh" && !a->rig.units.empty()) throw std::invalid_argument("--units: expected a .bvh with it, got '" + a->input + "'");
+    if (!isAction && a->fps > 0) throw std::invalid_argument("--fps: expected an action.json with it, got '" + a->input + "'");
+    std::error_code ec;
+    const fs::path dir(a->out);
+    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+      throw std::invalid_argument("-o: expected a folder, got the file '" + a->out + "'");
+    }
+    const std::string modelName = ext == ".bvh" ? "model.bvh" : "model.glb";
+    const std::string html = (dir / "index.html").string(), model = (dir / modelName).string(),
+                      license = (dir / "LICENSE.three.txt").string();
+    const std::string stem = a->input.substr(0, a->input.size() - ext.size());
+    const std::string curve = (fs::path(a->input).parent_path() / "curve.csv").string();
+    checkOutputsAreNotInputs("-o", {html, model, license}, {a->input, ext == ".gltf" ? stem + ".bin" : "", isAction ? curve : ""});
+
+    view::Curve curveData;
+    const float fps = a->fps > 0 ? a->fps : 30.0f;
+    view::PageInput page = isAction ? actionPage(a->input, fps, curveData) : rigPage(a->input, ext, a->rig);
+    page.title = fs::path(a->input).filename().string();
+    page.model_file = modelName;
+    page.generator = std::string("kine ") + KINE_VERSION;
+    const std::string text = view::indexHtml(page);
+
+    const bool made = !fs::exists(dir, ec);
+    if (made && !fs::create_directories(dir, ec) && ec) {
+      throw OutputError("cannot make the folder " + a->out + ": " + ec.message());
+    }
+    try {
+      formats::writeFilesAtomically({{html, text}, {model, page.model}, {license, std::string(view::threeLicense())}});
+    } catch (...) {
+      if (made) fs::remove(dir, ec);  // only if still empty: nothing was written
+      throw;
+    }
+    std::cout << "kine view: wrote " << html << " (" << page.summary << "; " << modelName << " and LICENSE.three.txt beside it); "
+              << "open it in a browser, from disk or served\n";
+    return kExitOk;
+  };
+}
+
+}  // namespace kine::cli
