@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what kine needs to build and test on Debian 12, and nothing that is already there.
 # Idempotent; runs as root (no sudo). apt-get update runs only when something is missing.
+# chromium and python3 run kine view's browser test (headless, from file:// and a static server).
 # With --fuzz: only what make fuzz adds (clang 14 and its libFuzzer/sanitizer runtimes).
 set -euo pipefail
 
@@ -8,6 +9,7 @@ packages=(
   cmake g++ make pkg-config
   libglm-dev libeigen3-dev libopenmesh-dev libtinygltf-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev libfcl-dev libassimp-dev
+  chromium python3
 )
 fuzz=0
 if [ "${1:-}" = "--fuzz" ]; then
@@ -45,4 +47,16 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 if [ $fuzz -eq 0 ] && [ ! -f "$here/tools/gltf-validator/node_modules/gltf-validator/package.json" ]; then
   echo "install-deps: installing the glTF-Validator (npm)"
   npm ci --prefix "$here/tools/gltf-validator" --no-audit --no-fund --loglevel=error
+fi
+
+# kine view's page (three.js, bundled by esbuild at build time) and its browser test
+# (playwright-core on Debian's chromium), pinned by tools/view/package-lock.json.
+if [ $fuzz -eq 0 ]; then
+  for p in three esbuild playwright-core; do
+    if [ ! -f "$here/tools/view/node_modules/$p/package.json" ]; then
+      echo "install-deps: installing kine view's npm packages (three, esbuild, playwright-core)"
+      npm ci --prefix "$here/tools/view" --no-audit --no-fund --loglevel=error
+      break
+    fi
+  done
 fi

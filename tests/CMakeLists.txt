@@ -99,6 +99,12 @@ if(KINE_BUILD_TOOLS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/gltf_character_validator_test.sh $<TARGET_FILE:kine_cli>
             ${PROJECT_SOURCE_DIR}/tools/gltf-validator ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set_tests_properties(GltfValidator.CharacterKeepsNoErrorsAndGainsNoWarnings PROPERTIES TIMEOUT 300)
+  # kine view's pages in Debian's Chromium (headless, driven by playwright-core from tools/view), opened
+  # from file:// and from a static server; the screenshots stay in build/tests/view-screenshots.
+  add_test(NAME View.PagesPlayInChromiumFromFileAndServer
+    COMMAND ${KINE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/view_browser_test.mjs $<TARGET_FILE:kine_cli>
+            ${PROJECT_SOURCE_DIR}/tools/view ${CMAKE_CURRENT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/view-screenshots)
+  set_tests_properties(View.PagesPlayInChromiumFromFileAndServer PROPERTIES TIMEOUT 300)
 endif()
 
 # The generator of the rigs in tests/data (run by hand; its output is committed).
