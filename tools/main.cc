@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
       {"retarget", kine::cli::addRetargetCommand(app)},
       {"render", kine::cli::addRenderCommand(app)},
       {"demo", kine::cli::addDemoCommand(app)},
+      {"view", kine::cli::addViewCommand(app)},
   };
 
   std::string known;
