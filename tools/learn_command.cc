@@ -11,6 +11,7 @@
 #include "tools/commands.h"
 #include "tools/learn_run.h"
 #include "tools/render_file.h"
+#include "tools/view_file.h"
 #include "tools/rig_file.h"
 
 namespace kine::cli {
@@ -109,6 +110,11 @@ Runner addDemoCommand(CLI::App& app) {
     const RenderResult picture = renderFile(job->out + "/action.json", RenderRequest{});
     formats::writeFileAtomically(strip, picture.bytes);
     std::cout << "  wrote " << strip << ": " << picture.frames << " frames, touch at frame " << picture.touch_frame << "\n";
+    // And a page that plays it, opened from disk.
+    ViewRequest view;
+    view.input = job->out + "/action.json";
+    view.out = job->out + "/preview";
+    std::cout << "  wrote " << writeViewFolder(view) << "\n";
     return kExitOk;
   };
 }

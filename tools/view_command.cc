@@ -19,6 +19,7 @@
 #include "tools/commands.h"
 #include "tools/output_path.h"
 #include "tools/rig_file.h"
+#include "tools/view_file.h"
 #include "tools/view/glb_pack.h"
 #include "tools/view/page.h"
 #include "tools/view/view_assets.h"
@@ -28,11 +29,6 @@ namespace kine::cli {
 namespace {
 namespace fs = std::filesystem;
 
-struct ViewArgs {
-  std::string input, out;
-  float fps = 0.0f;
-  RigOptions rig;
-};
 
 std::string lowerExtension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
@@ -110,6 +106,47 @@ view::PageInput rigPage(const std::string& path, const std::string& ext, const R
 }
 }  // namespace
 
+std::string writeViewFolder(const ViewRequest& request) {
+  const std::string ext = lowerExtension(request.input);
+  const bool isAction = ext == ".json";
+  if (!isAction && ext != ".glb" && ext != ".gltf" && ext != ".bvh") {
+    throw std::invalid_argument("FILE: expected an action.json, .glb, .gltf or .bvh, got '" + request.input + "'");
+  }
+  if (ext != ".bvh" && !request.rig.units.empty()) throw std::invalid_argument("--units: expected a .bvh with it, got '" + request.input + "'");
+  if (!isAction && request.fps > 0) throw std::invalid_argument("--fps: expected an action.json with it, got '" + request.input + "'");
+  std::error_code ec;
+  const fs::path dir(request.out);
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    throw std::invalid_argument("-o: expected a folder, got the file '" + request.out + "'");
+  }
+  const std::string modelName = ext == ".bvh" ? "model.bvh" : "model.glb";
+  const std::string html = (dir / "index.html").string(), model = (dir / modelName).string(),
+                    license = (dir / "LICENSE.three.txt").string();
+  const std::string stem = request.input.substr(0, request.input.size() - ext.size());
+  const std::string curve = (fs::path(request.input).parent_path() / "curve.csv").string();
+  checkOutputsAreNotInputs("-o", {html, model, license}, {request.input, ext == ".gltf" ? stem + ".bin" : "", isAction ? curve : ""});
+
+  view::Curve curveData;
+  const float fps = request.fps > 0 ? request.fps : 30.0f;
+  view::PageInput page = isAction ? actionPage(request.input, fps, curveData) : rigPage(request.input, ext, request.rig);
+  page.title = fs::path(request.input).filename().string();
+  page.model_file = modelName;
+  page.generator = std::string("kine ") + KINE_VERSION;
+  const std::string text = view::indexHtml(page);
+
+  const bool made = !fs::exists(dir, ec);
+  if (made && !fs::create_directories(dir, ec) && ec) {
+    throw OutputError("cannot make the folder " + request.out + ": " + ec.message());
+  }
+  try {
+    formats::writeFilesAtomically({{html, text}, {model, page.model}, {license, std::string(view::threeLicense())}});
+  } catch (...) {
+    if (made) fs::remove(dir, ec);  // only if still empty: nothing was written
+    throw;
+  }
+  return html + " (" + page.summary + "; " + modelName + " and LICENSE.three.txt beside it)";
+}
+
 Runner addViewCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "view",
@@ -121,7 +158,7 @@ Runner addViewCommand(CLI::App& app) {
       "the file's animations, orbiting (drag; wheel to zoom) and a toggle for kine's collision boxes. Nothing is fetched from "
       "the network when it plays. The folder DIR (-o) is made if missing; DIR/index.html, DIR/model.glb or DIR/model.bvh and "
       "DIR/LICENSE.three.txt are replaced whole or not at all.");
-  auto a = std::make_shared<ViewArgs>();
+  auto a = std::make_shared<ViewRequest>();
   cmd->add_option("file", a->input, "action.json (from kine learn), .glb, .gltf or .bvh")->required();
   cmd->add_option("-o,--out", a->out, "Output folder (made if missing)")->required();
   cmd->add_option("--fps", a->fps, "For an action.json: frames per second of the bake, (0, 1000] (default 30)")
@@ -129,45 +166,7 @@ Runner addViewCommand(CLI::App& app) {
   cmd->add_option("--units", a->rig.units,
                   "For a .bvh: its units, m, cm, mm, in or metres per unit (default: guessed from a human height, and said)");
   return [a]() {
-    const std::string ext = lowerExtension(a->input);
-    const bool isAction = ext == ".json";
-    if (!isAction && ext != ".glb" && ext != ".gltf" && ext != ".bvh") {
-      throw std::invalid_argument("FILE: expected an action.json, .glb, .gltf or .bvh, got '" + a->input + "'");
-    }
-    if (ext != ".bvh" && !a->rig.units.empty()) throw std::invalid_argument("--units: expected a .bvh with it, got '" + a->input + "'");
-    if (!isAction && a->fps > 0) throw std::invalid_argument("--fps: expected an action.json with it, got '" + a->input + "'");
-    std::error_code ec;
-    const fs::path dir(a->out);
-    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-      throw std::invalid_argument("-o: expected a folder, got the file '" + a->out + "'");
-    }
-    const std::string modelName = ext == ".bvh" ? "model.bvh" : "model.glb";
-    const std::string html = (dir / "index.html").string(), model = (dir / modelName).string(),
-                      license = (dir / "LICENSE.three.txt").string();
-    const std::string stem = a->input.substr(0, a->input.size() - ext.size());
-    const std::string curve = (fs::path(a->input).parent_path() / "curve.csv").string();
-    checkOutputsAreNotInputs("-o", {html, model, license}, {a->input, ext == ".gltf" ? stem + ".bin" : "", isAction ? curve : ""});
-
-    view::Curve curveData;
-    const float fps = a->fps > 0 ? a->fps : 30.0f;
-    view::PageInput page = isAction ? actionPage(a->input, fps, curveData) : rigPage(a->input, ext, a->rig);
-    page.title = fs::path(a->input).filename().string();
-    page.model_file = modelName;
-    page.generator = std::string("kine ") + KINE_VERSION;
-    const std::string text = view::indexHtml(page);
-
-    const bool made = !fs::exists(dir, ec);
-    if (made && !fs::create_directories(dir, ec) && ec) {
-      throw OutputError("cannot make the folder " + a->out + ": " + ec.message());
-    }
-    try {
-      formats::writeFilesAtomically({{html, text}, {model, page.model}, {license, std::string(view::threeLicense())}});
-    } catch (...) {
-      if (made) fs::remove(dir, ec);  // only if still empty: nothing was written
-      throw;
-    }
-    std::cout << "kine view: wrote " << html << " (" << page.summary << "; " << modelName << " and LICENSE.three.txt beside it); "
-              << "open it in a browser, from disk or served\n";
+    std::cout << "kine view: wrote " << writeViewFolder(*a) << "; open it in a browser, from disk or served\n";
     return kExitOk;
   };
 }
