@@ -5,6 +5,8 @@ add_library(kine_formats
   bvh_read.cc
   bvh_write.cc
   curve.cc
+  detail/gltf_access.cc
+  detail/gltf_anim.cc
   detail/gltf_model.cc
   detail/input_file.cc
   detail/json_text.cc
