@@ -7,6 +7,7 @@ add_library(kine_formats
   curve.cc
   detail/gltf_access.cc
   detail/gltf_anim.cc
+  detail/gltf_image.cc
   detail/gltf_model.cc
   detail/input_file.cc
   detail/json_text.cc
@@ -27,3 +28,7 @@ target_link_libraries(kine_formats PUBLIC kine_learn kine_kine nlohmann_json::nl
   PRIVATE OpenMeshCore Threads::Threads $<BUILD_INTERFACE:kine_warnings>)
 # tinygltf is header-only and used inside gltf.cc only.
 target_compile_definitions(kine_formats PRIVATE _USE_MATH_DEFINES)
+# stb_image (Debian's libstb-dev, header only here): compiled into detail/gltf_image.cc alone
+# (STB_IMAGE_STATIC), so nothing is linked and consumers of kine::formats need nothing.
+find_path(KINE_STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+target_include_directories(kine_formats SYSTEM PRIVATE $<BUILD_INTERFACE:${KINE_STB_INCLUDE_DIR}>)

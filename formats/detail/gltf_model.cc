@@ -12,6 +12,7 @@
 #define TINYGLTF_USE_CPP14
 #include <tiny_gltf.h>
 
+#include "formats/detail/gltf_image.h"
 #include "formats/detail/input_file.h"
 #include "formats/input_error.h"
 
@@ -89,6 +90,21 @@ bool keepImageBytes(tinygltf::Image* image, const int, std::string*, std::string
   return true;
 }
 
+bool decodeImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes, int size, void*) {
+  int w = 0, h = 0;
+  if (decodeImageRgba8(bytes, size, w, h, image->image)) {
+    image->width = w;
+    image->height = h;
+    image->component = 4;
+    image->bits = 8;
+    image->pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+  } else {
+    image->width = image->height = 0;
+    image->image.clear();
+  }
+  return true;
+}
+
 bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; }
 
 }  // namespace
@@ -99,13 +115,17 @@ std::string gltfFolder(const std::string& path) {
 }
 
 void loadGltfModel(const std::string& path, tinygltf::Model& m, bool keepImages) {
+  loadGltfModel(path, m, keepImages ? GltfImages::kKeepBytes : GltfImages::kSkip);
+}
+
+void loadGltfModel(const std::string& path, tinygltf::Model& m, GltfImages images) {
   // The bytes through the project's reader (regular files only, size cap), then tinygltf.
   const std::string bytes = readText(path);
   if (bytes.size() > std::numeric_limits<unsigned int>::max()) throw InputError(path + ": expected a glTF under 4 GB, found " + std::to_string(bytes.size()) + " bytes");
   UriGuard guard;
   guard.folder = fs::path(gltfFolder(path));
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(keepImages ? keepImageBytes : skipImage, nullptr);
+  loader.SetImageLoader(images == GltfImages::kKeepBytes ? keepImageBytes : images == GltfImages::kDecodeRgba8 ? decodeImage : skipImage, nullptr);
   loader.SetFsCallbacks(tinygltf::FsCallbacks{guardedFileExists, guardedExpand, guardedRead, refuseWrite, &guard});
   std::string err, warn;
   const bool glb = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;

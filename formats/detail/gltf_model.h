@@ -21,6 +21,14 @@ namespace kine::formats::detail {
 // otherwise images are not decoded at all. External image files are never read.
 void loadGltfModel(const std::string& path, tinygltf::Model& model, bool keep_image_bytes = false);
 
+// What loading does with the images tinygltf hands over (data URIs and buffer views):
+// nothing, keep their encoded bytes (as above), or decode PNG and JPEG to 8-bit RGBA
+// (Image::width, height, component 4, bits 8, image rows top first). An image that does not
+// decode (another format, corrupt, over detail::kMaxImagePixels) is left empty, not an error:
+// a renderer draws its material without it, as three.js does.
+enum class GltfImages { kSkip, kKeepBytes, kDecodeRgba8 };
+void loadGltfModel(const std::string& path, tinygltf::Model& model, GltfImages images);
+
 // The file's folder, as loadGltfModel resolves external URIs against it.
 std::string gltfFolder(const std::string& path);
 
