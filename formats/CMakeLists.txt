@@ -14,6 +14,7 @@ add_library(kine_formats
   detail/number_text.cc
   gltf.cc
   gltf_character.cc
+  gltf_pose.cc
   gltf_read.cc
   maxscript.cc
   options_json.cc

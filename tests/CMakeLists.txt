@@ -28,6 +28,7 @@ add_executable(formats_tests
   formats/atomic_file_test.cc
   formats/bvh_test.cc
   formats/curve_test.cc
+  formats/gltf_pose_test.cc
   formats/gltf_read_test.cc
   formats/gltf_test.cc
   formats/json_input_test.cc
@@ -36,6 +37,7 @@ add_executable(formats_tests
   formats/skeleton_json_test.cc
 )
 target_link_libraries(formats_tests PRIVATE kine::formats GTest::gtest_main kine_warnings)
+target_compile_definitions(formats_tests PRIVATE KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # Independent readers of our files.
 find_package(assimp CONFIG REQUIRED)
