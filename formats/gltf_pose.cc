@@ -133,6 +133,17 @@ void GltfScenePose::Impl::load(const std::string& path, const GltfPoseOptions& o
   start = animator.startTime();
   duration = animator.endTime() - animator.startTime();
 
+  // Accessors of vertex data within the vertex cap before they are read (one without a
+  // buffer view reads as zeros, so its count alone would size the allocation).
+  auto capped = [&](int accessor, const std::string& what) {
+    r.componentsOf(accessor, what);
+    if (m.accessors[accessor].count > kMaxPosedVertices) {
+      r.fail("expected at most " + std::to_string(kMaxPosedVertices) + " elements in " + what + " (accessor " + std::to_string(accessor) + "), found " +
+             std::to_string(m.accessors[accessor].count));
+    }
+    return accessor;
+  };
+
   // Skins as meshes of the scene use them: joint nodes and inverse bind matrices.
   std::vector<int> skinSlot(m.skins.size(), -1);
   std::size_t matrices = 0;
@@ -143,7 +154,7 @@ void GltfScenePose::Impl::load(const std::string& path, const GltfPoseOptions& o
     s.joint_nodes = sk.joints;
     s.inverse_bind.assign(sk.joints.size(), glm::dmat4(1.0));
     if (sk.inverseBindMatrices >= 0) {
-      const std::vector<float> ibm = r.floats(sk.inverseBindMatrices, 16, "the inverse bind matrices of skin " + std::to_string(k));
+      const std::vector<float> ibm = r.floats(capped(sk.inverseBindMatrices, "the inverse bind matrices of skin " + std::to_string(k)), 16, "the inverse bind matrices of skin " + std::to_string(k));
       if (ibm.size() < sk.joints.size() * 16) {
         r.fail("expected " + std::to_string(sk.joints.size()) + " inverse bind matrices in skin " + std::to_string(k) + ", found " + std::to_string(ibm.size() / 16));
       }
@@ -176,13 +187,13 @@ void GltfScenePose::Impl::load(const std::string& path, const GltfPoseOptions& o
       };
       const int positionAccessor = attribute("POSITION");
       if (positionAccessor < 0) continue;
-      const std::vector<float> pos = r.floats(positionAccessor, 3, where + " POSITION");
+      const std::vector<float> pos = r.floats(capped(positionAccessor, where + " POSITION"), 3, where + " POSITION");
       const std::size_t vertexCount = pos.size() / 3;
       auto needVertices = [&](std::size_t have, const std::string& what) {
         if (have < vertexCount) r.fail("expected " + std::to_string(vertexCount) + " values of " + what + " in " + where + " (one per position), found " + std::to_string(have));
       };
       if (prim.indices >= 0) {
-        vertexList = r.unsignedInts(prim.indices, 1, where + " indices");
+        vertexList = r.unsignedInts(capped(prim.indices, where + " indices"), 1, where + " indices");
         for (std::size_t i = 0; i < vertexList.size(); ++i) {
           if (vertexList[i] >= vertexCount) {
             r.fail("expected indices below the " + std::to_string(vertexCount) + " positions in " + where + ", found " + std::to_string(vertexList[i]) + " at element " + std::to_string(i));
@@ -212,8 +223,8 @@ void GltfScenePose::Impl::load(const std::string& path, const GltfPoseOptions& o
       influences.resize(positions.size());
       if (node.skin >= 0 && jointsAccessor >= 0 && weightsAccessor >= 0) {
         const Skin& skin = skins[static_cast<std::size_t>(useSkin(node.skin))];
-        const std::vector<std::uint32_t> joints = r.unsignedInts(jointsAccessor, 4, where + " JOINTS_0");
-        const std::vector<float> weights = r.floats(weightsAccessor, 4, where + " WEIGHTS_0");
+        const std::vector<std::uint32_t> joints = r.unsignedInts(capped(jointsAccessor, where + " JOINTS_0"), 4, where + " JOINTS_0");
+        const std::vector<float> weights = r.floats(capped(weightsAccessor, where + " WEIGHTS_0"), 4, where + " WEIGHTS_0");
         needVertices(joints.size() / 4, "JOINTS_0");
         needVertices(weights.size() / 4, "WEIGHTS_0");
         const std::size_t jointCount = skin.joint_nodes.size();
@@ -282,12 +293,12 @@ void GltfScenePose::Impl::load(const std::string& path, const GltfPoseOptions& o
       if (colourAccessor >= 0) {
         colourWidth = r.componentsOf(colourAccessor, where + " COLOR_0");
         if (colourWidth != 3 && colourWidth != 4) r.fail("expected a VEC3 or VEC4 COLOR_0 in " + where + ", found " + std::to_string(colourWidth) + " components");
-        vertexColours = r.floats(colourAccessor, colourWidth, where + " COLOR_0");
+        vertexColours = r.floats(capped(colourAccessor, where + " COLOR_0"), colourWidth, where + " COLOR_0");
         needVertices(vertexColours.size() / colourWidth, "COLOR_0");
       }
       const int uvAccessor = image ? attribute("TEXCOORD_" + std::to_string(texCoord)) : -1;
       if (uvAccessor >= 0) {
-        uvs = r.floats(uvAccessor, 2, where + " TEXCOORD_" + std::to_string(texCoord));
+        uvs = r.floats(capped(uvAccessor, where + " TEXCOORD_" + std::to_string(texCoord)), 2, where + " TEXCOORD_" + std::to_string(texCoord));
         needVertices(uvs.size() / 2, "TEXCOORD_" + std::to_string(texCoord));
       }
 

@@ -403,6 +403,7 @@ TEST(GltfPose, HostileFilesAreInputErrors) {
       {"material index", [](json& j) { j["meshes"][0]["primitives"][0]["material"] = 4; }, "expected a material index"},
       {"cycle", [](json& j) { j["nodes"][1]["children"] = {2}; j["nodes"][2]["children"] = {1}; }, "expected a node tree"},
       {"scene node", [](json& j) { j["scenes"][0]["nodes"] = {0, 9}; }, "expected node indices below 4 in scene 0"},
+      {"a billion zeros", [](json& j) { j["accessors"][1].erase("bufferView"); j["accessors"][1]["count"] = 1000000000; }, "expected at most 60000000 elements"},
       {"primitive mode", [](json& j) { j["meshes"][0]["primitives"][0]["mode"] = 9; }, "expected a primitive mode"},
       {"animation index", [](json& j) { j["animations"][0]["channels"][0]["sampler"] = 5; }, "expected a sampler index"},
   };
