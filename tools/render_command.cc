@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <glm/gtc/quaternion.hpp>
 
 #include "formats/action_json.h"
 #include "formats/atomic_file.h"
+#include "formats/gltf_pose.h"
 #include "formats/render.h"
 #include "kine/fk.h"
 #include "kine/roles.h"
@@ -186,13 +188,39 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
     std::vector<bool> bone(s.jointCount());
     for (int j = 0; j < s.jointCount(); ++j) bone[j] = longest[j] <= shortest[j] * 1.05f + 1e-4f * size;
     float floor = std::numeric_limits<float>::max();
+    // A glTF is drawn as itself: its meshes at each frame's time, skinned and textured.
+    std::optional<formats::GltfScenePose> meshes;
+    std::vector<formats::PosedTriangle> posed;
+    if (!rig.bvh) {
+      formats::GltfPoseOptions po;
+      const bool index = !request.rig.animation.empty() &&
+                         request.rig.animation.find_first_not_of("0123456789") == std::string::npos && request.rig.animation.size() < 9;
+      if (index) po.animation = std::stoi(request.rig.animation);
+      else po.animation_name = request.rig.animation;
+      meshes.emplace(input, po);
+      if (meshes->triangleCount() == 0) meshes.reset();  // a skin without a mesh: its bones
+    }
     for (int f : chosen) {
       poseAtFrame(s, clip, f, pose);
       formats::RenderFrame rf;
       rf.frame = f;
       rf.time_s = clip.frameTime() * f;
-      appendBoneBoxes(s, pose, size, bone, rf.triangles);
-      for (const Transform& t : pose.world) floor = std::min(floor, t.translation.y);
+      if (meshes) {
+        meshes->trianglesAt(meshes->startTime() + rf.time_s, posed);
+        for (const formats::PosedTriangle& t : posed) {
+          // kine's door scene, when the file is one of its exports: the wall is scenery, the
+          // door and knob what the action is about.
+          const std::string& name = meshes->nodeName(t.node);
+          const formats::RenderRole role = name == "wall left" || name == "wall right" || name == "lintel" ? formats::RenderRole::kScenery
+                                           : name == "door" || name == "knob"                              ? formats::RenderRole::kTarget
+                                                                                                            : formats::RenderRole::kBody;
+          rf.triangles.push_back({{t.p[0], t.p[1], t.p[2]}, t.colour, role, t.node});
+          for (const glm::vec3& p : t.p) floor = std::min(floor, p.y);
+        }
+      } else {
+        appendBoneBoxes(s, pose, size, bone, rf.triangles);
+        for (const Transform& t : pose.world) floor = std::min(floor, t.translation.y);
+      }
       frames.push_back(std::move(rf));
     }
     o.floor_y = floor - 0.01f * size;
@@ -218,6 +246,7 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->add_option("--view", a->view, "front (the character faces you), side (from its right) or three-quarter (behind its right shoulder)")
       ->capture_default_str();
   addRigOptions(*cmd, a->rig);
+  cmd->add_option("--animation", a->rig.animation, "glTF: the animation to draw, by name or index (default: the first)");
   return [a] {
     const std::string format = checkOutputFormat("-o", a->out, a->format, {"png", "svg"});
     checkOutputsAreNotInputs("-o", {a->out}, {a->input});

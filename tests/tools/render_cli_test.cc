@@ -88,7 +88,19 @@ TEST_F(RenderCli, BvhAndGltfRender) {
     const kine_test::CommandResult r = runKine("render " + input + " -o " + out + " --frames 4 --size 800x300");
     ASSERT_EQ(r.status, 0) << input << ": " << r.err;
     const kine_test::Image img = kine_test::decodePng(slurpFile(out));
-    EXPECT_EQ(img.width, 800) << input;
+    ASSERT_EQ(img.width, 800) << input;
+    if (input.find(".glb") == std::string::npos) continue;
+    // The character's own mesh, its checker texture sampled: both of its colours are drawn.
+    int dark = 0, light = 0;
+    for (int y = 0; y < img.height; ++y) {
+      for (int x = 0; x < img.width; ++x) {
+        const glm::vec3 c = img.at(x, y);
+        dark += c.r > 0.3f && c.r > 2.5f * c.g && c.r > 2.5f * c.b;
+        light += c.r > 0.75f && c.g > 0.6f && c.b < 0.72f && c.r - c.b > 0.15f;
+      }
+    }
+    EXPECT_GT(dark, 200) << "no pixels of the texture's red squares";
+    EXPECT_GT(light, 200) << "no pixels of the texture's light squares";
   }
 }
 
