@@ -7,6 +7,7 @@ add_library(kine_kine
   ik.cc
   motion_clip.cc
   obb.cc
+  obb_fit.cc
   retarget.cc
   roles.cc
   rotation.cc
@@ -19,4 +20,9 @@ target_include_directories(kine_kine PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(kine_kine PUBLIC cxx_std_20)
-target_link_libraries(kine_kine PUBLIC glm::glm PRIVATE Eigen3::Eigen $<BUILD_INTERFACE:kine_warnings>)
+# Qhull (reentrant qhull_r, Debian's libqhull-dev) computes the convex hulls in obb_fit.cc.
+# Installed, kine's static library names it by its plain library name, so that a consumer's
+# find_package(kine) needs no Qhull package of its own.
+find_package(Qhull CONFIG REQUIRED)
+target_link_libraries(kine_kine PUBLIC glm::glm PRIVATE Eigen3::Eigen $<BUILD_INTERFACE:Qhull::qhull_r>
+  $<INSTALL_INTERFACE:qhull_r> $<BUILD_INTERFACE:kine_warnings>)

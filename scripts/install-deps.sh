@@ -9,6 +9,7 @@ packages=(
   libglm-dev libeigen3-dev libopenmesh-dev libtinygltf-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev libfcl-dev libassimp-dev
   libcairo2-dev fonts-dejavu-core librsvg2-bin
+  libqhull-dev
 )
 fuzz=0
 if [ "${1:-}" = "--fuzz" ]; then

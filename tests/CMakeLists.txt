@@ -5,6 +5,7 @@ add_executable(kine_tests
   kine/collision_world_test.cc
   kine/fk_test.cc
   kine/ik_test.cc
+  kine/obb_fit_test.cc
   kine/obb_test.cc
   kine/roles_test.cc
   kine/rotation_test.cc
