@@ -8,6 +8,7 @@ add_library(kine_kine
   motion_clip.cc
   obb.cc
   obb_fit.cc
+  obb_tree.cc
   retarget.cc
   roles.cc
   rotation.cc

@@ -7,6 +7,7 @@ add_executable(kine_tests
   kine/ik_test.cc
   kine/obb_fit_test.cc
   kine/obb_test.cc
+  kine/obb_tree_test.cc
   kine/roles_test.cc
   kine/rotation_test.cc
   kine/skeleton_test.cc
