@@ -12,6 +12,7 @@ add_library(kine_formats
   gltf.cc
   gltf_character.cc
   gltf_read.cc
+  mesh_read.cc
   maxscript.cc
   options_json.cc
   render.cc

@@ -34,6 +34,7 @@ add_executable(formats_tests
   formats/gltf_test.cc
   formats/json_input_test.cc
   formats/maxscript_test.cc
+  formats/mesh_read_test.cc
   formats/options_json_test.cc
   formats/render_test.cc
   formats/skeleton_json_test.cc

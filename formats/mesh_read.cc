@@ -1,0 +1,218 @@
+#include "formats/mesh_read.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <mutex>
+#include <sstream>
+#include <string_view>
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
+
+#include "formats/detail/input_file.h"
+#include "formats/input_error.h"
+
+namespace kine::formats {
+
+namespace {
+
+using Mesh = OpenMesh::PolyMesh_ArrayKernelT<>;
+
+std::string lowercase(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+// OpenMesh reports problems on its own global streams; a reader never prints.
+void silenceOpenMesh() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    omerr().disable();
+    omlog().disable();
+    omout().disable();
+  });
+}
+
+// A binary STL is an 80-byte header, a little-endian triangle count n and n records of 50
+// bytes; ASCII files may also begin with "solid", so the size decides.
+bool isBinaryStl(const std::string& text) {
+  if (text.size() < 84) return false;
+  std::uint32_t n = 0;
+  for (int i = 3; i >= 0; --i) n = (n << 8) | static_cast<unsigned char>(text[80 + static_cast<std::size_t>(i)]);
+  return 84 + 50 * static_cast<std::uint64_t>(n) == text.size();
+}
+
+// OpenMesh's OBJ reader opens the file an `mtllib` line names, relative to the working
+// directory when reading from a stream: any path, a FIFO or /dev/zero included. Materials do
+// not collide, so those lines become comments.
+std::string withoutMaterialLibraries(std::string text) {
+  std::size_t line = 0;
+  while (line < text.size()) {
+    std::size_t p = line;
+    while (p < text.size() && (text[p] == ' ' || text[p] == '\t')) ++p;
+    if (text.compare(p, 6, "mtllib") == 0) text[p] = '#';
+    const std::size_t end = text.find('\n', line);
+    if (end == std::string::npos) break;
+    line = end + 1;
+  }
+  return text;
+}
+
+// OpenMesh's text readers skip a number they cannot parse ("nan", "inf", "1e999") and the
+// vertex with it, renumbering every later one: such a number is an error, at its position.
+// Only the lines that hold coordinates are looked at (OBJ "v", STL "vertex", the body of an
+// OFF or an ASCII PLY).
+void rejectNonFiniteText(const std::string& path, const std::string& text, const std::string& extension) {
+  bool in_body = extension == ".off" ? false : extension != ".ply";
+  bool first_line = true;
+  std::size_t line = 0;
+  while (line < text.size()) {
+    std::size_t end = text.find('\n', line);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view l(text.data() + line, end - line);
+    std::size_t p = l.find_first_not_of(" \t\r");
+    const std::string_view first = p == std::string_view::npos ? std::string_view() : l.substr(p, l.find_first_of(" \t\r", p) - p);
+    bool numbers = false;
+    if (extension == ".obj") numbers = first == "v";
+    if (extension == ".stl") numbers = first == "vertex";
+    if (extension == ".off") numbers = !first_line && in_body;
+    if (extension == ".ply") numbers = in_body;
+    if (extension == ".off") in_body = true;  // after the "OFF" line
+    if (extension == ".ply" && first == "end_header") in_body = text.find("format ascii") != std::string::npos;
+    first_line = false;
+    for (std::size_t i = 0; numbers && i < l.size();) {
+      while (i < l.size() && (l[i] == ' ' || l[i] == '\t' || l[i] == '\r')) ++i;
+      std::size_t j = i;
+      while (j < l.size() && l[j] != ' ' && l[j] != '\t' && l[j] != '\r') ++j;
+      if (j > i) {
+        const std::string token(l.substr(i, j - i));
+        char* stop = nullptr;
+        const double value = std::strtod(token.c_str(), &stop);
+        if (stop != token.c_str() && !std::isfinite(value)) {
+          throw InputError(path + ":" + detail::position(text, line + i) + ": expected a finite number, found '" +
+                           detail::printable(token.substr(0, 40)) + "'");
+        }
+      }
+      i = j;
+    }
+    line = end + 1;
+  }
+}
+
+// Geomview's OFF allows '#' comments, which OpenMesh's reader does not: they are dropped.
+std::string withoutComments(std::string text) {
+  for (std::size_t p = text.find('#'); p != std::string::npos; p = text.find('#', p)) {
+    const std::size_t end = text.find('\n', p);
+    text.erase(p, (end == std::string::npos ? text.size() : end) - p);
+  }
+  return text;
+}
+
+// The element counts an OFF or PLY header claims, each at least one byte in the file: a
+// claim past the file's size is rejected before OpenMesh reserves memory for it.
+void rejectImpossibleCounts(const std::string& path, const std::string& text, const std::string& extension,
+                            std::uint64_t& vertices_claimed) {
+  std::istringstream in(text);
+  std::uint64_t total = 0;
+  vertices_claimed = 0;
+  std::string word;
+  if (extension == ".off") {
+    in >> word;  // OFF, COFF, NOFF, ...
+    if (word.find("OFF") == std::string::npos) return;  // OpenMesh says what is wrong
+    long long v = 0, f = 0;
+    if (!(in >> v >> f)) return;
+    if (v < 0 || f < 0) throw InputError(path + ": expected vertex and face counts >= 0 in the OFF header, found " + std::to_string(v) + " and " + std::to_string(f));
+    vertices_claimed = static_cast<std::uint64_t>(v);
+    total = static_cast<std::uint64_t>(v) + static_cast<std::uint64_t>(f);
+  } else {
+    std::string line;
+    while (std::getline(in, line) && line.rfind("end_header", 0) != 0) {
+      std::istringstream words(line);
+      std::string keyword, name;
+      long long count = 0;
+      if (words >> keyword >> name >> count && keyword == "element") {
+        if (count < 0) throw InputError(path + ": expected element counts >= 0 in the PLY header, found " + std::to_string(count));
+        total += static_cast<std::uint64_t>(count);
+        if (name == "vertex") vertices_claimed = static_cast<std::uint64_t>(count);
+      }
+    }
+  }
+  if (total > text.size()) {
+    throw InputError(path + ": expected the header's counts to fit in the file, found " + std::to_string(total) +
+                     " elements claimed in " + std::to_string(text.size()) + " bytes");
+  }
+}
+
+}  // namespace
+
+kine::TriangleMesh readMesh(const std::string& path) {
+  const std::string extension = lowercase(std::filesystem::path(path).extension().string());
+  if (extension != ".obj" && extension != ".off" && extension != ".ply" && extension != ".stl") {
+    throw InputError(path + ": expected a mesh file ending in .obj, .off, .ply or .stl, found " +
+                     (extension.empty() ? std::string("no extension") : "'" + detail::printable(extension) + "'"));
+  }
+  std::string text = detail::readText(path);  // regular files only, size cap
+  const std::string format = extension.substr(1);
+  if (text.empty()) throw InputError(path + ": expected a " + format + " mesh, found an empty file");
+  OpenMesh::IO::Options options;
+  if (extension == ".stl") {
+    if (isBinaryStl(text)) {
+      options += OpenMesh::IO::Options::Binary;
+    } else if (text.find("facet") == std::string::npos) {
+      throw InputError(path + ": expected an ASCII STL ('solid' ... 'facet normal') or a binary STL of 84 + 50 n bytes, found " +
+                       std::to_string(text.size()) + " bytes that are neither");
+    }
+  }
+  if (extension == ".obj") text = withoutMaterialLibraries(std::move(text));
+  if (extension == ".off") text = withoutComments(std::move(text));
+  std::uint64_t vertices_claimed = 0;
+  if (extension == ".off" || extension == ".ply") rejectImpossibleCounts(path, text, extension, vertices_claimed);
+  if (!options.check(OpenMesh::IO::Options::Binary)) rejectNonFiniteText(path, text, extension);
+
+  silenceOpenMesh();
+  Mesh mesh;
+  std::istringstream stream(std::move(text));
+  bool ok = false;
+  try {
+    ok = OpenMesh::IO::read_mesh(mesh, stream, extension, options);
+  } catch (const std::bad_alloc&) {
+    throw InputError(path + ": expected a " + format + " mesh whose counts fit in memory, found more than can be allocated");
+  } catch (const std::exception& e) {
+    throw InputError(path + ": expected a " + format + " mesh, found what OpenMesh could not read (" + e.what() + ")");
+  }
+  if (!ok) throw InputError(path + ": expected a " + format + " mesh, found what OpenMesh could not read (malformed or truncated)");
+
+  if (mesh.n_vertices() < vertices_claimed) {
+    throw InputError(path + ": expected " + std::to_string(vertices_claimed) + " vertices as the header says, found " +
+                     std::to_string(mesh.n_vertices()) + " (truncated or malformed)");
+  }
+
+  kine::TriangleMesh out;
+  out.vertices.reserve(mesh.n_vertices());
+  for (const auto vh : mesh.vertices()) {
+    const auto& p = mesh.point(vh);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+      throw InputError(path + ": expected finite vertex coordinates, found a non-finite value at vertex " +
+                       std::to_string(vh.idx() + 1));
+    }
+    out.vertices.emplace_back(p[0], p[1], p[2]);
+  }
+  std::vector<int> corners;
+  for (const auto fh : mesh.faces()) {
+    corners.clear();
+    for (const auto vh : mesh.fv_range(fh)) corners.push_back(vh.idx());
+    for (std::size_t k = 1; k + 1 < corners.size(); ++k) out.triangles.push_back({corners[0], corners[k], corners[k + 1]});
+  }
+  if (out.triangles.empty()) {
+    throw InputError(path + ": expected a " + format + " mesh with at least one face, found " + std::to_string(out.vertices.size()) +
+                     " vertices and no faces");
+  }
+  return out;
+}
+
+}  // namespace kine::formats
