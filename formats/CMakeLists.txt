@@ -16,6 +16,7 @@ add_library(kine_formats
   gltf_character.cc
   gltf_pose.cc
   gltf_read.cc
+  mesh_read.cc
   maxscript.cc
   options_json.cc
   render.cc

@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libfcl-dev libassimp-dev
   libcairo2-dev fonts-dejavu-core librsvg2-bin
   chromium python3
+  libqhull-dev
 )
 fuzz=0
 if [ "${1:-}" = "--fuzz" ]; then

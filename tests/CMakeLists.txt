@@ -6,7 +6,9 @@ add_executable(kine_tests
   kine/contact_test.cc
   kine/fk_test.cc
   kine/ik_test.cc
+  kine/obb_fit_test.cc
   kine/obb_test.cc
+  kine/obb_tree_test.cc
   kine/roles_test.cc
   kine/rotation_test.cc
   kine/skeleton_test.cc
@@ -34,6 +36,7 @@ add_executable(formats_tests
   formats/gltf_test.cc
   formats/json_input_test.cc
   formats/maxscript_test.cc
+  formats/mesh_read_test.cc
   formats/options_json_test.cc
   formats/render_test.cc
   formats/skeleton_json_test.cc
