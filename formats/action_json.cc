@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "formats/detail/json_text.h"
+#include "formats/detail/scene_json.h"
 #include "formats/input_error.h"
 #include "formats/options_json.h"
 
@@ -81,6 +82,9 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
                 {"hinge", {{"pivot", vec(hinge.pivot)}, {"axis", vec(hinge.axis)}}},
                 {"hinge_on_left", sc.hinge_on_left},
                 {"open_degrees", round6(to.open_degrees)}};
+  // Written only where they differ from the defaults, so files without them stay as they were.
+  if (sc.max_open_degrees != DoorSceneOptions{}.max_open_degrees) j["scene"]["max_open_degrees"] = round6(sc.max_open_degrees);
+  if (!sc.obstacles.empty()) j["scene"]["obstacles"] = sceneToJson(sc)["obstacles"];
   j["task"] = {{"door_model", learn::doorModelName(to.door)},
                {"step_degrees", round6(to.step_degrees)},
                {"walk_step_cm", round4(to.walk_step_m * 100.0)},
@@ -294,6 +298,15 @@ LoadedAction readAction(const detail::JsonDocument& document) {
   (void)knob[2].real();
   options.add("door scene knob_height", knob[1]);
   options.add("door scene knob_inset", knob[0]);
+  if (const std::optional<JsonNode> open = sc.find("max_open_degrees")) {
+    a.scene.max_open_degrees = open->real();
+    options.add("door scene max_open_degrees", *open);
+  }
+  if (const std::optional<JsonNode> obstacles = sc.find("obstacles")) {
+    SceneFile copy;
+    detail::readObstacles(*obstacles, "", false, copy, options);
+    a.scene.obstacles = std::move(copy.options.obstacles);
+  }
   options.add("door scene", sc);
 
   const JsonNode t = j["task"];

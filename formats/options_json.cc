@@ -1,11 +1,19 @@
 #include "formats/options_json.h"
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
+#include <optional>
 #include <map>
 
+#include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 
 #include "formats/detail/json_text.h"
+#include "formats/detail/scene_json.h"
+#include "formats/mesh_read.h"
+#include "kine/obb_fit.h"
+#include "kine/obb_tree.h"
 
 namespace kine::formats {
 
@@ -101,38 +109,214 @@ BipedOptions readBipedJson(const std::string& path) {
   });
 }
 
-DoorSceneOptions readSceneJson(const std::string& path) {
+namespace {
+
+constexpr float kPiF = 3.14159265358979323846f;
+
+// The door's fields, shared by the flat form (at the root) and the versioned one ("door").
+std::map<std::string, Setter> doorFields(DoorSceneOptions& o, bool versioned) {
+  std::map<std::string, Setter> fields = {
+      {"wall_distance", number(o.wall_distance)},
+      {"wall_thickness", number(o.wall_thickness)},
+      {"wall_width", number(o.wall_width)},
+      {"wall_height", number(o.wall_height)},
+      {"door_width", number(o.door_width)},
+      {"door_height", number(o.door_height)},
+      {"door_thickness", number(o.door_thickness)},
+      {"door_clearance", number(o.door_clearance)},
+      {"knob_height", number(o.knob_height)},
+      {"knob_inset", number(o.knob_inset)},
+      {"knob_size", number(o.knob_size)},
+      {"max_open_degrees", number(o.max_open_degrees)}};
+  if (versioned) {
+    fields["hinge"] = [&o](const JsonNode& v) {
+      const std::string side = v.string();
+      if (side != "left" && side != "right") v.fail("\"left\" or \"right\" (the character's side of the hinge)", v.describe());
+      o.hinge_on_left = side == "left";
+    };
+  } else {
+    fields["type"] = [](const JsonNode& v) {
+      if (v.string() != "door") v.fail("\"door\"", v.describe());
+    };
+    fields["hinge_on_left"] = boolean(o.hinge_on_left);
+  }
+  return fields;
+}
+
+glm::vec3 vec3(const JsonNode& v, const std::string& what, double lo, double hi, const std::string& unit) {
+  v.expectArray(what, 3);
+  return {v[0].real(lo, hi, unit), v[1].real(lo, hi, unit), v[2].real(lo, hi, unit)};
+}
+
+// X, then Y, then Z, about the world axes.
+glm::mat3 rotationXyz(const glm::vec3& degrees) {
+  const glm::quat q = glm::angleAxis(degrees.z * kPiF / 180.0f, glm::vec3(0, 0, 1)) * glm::angleAxis(degrees.y * kPiF / 180.0f, glm::vec3(0, 1, 0)) *
+                      glm::angleAxis(degrees.x * kPiF / 180.0f, glm::vec3(1, 0, 0));
+  return glm::mat3_cast(q);
+}
+
+// The boxes that stand for one connected part of a mesh: its tight box when that is within
+// 1.5 times its convex hull's volume; otherwise (a concave part: an L, a chair) the boxes of
+// its OBB tree at the shallowest depth whose boxes together are within 1.5 times the hull's
+// volume, or its leaves, at most 64 boxes.
+std::vector<Obb> fitCollisionBoxes(const TriangleMesh& part) {
+  constexpr double kLoose = 1.5;
+  const Obb one = fitTightObb(part.vertices);
+  const double hull = convexHullVolume(part.vertices);
+  if (part.triangles.size() < 2 || hull <= 0 || volume(one) <= kLoose * hull) return {one};
+  ObbTreeOptions options;
+  options.fit = ObbFitOptions{8, 4};  // a scene is fitted once per read: faster fits per node
+  const ObbTree tree(part, options);
+  std::vector<Obb> best{one};
+  for (int depth = 1; depth <= tree.depth() && depth <= 6; ++depth) {
+    std::vector<Obb> boxes = boxesAtDepth(tree, depth);
+    if (boxes.size() > 64) break;
+    double total = 0;
+    for (const Obb& b : boxes) total += volume(b);
+    best = std::move(boxes);
+    if (total <= kLoose * hull) break;
+  }
+  return best;
+}
+
+void readObstacle(const JsonNode& node, const std::string& folder, bool meshes, SceneFile& out, detail::OptionFields& options) {
+  node.expectObject("an obstacle: {\"name\", \"box\": [w, h, d] or \"mesh\": FILE, \"position\", \"rotation_degrees\", \"scale\"}");
+  std::string name;
+  std::optional<JsonNode> box, mesh;
+  glm::vec3 position(0.0f), rotation(0.0f);
+  float scale = 1.0f;
+  const std::map<std::string, Setter> fields = {
+      {"name", text(name)},
+      {"box", [&](const JsonNode& v) { box = v; }},
+      {"mesh", [&](const JsonNode& v) { mesh = v; }},
+      {"position", [&](const JsonNode& v) { position = vec3(v, "[x, y, z] in metres", -1000, 1000, "metres"); }},
+      {"rotation_degrees", [&](const JsonNode& v) { rotation = vec3(v, "[x, y, z] in degrees", -360, 360, "degrees"); }},
+      {"scale", [&](const JsonNode& v) { scale = v.real(1e-4, 1e4, ""); }}};
+  readObject(node, "an obstacle", fields, options);
+  if (!node.has("name")) node.failPlain("an obstacle with a \"name\"", "none");
+  if (box.has_value() == mesh.has_value()) node.failPlain("an obstacle with either \"box\" or \"mesh\"", box ? "both" : "neither");
+  const glm::mat3 r = rotationXyz(rotation);
+  const std::string option = "door scene obstacle '" + name + "'";
+  options.add(option, node);
+  if (box) {
+    const glm::vec3 size = vec3(*box, "[width, height, depth] in metres", 1e-4, 200, "metres") * scale;
+    out.options.obstacles.push_back({name, Obb{position, r, 0.5f * size}});
+    return;
+  }
+  if (!meshes) mesh->fail("a box (a file's own copy of a scene holds its meshes as boxes)", mesh->describe());
+  const std::string file = mesh->string();
+  if (file.empty()) mesh->fail("a mesh file (OBJ, OFF, PLY or STL)", mesh->describe());
+  const std::string path = !file.empty() && file[0] == '/' ? file : folder + file;
+  TriangleMesh m;
+  try {
+    m = readMesh(path);
+  } catch (const InputError& e) {
+    throw InputError(mesh->where() + ": " + e.what());
+  }
+  for (glm::vec3& v : m.vertices) v = position + r * (v * scale);
+  SceneMeshReport report;
+  report.name = name;
+  report.file = file;
+  report.triangles = static_cast<int>(m.triangles.size());
+  const std::vector<TriangleMesh> parts = connectedParts(m);
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const std::vector<Obb> boxes = fitCollisionBoxes(parts[p]);
+    SceneMeshReport::Part part;
+    part.triangles = static_cast<int>(parts[p].triangles.size());
+    part.boxes = static_cast<int>(boxes.size());
+    part.hull_volume = convexHullVolume(parts[p].vertices);
+    for (std::size_t b = 0; b < boxes.size(); ++b) {
+      part.box_volume += 8.0 * boxes[b].half_extents.x * boxes[b].half_extents.y * boxes[b].half_extents.z;
+      const std::string boxName = name + (parts.size() > 1 ? " part " + std::to_string(p + 1) : "") + (boxes.size() > 1 ? " box " + std::to_string(b + 1) : "");
+      Obb fitted = boxes[b];
+      for (int i = 0; i < 3; ++i) fitted.half_extents[i] = std::max(fitted.half_extents[i], 1e-4f);  // a flat part still collides
+      out.options.obstacles.push_back({boxName, fitted});
+      options.add("door scene obstacle '" + boxName + "'", node);
+    }
+    part.tightness = part.hull_volume > 0 ? part.box_volume / part.hull_volume : 0.0;
+    part.one_box_tightness = part.hull_volume > 0 ? volume(fitTightObb(parts[p].vertices)) / part.hull_volume : 0.0;
+    report.parts.push_back(part);
+  }
+  out.meshes.push_back(std::move(report));
+}
+
+}  // namespace
+
+void detail::readObstacles(const JsonNode& list, const std::string& folder, bool meshes, SceneFile& out, OptionFields& options) {
+  list.expectArray("a list of obstacles");
+  for (std::size_t i = 0; i < list.size(); ++i) readObstacle(list[i], folder, meshes, out, options);
+}
+
+SceneFile readSceneFile(const std::string& path) {
   return guarded(path, [&] {
     const detail::JsonDocument document(path);
     detail::OptionFields options(document);
-    DoorSceneOptions o;
-    std::map<std::string, Setter> fields = {
-        {"type",
-         [](const JsonNode& v) {
-           if (v.string() != "door") v.fail("\"door\"", v.describe());
-         }},
-        {"wall_distance", number(o.wall_distance)},
-        {"wall_thickness", number(o.wall_thickness)},
-        {"wall_width", number(o.wall_width)},
-        {"wall_height", number(o.wall_height)},
-        {"door_width", number(o.door_width)},
-        {"door_height", number(o.door_height)},
-        {"door_thickness", number(o.door_thickness)},
-        {"door_clearance", number(o.door_clearance)},
-        {"knob_height", number(o.knob_height)},
-        {"knob_inset", number(o.knob_inset)},
-        {"knob_size", number(o.knob_size)},
-        {"hinge_on_left", boolean(o.hinge_on_left)},
-        {"max_open_degrees", number(o.max_open_degrees)}};
-    readObject(document.root(), "a door scene", fields, options, "door scene ");
-    options.add("door scene", document.root());  // "door scene: expected the doorway to fit inside the wall"
+    SceneFile out;
+    DoorSceneOptions& o = out.options;
+    const JsonNode root = document.root();
+    root.expectObject("a JSON object describing a door scene");
+    if (!root.has("format")) {
+      readObject(root, "a door scene", doorFields(o, false), options, "door scene ");
+      options.add("door scene", root);  // "door scene: expected the doorway to fit inside the wall"
+    } else {
+      const std::size_t slash = path.find_last_of('/');
+      const std::string folder = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+      const std::map<std::string, Setter> fields = {
+          {"format", [](const JsonNode& v) {
+             if (v.string() != "kine-scene") v.fail("\"kine-scene\"", v.describe());
+           }},
+          {"version", [&](const JsonNode& v) { out.version = static_cast<int>(v.integer(1, kSceneFormatVersion)); }},
+          {"door", [&](const JsonNode& v) {
+             readObject(v, "the door and its wall", doorFields(o, true), options, "door scene ");
+             options.add("door scene", v);  // "door scene: expected the doorway to fit inside the wall"
+           }},
+          {"obstacles", [&](const JsonNode& v) { detail::readObstacles(v, folder, true, out, options); }}};
+      if (!root.has("door")) options.add("door scene", root);
+      readObject(root, "a kine scene", fields, options);
+      if (!root.has("version")) root.failPlain("a \"version\" (1)", "none");
+    }
     try {
       makeDoorScene(o);
     } catch (const std::invalid_argument& e) {
       options.rethrow(e);
     }
-    return o;
+    return out;
   });
+}
+
+DoorSceneOptions readSceneJson(const std::string& path) { return readSceneFile(path).options; }
+
+nlohmann::ordered_json sceneToJson(const DoorSceneOptions& o) {
+  auto r6 = [](double v) { return std::round(v * 1e6) / 1e6; };
+  nlohmann::ordered_json j;
+  j["format"] = "kine-scene";
+  j["version"] = kSceneFormatVersion;
+  j["door"] = {{"wall_distance", r6(o.wall_distance)},   {"wall_thickness", r6(o.wall_thickness)}, {"wall_width", r6(o.wall_width)},
+               {"wall_height", r6(o.wall_height)},       {"door_width", r6(o.door_width)},         {"door_height", r6(o.door_height)},
+               {"door_thickness", r6(o.door_thickness)}, {"door_clearance", r6(o.door_clearance)}, {"knob_height", r6(o.knob_height)},
+               {"knob_inset", r6(o.knob_inset)},         {"knob_size", r6(o.knob_size)},           {"hinge", o.hinge_on_left ? "left" : "right"},
+               {"max_open_degrees", r6(o.max_open_degrees)}};
+  nlohmann::ordered_json obstacles = nlohmann::ordered_json::array();
+  for (const SceneBox& b : o.obstacles) {
+    // The box's axes as X, Y, Z rotations (R = Rz Ry Rx).
+    const glm::mat3& a = b.box.axes;
+    const float ry = std::asin(std::clamp(-a[0][2], -1.0f, 1.0f));
+    float rx, rz;
+    if (std::fabs(a[0][2]) < 0.99999f) {
+      rx = std::atan2(a[1][2], a[2][2]);
+      rz = std::atan2(a[0][1], a[0][0]);
+    } else {
+      rx = std::atan2(-a[2][1], a[1][1]);
+      rz = 0.0f;
+    }
+    const float d = 180.0f / kPiF;
+    obstacles.push_back({{"name", b.name},
+                         {"box", {r6(2.0 * b.box.half_extents.x), r6(2.0 * b.box.half_extents.y), r6(2.0 * b.box.half_extents.z)}},
+                         {"position", {r6(b.box.center.x), r6(b.box.center.y), r6(b.box.center.z)}},
+                         {"rotation_degrees", {r6(rx * d), r6(ry * d), r6(rz * d)}}});
+  }
+  j["obstacles"] = obstacles;
+  return j;
 }
 
 }  // namespace kine::formats

@@ -296,6 +296,7 @@ Picture renderFilmstrip(const std::vector<RenderFrame>& frames, const RenderOpti
   const glm::vec3 shadowDir = -toLight;
   std::vector<RenderTriangle> pieces;
   std::vector<int> seeThroughObjects;
+  std::vector<std::pair<float, glm::vec2>> bodyPoints;
   const float longest = radius / 6.0f;
   // Halves a triangle across its longest edge until every edge is at most `longest` (at most
   // 9 levels: 512 pieces).
@@ -386,7 +387,6 @@ Picture renderFilmstrip(const std::vector<RenderFrame>& frames, const RenderOpti
     shadow.kind = Shape::kGroupBegin;
     shadow.opacity = 0.28f;
     pic.shapes.push_back(shadow);
-    float bodyNear = -std::numeric_limits<float>::max();
     for (const RenderTriangle& t : f.triangles) {
       if (t.role != RenderRole::kBody) continue;
       glm::vec3 q[3];
@@ -394,7 +394,6 @@ Picture renderFilmstrip(const std::vector<RenderFrame>& frames, const RenderOpti
         const float h = t.p[c].y - o.floor_y;
         q[c] = t.p[c] + shadowDir * (h / -shadowDir.y);
         q[c].y = o.floor_y;
-        bodyNear = std::max(bodyNear, cam.view(t.p[c]).z);
       }
       addPolygon({q[0], q[1], q[2]}, glm::vec3(0.18f, 0.18f, 0.2f), 1.0f, true, false);
     }
@@ -405,18 +404,7 @@ Picture renderFilmstrip(const std::vector<RenderFrame>& frames, const RenderOpti
     // Triangles far to near, lit. Large ones are split first: painter's order by centroid
     // depth is only right for pieces small against the distances between objects.
     pieces.clear();
-    glm::vec2 bodyLo(std::numeric_limits<float>::max()), bodyHi(-std::numeric_limits<float>::max());
-    for (const RenderTriangle& t : f.triangles) {
-      if (t.role == RenderRole::kBody) {
-        for (const glm::vec3& p : t.p) {
-          const glm::vec3 v = cam.view(p);
-          if (v.z > -near) continue;
-          bodyLo = glm::min(bodyLo, cam.project(v));
-          bodyHi = glm::max(bodyHi, cam.project(v));
-        }
-      }
-      split(t, pieces);
-    }
+    for (const RenderTriangle& t : f.triangles) split(t, pieces);
     order.clear();
     for (std::size_t i = 0; i < pieces.size(); ++i) {
       const RenderTriangle& t = pieces[i];
@@ -424,23 +412,49 @@ Picture renderFilmstrip(const std::vector<RenderFrame>& frames, const RenderOpti
       order.push_back({z, static_cast<int>(i)});
     }
     std::stable_sort(order.begin(), order.end(), [](const Drawn& a, const Drawn& b) { return a.depth < b.depth; });
-    // Scenery nearer than the body and in front of it on the picture is see-through.
-    auto hidesBody = [&](const RenderTriangle& t, float depth) {
-      if (t.role == RenderRole::kBody || !(depth > bodyNear) || !(bodyHi.x >= bodyLo.x)) return false;
-      glm::vec2 a(std::numeric_limits<float>::max()), b(-std::numeric_limits<float>::max());
-      for (const glm::vec3& p : t.p) {
+    // A piece hides the body where a body point (a triangle's corner or centre, at most 4096 of
+    // them) lies inside it on the picture and farther from the camera than it.
+    bodyPoints.clear();
+    for (const RenderTriangle& t : f.triangles) {
+      if (t.role != RenderRole::kBody) continue;
+      const glm::vec3 centroid = (t.p[0] + t.p[1] + t.p[2]) / 3.0f;
+      for (const glm::vec3& p : {t.p[0], t.p[1], t.p[2], centroid}) {
         const glm::vec3 v = cam.view(p);
-        if (v.z > -near) return true;
-        a = glm::min(a, cam.project(v));
-        b = glm::max(b, cam.project(v));
+        if (v.z <= -near) bodyPoints.push_back({v.z, cam.project(v)});
       }
-      return a.x <= bodyHi.x && b.x >= bodyLo.x && a.y <= bodyHi.y && b.y >= bodyLo.y;
+    }
+    const std::size_t stride = std::max<std::size_t>(1, bodyPoints.size() / 4096);
+    auto hidesBody = [&](const RenderTriangle& t) {
+      if (t.role == RenderRole::kBody || bodyPoints.empty()) return false;
+      glm::vec2 q[3];
+      float nearest = -std::numeric_limits<float>::max();
+      for (int c = 0; c < 3; ++c) {
+        const glm::vec3 v = cam.view(t.p[c]);
+        if (v.z > -near) return false;
+        q[c] = cam.project(v);
+        nearest = std::max(nearest, v.z);
+      }
+      const float area = (q[1].x - q[0].x) * (q[2].y - q[0].y) - (q[2].x - q[0].x) * (q[1].y - q[0].y);
+      if (!(std::fabs(area) > 0)) return false;
+      for (std::size_t i = 0; i < bodyPoints.size(); i += stride) {
+        const auto& [z, p] = bodyPoints[i];
+        if (!(z < nearest)) continue;  // the body point is nearer than the whole piece
+        auto edge = [&](const glm::vec2& a, const glm::vec2& b) { return (b.x - a.x) * (p.y - a.y) - (p.x - a.x) * (b.y - a.y); };
+        const float e0 = edge(q[0], q[1]), e1 = edge(q[1], q[2]), e2 = edge(q[2], q[0]);
+        if ((e0 >= 0 && e1 >= 0 && e2 >= 0) || (e0 <= 0 && e1 <= 0 && e2 <= 0)) {
+          // Inside; and behind the piece's plane there, not just behind its nearest corner.
+          const float w0 = e1 / area, w1 = e2 / area, w2 = e0 / area;
+          const float depthHere = w0 * cam.view(t.p[0]).z + w1 * cam.view(t.p[1]).z + w2 * cam.view(t.p[2]).z;
+          if (z < depthHere) return true;
+        }
+      }
+      return false;
     };
     // An object (or, without one, a piece) that hides some of the body turns see-through whole.
     seeThroughObjects.clear();
     for (const Drawn& d : order) {
       const RenderTriangle& t = pieces[d.triangle];
-      if (t.object >= 0 && hidesBody(t, d.depth)) seeThroughObjects.push_back(t.object);
+      if (t.object >= 0 && hidesBody(t)) seeThroughObjects.push_back(t.object);
     }
     for (const Drawn& d : order) {
       const RenderTriangle& t = pieces[d.triangle];
@@ -453,7 +467,7 @@ Picture renderFilmstrip(const std::vector<RenderFrame>& frames, const RenderOpti
       const float light = 0.32f + 0.68f * std::max(0.0f, glm::dot(normal, toLight));
       const bool seeThrough = t.role != RenderRole::kBody &&
                               (t.object >= 0 ? std::find(seeThroughObjects.begin(), seeThroughObjects.end(), t.object) != seeThroughObjects.end()
-                                             : hidesBody(t, d.depth));
+                                             : hidesBody(t));
       addPolygon({t.p[0], t.p[1], t.p[2]}, srgb(t.colour * light), seeThrough ? kSeeThrough : 1.0f, true, t.role == RenderRole::kBody);
     }
 

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_set>
 
+#include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat3x3.hpp>
 
@@ -115,6 +117,32 @@ Scene makeDoorScene(const DoorSceneOptions& o) {
   const float k = 0.5f * o.knob_size;
   s.objects.push_back({"knob", boxFromBounds({knobX - k, o.knob_height - k, knobFace - o.knob_size},
                                              {knobX + k, o.knob_height + k, knobFace}), 0});
+
+  if (o.obstacles.size() > 100000) throw std::invalid_argument("door scene obstacles: expected at most 100000, got " + std::to_string(o.obstacles.size()));
+  std::unordered_set<std::string> names;
+  for (const SceneObject& obj : s.objects) names.insert(obj.name);
+  for (const SceneBox& b : o.obstacles) {
+    const std::string what = "door scene obstacle '" + b.name + "'";
+    if (b.name.empty()) throw std::invalid_argument("door scene obstacles: expected a name for each, got an empty one");
+    if (!names.insert(b.name).second) throw std::invalid_argument(what + ": expected a name no other object has");
+    const Obb& x = b.box;
+    bool finite = std::isfinite(x.center.x) && std::isfinite(x.center.y) && std::isfinite(x.center.z);
+    for (int i = 0; i < 3; ++i) {
+      finite = finite && std::isfinite(x.half_extents[i]) && std::isfinite(x.axes[i].x) && std::isfinite(x.axes[i].y) && std::isfinite(x.axes[i].z);
+    }
+    if (!finite) throw std::invalid_argument(what + ": expected a finite centre, axes and size");
+    for (int i = 0; i < 3; ++i) {
+      if (!(x.half_extents[i] > 0.0f && x.half_extents[i] <= 100.0f)) {
+        throw std::invalid_argument(what + ": expected half extents in (0, 100] metres, got " + number(x.half_extents[i]));
+      }
+      for (int k = 0; k < 3; ++k) {
+        if (std::fabs(glm::dot(x.axes[i], x.axes[k]) - (i == k ? 1.0f : 0.0f)) > 1e-3f) {
+          throw std::invalid_argument(what + ": expected orthonormal axes");
+        }
+      }
+    }
+    s.objects.push_back({b.name, x, -1});
+  }
   return s;
 }
 

@@ -45,6 +45,13 @@ Obb worldBox(const Scene& scene, int object, std::span<const float> hinge_angles
 // The knob is on the character's side of the panel, its centre knob_height above the floor
 // and knob_inset from the panel's free edge. Objects: "wall left", "wall right", "lintel",
 // "door", "knob"; hinge: "door hinge" (0 closed, up to max_open_degrees).
+// A fixed obstacle the user adds to the scene (a table, a box fitted to a chair's mesh), in
+// the world: the frame the character starts in (at the origin, facing +Z).
+struct SceneBox {
+  std::string name;
+  Obb box;
+};
+
 struct DoorSceneOptions {
   float wall_distance = 0.44f;  // the start is within reach of the knob for a 1.75 m Biped
   float wall_thickness = 0.15f;
@@ -59,13 +66,16 @@ struct DoorSceneOptions {
   float knob_size = 0.06f;        // the knob is a cube of this side standing out of the panel
   bool hinge_on_left = true;      // on the character's left (+X), so the knob is on its right
   float max_open_degrees = 100.0f;
+  std::vector<SceneBox> obstacles;  // added after the door's objects, in order
 };
 
 // Throws std::invalid_argument naming the option when a size is outside its range (metres:
 // wall_distance 0.05-10, wall_thickness 0.02-2, wall_width 0.5-50, wall_height 0.5-20,
 // door_width 0.3-5, door_height 0.5-5, door_thickness 0.005-0.5 and at most the wall's,
 // door_clearance 0-0.1, knob_size 0.01-0.3), the knob is off the panel, the door does not fit
-// the wall, or max_open_degrees is outside (0, 180].
+// the wall, or max_open_degrees is outside (0, 180]; or an obstacle without a name, with a
+// name another object has, with a centre or sizes that are not finite, half extents outside
+// (0, 100] metres or axes that are not orthonormal (at most 100,000 obstacles).
 Scene makeDoorScene(const DoorSceneOptions& options = {});
 
 }  // namespace kine

@@ -233,6 +233,24 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& o, const Doo
     }
   }
   start_state_ = space_.pack(coords);
+
+  // The character must start clear of everything (an obstacle placed where it stands is a
+  // mistake in the scene, not a task to learn).
+  {
+    Pose at(skeleton_);
+    poseFor(start_state_, at);
+    CollisionState cs(world_);
+    updateSceneBoxes(world_, cs);
+    updateBodyBoxes(world_, at, cs);
+    const ContactReport r = queryContacts(world_, cs, rules_[static_cast<int>(DoorPhase::kClosed)]);
+    if (r.collision) {
+      const std::string& object = world_.scene().objects[r.first.other].name;
+      const bool user = r.first.other > std::max(knob_, door_);
+      throw std::invalid_argument((user ? "door scene obstacle '" + object + "'" : std::string("door scene")) +
+                                  ": expected the character's start clear of " + (user ? "it" : "'" + object + "'") + ", found " +
+                                  world_.bodyName(r.first.body) + " inside it");
+    }
+  }
 }
 
 void DoorTask::buildContactRules() {

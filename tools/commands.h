@@ -80,6 +80,7 @@ Runner addSkeletonCommand(CLI::App& app);
 Runner addLearnCommand(CLI::App& app);
 Runner addDemoCommand(CLI::App& app);
 Runner addRenderCommand(CLI::App& app);
+Runner addSceneCommand(CLI::App& app);
 Runner addReproduceCommand(CLI::App& app);
 Runner addExportCommand(CLI::App& app);
 Runner addInspectCommand(CLI::App& app);

@@ -59,7 +59,8 @@ Runner addLearnCommand(CLI::App& app) {
   cmd->add_option("--height", a->height, "Height in metres to learn on when a --character rig is not a human height (1.0 to 2.3 m)")
       ->check(numberIn(0.5, 3.0, true, true, "a height in metres"))
       ->capture_default_str();
-  cmd->add_option("--scene", a->scene_file, "Door scene JSON: {\"wall_distance\": 0.5, \"knob_height\": 1.0, ...}");
+  cmd->add_option("--scene", a->scene_file,
+                  "Scene file (kine-scene JSON, docs/scene-file.md): the door and its wall, obstacles as boxes or meshes; default: the paper's scene, scenes/door.json");
   cmd->add_option("--seed", a->job.training.seed, "Random seed, 0 to 2^64-1")->check(unsigned64())->capture_default_str();
   cmd->add_option("--variants", a->job.variants, "Distinct solutions to learn (seed, seed+1, ...), 1 to 1000")
       ->check(integerIn(1, learn::kMaxVariants))
@@ -85,7 +86,10 @@ Runner addLearnCommand(CLI::App& app) {
     a->job.task.door = learn::parseDoorModel(a->door);
     a->job.inputs = {a->character_file, a->scene_file};
     if (!a->character_file.empty()) a->job.character = loadCharacter(a->character_file, a->rig, a->height);
-    if (!a->scene_file.empty()) a->job.scene = formats::readSceneJson(a->scene_file);
+    if (!a->scene_file.empty()) {
+      a->job.scene = formats::readSceneJson(a->scene_file);
+      a->job.scene_file = a->scene_file;
+    }
     return runLearnJob(a->job);
   };
 }

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include "formats/action_json.h"
 #include "formats/atomic_file.h"
 #include "formats/curve.h"
+#include "formats/input_error.h"
 #include "tools/commands.h"
 #include "tools/output_path.h"
 
@@ -84,19 +86,35 @@ int runLearnJob(const LearnJob& job) {
                                 std::to_string(job.variants));
   }
   checkOutputsAreNotInputs("--out", learnOutputFiles(job), job.inputs);
-  prepareOutputFolder(job.out);
 
   const Skeleton skeleton = makeBiped(job.character);
   learn::DoorTaskOptions taskOptions = job.task;
   taskOptions.root_name = job.character.root_name;
   taskOptions.arm = job.scene.hinge_on_left ? Side::kRight : Side::kLeft;  // the hand on the knob's side
-  const learn::DoorTask task(skeleton, taskOptions, job.scene);
+  std::optional<learn::DoorTask> built;
+  try {
+    built.emplace(skeleton, taskOptions, job.scene);
+  } catch (const std::invalid_argument& e) {
+    // A scene the character cannot start in is the scene file's mistake: say which file.
+    if (!job.scene_file.empty() && std::string(e.what()).rfind("door scene", 0) == 0) throw formats::InputError(job.scene_file + ": " + e.what());
+    throw;
+  }
+  const learn::DoorTask& task = *built;
+  // The breadth-first search over every state first: a goal no sequence of actions reaches is
+  // said at once, not after every epoch has run.
+  const learn::Solution shortest = learn::shortestSolution(task);
+  const int shortestLength = shortest.reaches_goal ? static_cast<int>(shortest.actions.size()) : -1;
+  if (shortestLength < 0) {
+    std::cerr << job.label << ": unsolvable: no sequence of at most 64 of these actions reaches the goal for this body in this scene "
+              << "(breadth-first search over its " << task.stateCount() << " states); nothing learned or written. "
+              << "Try another --control, or a --scene with the knob within reach and the way through the door clear\n";
+    return 1;
+  }
+  prepareOutputFolder(job.out);
   const learn::TrainingOptions training =
       withProgress(job.training, job.label + " " + learn::controlName(taskOptions.control));
   const std::vector<learn::TrainingResult> results = learn::learnVariants(task, training, job.variants);
   endProgress();
-  const learn::Solution shortest = learn::shortestSolution(task);
-  const int shortestLength = shortest.reaches_goal ? static_cast<int>(shortest.actions.size()) : -1;
 
   std::vector<std::string> files;
   const learn::TrainingResult& main = results.front();
@@ -171,14 +189,7 @@ int runLearnJob(const LearnJob& job) {
   }
   if (!main.solved) {
     std::cerr << job.label << ": not solved within " << job.training.max_epochs << " epochs; wrote the best attempt, marked unsolved, to "
-              << files.front();
-    // The breadth-first search over every state tells a body that cannot do it from one that
-    // needed more epochs.
-    if (shortestLength < 0) {
-      std::cerr << "; no sequence of these actions reaches the goal for this body in this scene (searched every state): "
-                   "try another --control or a --scene with the knob within reach";
-    }
-    std::cerr << "\n";
+              << files.front() << " (a solution of " << shortestLength << " actions exists: try more --epochs)\n";
     return 1;
   }
   return 0;

@@ -20,11 +20,13 @@ struct LearnJob {
   int variants = 1;                 // 1 to learn::kMaxVariants
   std::string out = "out";
   std::vector<std::string> inputs;  // files the job was read from: never written over
+  std::string scene_file;           // where job.scene was read from, for messages; empty: built in
   bool json = false;
   std::string label = "kine learn";  // how the summary and messages start
 };
 
-// Returns the exit status: 0 solved, 1 not solved (files still written, marked unsolved).
+// Returns the exit status: 0 solved, 1 not solved (files still written, marked unsolved) or
+// unsolvable (the breadth-first search finds no way; nothing written).
 // Throws std::invalid_argument for bad options and std::runtime_error for unwritable output
 // (the caller maps both to exit 2).
 int runLearnJob(const LearnJob& job);

@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
       {"inspect", kine::cli::addInspectCommand(app)},
       {"retarget", kine::cli::addRetargetCommand(app)},
       {"render", kine::cli::addRenderCommand(app)},
+      {"scene", kine::cli::addSceneCommand(app)},
       {"demo", kine::cli::addDemoCommand(app)},
       {"view", kine::cli::addViewCommand(app)},
   };

@@ -31,6 +31,7 @@ const glm::vec3 kHandColour(0.95f, 0.55f, 0.25f);
 const glm::vec3 kWallColour(0.86f, 0.82f, 0.74f);
 const glm::vec3 kDoorColour(0.55f, 0.33f, 0.18f);
 const glm::vec3 kKnobColour(0.95f, 0.75f, 0.15f);
+const glm::vec3 kObstacleColour(0.45f, 0.62f, 0.42f);
 
 void appendObb(const Obb& box, const glm::vec3& colour, formats::RenderRole role, std::vector<formats::RenderTriangle>& out, int object = -1) {
   const glm::vec3 axes[3] = {box.axes[0], box.axes[1], box.axes[2]};
@@ -126,8 +127,10 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
       }
       for (std::size_t h = 0; h < scene.hinges.size(); ++h) angles[h] = clip.hinge(f, static_cast<int>(h));
       for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
-        const bool target = i == knob || i == door;
-        appendObb(worldBox(scene, i, angles), i == knob ? kKnobColour : i == door ? kDoorColour : kWallColour,
+        // The door and knob, and the user's obstacles (after them), are framed; the wall is scenery.
+        const bool obstacle = i > std::max(knob, door);
+        const bool target = i == knob || i == door || obstacle;
+        appendObb(worldBox(scene, i, angles), i == knob ? kKnobColour : i == door ? kDoorColour : obstacle ? kObstacleColour : kWallColour,
                   target ? formats::RenderRole::kTarget : formats::RenderRole::kScenery, rf.triangles, i);
       }
       const float degrees = hinge >= 0 ? glm::degrees(angles[hinge]) : 0.0f;

@@ -437,8 +437,9 @@ bool JsonNode::boolean() const {
 void OptionFields::rethrow(const std::exception& error) const {
   const std::string message = printable(error.what());
   const std::string option = message.substr(0, message.find(':'));
-  for (const auto& [name, node] : fields_) {
-    if (name == option) throw InputError(node.where() + ": " + message);
+  // The last field of that name: a name given twice (a duplicate) is the second's mistake.
+  for (auto it = fields_.rbegin(); it != fields_.rend(); ++it) {
+    if (it->first == option) throw InputError(it->second.where() + ": " + message);
   }
   throw InputError(document_->path() + ": " + message);
 }

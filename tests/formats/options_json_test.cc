@@ -2,9 +2,12 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <fstream>
 #include <functional>
+#include <sstream>
 
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 namespace kine::formats {
@@ -146,6 +149,131 @@ TEST(OptionsJson, MalformedSceneFiles) {
 TEST(OptionsJson, NotAFileIsAnError) {
   EXPECT_NE(error([&] { readBipedJson("/nonexistent/c.json"); }).find("/nonexistent/c.json: cannot open"), std::string::npos);
   EXPECT_EQ(error([&] { readSceneJson("/dev/null"); }), "/dev/null: expected a regular file, found a character device");
+}
+
+}  // namespace
+}  // namespace kine::formats
+
+namespace kine::formats {
+namespace {
+
+const std::string kScenes = std::string(KINE_TEST_DATA) + "/scenes/";
+
+TEST(SceneFile, TheShippedDefaultIsTheBuiltInScene) {
+  const SceneFile f = readSceneFile(std::string(KINE_TEST_DATA) + "/../../scenes/door.json");
+  EXPECT_EQ(f.version, 1);
+  const Scene shipped = makeDoorScene(f.options), builtIn = makeDoorScene(DoorSceneOptions{});
+  ASSERT_EQ(shipped.objects.size(), builtIn.objects.size());
+  for (std::size_t i = 0; i < shipped.objects.size(); ++i) {
+    EXPECT_EQ(shipped.objects[i].name, builtIn.objects[i].name);
+    EXPECT_EQ(shipped.objects[i].box.center, builtIn.objects[i].box.center) << shipped.objects[i].name;
+    EXPECT_EQ(shipped.objects[i].box.half_extents, builtIn.objects[i].box.half_extents) << shipped.objects[i].name;
+  }
+  EXPECT_EQ(shipped.hinges[0].pivot, builtIn.hinges[0].pivot);
+  EXPECT_EQ(f.options.max_open_degrees, DoorSceneOptions{}.max_open_degrees);
+}
+
+TEST(SceneFile, BoxesAndAMeshBecomeObstaclesThatCoverTheMesh) {
+  const SceneFile f = readSceneFile(kScenes + "furnished.json");
+  ASSERT_EQ(f.meshes.size(), 1u);
+  const SceneMeshReport& bench = f.meshes[0];
+  EXPECT_EQ(bench.triangles, 20);
+  ASSERT_EQ(bench.parts.size(), 1u);
+  // The L is concave: one box around it would be 1.6 times its hull; the tree's two boxes are
+  // the seat and the back, together less than the hull (which fills the L's hollow).
+  EXPECT_EQ(bench.parts[0].boxes, 2);
+  EXPECT_GT(bench.parts[0].one_box_tightness, 1.5);
+  EXPECT_LT(bench.parts[0].tightness, 1.0);
+  // The seat (0.5 x 0.08 x 0.45 m) and the back (0.08 x 0.9 x 0.45 m): 0.018 + 0.0324 m^3.
+  EXPECT_NEAR(bench.parts[0].box_volume, 0.018 + 0.0324, 1e-4);
+  ASSERT_EQ(f.options.obstacles.size(), 3u);
+  EXPECT_EQ(f.options.obstacles[0].name, "table");
+  EXPECT_NEAR(f.options.obstacles[0].box.half_extents.y, 0.375f, 1e-6f);
+  // Every vertex of the placed mesh lies in one of its boxes: the mesh is read here with its
+  // own transform (rotated -90 degrees about Y, moved to (0.9, 0, -0.6)).
+  std::ifstream obj(kScenes + "bench_l.obj");
+  std::string tag;
+  int vertices = 0;
+  for (std::string line; std::getline(obj, line);) {
+    std::istringstream in(line);
+    glm::vec3 v;
+    if (!(in >> tag) || tag != "v" || !(in >> v.x >> v.y >> v.z)) continue;
+    const glm::vec3 placed(0.9f - v.z, v.y, -0.6f + v.x);  // Ry(-90): (x, y, z) -> (-z, y, x)
+    bool inside = false;
+    for (std::size_t b = 1; b < 3; ++b) {
+      const Obb& box = f.options.obstacles[b].box;
+      const glm::vec3 d = placed - box.center;
+      bool in3 = true;
+      for (int k = 0; k < 3; ++k) in3 = in3 && std::fabs(glm::dot(d, box.axes[k])) <= box.half_extents[k] + 1e-4f;
+      inside = inside || in3;
+    }
+    EXPECT_TRUE(inside) << "vertex " << vertices << " at " << placed.x << ", " << placed.y << ", " << placed.z;
+    ++vertices;
+  }
+  EXPECT_EQ(vertices, 12);
+}
+
+TEST(SceneFile, RoundTripsThroughItsJson) {
+  const SceneFile f = readSceneFile(kScenes + "furnished.json");
+  DoorSceneOptions changed = f.options;
+  changed.hinge_on_left = false;
+  changed.max_open_degrees = 75.0f;
+  changed.knob_height = 0.95f;
+  const std::string path = write("roundtrip-scene.json", sceneToJson(changed).dump(2));
+  const SceneFile back = readSceneFile(path);
+  EXPECT_EQ(back.version, 1);
+  EXPECT_TRUE(back.meshes.empty());  // the mesh came back as its boxes, by value
+  EXPECT_EQ(back.options.hinge_on_left, false);
+  EXPECT_FLOAT_EQ(back.options.max_open_degrees, 75.0f);
+  EXPECT_FLOAT_EQ(back.options.knob_height, 0.95f);
+  ASSERT_EQ(back.options.obstacles.size(), changed.obstacles.size());
+  for (std::size_t i = 0; i < changed.obstacles.size(); ++i) {
+    const Obb &a = changed.obstacles[i].box, &b = back.options.obstacles[i].box;
+    EXPECT_EQ(back.options.obstacles[i].name, changed.obstacles[i].name);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(a.center[k], b.center[k], 2e-6f);
+      EXPECT_NEAR(a.half_extents[k], b.half_extents[k], 2e-6f);
+      // The same box whatever the signs of its axes.
+      EXPECT_NEAR(std::fabs(glm::dot(a.axes[k], b.axes[k])), 1.0f, 1e-5f) << changed.obstacles[i].name << " axis " << k;
+    }
+  }
+}
+
+TEST(SceneFile, MalformedSceneFiles) {
+  const BadFile cases[] = {
+      {"version", R"({"format": "kine-scene", "version": @2})", "expected a whole number from 1 to 1 for \"version\", found 2"},
+      {"format", R"({"format": @"kine-room", "version": 1})", "expected \"kine-scene\" for \"format\", found \"kine-room\""},
+      {"unknown key", "{\"format\": \"kine-scene\", \"version\": 1,\n \"obstacles\": [{\"name\": \"t\", \"box\": [1, 1, 1], @\"colour\": 3}]}",
+       "expected one of box, mesh, name, position, rotation_degrees, scale, found \"colour\""},
+      {"wrong type", R"({"format": "kine-scene", "version": 1, "obstacles": [{"name": "t", "box": @"big"}]})",
+       "expected [width, height, depth] in metres for \"obstacles[0].box\", found \"big\""},
+      {"both", R"({"format": "kine-scene", "version": 1, "obstacles": [@{"name": "t", "box": [1, 1, 1], "mesh": "a.obj"}]})",
+       "expected an obstacle with either \"box\" or \"mesh\", found both"},
+      {"duplicate", R"({"format": "kine-scene", "version": 1, "obstacles": [{"name": "t", "box": [1, 1, 1]}, @{"name": "t", "box": [1, 1, 1]}]})",
+       "door scene obstacle 't': expected a name no other object has"},
+      {"a door's name", R"({"format": "kine-scene", "version": 1, "obstacles": [@{"name": "knob", "box": [1, 1, 1]}]})",
+       "door scene obstacle 'knob': expected a name no other object has"},
+      {"hinge", R"({"format": "kine-scene", "version": 1, "door": {"hinge": @"up"}})",
+       "expected \"left\" or \"right\" (the character's side of the hinge) for \"door.hinge\", found \"up\""},
+      {"door too wide", R"({"format": "kine-scene", "version": 1, "door": @{"door_width": 4.5}})",
+       "door scene: expected the doorway (4.520000 x 2.010000 m) to fit inside the wall"},
+  };
+  expectErrors("scenefile", [](const std::string& p) { readSceneFile(p); }, cases);
+}
+
+TEST(SceneFile, MeshesThatCannotBeReadNameTheirFile) {
+  const std::string missing = write("scene-missing-mesh.json", R"({"format": "kine-scene", "version": 1, "obstacles": [{"name": "c", "mesh": "no-such-chair.obj"}]})");
+  const std::string e = error([&] { readSceneFile(missing); });
+  EXPECT_NE(e.find(missing + ":1:"), std::string::npos) << e;
+  EXPECT_NE(e.find("no-such-chair.obj"), std::string::npos) << e;
+  const std::string emptyMesh = write("scene-empty.obj", "# nothing\n");
+  const std::string empty = write("scene-empty-mesh.json", R"({"format": "kine-scene", "version": 1, "obstacles": [{"name": "c", "mesh": ")" + emptyMesh + R"("}]})");
+  const std::string e2 = error([&] { readSceneFile(empty); });
+  EXPECT_NE(e2.find("scene-empty.obj"), std::string::npos) << e2;
+  const std::string nanMesh = write("scene-nan.obj", "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n");
+  const std::string nan = write("scene-nan-mesh.json", R"({"format": "kine-scene", "version": 1, "obstacles": [{"name": "c", "mesh": ")" + nanMesh + R"("}]})");
+  const std::string e3 = error([&] { readSceneFile(nan); });
+  EXPECT_NE(e3.find("scene-nan.obj"), std::string::npos) << e3;
 }
 
 }  // namespace

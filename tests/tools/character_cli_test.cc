@@ -60,8 +60,15 @@ TEST(CharacterCli, RetargetOntoTheCharacterAddsOneAnimationAndInspectListsThem) 
 
 TEST(CharacterCli, ExportOntoTheCharacterTheActionWasLearnedOn) {
   const std::string learned = work() + "/on_character";
-  // (Exit 1 when the measured Biped does not solve the door: the best attempt is written.)
-  ASSERT_NE(runKine("learn --character " + kCharacter + " --out " + learned).status, 2);
+  // Its arms are too short for the default scene's knob: the breadth-first search says so at
+  // once, exit 1, and nothing is written.
+  const auto unsolvable = runKine("learn --character " + kCharacter + " --out " + learned);
+  EXPECT_EQ(unsolvable.status, 1);
+  EXPECT_NE(unsolvable.err.find("unsolvable"), std::string::npos) << unsolvable.err;
+  EXPECT_FALSE(std::filesystem::exists(learned + "/action.json"));
+  // With the wall nearer it solves.
+  const auto solved = runKine("learn --character " + kCharacter + " --scene " + std::string(KINE_TEST_DATA) + "/scenes/near_door.json --out " + learned);
+  ASSERT_EQ(solved.status, 0) << solved.err;
   const std::string out = work() + "/exported.glb";
   const auto r = runKine("export " + learned + "/action.json --character " + kCharacter + " -o " + out);
   ASSERT_EQ(r.status, 0) << r.err;

@@ -34,7 +34,7 @@ for ext in glb gltf; do
   "$kine" retarget "$work/learned/action.json" --to "$character" --contacts --with-scene -o "$work/scene.$ext" > /dev/null 2>&1
   check "$character" "$work/scene.$ext"
 done
-"$kine" learn --character "$data/character/textured_character.glb" --out "$work/on_character" > /dev/null 2>&1 || true
+"$kine" learn --character "$data/character/textured_character.glb" --scene "$data/scenes/near_door.json" --out "$work/on_character" > /dev/null 2>&1
 "$kine" export "$work/on_character/action.json" --character "$data/character/textured_character.glb" -o "$work/exported.glb" > /dev/null 2>&1
 check "$data/character/textured_character.glb" "$work/exported.glb"
 "$kine" export "$work/learned/action.json" --character "$data/character/textured_character.glb" --with-scene -o "$work/exported_scene.glb" > /dev/null 2>&1

@@ -1,0 +1,17 @@
+// The obstacles of a scene file, read from a JSON list: shared by the scene file's reader and
+// action.json's, which holds a copy of its scene (meshes there already fitted into boxes).
+#pragma once
+
+#include <string>
+
+#include "formats/detail/json_text.h"
+#include "formats/options_json.h"
+
+namespace kine::formats::detail {
+
+// Appends each obstacle to out.options.obstacles (and a mesh's report to out.meshes).
+// `folder` ends with '/' or is empty: where mesh paths are resolved; `meshes` false refuses
+// them. Each obstacle's node is added to `options` under "door scene obstacle 'NAME'".
+void readObstacles(const JsonNode& list, const std::string& folder, bool meshes, SceneFile& out, OptionFields& options);
+
+}  // namespace kine::formats::detail
