@@ -31,7 +31,9 @@ pictures: build
 	@mkdir -p docs/images
 	@cp $(BUILD_DIR)/pictures/strip.png docs/images/door-strip.png
 	@cp $(BUILD_DIR)/pictures/curve.svg docs/images/door-curve.svg
-	@echo "wrote docs/images/door-strip.png and docs/images/door-curve.svg"
+	@./$(BUILD_DIR)/kine learn --scene scenes/furnished.json --out $(BUILD_DIR)/pictures/furnished > /dev/null
+	@./$(BUILD_DIR)/kine render $(BUILD_DIR)/pictures/furnished/action.json -o docs/images/furnished-strip.png --frames 4 --size 1400x450 > /dev/null
+	@echo "wrote docs/images/door-strip.png, docs/images/door-curve.svg and docs/images/furnished-strip.png"
 
 bench: build
 	@./$(BUILD_DIR)/kine_bench

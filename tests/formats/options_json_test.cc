@@ -158,6 +158,7 @@ namespace kine::formats {
 namespace {
 
 const std::string kScenes = std::string(KINE_TEST_DATA) + "/scenes/";
+const std::string kExamples = std::string(KINE_TEST_DATA) + "/../../scenes/";  // the shipped examples
 
 TEST(SceneFile, TheShippedDefaultIsTheBuiltInScene) {
   const SceneFile f = readSceneFile(std::string(KINE_TEST_DATA) + "/../../scenes/door.json");
@@ -174,7 +175,7 @@ TEST(SceneFile, TheShippedDefaultIsTheBuiltInScene) {
 }
 
 TEST(SceneFile, BoxesAndAMeshBecomeObstaclesThatCoverTheMesh) {
-  const SceneFile f = readSceneFile(kScenes + "furnished.json");
+  const SceneFile f = readSceneFile(kExamples + "furnished.json");
   ASSERT_EQ(f.meshes.size(), 1u);
   const SceneMeshReport& bench = f.meshes[0];
   EXPECT_EQ(bench.triangles, 20);
@@ -191,7 +192,7 @@ TEST(SceneFile, BoxesAndAMeshBecomeObstaclesThatCoverTheMesh) {
   EXPECT_NEAR(f.options.obstacles[0].box.half_extents.y, 0.375f, 1e-6f);
   // Every vertex of the placed mesh lies in one of its boxes: the mesh is read here with its
   // own transform (rotated -90 degrees about Y, moved to (0.9, 0, -0.6)).
-  std::ifstream obj(kScenes + "bench_l.obj");
+  std::ifstream obj(kExamples + "bench_l.obj");
   std::string tag;
   int vertices = 0;
   for (std::string line; std::getline(obj, line);) {
@@ -214,7 +215,7 @@ TEST(SceneFile, BoxesAndAMeshBecomeObstaclesThatCoverTheMesh) {
 }
 
 TEST(SceneFile, RoundTripsThroughItsJson) {
-  const SceneFile f = readSceneFile(kScenes + "furnished.json");
+  const SceneFile f = readSceneFile(kExamples + "furnished.json");
   DoorSceneOptions changed = f.options;
   changed.hinge_on_left = false;
   changed.max_open_degrees = 75.0f;

@@ -15,6 +15,7 @@ namespace {
 using kine_test::runKine;
 
 const std::string kScenes = std::string(KINE_TEST_DATA) + "/scenes/";
+const std::string kExamples = std::string(KINE_TEST_DATA) + "/../../scenes/";  // the shipped examples
 
 std::string work() {
   const std::string d = testing::TempDir() + "kine_scene_cli_" + std::to_string(::getpid());
@@ -24,7 +25,7 @@ std::string work() {
 
 TEST(SceneCli, AFurnishedRoomSolvesAndItsObstaclesTravelWithTheAction) {
   const std::string out = work() + "/furnished";
-  const auto r = runKine("learn --scene " + kScenes + "furnished.json --out " + out);
+  const auto r = runKine("learn --scene " + kExamples + "furnished.json --out " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json action = nlohmann::json::parse(kine_test::slurpFile(out + "/action.json"));
   ASSERT_TRUE(action["scene"].contains("obstacles"));
@@ -59,7 +60,7 @@ TEST(SceneCli, AStartInsideAnObstacleIsTheSceneFilesMistake) {
 }
 
 TEST(SceneCli, InspectReportsTheBoxesAMeshBecame) {
-  const auto r = runKine("scene inspect " + kScenes + "furnished.json --json");
+  const auto r = runKine("scene inspect " + kExamples + "furnished.json --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["objects"].size(), 8u);
@@ -67,7 +68,7 @@ TEST(SceneCli, InspectReportsTheBoxesAMeshBecame) {
   EXPECT_EQ(j["meshes"][0]["name"], "bench");
   EXPECT_EQ(j["meshes"][0]["parts"][0]["boxes"], 2);
   EXPECT_GT(j["meshes"][0]["parts"][0]["one_box_tightness"].get<double>(), 1.5);
-  const auto text = runKine("scene inspect " + kScenes + "furnished.json");
+  const auto text = runKine("scene inspect " + kExamples + "furnished.json");
   EXPECT_NE(text.out.find("tightness"), std::string::npos);
   const auto bad = runKine("scene inspect " + kScenes + "missing.json");
   EXPECT_EQ(bad.status, 2);
