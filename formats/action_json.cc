@@ -97,8 +97,7 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
                    {"epsilon", {{"start", tr.exploration.start}, {"end", tr.exploration.end}, {"decay_epochs", tr.exploration.decay_epochs}}},
                    {"max_epochs", tr.max_epochs},
                    {"step_cap", tr.step_cap},
-                   {"random_start_epochs", tr.random_start_epochs >= 0 ? tr.random_start_epochs
-                                                                        : (to.control == learn::Control::kFk6 ? 500 : 0)},
+                   {"random_start_epochs", learn::resolved(tr, to.control).random_start_epochs},
                    {"stable_epochs", tr.stable_epochs}};
   nlohmann::ordered_json stats;
   stats["states"] = task.stateCount();

@@ -65,8 +65,7 @@ DoorModel parseDoorModel(std::string_view name) {
   throw std::invalid_argument("door: expected external or markov, got '" + std::string(name) + "'");
 }
 
-DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& o, const DoorSceneOptions& sceneOptions)
-    : skeleton_(skeleton), options_(o), world_(skeleton, makeDoorScene(sceneOptions)) {
+void validate(const DoorTaskOptions& o, const DoorSceneOptions& sceneOptions) {
   if (!(o.step_degrees > 0.0f && o.step_degrees <= 90.0f)) {
     throw std::invalid_argument("step_degrees: expected (0, 90], got " + std::to_string(o.step_degrees));
   }
@@ -89,7 +88,18 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& o, const Doo
     throw std::invalid_argument("open_degrees: expected (0, " + std::to_string(sceneOptions.max_open_degrees) + "], got " +
                                 std::to_string(o.open_degrees));
   }
+}
 
+DoorTaskOptions resolved(const DoorTaskOptions& options) {
+  DoorTaskOptions r = options;
+  if (r.walk_positions == 0) r.walk_positions = r.control == Control::kFk ? 6 : r.control == Control::kIk ? 8 : 10;
+  return r;
+}
+
+DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, const DoorSceneOptions& sceneOptions)
+    : skeleton_(skeleton), options_(resolved(options)), world_(skeleton, makeDoorScene(sceneOptions)) {
+  const DoorTaskOptions& o = options_;
+  validate(o, sceneOptions);
   arm_ = armChain(skeleton_, o.arm, o.root_name);
   const TwoBoneChain other = armChain(skeleton_, o.arm == Side::kLeft ? Side::kRight : Side::kLeft, o.root_name);
   other_upper_arm_ = other.upper;
@@ -108,8 +118,7 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& o, const Doo
   }
   buildContactRules();
 
-  const int W = o.walk_positions != 0 ? o.walk_positions
-                                      : (o.control == Control::kFk ? 6 : o.control == Control::kIk ? 8 : 10);
+  const int W = o.walk_positions;
   start_walk_ = W - 4;  // the route: positions behind the start, the start (at the door), the doorway, through, beyond
 
   std::vector<Dimension> dims;

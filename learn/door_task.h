@@ -71,6 +71,14 @@ struct StepResult {
 // stay on the knob and the panel) and the door open (everything an obstacle).
 enum class DoorPhase { kClosed, kClosedSweep, kSwinging, kOpen };
 
+// Throws std::invalid_argument naming the option when it is outside its range (step_degrees
+// (0, 90], walk_step_m (0, 2], palm_step_m (0, 0.5], walk_positions 0 or 5-64, palm_grid
+// 4-64, grasp_margin_m [0, 0.3], open_degrees (0, the scene's max_open_degrees]).
+void validate(const DoorTaskOptions& options, const DoorSceneOptions& scene = {});
+// The options with every "per control" default made a value (walk_positions 0: 6 for fk, 8
+// for ik, 10 for fk6); the one place those defaults live.
+DoorTaskOptions resolved(const DoorTaskOptions& options);
+
 struct TaskAction {
   std::string name;  // "arm up", "walk forward", "palm left", ...
   int dimension = 0;

@@ -30,6 +30,12 @@ void validate(const TrainingOptions& o) {
   count("average_window", o.average_window, 1, 1'000'000);  // a ring of this many ints
 }
 
+TrainingOptions resolved(const TrainingOptions& options, Control control) {
+  TrainingOptions r = options;
+  if (r.random_start_epochs < 0) r.random_start_epochs = control == Control::kFk6 ? 500 : 0;
+  return r;
+}
+
 void greedyRollout(const DoorTask& task, TaskData& data, const QTable& q, int stepCap, Solution& sol) {
   sol.actions.clear();
   sol.states.clear();
@@ -67,8 +73,7 @@ TrainingResult train(const DoorTask& task, const TrainingOptions& options) {
   QTable q(task.stateCount(), task.actionCount());
   TaskData data(task);
   std::mt19937_64 rng(options.seed);
-  const int randomStarts = options.random_start_epochs >= 0 ? options.random_start_epochs
-                                                             : (task.options().control == Control::kFk6 ? 500 : 0);
+  const int randomStarts = resolved(options, task.options().control).random_start_epochs;
   // The moving average's window as a ring; the greedy rollout's buffers are reused, so an
   // epoch allocates nothing once they have grown.
   std::vector<int> window(options.average_window, 0);

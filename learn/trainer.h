@@ -42,6 +42,10 @@ struct TrainingOptions {
 };
 // Throws std::invalid_argument naming the option when out of range.
 void validate(const TrainingOptions& options);
+// The options with every "per control" default made a value (random_start_epochs -1: 500 for
+// fk6, whose 2 million states a start from one place explores too slowly, else 0); the one
+// place that default lives. Training, action.json and the CLI all take it from here.
+TrainingOptions resolved(const TrainingOptions& options, Control control);
 
 struct CurvePoint {
   int epoch = 0;

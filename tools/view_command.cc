@@ -166,7 +166,8 @@ Runner addViewCommand(CLI::App& app) {
   cmd->add_option("--units", a->rig.units,
                   "For a .bvh: its units, m, cm, mm, in or metres per unit (default: guessed from a human height, and said)");
   return [a]() {
-    std::cout << "kine view: wrote " << writeViewFolder(*a) << "; open it in a browser, from disk or served\n";
+    const std::string wrote = writeViewFolder(*a);  // first: nothing is printed when it throws
+    std::cout << "kine view: wrote " << wrote << "; open it in a browser, from disk or served\n";
     return kExitOk;
   };
 }

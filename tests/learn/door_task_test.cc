@@ -191,5 +191,23 @@ TEST(DoorTask, BadOptionsAreRejected) {
   EXPECT_THROW(DoorTask(makeBiped(), o), std::invalid_argument);
 }
 
+TEST(DoorTaskOptions, PerControlDefaultsAreResolvedInOnePlace) {
+  DoorTaskOptions o;
+  for (const auto& [control, positions] : {std::pair{Control::kFk, 6}, {Control::kIk, 8}, {Control::kFk6, 10}}) {
+    o.control = control;
+    EXPECT_EQ(resolved(o).walk_positions, positions);
+    // The task's state space has that many walking positions, and reports the resolved value.
+    if (control != Control::kFk6) {
+      const DoorTask task(makeBiped(), o);
+      EXPECT_EQ(task.options().walk_positions, positions);
+      EXPECT_EQ(task.space().dimension(task.walkDimension()).count, positions);
+    }
+  }
+  o.walk_positions = 7;
+  EXPECT_EQ(resolved(o).walk_positions, 7);
+  o.walk_positions = 4;
+  EXPECT_THROW(validate(o), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace kine::learn

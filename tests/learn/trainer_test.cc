@@ -125,5 +125,14 @@ TEST(Training, BadOptionsAreRejected) {
   EXPECT_THROW(learnVariants(makeTask(Control::kFk), o, 0), std::invalid_argument);
 }
 
+TEST(TrainingOptions, RandomStartsDefaultPerControlInOnePlace) {
+  TrainingOptions o;
+  EXPECT_EQ(resolved(o, Control::kFk6).random_start_epochs, 500);
+  EXPECT_EQ(resolved(o, Control::kFk).random_start_epochs, 0);
+  EXPECT_EQ(resolved(o, Control::kIk).random_start_epochs, 0);
+  o.random_start_epochs = 12;
+  EXPECT_EQ(resolved(o, Control::kFk6).random_start_epochs, 12);
+}
+
 }  // namespace
 }  // namespace kine::learn

@@ -57,6 +57,7 @@ try {
     writeFileSync(wrong, 'not a model');
     const r2 = run(['view', wrong, '-o', join(work, 'bad2')], 2);
     check(r2.stderr.includes(wrong) && !existsSync(join(work, 'bad2')), 'a wrong file: exit 2, named, no folder', r2.stderr.trim());
+    check(r2.stdout === '', 'a wrong file: nothing on stdout', r2.stdout.trim());
     const before = readFileSync(join(work, 'action', 'index.html'));
     run(['view', wrong, '-o', join(work, 'action')], 2);
     check(before.equals(readFileSync(join(work, 'action', 'index.html'))), 'a wrong file leaves an earlier preview as it was');
