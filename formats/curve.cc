@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "formats/detail/xml_text.h"
+
 namespace kine::formats {
 
 namespace {
@@ -23,17 +25,7 @@ double niceStep(double range, int target) {
   return 10.0 * p;
 }
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '&') out += "&amp;";
-    else if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
-  }
-  return out;
-}
+using detail::escapeXml;
 }  // namespace
 
 std::string curveCsv(const std::vector<learn::CurvePoint>& curve) {
@@ -75,7 +67,7 @@ std::string curveSvg(const std::vector<CurveSeries>& series, const std::string& 
   svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fmt("%.0f", W) + "\" height=\"" + fmt("%.0f", H) +
          "\" viewBox=\"0 0 " + fmt("%.0f", W) + " " + fmt("%.0f", H) + "\" font-family=\"sans-serif\" font-size=\"13\">\n";
   svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  svg += "<text x=\"" + fmt("%.1f", W / 2) + "\" y=\"28\" text-anchor=\"middle\" font-size=\"16\">" + escape(title) + "</text>\n";
+  svg += "<text x=\"" + fmt("%.1f", W / 2) + "\" y=\"28\" text-anchor=\"middle\" font-size=\"16\">" + escapeXml(title) + "</text>\n";
   // Grid and ticks.
   for (double x = 0; x <= xMax + 1e-9; x += xStep) {
     svg += "<line x1=\"" + fmt("%.1f", X(x)) + "\" y1=\"" + fmt("%.1f", top) + "\" x2=\"" + fmt("%.1f", X(x)) + "\" y2=\"" +
@@ -155,7 +147,7 @@ std::string curveSvg(const std::vector<CurveSeries>& series, const std::string& 
     }
     svg += "<rect x=\"" + fmt("%.1f", left + pw - 330) + "\" y=\"" + fmt("%.1f", ly - 10) + "\" width=\"14\" height=\"4\" fill=\"" +
            c + "\"/>\n";
-    svg += "<text x=\"" + fmt("%.1f", left + pw - 310) + "\" y=\"" + fmt("%.1f", ly - 4) + "\">" + escape(label) + "</text>\n";
+    svg += "<text x=\"" + fmt("%.1f", left + pw - 310) + "\" y=\"" + fmt("%.1f", ly - 4) + "\">" + escapeXml(label) + "</text>\n";
   }
   svg += "</svg>\n";
   return svg;

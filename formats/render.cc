@@ -11,6 +11,8 @@
 #include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
 
+#include "formats/detail/xml_text.h"
+
 namespace kine::formats {
 
 namespace {
@@ -104,17 +106,7 @@ std::string hex(const glm::vec3& c) {
   return buf;
 }
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '&') out += "&amp;";
-    else if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
-  }
-  return out;
-}
+using detail::escapeXml;
 
 }  // namespace
 
@@ -594,7 +586,7 @@ std::string pictureSvg(const Picture& pic) {
       case Shape::kText:
         out += "<text x=\"" + fmt("%.1f", s.points[0].x) + "\" y=\"" + fmt("%.1f", s.points[0].y) + "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\" font-size=\"" +
                fmt("%.1f", s.font_size) + "\" fill=\"" + hex(s.fill) + "\"" + (s.bold ? " font-weight=\"bold\"" : "") +
-               (s.centred ? " text-anchor=\"middle\"" : "") + ">" + escape(s.text) + "</text>\n";
+               (s.centred ? " text-anchor=\"middle\"" : "") + ">" + escapeXml(s.text) + "</text>\n";
         break;
     }
   }

@@ -1,0 +1,22 @@
+// Text inside SVG (XML) elements and attributes: the five characters XML reserves, escaped.
+#pragma once
+
+#include <string>
+
+namespace kine::formats::detail {
+
+inline std::string escapeXml(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    if (c == '&') out += "&amp;";
+    else if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '"') out += "&quot;";
+    else if (c == '\'') out += "&apos;";
+    else out += c;
+  }
+  return out;
+}
+
+}  // namespace kine::formats::detail
