@@ -37,6 +37,8 @@ cp "$here"/tests/data/*.bvh "$seeds/bvh/"
 cp "$here"/tests/data/*.glb "$seeds/gltf/"
 cp "$here"/tools/fuzz/seeds/character_json/* "$seeds/character_json/"
 cp "$here"/tools/fuzz/seeds/scene_json/* "$seeds/scene_json/"
+# The shipped scene files and the tests' (kine-scene version 1, obstacles as boxes and meshes).
+cp "$here"/scenes/*.json "$here"/tests/data/scenes/*.json "$seeds/scene_json/"
 # The fuzz findings kept as regression inputs seed the next runs (they are all read or
 # refused now; one that crashed again would stop libFuzzer while it loads its seeds, which
 # regress_tests in make test would already have said).
