@@ -92,6 +92,8 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
                {"grasp_margin_cm", round4(to.grasp_margin_m * 100.0)},
                {"walk_positions", task.space().dimension(task.walkDimension()).count},
                {"rewards", {{"goal", to.goal_reward}, {"illegal", to.illegal_reward}, {"step", to.step_reward}}}};
+  // Written only where the route reaches further than the paper's 3 positions ahead.
+  if (to.walk_ahead != 3) j["task"]["walk_ahead"] = to.walk_ahead;
   j["learning"] = {{"gamma", round6(tr.gamma)},
                    {"alpha", round6(tr.alpha)},
                    {"epsilon", {{"start", tr.exploration.start}, {"end", tr.exploration.end}, {"decay_epochs", tr.exploration.decay_epochs}}},
@@ -329,6 +331,12 @@ LoadedAction readAction(const detail::JsonDocument& document) {
   to.palm_step_m = static_cast<float>(t["palm_step_cm"].real() / 100.0);
   to.grasp_margin_m = static_cast<float>(t["grasp_margin_cm"].real() / 100.0);
   to.walk_positions = t["walk_positions"].integer();
+  // Files without it have the paper's 3 positions ahead of the start.
+  to.walk_ahead = 3;
+  if (const std::optional<JsonNode> ahead = t.find("walk_ahead")) {
+    to.walk_ahead = ahead->integer();
+    options.add("walk_ahead", *ahead);
+  }
   to.open_degrees = sc["open_degrees"].real();
   const std::pair<const char*, JsonNode> taskFields[] = {{"step_degrees", t["step_degrees"]},     {"walk_step_m", t["walk_step_cm"]},
                                                          {"palm_step_m", t["palm_step_cm"]},       {"grasp_margin_m", t["grasp_margin_cm"]},

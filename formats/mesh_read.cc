@@ -93,7 +93,8 @@ void rejectNonFiniteText(const std::string& path, const std::string& text, const
         const std::string token(l.substr(i, j - i));
         char* stop = nullptr;
         const double value = std::strtod(token.c_str(), &stop);
-        if (stop != token.c_str() && !std::isfinite(value)) {
+        // Finite as a float: OpenMesh reads floats, and skips a vertex whose number overflows one.
+        if (stop != token.c_str() && !(std::isfinite(value) && std::fabs(value) <= 3.0e38)) {
           throw InputError(path + ":" + detail::position(text, line + i) + ": expected a finite number, found '" +
                            detail::printable(token.substr(0, 40)) + "'");
         }

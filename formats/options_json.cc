@@ -6,6 +6,7 @@
 #include <optional>
 #include <map>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 
@@ -194,6 +195,7 @@ void readObstacle(const JsonNode& node, const std::string& folder, bool meshes, 
       {"scale", [&](const JsonNode& v) { scale = v.real(1e-4, 1e4, ""); }}};
   readObject(node, "an obstacle", fields, options);
   if (!node.has("name")) node.failPlain("an obstacle with a \"name\"", "none");
+  if (name.empty()) node["name"].fail("a name for the obstacle", "an empty one");
   if (box.has_value() == mesh.has_value()) node.failPlain("an obstacle with either \"box\" or \"mesh\"", box ? "both" : "neither");
   const glm::mat3 r = rotationXyz(rotation);
   const std::string option = "door scene obstacle '" + name + "'";
@@ -213,14 +215,32 @@ void readObstacle(const JsonNode& node, const std::string& folder, bool meshes, 
   } catch (const InputError& e) {
     throw InputError(mesh->where() + ": " + e.what());
   }
-  for (glm::vec3& v : m.vertices) v = position + r * (v * scale);
+  // Placed in the room: every vertex within 1000 m of the character, as positions are.
+  for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+    glm::vec3& v = m.vertices[i];
+    v = position + r * (v * scale);
+    if (!(std::fabs(v.x) <= 1000.0f && std::fabs(v.y) <= 1000.0f && std::fabs(v.z) <= 1000.0f)) {
+      mesh->failPlain("a mesh whose vertices, scaled, turned and placed, lie within 1000 m of the character (" + file + ")",
+                      "vertex " + std::to_string(i + 1) + " at (" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + ")");
+    }
+  }
   SceneMeshReport report;
   report.name = name;
   report.file = file;
   report.triangles = static_cast<int>(m.triangles.size());
-  const std::vector<TriangleMesh> parts = connectedParts(m);
+  std::vector<TriangleMesh> parts;
+  try {
+    parts = connectedParts(m);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(mesh->where() + ": " + path + ": " + e.what());
+  }
   for (std::size_t p = 0; p < parts.size(); ++p) {
-    const std::vector<Obb> boxes = fitCollisionBoxes(parts[p]);
+    std::vector<Obb> boxes;
+    try {
+      boxes = fitCollisionBoxes(parts[p]);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(mesh->where() + ": " + path + ": " + e.what());
+    }
     SceneMeshReport::Part part;
     part.triangles = static_cast<int>(parts[p].triangles.size());
     part.boxes = static_cast<int>(boxes.size());
@@ -298,22 +318,21 @@ nlohmann::ordered_json sceneToJson(const DoorSceneOptions& o) {
                {"max_open_degrees", r6(o.max_open_degrees)}};
   nlohmann::ordered_json obstacles = nlohmann::ordered_json::array();
   for (const SceneBox& b : o.obstacles) {
-    // The box's axes as X, Y, Z rotations (R = Rz Ry Rx).
-    const glm::mat3& a = b.box.axes;
-    const float ry = std::asin(std::clamp(-a[0][2], -1.0f, 1.0f));
-    float rx, rz;
-    if (std::fabs(a[0][2]) < 0.99999f) {
-      rx = std::atan2(a[1][2], a[2][2]);
-      rz = std::atan2(a[0][1], a[0][0]);
-    } else {
-      rx = std::atan2(-a[2][1], a[1][1]);
-      rz = 0.0f;
-    }
-    const float d = 180.0f / kPiF;
+    // The box's axes as X, Y, Z rotations (R = Rz Ry Rx), in double: Y from the first column,
+    // Z from it too (any Z at the gimbal, where Y is +-90 degrees), then X from what is left
+    // once Y and Z are undone, so that the three always compose back to R.
+    const glm::dmat3 a(b.box.axes);
+    const double cy = std::hypot(a[0][0], a[0][1]);
+    const double ryd = std::atan2(-a[0][2], cy);
+    const double rzd = cy > 1e-6 ? std::atan2(a[0][1], a[0][0]) : 0.0;
+    const glm::dmat3 undo = glm::transpose(glm::dmat3(glm::rotate(glm::dmat4(1.0), rzd, glm::dvec3(0, 0, 1)) *
+                                                      glm::rotate(glm::dmat4(1.0), ryd, glm::dvec3(0, 1, 0)))) * a;
+    const double rxd = std::atan2(undo[1][2], undo[1][1]);
+    const double d = 180.0 / 3.14159265358979323846;
     obstacles.push_back({{"name", b.name},
                          {"box", {r6(2.0 * b.box.half_extents.x), r6(2.0 * b.box.half_extents.y), r6(2.0 * b.box.half_extents.z)}},
                          {"position", {r6(b.box.center.x), r6(b.box.center.y), r6(b.box.center.z)}},
-                         {"rotation_degrees", {r6(rx * d), r6(ry * d), r6(rz * d)}}});
+                         {"rotation_degrees", {r6(rxd * d), r6(ryd * d), r6(rzd * d)}}});
   }
   j["obstacles"] = obstacles;
   return j;

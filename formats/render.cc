@@ -192,6 +192,12 @@ Picture renderFilmstrip(const std::vector<RenderFrame>& frames, const RenderOpti
   // nothing else), per frame and over every frame.
   const int n = static_cast<int>(frames.size());
   bool onlyScenery = true;
+  std::size_t total = 0;
+  for (const RenderFrame& f : frames) total += f.triangles.size();
+  if (total > kMaxRenderTriangles) {
+    throw std::invalid_argument("render: expected at most " + std::to_string(kMaxRenderTriangles) + " triangles over the frames drawn, found " +
+                                std::to_string(total) + " (draw fewer frames)");
+  }
   for (const RenderFrame& f : frames) {
     for (const RenderTriangle& t : f.triangles) {
       for (const glm::vec3& p : t.p) {
@@ -287,7 +293,12 @@ Picture renderFilmstrip(const std::vector<RenderFrame>& frames, const RenderOpti
   std::vector<Drawn> order;
   const glm::vec3 shadowDir = -toLight;
   std::vector<RenderTriangle> pieces;
-  std::vector<int> seeThroughObjects;
+  std::vector<unsigned char> seeThroughObjects;  // per object id: it hides the body in this frame
+  int maxLevel = 9;
+  int objectIds = 0;
+  for (const RenderFrame& f : frames) {
+    for (const RenderTriangle& t : f.triangles) objectIds = std::max(objectIds, t.object + 1);
+  }
   std::vector<std::pair<float, glm::vec2>> bodyPoints;
   const float longest = radius / 6.0f;
   // Halves a triangle across its longest edge until every edge is at most `longest` (at most
@@ -305,7 +316,7 @@ Picture renderFilmstrip(const std::vector<RenderFrame>& frames, const RenderOpti
         const float len = glm::distance(c.p[i], c.p[(i + 1) % 3]);
         if (len > best) best = len, e = i;
       }
-      if (best <= longest || level >= 9) {
+      if (best <= longest || level >= maxLevel) {
         out.push_back(c);
         continue;
       }
@@ -396,6 +407,9 @@ Picture renderFilmstrip(const std::vector<RenderFrame>& frames, const RenderOpti
     // Triangles far to near, lit. Large ones are split first: painter's order by centroid
     // depth is only right for pieces small against the distances between objects.
     pieces.clear();
+    // At most about 2^18 pieces a frame: with many triangles, fewer splits each.
+    maxLevel = 9;
+    while (maxLevel > 0 && (f.triangles.size() << maxLevel) > (std::size_t{1} << 18)) --maxLevel;
     for (const RenderTriangle& t : f.triangles) split(t, pieces);
     order.clear();
     for (std::size_t i = 0; i < pieces.size(); ++i) {
@@ -404,18 +418,22 @@ Picture renderFilmstrip(const std::vector<RenderFrame>& frames, const RenderOpti
       order.push_back({z, static_cast<int>(i)});
     }
     std::stable_sort(order.begin(), order.end(), [](const Drawn& a, const Drawn& b) { return a.depth < b.depth; });
-    // A piece hides the body where a body point (a triangle's corner or centre, at most 4096 of
+    // A piece hides the body where a body point (a triangle's corner or centre, at most 1024 of
     // them) lies inside it on the picture and farther from the camera than it.
     bodyPoints.clear();
+    glm::vec2 bodyLo(std::numeric_limits<float>::max()), bodyHi(-std::numeric_limits<float>::max());
     for (const RenderTriangle& t : f.triangles) {
       if (t.role != RenderRole::kBody) continue;
       const glm::vec3 centroid = (t.p[0] + t.p[1] + t.p[2]) / 3.0f;
       for (const glm::vec3& p : {t.p[0], t.p[1], t.p[2], centroid}) {
         const glm::vec3 v = cam.view(p);
-        if (v.z <= -near) bodyPoints.push_back({v.z, cam.project(v)});
+        if (v.z > -near) continue;
+        bodyPoints.push_back({v.z, cam.project(v)});
+        bodyLo = glm::min(bodyLo, bodyPoints.back().second);
+        bodyHi = glm::max(bodyHi, bodyPoints.back().second);
       }
     }
-    const std::size_t stride = std::max<std::size_t>(1, bodyPoints.size() / 4096);
+    const std::size_t stride = std::max<std::size_t>(1, bodyPoints.size() / 1024);
     auto hidesBody = [&](const RenderTriangle& t) {
       if (t.role == RenderRole::kBody || bodyPoints.empty()) return false;
       glm::vec2 q[3];
@@ -426,6 +444,8 @@ Picture renderFilmstrip(const std::vector<RenderFrame>& frames, const RenderOpti
         q[c] = cam.project(v);
         nearest = std::max(nearest, v.z);
       }
+      const glm::vec2 lo2 = glm::min(q[0], glm::min(q[1], q[2])), hi2 = glm::max(q[0], glm::max(q[1], q[2]));
+      if (lo2.x > bodyHi.x || hi2.x < bodyLo.x || lo2.y > bodyHi.y || hi2.y < bodyLo.y) return false;  // beside the body
       const float area = (q[1].x - q[0].x) * (q[2].y - q[0].y) - (q[2].x - q[0].x) * (q[1].y - q[0].y);
       if (!(std::fabs(area) > 0)) return false;
       for (std::size_t i = 0; i < bodyPoints.size(); i += stride) {
@@ -443,10 +463,10 @@ Picture renderFilmstrip(const std::vector<RenderFrame>& frames, const RenderOpti
       return false;
     };
     // An object (or, without one, a piece) that hides some of the body turns see-through whole.
-    seeThroughObjects.clear();
+    seeThroughObjects.assign(static_cast<std::size_t>(objectIds), 0);
     for (const Drawn& d : order) {
       const RenderTriangle& t = pieces[d.triangle];
-      if (t.object >= 0 && hidesBody(t)) seeThroughObjects.push_back(t.object);
+      if (t.object >= 0 && !seeThroughObjects[t.object] && hidesBody(t)) seeThroughObjects[t.object] = 1;
     }
     for (const Drawn& d : order) {
       const RenderTriangle& t = pieces[d.triangle];
@@ -458,8 +478,7 @@ Picture renderFilmstrip(const std::vector<RenderFrame>& frames, const RenderOpti
       if (glm::dot(normal, toEye) < 0) normal = -normal;  // two-sided
       const float light = 0.32f + 0.68f * std::max(0.0f, glm::dot(normal, toLight));
       const bool seeThrough = t.role != RenderRole::kBody &&
-                              (t.object >= 0 ? std::find(seeThroughObjects.begin(), seeThroughObjects.end(), t.object) != seeThroughObjects.end()
-                                             : hidesBody(t));
+                              (t.object >= 0 ? seeThroughObjects[t.object] != 0 : hidesBody(t));
       addPolygon({t.p[0], t.p[1], t.p[2]}, srgb(t.colour * light), seeThrough ? kSeeThrough : 1.0f, true, t.role == RenderRole::kBody);
     }
 

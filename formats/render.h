@@ -8,6 +8,7 @@
 // they show the same thing.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -97,7 +98,9 @@ struct Picture {
 };
 
 // The filmstrip of `frames`, one panel each, left to right. Throws std::invalid_argument for
-// no frames, non-finite points or bad options.
+// no frames, non-finite points, more than kMaxRenderTriangles over all frames, or bad
+// options. Large triangles are split for the depth order, at most about 2^18 pieces a frame.
+inline constexpr std::size_t kMaxRenderTriangles = 16'000'000;
 Picture renderFilmstrip(const std::vector<RenderFrame>& frames, const RenderOptions& options);
 
 std::string pictureSvg(const Picture& picture);

@@ -78,6 +78,9 @@ void validate(const DoorTaskOptions& o, const DoorSceneOptions& sceneOptions) {
   if (o.walk_positions != 0 && (o.walk_positions < 5 || o.walk_positions > 64)) {
     throw std::invalid_argument("walk_positions: expected 0 (default) or 5 to 64, got " + std::to_string(o.walk_positions));
   }
+  if (o.walk_ahead < 0 || o.walk_ahead > 63) {
+    throw std::invalid_argument("walk_ahead: expected 0 (default) or 1 to 63, got " + std::to_string(o.walk_ahead));
+  }
   if (o.palm_grid < 4 || o.palm_grid > 64) {
     throw std::invalid_argument("palm_grid: expected 4 to 64, got " + std::to_string(o.palm_grid));
   }
@@ -118,8 +121,42 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
   }
   buildContactRules();
 
+  // Where the character stands and what passing the wall means: its centre past the wall's
+  // far face by the depth of the body behind the centre.
+  const Pose rest(skeleton_);
+  root_start_ = rest.local_translations[0];
+  {
+    Pose hang = rest;
+    poseFor(-1, hang);
+    CollisionState cs(world_);
+    updateBodyBoxes(world_, hang, cs);
+    for (const Obb& b : cs.body) {
+      float zmin = b.center.z;
+      for (int i = 0; i < 3; ++i) zmin -= std::fabs(b.axes[i].z) * b.half_extents[i];
+      back_margin_ = std::max(back_margin_, root_start_.z - zmin);
+    }
+  }
+  const Obb wall = world_.scene().objects[world_.scene().findObject("wall left")].box;
+  wall_far_z_ = wall.center.z + wall.half_extents.z;
+  // The route: positions behind the start, the start, and walk_ahead positions ahead (the
+  // doorway, through, beyond). Ahead of the start by default are as many as passing the wall
+  // takes, and one more (at least 3: the paper's room); the positions behind stay.
+  if (o.walk_ahead == 0) {
+    const float pass = (wall_far_z_ + back_margin_ - root_start_.z) / o.walk_step_m;
+    const int steps = std::max(0, static_cast<int>(std::floor(pass + 1e-4f)) + 1);
+    options_.walk_ahead = std::max(3, steps + 1);
+    if (options.walk_positions == 0) options_.walk_positions += options_.walk_ahead - 3;
+  }
+  if (o.walk_positions > 64) {
+    throw std::invalid_argument("door task: the wall is too far ahead (" + std::to_string(o.walk_positions) +
+                                " walking positions needed, at most 64): bring it nearer or take longer steps");
+  }
+  if (o.walk_ahead >= o.walk_positions) {
+    throw std::invalid_argument("walk_ahead: expected fewer than the " + std::to_string(o.walk_positions) + " walking positions, got " +
+                                std::to_string(o.walk_ahead));
+  }
   const int W = o.walk_positions;
-  start_walk_ = W - 4;  // the route: positions behind the start, the start (at the door), the doorway, through, beyond
+  start_walk_ = W - 1 - o.walk_ahead;
 
   std::vector<Dimension> dims;
   auto addJoint = [&](const std::string& name, int joint, const char* dof, double anchor) {
@@ -190,23 +227,6 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
     actions_.push_back({minus, d, -1});
   }
 
-  // Where the character stands and what passing the wall means: its centre past the wall's
-  // far face by the depth of the body behind the centre.
-  const Pose rest(skeleton_);
-  root_start_ = rest.local_translations[0];
-  {
-    Pose hang = rest;
-    poseFor(-1, hang);
-    CollisionState cs(world_);
-    updateBodyBoxes(world_, hang, cs);
-    for (const Obb& b : cs.body) {
-      float zmin = b.center.z;
-      for (int i = 0; i < 3; ++i) zmin -= std::fabs(b.axes[i].z) * b.half_extents[i];
-      back_margin_ = std::max(back_margin_, root_start_.z - zmin);
-    }
-  }
-  const Obb wall = world_.scene().objects[world_.scene().findObject("wall left")].box;
-  wall_far_z_ = wall.center.z + wall.half_extents.z;
   goal_walk_ = -1;
   for (int i = start_walk_; i < W; ++i) {
     if (root_start_.z + static_cast<float>(space_.dimension(walk_dim_).value(i)) - back_margin_ > wall_far_z_) {

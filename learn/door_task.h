@@ -45,7 +45,10 @@ struct DoorTaskOptions {
   float step_degrees = 20.0f;         // joint step (paper: 20)
   float walk_step_m = 0.35f;          // one walking step (paper: 35 cm)
   float palm_step_m = 0.05f;          // IK palm step (paper: 5 cm)
-  int walk_positions = 0;             // route positions; 0 = per control (fk 6, ik 8, fk6 10)
+  int walk_positions = 0;             // route positions; 0 = per control (fk 6, ik 8, fk6 10), and more when
+                                      // walk_ahead needs them (the positions behind the start stay)
+  int walk_ahead = 0;                 // of them, ahead of the start; 0 = what passing the wall takes, and
+                                      // one more, at least 3 (the task resolves it: it needs the body and the room)
   int palm_grid = 16;                 // IK grid values per axis
   float open_degrees = 90.0f;         // how far the door swings once unlatched
   float grasp_margin_m = 0.05f;       // the palm this close to the knob holds it (fingers close the gap)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -111,6 +112,22 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
     const std::vector<int> chosen = formats::chooseFrames(clip.frameCount(), request.frames, keep);
     Pose pose(s);
     std::vector<float> angles(scene.hinges.size(), 0.0f);
+    // The user's obstacles near the character's way (within its height of where its root goes)
+    // are framed with it; those further away are scenery, drawn but not fitted.
+    glm::vec3 wayLo(std::numeric_limits<float>::max()), wayHi(-std::numeric_limits<float>::max());
+    for (int f = 0; f < clip.frameCount(); ++f) {
+      wayLo = glm::min(wayLo, clip.translation(f, 0));
+      wayHi = glm::max(wayHi, clip.translation(f, 0));
+    }
+    const float reach = a.character.height;
+    auto nearTheWay = [&](const Obb& box) {
+      for (int k = 0; k < 3; k += 2) {
+        float extent = 0;
+        for (int i = 0; i < 3; ++i) extent += std::fabs(box.axes[i][k]) * box.half_extents[i];
+        if (box.center[k] - extent > wayHi[k] + reach || box.center[k] + extent < wayLo[k] - reach) return false;
+      }
+      return true;
+    };
     // The hand of the arm that opens the door, in its own colour.
     const RoleMap roles = mapRoles(s);
     const int hand = roles.joint(Role::kHand, a.task_options.arm);
@@ -127,9 +144,10 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
       }
       for (std::size_t h = 0; h < scene.hinges.size(); ++h) angles[h] = clip.hinge(f, static_cast<int>(h));
       for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
-        // The door and knob, and the user's obstacles (after them), are framed; the wall is scenery.
+        // The door and knob, and the user's obstacles near the way (after them), are framed; the
+        // wall is scenery.
         const bool obstacle = i > std::max(knob, door);
-        const bool target = i == knob || i == door || obstacle;
+        const bool target = i == knob || i == door || (obstacle && nearTheWay(scene.objects[i].box));
         appendObb(worldBox(scene, i, angles), i == knob ? kKnobColour : i == door ? kDoorColour : obstacle ? kObstacleColour : kWallColour,
                   target ? formats::RenderRole::kTarget : formats::RenderRole::kScenery, rf.triangles, i);
       }

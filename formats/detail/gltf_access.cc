@@ -34,7 +34,13 @@ const unsigned char* GltfReader::elements(int accessor, int components, int size
   const std::uint64_t count = a.count;
   const std::uint64_t element = static_cast<std::uint64_t>(components) * size;
   if (count > (std::uint64_t{1} << 31) / static_cast<std::uint64_t>(components)) fail("expected a count that fits for " + name + ", found " + std::to_string(count));
-  if (count == 0 || a.bufferView < 0) return nullptr;  // no view: all zeros (glTF 2.0, 3.6.2.3)
+  // No view: all zeros (glTF 2.0, 3.6.2.3). Such an accessor costs its count in memory while
+  // its file costs nothing: a few million elements are plenty for any real use of one.
+  if (a.bufferView < 0 && count * components > (std::uint64_t{1} << 24)) {
+    fail("expected an accessor without data (all zeros) of at most " + std::to_string((std::uint64_t{1} << 24) / components) + " elements for " + name +
+         ", found " + std::to_string(count));
+  }
+  if (count == 0 || a.bufferView < 0) return nullptr;
   if (a.bufferView >= static_cast<int>(m_.bufferViews.size())) {
     fail("expected a buffer view index below " + std::to_string(m_.bufferViews.size()) + " for " + name + ", found " + std::to_string(a.bufferView));
   }

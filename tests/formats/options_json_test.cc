@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>
 
 namespace kine::formats {
@@ -220,6 +221,12 @@ TEST(SceneFile, RoundTripsThroughItsJson) {
   changed.hinge_on_left = false;
   changed.max_open_degrees = 75.0f;
   changed.knob_height = 0.95f;
+  // Near the gimbal (Y at -89.9 degrees) and at it: the same box comes back.
+  for (const glm::vec3 degrees : {glm::vec3(10.0f, -89.9f, -120.0f), glm::vec3(90.0f, 90.0f, 37.0f)}) {
+    const glm::quat q = glm::angleAxis(glm::radians(degrees.z), glm::vec3(0, 0, 1)) * glm::angleAxis(glm::radians(degrees.y), glm::vec3(0, 1, 0)) *
+                        glm::angleAxis(glm::radians(degrees.x), glm::vec3(1, 0, 0));
+    changed.obstacles.push_back({"tilted " + std::to_string(changed.obstacles.size()), Obb{{3, 1, 2}, glm::mat3_cast(q), {0.5f, 1.0f, 1.5f}}});
+  }
   const std::string path = write("roundtrip-scene.json", sceneToJson(changed).dump(2));
   const SceneFile back = readSceneFile(path);
   EXPECT_EQ(back.version, 1);
@@ -235,7 +242,7 @@ TEST(SceneFile, RoundTripsThroughItsJson) {
       EXPECT_NEAR(a.center[k], b.center[k], 2e-6f);
       EXPECT_NEAR(a.half_extents[k], b.half_extents[k], 2e-6f);
       // The same box whatever the signs of its axes.
-      EXPECT_NEAR(std::fabs(glm::dot(a.axes[k], b.axes[k])), 1.0f, 1e-5f) << changed.obstacles[i].name << " axis " << k;
+      EXPECT_NEAR(std::fabs(glm::dot(a.axes[k], b.axes[k])), 1.0f, 1e-6f) << changed.obstacles[i].name << " axis " << k;
     }
   }
 }
