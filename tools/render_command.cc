@@ -2,6 +2,7 @@
 // action.json (the Biped's body boxes, the wall, the door at its angle and the knob, the
 // touch and the door's swing marked), a BVH (a box along each bone) or a glTF/GLB (its
 // meshes, skinned).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -260,7 +261,7 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->add_option("file", a->input, "An action.json (kine learn), a .bvh, or a .gltf/.glb")->required();
   cmd->add_option("-o,--out", a->out, "strip.png or strip.svg")->required();
   cmd->add_option("--format", a->format, "png or svg; when not given, the output's extension");
-  cmd->add_option("--frames", a->frames, "How many frames, evenly chosen (the touch and the door opened among them)")
+  cmd->add_option("--frames", a->frames, "How many frames, evenly chosen, the first and the last among them, then the touch and the door opened")
       ->check(integerIn(1, 64))
       ->capture_default_str();
   cmd->add_option("--size", a->size, "Size of the whole strip in pixels, WIDTHxHEIGHT (64 to 16384 each)")->capture_default_str();
@@ -287,9 +288,13 @@ Runner addRenderCommand(CLI::App& app) {
     formats::writeFileAtomically(a->out, result.bytes);
     std::string list;
     for (int f : result.frame_numbers) list += (list.empty() ? "" : ", ") + std::to_string(f);
-    std::cout << "wrote " << a->out << ": " << result.frames << " frames (" << list << ")"
-              << (result.touch_frame >= 0 ? ", touch at frame " + std::to_string(result.touch_frame) : std::string()) << ", " << w << "x" << h
-              << "\n";
+    std::string touch;
+    if (result.touch_frame >= 0) {
+      const bool drawn = std::find(result.frame_numbers.begin(), result.frame_numbers.end(), result.touch_frame) != result.frame_numbers.end();
+      touch = ", touch at frame " + std::to_string(result.touch_frame) + (drawn ? "" : " (not drawn: the first and last frames come first; --frames 3 or more)");
+    }
+    std::cout << "wrote " << a->out << ": " << result.frames << (result.frames == 1 ? " frame (" : " frames (") << list << ")" << touch << ", " << w
+              << "x" << h << "\n";
     return kExitOk;
   };
 }

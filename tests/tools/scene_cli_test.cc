@@ -59,6 +59,20 @@ TEST(SceneCli, AStartInsideAnObstacleIsTheSceneFilesMistake) {
   EXPECT_NE(r.err.find("start clear of it"), std::string::npos) << r.err;
 }
 
+TEST(SceneCli, AFarWallGrowsTheRouteAndStillSolves) {
+  const std::string out = work() + "/far";
+  const auto r = runKine("learn --scene " + kScenes + "far_wall.json --out " + out + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json summary = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(summary["solved"].get<bool>());
+  // 2 m to walk in 35 cm steps: more than the paper's 3 steps ahead, so more positions.
+  EXPECT_GT(summary["states"].get<int>(), 11520);
+  const nlohmann::json action = nlohmann::json::parse(kine_test::slurpFile(out + "/action.json"));
+  EXPECT_GT(action["task"]["walk_ahead"].get<int>(), 3);
+  // The file reads back to the same route (re-simulated on read) and exports.
+  EXPECT_EQ(runKine("export " + out + "/action.json -o " + out + "/far.bvh").status, 0);
+}
+
 TEST(SceneCli, InspectReportsTheBoxesAMeshBecame) {
   const auto r = runKine("scene inspect " + kExamples + "furnished.json --json");
   ASSERT_EQ(r.status, 0) << r.err;
