@@ -1,6 +1,7 @@
 add_library(kine_kine
   biped.cc
   biped_names.cc
+  clip_edit.cc
   body_measure.cc
   collision_world.cc
   contact.cc

@@ -2,6 +2,7 @@ include(GoogleTest)
 
 add_executable(kine_tests
   kine/biped_test.cc
+  kine/clip_edit_test.cc
   kine/collision_world_test.cc
   kine/contact_test.cc
   kine/fk_test.cc
@@ -132,3 +133,14 @@ endif()
 # The generator of the rigs in tests/data (run by hand; its output is committed).
 add_executable(kine_make_fixtures data/make_fixtures.cc)
 target_link_libraries(kine_make_fixtures PRIVATE kine::formats kine_warnings)
+
+if(KINE_BUILD_TOOLS)
+  # kine convert, checked with Assimp (independent reader) and the Khronos validator.
+  add_executable(convert_cli_tests tools/convert_cli_test.cc)
+  target_include_directories(convert_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(convert_cli_tests PRIVATE nlohmann_json::nlohmann_json assimp::assimp glm::glm GTest::gtest_main kine_warnings)
+  target_compile_definitions(convert_cli_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                                       KINE_NODE="${KINE_NODE}" KINE_VALIDATOR="${PROJECT_SOURCE_DIR}/tools/gltf-validator")
+  add_dependencies(convert_cli_tests kine_cli)
+  gtest_discover_tests(convert_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+endif()
