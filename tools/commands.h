@@ -83,6 +83,7 @@ Runner addRenderCommand(CLI::App& app);
 Runner addSceneCommand(CLI::App& app);
 Runner addReproduceCommand(CLI::App& app);
 Runner addExportCommand(CLI::App& app);
+Runner addConvertCommand(CLI::App& app);
 Runner addInspectCommand(CLI::App& app);
 Runner addRetargetCommand(CLI::App& app);
 Runner addViewCommand(CLI::App& app);

@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
       {"learn", kine::cli::addLearnCommand(app)},
       {"reproduce", kine::cli::addReproduceCommand(app)},
       {"export", kine::cli::addExportCommand(app)},
+      {"convert", kine::cli::addConvertCommand(app)},
       {"inspect", kine::cli::addInspectCommand(app)},
       {"retarget", kine::cli::addRetargetCommand(app)},
       {"render", kine::cli::addRenderCommand(app)},

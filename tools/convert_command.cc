@@ -1,0 +1,340 @@
+// `kine convert IN -o OUT [--format bvh|gltf|glb|ms]`: any motion kine reads (a BVH, a glTF
+// or GLB skin and animation, a learned action.json) written in any of our formats, with the
+// everyday edits on the way (kine/clip_edit: --from/--to, --fps, --in-place, --mirror,
+// --names, --out-units). IN may also be a folder or a glob and OUT a folder: each file is
+// converted on its own thread pool slot; a bad file is reported and skipped (exit 1).
+#include <glob.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "formats/action_json.h"
+#include "formats/atomic_file.h"
+#include "formats/bvh.h"
+#include "formats/gltf.h"
+#include "formats/input_error.h"
+#include "formats/maxscript.h"
+#include "kine/clip_edit.h"
+#include "kine/retarget.h"
+#include "kine/roles.h"
+#include "learn/bake.h"
+#include "tools/commands.h"
+#include "tools/output_path.h"
+#include "tools/rig_file.h"
+
+namespace kine::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kConvertFormats = {"bvh", "gltf", "glb", "ms"};
+
+struct ConvertArgs {
+  std::string in, out, format, from, to, names = "keep", out_units = "cm", order = "ZXY";
+  RigOptions rig;
+  double fps = 0.0;  // 0: the source's rate
+  bool in_place = false, mirror = false;
+};
+
+std::string lowerExtension(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+// What kine convert reads, told by the extension: "bvh", "gltf" (also .glb), "action".
+std::string inputKind(const std::string& path) {
+  const std::string e = lowerExtension(path);
+  if (e == ".bvh") return "bvh";
+  if (e == ".gltf" || e == ".glb") return "gltf";
+  if (e == ".json") return "action";
+  throw formats::InputError(path + ": not a file kine convert reads (expected a .bvh, .gltf, .glb or action.json" +
+                            (e == ".fbx" ? std::string("; FBX is not supported") : std::string()) + ")");
+}
+
+// A time option: seconds ("1.5") or a frame of the source ("f45").
+double parseTime(const std::string& option, const std::string& value, double frameTime) {
+  const bool frame = !value.empty() && (value[0] == 'f' || value[0] == 'F');
+  const std::string number = frame ? value.substr(1) : value;
+  double v = 0;
+  const auto [end, ec] = std::from_chars(number.data(), number.data() + number.size(), v);
+  const bool whole = frame ? number.find_first_not_of("0123456789") == std::string::npos : true;
+  if (number.empty() || ec != std::errc() || end != number.data() + number.size() || !std::isfinite(v) || v < 0 || !whole) {
+    throw std::invalid_argument(option + ": expected seconds (1.5) or a frame (f45), >= 0, got '" + value + "'");
+  }
+  return frame ? v * frameTime : v;
+}
+
+struct Source {
+  Skeleton skeleton;
+  MotionClip clip;
+  std::shared_ptr<formats::LoadedAction> action;  // for an action.json
+  std::vector<std::string> notes;
+};
+
+Source loadSource(const std::string& path, const ConvertArgs& a) {
+  const std::string kind = inputKind(path);
+  if (kind == "action") {
+    auto action = std::make_shared<formats::LoadedAction>(formats::readActionJson(path));
+    learn::BakeOptions bake;
+    bake.fps = a.fps > 0 ? static_cast<float>(a.fps) : 30.0f;
+    MotionClip clip = learn::bakeSolution(*action->task, action->solution, bake, nullptr);
+    return {action->task->skeleton(), std::move(clip), action, {}};
+  }
+  Rig rig = loadRig(path, false, a.rig);
+  return {std::move(rig.skeleton), std::move(rig.clip), nullptr, std::move(rig.notes)};
+}
+
+// Converts one file; returns the summary. Notes (guesses) go to `notes`.
+std::string convertOne(const std::string& in, const std::string& out, const std::string& format, const ConvertArgs& a,
+                       std::vector<std::string>& notes) {
+  Source src = loadSource(in, a);
+  notes.insert(notes.end(), src.notes.begin(), src.notes.end());
+  Skeleton skeleton = std::move(src.skeleton);
+  MotionClip clip = std::move(src.clip);
+  bool moved = false;  // the motion left the action's scene (mirrored, in place)
+
+  if (!a.from.empty() || !a.to.empty()) {
+    const double duration = clip.duration();
+    const double from = a.from.empty() ? 0.0 : parseTime("--from", a.from, clip.frameTime());
+    const double to = a.to.empty() ? duration : parseTime("--to", a.to, clip.frameTime());
+    clip = trimClip(skeleton, clip, from, to);
+  }
+  if (a.fps > 0 && !src.action) clip = resampleClip(skeleton, clip, a.fps);
+  RoleMap roles = mapRoles(skeleton);
+  if (a.in_place) {
+    clip = removeRootMotion(skeleton, clip, rootMotionJoint(skeleton, roles, &clip));
+    moved = true;
+  }
+  if (a.mirror) {
+    clip = mirrorClip(skeleton, roles, clip);
+    moved = true;
+  }
+  const NameProfile names = parseNameProfile(a.names);
+  if (names == NameProfile::kCharacterStudio) requireBodyRoles(skeleton, roles);
+  const Scene* scene = src.action && !moved ? &src.action->task->world().scene() : nullptr;
+
+  if (format == "bvh") {
+    formats::BvhWriteOptions o;
+    o.rotation_order = a.order;
+    o.units = formats::BvhUnits::kCentimetres;
+    if (a.out_units == "m") {
+      o.units = formats::BvhUnits::kMetres;
+    } else if (a.out_units != "cm") {
+      Motion scaled = scaleMotion(skeleton, clip, 1.0 / formats::parseRigUnits(a.out_units));
+      skeleton = std::move(scaled.skeleton);
+      clip = std::move(scaled.clip);
+      o.units = formats::BvhUnits::kMetres;
+    }
+    if (names == NameProfile::kCharacterStudio) {
+      // Character Studio's writer maps Biped names to its words and wants Hips below a root.
+      skeleton = renameByRole(skeleton, roles, NameProfile::kBiped);
+      if (roles.role_of_joint[0]) {
+        Motion grown = addRootAbove(skeleton, clip, "Bip01");
+        skeleton = std::move(grown.skeleton);
+        clip = std::move(grown.clip);
+      }
+      o.names = formats::BvhNames::kCharacterStudio;
+    } else {
+      // Leaves become End Sites in a BVH: a named end below each keeps the leaf a joint.
+      Motion ended = addEndSites(renameByRole(skeleton, roles, names), clip);
+      skeleton = std::move(ended.skeleton);
+      clip = std::move(ended.clip);
+    }
+    formats::writeFileAtomically(out, [&](std::ostream& stream) { formats::writeBvh(stream, skeleton, clip, o); });
+  } else if (format == "gltf" || format == "glb") {
+    if (a.out_units != "cm") throw std::invalid_argument("--out-units: expected BVH output (glTF is in metres), got " + format);
+    formats::GltfWriteOptions o;
+    o.binary = format == "glb";
+    o.generator = std::string("kine ") + KINE_VERSION;
+    const Skeleton named = withBoneBoxes(renameByRole(skeleton, roles, names));
+    formats::writeGltf(named, clip, scene, out, o);
+  } else if (format == "ms") {
+    if (a.out_units != "cm") throw std::invalid_argument("--out-units: expected BVH output (MAXScript is in centimetres), got " + format);
+    formats::MaxScriptOptions o;
+    const Skeleton named = renameByRole(skeleton, roles, names);
+    // A learned action keeps its Biped (biped.createNew); any other rig becomes named nodes.
+    const bool biped = src.action && names != NameProfile::kCharacterStudio;
+    o.mode = biped ? formats::MaxScriptMode::kBiped : formats::MaxScriptMode::kNodes;
+    if (src.action) o.biped = src.action->character;
+    o.title = "kine convert " + fs::path(in).filename().string();
+    formats::writeFileAtomically(out, formats::writeMaxScript(named, clip, biped ? scene : nullptr, o));
+  } else {
+    throw std::invalid_argument("--format: expected bvh, gltf, glb or ms, got '" + format + "'");
+  }
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%d joints, %d frames at %g fps (%.3f s)", skeleton.jointCount(), clip.frameCount(),
+                1.0 / clip.frameTime(), clip.duration());
+  return buf;
+}
+
+bool hasGlob(const std::string& s) { return s.find_first_of("*?[") != std::string::npos; }
+
+// The files a folder or glob names: those kine convert reads, sorted.
+std::vector<std::string> batchInputs(const std::string& in) {
+  std::vector<std::string> files;
+  auto readable = [](const std::string& p) {
+    const std::string e = lowerExtension(p);
+    return e == ".bvh" || e == ".gltf" || e == ".glb" || e == ".json";
+  };
+  std::error_code ec;
+  if (fs::is_directory(in, ec)) {
+    for (const fs::directory_entry& e : fs::directory_iterator(in, ec)) {
+      if (e.is_regular_file(ec) && readable(e.path().string())) files.push_back(e.path().string());
+    }
+  } else {
+    glob_t g{};
+    if (::glob(in.c_str(), 0, nullptr, &g) == 0) {
+      for (std::size_t k = 0; k < g.gl_pathc; ++k) {
+        if (fs::is_regular_file(g.gl_pathv[k], ec) && readable(g.gl_pathv[k])) files.emplace_back(g.gl_pathv[k]);
+      }
+    }
+    globfree(&g);
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw std::invalid_argument(in + ": expected .bvh, .gltf, .glb or .json files, found none");
+  return files;
+}
+
+int convertMany(const ConvertArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  if (a.format.empty()) throw std::invalid_argument("--format: expected bvh, gltf, glb or ms for a folder of outputs, got none");
+  if (std::find(kConvertFormats.begin(), kConvertFormats.end(), a.format) == kConvertFormats.end()) {
+    throw std::invalid_argument("--format: expected bvh, gltf, glb or ms, got '" + a.format + "'");
+  }
+  const std::vector<std::string> inputs = batchInputs(a.in);
+  std::error_code ec;
+  if (fs::exists(a.out, ec) && !fs::is_directory(a.out, ec)) {
+    throw std::invalid_argument("-o: expected a folder for several inputs, got the file '" + a.out + "'");
+  }
+  fs::create_directories(a.out, ec);
+  if (ec) throw OutputError("cannot make the folder " + a.out + ": " + ec.message());
+
+  // One output per input; two inputs with one stem would write one file twice.
+  std::vector<std::string> outputs(inputs.size());
+  std::map<std::string, std::size_t> firstWithName;
+  std::vector<std::string> errors(inputs.size());
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    outputs[k] = (fs::path(a.out) / (fs::path(inputs[k]).stem().string() + "." + a.format)).string();
+    const auto [it, fresh] = firstWithName.emplace(outputs[k], k);
+    if (!fresh) errors[k] = inputs[k] + ": skipped: its output " + outputs[k] + " is also " + inputs[it->second] + "'s";
+    try {
+      if (errors[k].empty()) checkOutputsAreNotInputs("-o", filesWritten(outputs[k], a.format), {inputs[k]});
+    } catch (const std::exception& e) {
+      errors[k] = inputs[k] + ": " + e.what();
+    }
+  }
+
+  std::vector<std::vector<std::string>> notes(inputs.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex progressMutex;
+  const bool terminal = ::isatty(STDERR_FILENO) == 1;
+  auto work = [&]() {
+    for (std::size_t k = next++; k < inputs.size(); k = next++) {
+      if (errors[k].empty()) {
+        try {
+          convertOne(inputs[k], outputs[k], a.format, a, notes[k]);
+        } catch (const std::exception& e) {
+          const std::string what = e.what();
+          errors[k] = what.rfind(inputs[k], 0) == 0 ? what : inputs[k] + ": " + what;
+        }
+      }
+      const std::size_t n = ++done;
+      if (terminal) {
+        std::lock_guard<std::mutex> lock(progressMutex);
+        std::fprintf(stderr, "\rkine convert: %zu/%zu files", n, inputs.size());
+        std::fflush(stderr);
+      }
+    }
+  };
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t threads = std::min<std::size_t>(cores, inputs.size());
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (terminal) std::fprintf(stderr, "\r\033[K");
+
+  // Guesses: each different one once, with how many files it was made for.
+  std::map<std::string, std::pair<std::string, int>> noteFirst;
+  std::vector<std::string> noteOrder;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    for (const std::string& n : notes[k]) {
+      auto [it, fresh] = noteFirst.emplace(n, std::make_pair(inputs[k], 0));
+      if (fresh) noteOrder.push_back(n);
+      ++it->second.second;
+    }
+  }
+  for (const std::string& n : noteOrder) {
+    const auto& [first, count] = noteFirst[n];
+    std::cerr << first << ": " << n << (count > 1 ? " (and " + std::to_string(count - 1) + " more files alike)" : "") << "\n";
+  }
+  std::size_t failed = 0;
+  for (const std::string& e : errors) {
+    if (e.empty()) continue;
+    ++failed;
+    std::cerr << "kine convert: " << e << "\n";
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "kine convert: wrote %zu of %zu files to %s in %.2f s (%.0f files/s, %zu threads)%s\n",
+                inputs.size() - failed, inputs.size(), a.out.c_str(), seconds, seconds > 0 ? (inputs.size() - failed) / seconds : 0.0,
+                threads, failed ? (", " + std::to_string(failed) + " failed").c_str() : "");
+  std::cout << buf;
+  return failed ? kExitFailed : kExitOk;
+}
+
+}  // namespace
+
+Runner addConvertCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("convert", "Convert a BVH, glTF/GLB or action.json to BVH, glTF, GLB or MAXScript, with edits");
+  auto a = std::make_shared<ConvertArgs>();
+  cmd->add_option("input", a->in, "A .bvh, .gltf, .glb or action.json; or a folder or a quoted glob ('mocap/*.bvh') of them")->required();
+  cmd->add_option("-o,--out", a->out, "Output file; for a folder or glob input, a folder (made if missing)")->required();
+  cmd->add_option("--format", a->format, "bvh, gltf, glb or ms; default: the output's extension (required for a folder)");
+  addRigOptions(*cmd, a->rig, "", "the input");
+  cmd->add_option("--animation", a->rig.animation, "glTF: the animation to read, by name or index (default: the first)");
+  cmd->add_option("--fps", a->fps, "Resample to this many frames per second, (0, 1000] (default: the source's)")
+      ->check(numberIn(0, 1000, false, true, "frames per second"));
+  cmd->add_option("--from", a->from, "Start of the part kept: seconds (1.5) or a source frame (f45); the output starts at time 0");
+  cmd->add_option("--to", a->to, "End of the part kept (included): seconds or a source frame (f90)");
+  cmd->add_flag("--in-place", a->in_place, "Remove the root motion on the ground plane (the hips keep their height)");
+  cmd->add_flag("--mirror", a->mirror, "Swap left and right (by role) and mirror the motion across the character's sagittal plane");
+  cmd->add_option("--names", a->names, "Joint names: keep, biped (Bip01 L UpperArm) or cs (Character Studio: Hips, LeftHip, ...)")
+      ->capture_default_str();
+  cmd->add_option("--out-units", a->out_units, "BVH output units: cm, m, mm, in or metres per unit")->capture_default_str();
+  cmd->add_option("--rotation-order", a->order, "BVH rotation channel order: ZXY, XYZ, ...")->capture_default_str();
+  return [a]() {
+    parseNameProfile(a->names);
+    if (a->out_units != "cm" && a->out_units != "m") formats::parseRigUnits(a->out_units);
+    // Seconds on both sides can be compared before anything is read.
+    if (!a->from.empty() && !a->to.empty() && a->from[0] != 'f' && a->to[0] != 'f') {
+      const double from = parseTime("--from", a->from, 1.0), to = parseTime("--to", a->to, 1.0);
+      if (from > to) throw std::invalid_argument("--from: expected a time before --to (" + a->to + " s), got " + a->from + " s");
+    }
+    std::error_code ec;
+    const bool many = fs::is_directory(a->in, ec) || (hasGlob(a->in) && !fs::exists(a->in, ec));
+    if (many) return convertMany(*a);
+    inputKind(a->in);
+    const std::string format = checkOutputFormat("-o", a->out, a->format, kConvertFormats);
+    checkOutputsAreNotInputs("-o", filesWritten(a->out, format), {a->in});
+    std::vector<std::string> notes;
+    const std::string summary = convertOne(a->in, a->out, format, *a, notes);
+    for (const std::string& n : notes) std::cerr << a->in << ": " << n << "\n";
+    std::cout << "kine convert: wrote " << a->out << ": " << summary << "\n";
+    return kExitOk;
+  };
+}
+
+}  // namespace kine::cli
