@@ -31,6 +31,26 @@ struct ExportArgs {
 };
 
 const std::vector<std::string> kExportFormats = {"bvh", "gltf", "glb", "ms"};
+
+// A motion file that is not an action (by its extension, else its first bytes) is named as
+// what it is, not reported as a JSON syntax error: kine convert reads those.
+void refuseNonAction(const std::string& path) {
+  std::string kind;
+  std::string head(16, '\0');
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+    head.resize(std::fread(head.data(), 1, head.size(), f));
+    std::fclose(f);
+  }
+  const std::size_t start = head.find_first_not_of(" \t\r\n\xef\xbb\xbf");
+  if (endsWith(path, ".bvh") || endsWith(path, ".BVH") || (start != std::string::npos && head.compare(start, 9, "HIERARCHY") == 0)) {
+    kind = "a BVH";
+  } else if (endsWith(path, ".glb") || endsWith(path, ".GLB") || head.rfind("glTF", 0) == 0) {
+    kind = "a GLB";
+  } else if (endsWith(path, ".gltf") || endsWith(path, ".GLTF")) {
+    kind = "a glTF";
+  }
+  if (!kind.empty()) throw formats::InputError(path + ": " + kind + "; kine export takes an action.json, use kine convert");
+}
 }  // namespace
 
 std::string exportAction(const formats::LoadedAction& a, const std::string& format, const std::string& out, float fps,
@@ -139,6 +159,7 @@ Runner addExportCommand(CLI::App& app) {
     }
     const std::string characterBin = onto ? a->character.substr(0, a->character.find_last_of('.')) + ".bin" : std::string();
     checkOutputsAreNotInputs("-o", filesWritten(a->out, format), {a->action, a->character, characterBin});
+    refuseNonAction(a->action);
     const formats::LoadedAction action = formats::readActionJson(a->action);
     formats::CharacterAnimationOptions options;
     options.name = !a->replace.empty() ? a->replace : !a->name.empty() ? a->name : "open door";
