@@ -4,6 +4,7 @@
 // Khronos validator checks every glTF written. Bad input: exit 2 and nothing written.
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
 
@@ -162,5 +163,120 @@ INSTANTIATE_TEST_SUITE_P(
       for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
       return n;
     });
+
+}  // namespace
+
+namespace {
+
+// 120 fps to 30 fps: every fourth source frame, as Assimp reads both files.
+TEST(ConvertCli, ResamplingTo30FpsMatchesTheSourceAtSharedInstants) {
+  const std::string dir = tempDir("fps");
+  ASSERT_EQ(runKine("convert " + kData + "walk_120.bvh -o " + dir + "/w30.glb --fps 30").status, 0);
+  const World in = assimpRead(kData + "walk_120.bvh", 31, 1.0 / 30, 0.01);  // sampled at the shared instants
+  const World out = assimpRead(dir + "/w30.glb", 31, 1.0 / 30, 1.0);
+  EXPECT_EQ(expectSameMotion(in, out, kCmuJoints, "--fps 30"), 21);
+}
+
+TEST(ConvertCli, TrimmedClipsStartAtTimeZero) {
+  const std::string dir = tempDir("trim");
+  ASSERT_EQ(runKine("convert " + kData + "walk_120.bvh -o " + dir + "/part.bvh --from f60 --to f120").status, 0);
+  const World all = assimpRead(kData + "walk_120.bvh", 121, 1.0 / 120, 0.01);
+  const World part = assimpRead(dir + "/part.bvh", 61, 1.0 / 120, 0.01);
+  for (const std::string& name : kCmuJoints) {
+    ASSERT_EQ(part.at(name).size(), 61u);
+    for (int f = 0; f <= 60; ++f) ASSERT_LT(glm::length(part.at(name)[f] - all.at(name)[f + 60]), 1e-4 * kRigSize) << name << " " << f;
+  }
+  EXPECT_NE(kine_test::slurpFile(dir + "/part.bvh").find("Frames: 61"), std::string::npos);
+}
+
+TEST(ConvertCli, MirrorTwiceIsTheIdentity) {
+  const std::string dir = tempDir("mirror");
+  ASSERT_EQ(runKine("convert " + kData + "walk_120.bvh -o " + dir + "/m.bvh --mirror").status, 0);
+  ASSERT_EQ(runKine("convert " + dir + "/m.bvh -o " + dir + "/mm.glb --mirror --units cm").status, 0);
+  const World in = assimpRead(kData + "walk_120.bvh", 121, 1.0 / 120, 0.01);
+  const World once = assimpRead(dir + "/m.bvh", 121, 1.0 / 120, 0.01);
+  EXPECT_EQ(expectSameMotion(in, assimpRead(dir + "/mm.glb", 121, 1.0 / 120, 1.0), kCmuJoints, "mirror twice"), 21);
+  // Once: the left hand goes where the right hand was, reflected across x = 0 (the rest is symmetric about it).
+  const glm::dvec3 right = in.at("RightHand")[50], left = once.at("LeftHand")[50];
+  EXPECT_LT(glm::length(left - glm::dvec3(-right.x, right.y, right.z)), 1e-4 * kRigSize);
+}
+
+TEST(ConvertCli, CharacterStudioNamesForBipedLoadMocapFile) {
+  const std::string dir = tempDir("cs");
+  const auto r = runKine("convert " + kData + "walk_120.bvh -o " + dir + "/cs.bvh --names cs");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string text = kine_test::slurpFile(dir + "/cs.bvh");
+  EXPECT_EQ(text.find("ROOT Hips"), std::string("HIERARCHY\n").size());
+  for (const char* word : {"LeftHip", "LeftKnee", "LeftAnkle", "Chest", "LeftCollar", "LeftShoulder", "LeftElbow", "LeftWrist", "Head"}) {
+    EXPECT_NE(text.find(std::string("JOINT ") + word + "\n"), std::string::npos) << word;
+  }
+  const World in = assimpRead(kData + "walk_120.bvh", 121, 1.0 / 120, 0.01);
+  const World out = assimpRead(dir + "/cs.bvh", 121, 1.0 / 120, 0.01);
+  EXPECT_LT(glm::length(in.at("LeftHand")[80] - out.at("LeftWrist")[80]), 1e-4 * kRigSize);
+  EXPECT_LT(glm::length(in.at("RightFoot")[80] - out.at("RightAnkle")[80]), 1e-4 * kRigSize);
+  EXPECT_LT(glm::length(in.at("Hips")[80] - out.at("Hips")[80]), 1e-4 * kRigSize);
+}
+
+struct BadCase {
+  const char* name;
+  std::string args;
+  const char* says;
+};
+
+TEST(ConvertCli, BadInputIsExit2AndNothingIsWritten) {
+  const std::string dir = tempDir("bad");
+  const std::string out = dir + "/out.glb";
+  const std::string walk = kData + "walk_120.bvh";
+  {
+    std::ofstream stick(dir + "/stick.bvh");
+    stick << "HIERARCHY\nROOT a\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+             "\tEnd Site\n\t{\n\t\tOFFSET 0 150 0\n\t}\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0 0 0 0 0 0\n";
+  }
+  const std::vector<BadCase> cases = {
+      {"fps 0", walk + " --fps 0", "--fps"},
+      {"from after to", walk + " --from 0.8 --to 0.2", "--from"},
+      {"frames backwards", walk + " --from f90 --to f10", "--from"},
+      {"past the end", walk + " --to 5", "--to"},
+      {"frame past the end", walk + " --to f500", "--to"},
+      {"bad time", walk + " --from abc", "--from"},
+      {"cs without body roles", dir + "/stick.bvh --names cs", "missing roles"},
+      {"unknown names", walk + " --names mixamo", "--names"},
+      {"malformed BVH", kData + "not_a_rig.bvh", "not_a_rig.bvh:4:"},
+      {"FBX", dir + "/walk.fbx", "walk.fbx: not a file kine convert reads"},
+  };
+  for (const BadCase& c : cases) {
+    const auto r = runKine("convert " + c.args + " -o " + out);
+    EXPECT_EQ(r.status, 2) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.name;
+  }
+}
+
+TEST(ConvertCli, ExportOfABvhSaysToUseConvert) {
+  const std::string dir = tempDir("export");
+  fs::copy_file(kData + "walk_120.bvh", dir + "/walk.bvh");
+  const auto r = runKine("export " + dir + "/walk.bvh --format glb -o " + dir + "/w.glb");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("walk.bvh: a BVH; kine export takes an action.json, use kine convert"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("JSON"), std::string::npos) << r.err;
+}
+
+TEST(ConvertCli, AFolderIsConvertedAndABadFileSkippedWithExit1) {
+  const std::string dir = tempDir("many");
+  fs::create_directories(dir + "/in");
+  for (int k = 0; k < 5; ++k) fs::copy_file(kData + "walk_120.bvh", dir + "/in/walk" + std::to_string(k) + ".bvh");
+  fs::copy_file(kData + "not_a_rig.bvh", dir + "/in/broken.bvh");
+  const auto r = runKine("convert " + dir + "/in -o " + dir + "/out/ --format glb");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("broken.bvh:4:"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("wrote 5 of 6 files"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("\r"), std::string::npos) << "a progress line on a pipe";
+  for (int k = 0; k < 5; ++k) EXPECT_TRUE(fs::exists(dir + "/out/walk" + std::to_string(k) + ".glb")) << k;
+  EXPECT_FALSE(fs::exists(dir + "/out/broken.glb"));
+  // A quoted glob, all good: exit 0.
+  const auto g = runKine("convert '" + dir + "/in/walk*.bvh' -o " + dir + "/glob --format bvh --units cm");
+  EXPECT_EQ(g.status, 0) << g.err;
+  EXPECT_TRUE(fs::exists(dir + "/glob/walk4.bvh"));
+}
 
 }  // namespace
