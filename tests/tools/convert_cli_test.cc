@@ -1,0 +1,282 @@
+// kine convert as a user runs it, checked by independent readers: Assimp reads the input
+// fixture (written by tests/data/convert/make_convert_fixtures.py, not by kine) and kine's
+// output, and every joint's world position must agree within 1e-4 of the rig's size; the
+// Khronos validator checks every glTF written. Bad input: exit 2 and nothing written.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/formats/assimp_world.h"
+#include "tests/tools/cli_run.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using kine_test::runKine;
+
+const std::string kData = std::string(KINE_TEST_DATA) + "/convert/";
+constexpr double kRigSize = 1.8;  // metres: both fixtures are about this tall with arms out
+
+std::string tempDir(const std::string& name) {
+  const std::string d = testing::TempDir() + "kine_convert_" + name + "_" + std::to_string(::getpid());
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+using World = std::map<std::string, std::vector<glm::dvec3>>;
+
+// Assimp's world positions, in metres (`metres_per_unit` for a BVH's units).
+World assimpRead(const std::string& path, int frames, double frameTime, double metresPerUnit) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(path, 0);
+  EXPECT_NE(scene, nullptr) << path << ": " << importer.GetErrorString();
+  World w = kine::test::assimpWorld(scene, frames, frameTime);
+  for (auto& [name, positions] : w) {
+    for (glm::dvec3& p : positions) p *= metresPerUnit;
+  }
+  return w;
+}
+
+// Compares every joint of `expected` (names in `joints`) against `actual`, at every frame.
+int expectSameMotion(const World& expected, const World& actual, const std::vector<std::string>& joints, const std::string& what) {
+  int compared = 0;
+  for (const std::string& name : joints) {
+    const auto e = expected.find(name), a = actual.find(name);
+    if (e == expected.end() || a == actual.end()) {
+      ADD_FAILURE() << what << ": joint " << name << (e == expected.end() ? " not in the input" : " not in the output");
+      continue;
+    }
+    if (e->second.size() != a->second.size()) {
+      ADD_FAILURE() << what << ": " << name << ": " << e->second.size() << " frames in, " << a->second.size() << " out";
+      continue;
+    }
+    double worst = 0;
+    for (std::size_t f = 0; f < e->second.size(); ++f) worst = std::max(worst, glm::length(e->second[f] - a->second[f]));
+    EXPECT_LT(worst, 1e-4 * kRigSize) << what << ": " << name;
+    ++compared;
+  }
+  return compared;
+}
+
+const std::vector<std::string> kCmuJoints = {"Hips", "LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase", "RightUpLeg", "RightLeg",
+                                             "RightFoot", "RightToeBase", "Spine", "Spine1", "Neck", "Head", "LeftShoulder", "LeftArm",
+                                             "LeftForeArm", "LeftHand", "RightShoulder", "RightArm", "RightForeArm", "RightHand"};
+
+std::vector<std::string> mixamo(const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  for (const std::string& n : names) out.push_back("mixamorig:" + n);
+  return out;
+}
+
+// The Khronos glTF-Validator's verdict: 0 errors and 0 warnings (its exit status).
+bool validatorAccepts(const std::string& file, std::string& report) {
+  const std::string command = std::string(KINE_NODE) + " " + KINE_VALIDATOR + "/validate.mjs " + file + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return false;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) report.append(buf, n);
+  return pclose(pipe) == 0;
+}
+
+struct Pair {
+  std::string input;      // fixture file
+  double input_mpu;       // its units in metres
+  int frames;
+  double frame_time;
+  std::string format;     // output
+  double output_mpu;
+  std::vector<std::string> joints;
+};
+
+class ConvertPairs : public testing::TestWithParam<Pair> {};
+
+TEST_P(ConvertPairs, EveryJointWorldPositionAsAssimpReadsTheInput) {
+  const Pair& p = GetParam();
+  const std::string dir = tempDir("pair_" + p.format + "_" + fs::path(p.input).stem().string());
+  const std::string out = dir + "/out." + p.format;
+  const auto r = runKine("convert " + kData + p.input + " -o " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("kine convert: wrote " + out), std::string::npos) << r.out;
+  const World in = assimpRead(kData + p.input, p.frames, p.frame_time, p.input_mpu);
+  const World written = assimpRead(out, p.frames, p.frame_time, p.output_mpu);
+  EXPECT_EQ(expectSameMotion(in, written, p.joints, p.input + " -> " + p.format), 21);
+  if (p.format == "gltf" || p.format == "glb") {
+    std::string report;
+    EXPECT_TRUE(validatorAccepts(out, report)) << report;
+  }
+}
+
+// kine's own reader agrees with Assimp on the input, so the comparison above is fair to both.
+TEST(ConvertCli, KinesInspectOfTheOutputMatchesTheInputsWorld) {
+  const std::string dir = tempDir("inspect");
+  ASSERT_EQ(runKine("convert " + kData + "walk_120.bvh -o " + dir + "/w.glb").status, 0);
+  const auto r = runKine("inspect " + dir + "/w.glb --world --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const World in = assimpRead(kData + "walk_120.bvh", 121, 1.0 / 120, 0.01);
+  ASSERT_EQ(j["frames"].size(), 121u);
+  int compared = 0;
+  for (std::size_t k = 0; k < j["joints"].size(); ++k) {
+    const std::string name = j["joints"][k].is_string() ? j["joints"][k].get<std::string>() : j["joints"][k]["name"].get<std::string>();
+    const auto it = in.find(name);
+    if (it == in.end()) continue;
+    for (std::size_t f = 0; f < 121; ++f) {
+      const auto& v = j["frames"][f][k];
+      const glm::dvec3 mine(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+      ASSERT_LT(glm::length(mine - it->second[f]), 1e-4 * kRigSize) << name << " frame " << f;
+    }
+    ++compared;
+  }
+  EXPECT_GE(compared, 21);
+}
+
+TEST(ConvertCli, MaxScriptOfAFileRigKeysEveryJointAsNodes) {
+  const std::string dir = tempDir("ms");
+  const auto r = runKine("convert " + kData + "walk_30.gltf -o " + dir + "/w.ms");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string text = kine_test::slurpFile(dir + "/w.ms");
+  for (const std::string& name : mixamo(kCmuJoints)) EXPECT_NE(text.find("\"" + name + "\""), std::string::npos) << name;
+  EXPECT_NE(text.find("animate on"), std::string::npos);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Fixtures, ConvertPairs,
+    testing::Values(Pair{"walk_120.bvh", 0.01, 121, 1.0 / 120, "bvh", 0.01, kCmuJoints},
+                    Pair{"walk_120.bvh", 0.01, 121, 1.0 / 120, "gltf", 1.0, kCmuJoints},
+                    Pair{"walk_120.bvh", 0.01, 121, 1.0 / 120, "glb", 1.0, kCmuJoints},
+                    Pair{"walk_30.gltf", 1.0, 31, 1.0 / 30, "bvh", 0.01, mixamo(kCmuJoints)},
+                    Pair{"walk_30.gltf", 1.0, 31, 1.0 / 30, "gltf", 1.0, mixamo(kCmuJoints)},
+                    Pair{"walk_30.gltf", 1.0, 31, 1.0 / 30, "glb", 1.0, mixamo(kCmuJoints)}),
+    [](const testing::TestParamInfo<Pair>& info) {
+      std::string n = fs::path(info.param.input).stem().string() + "_to_" + info.param.format;
+      for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+      return n;
+    });
+
+}  // namespace
+
+namespace {
+
+// 120 fps to 30 fps: every fourth source frame, as Assimp reads both files.
+TEST(ConvertCli, ResamplingTo30FpsMatchesTheSourceAtSharedInstants) {
+  const std::string dir = tempDir("fps");
+  ASSERT_EQ(runKine("convert " + kData + "walk_120.bvh -o " + dir + "/w30.glb --fps 30").status, 0);
+  const World in = assimpRead(kData + "walk_120.bvh", 31, 1.0 / 30, 0.01);  // sampled at the shared instants
+  const World out = assimpRead(dir + "/w30.glb", 31, 1.0 / 30, 1.0);
+  EXPECT_EQ(expectSameMotion(in, out, kCmuJoints, "--fps 30"), 21);
+}
+
+TEST(ConvertCli, TrimmedClipsStartAtTimeZero) {
+  const std::string dir = tempDir("trim");
+  ASSERT_EQ(runKine("convert " + kData + "walk_120.bvh -o " + dir + "/part.bvh --from f60 --to f120").status, 0);
+  const World all = assimpRead(kData + "walk_120.bvh", 121, 1.0 / 120, 0.01);
+  const World part = assimpRead(dir + "/part.bvh", 61, 1.0 / 120, 0.01);
+  for (const std::string& name : kCmuJoints) {
+    ASSERT_EQ(part.at(name).size(), 61u);
+    for (int f = 0; f <= 60; ++f) ASSERT_LT(glm::length(part.at(name)[f] - all.at(name)[f + 60]), 1e-4 * kRigSize) << name << " " << f;
+  }
+  EXPECT_NE(kine_test::slurpFile(dir + "/part.bvh").find("Frames: 61"), std::string::npos);
+}
+
+TEST(ConvertCli, MirrorTwiceIsTheIdentity) {
+  const std::string dir = tempDir("mirror");
+  ASSERT_EQ(runKine("convert " + kData + "walk_120.bvh -o " + dir + "/m.bvh --mirror").status, 0);
+  ASSERT_EQ(runKine("convert " + dir + "/m.bvh -o " + dir + "/mm.glb --mirror --units cm").status, 0);
+  const World in = assimpRead(kData + "walk_120.bvh", 121, 1.0 / 120, 0.01);
+  const World once = assimpRead(dir + "/m.bvh", 121, 1.0 / 120, 0.01);
+  EXPECT_EQ(expectSameMotion(in, assimpRead(dir + "/mm.glb", 121, 1.0 / 120, 1.0), kCmuJoints, "mirror twice"), 21);
+  // Once: the left hand goes where the right hand was, reflected across x = 0 (the rest is symmetric about it).
+  const glm::dvec3 right = in.at("RightHand")[50], left = once.at("LeftHand")[50];
+  EXPECT_LT(glm::length(left - glm::dvec3(-right.x, right.y, right.z)), 1e-4 * kRigSize);
+}
+
+TEST(ConvertCli, CharacterStudioNamesForBipedLoadMocapFile) {
+  const std::string dir = tempDir("cs");
+  const auto r = runKine("convert " + kData + "walk_120.bvh -o " + dir + "/cs.bvh --names cs");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string text = kine_test::slurpFile(dir + "/cs.bvh");
+  EXPECT_EQ(text.find("ROOT Hips"), std::string("HIERARCHY\n").size());
+  for (const char* word : {"LeftHip", "LeftKnee", "LeftAnkle", "Chest", "LeftCollar", "LeftShoulder", "LeftElbow", "LeftWrist", "Head"}) {
+    EXPECT_NE(text.find(std::string("JOINT ") + word + "\n"), std::string::npos) << word;
+  }
+  const World in = assimpRead(kData + "walk_120.bvh", 121, 1.0 / 120, 0.01);
+  const World out = assimpRead(dir + "/cs.bvh", 121, 1.0 / 120, 0.01);
+  EXPECT_LT(glm::length(in.at("LeftHand")[80] - out.at("LeftWrist")[80]), 1e-4 * kRigSize);
+  EXPECT_LT(glm::length(in.at("RightFoot")[80] - out.at("RightAnkle")[80]), 1e-4 * kRigSize);
+  EXPECT_LT(glm::length(in.at("Hips")[80] - out.at("Hips")[80]), 1e-4 * kRigSize);
+}
+
+struct BadCase {
+  const char* name;
+  std::string args;
+  const char* says;
+};
+
+TEST(ConvertCli, BadInputIsExit2AndNothingIsWritten) {
+  const std::string dir = tempDir("bad");
+  const std::string out = dir + "/out.glb";
+  const std::string walk = kData + "walk_120.bvh";
+  {
+    std::ofstream stick(dir + "/stick.bvh");
+    stick << "HIERARCHY\nROOT a\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+             "\tEnd Site\n\t{\n\t\tOFFSET 0 150 0\n\t}\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0 0 0 0 0 0\n";
+  }
+  const std::vector<BadCase> cases = {
+      {"fps 0", walk + " --fps 0", "--fps"},
+      {"from after to", walk + " --from 0.8 --to 0.2", "--from"},
+      {"frames backwards", walk + " --from f90 --to f10", "--from"},
+      {"past the end", walk + " --to 5", "--to"},
+      {"frame past the end", walk + " --to f500", "--to"},
+      {"bad time", walk + " --from abc", "--from"},
+      {"cs without body roles", dir + "/stick.bvh --names cs", "missing roles"},
+      {"unknown names", walk + " --names mixamo", "--names"},
+      {"malformed BVH", kData + "not_a_rig.bvh", "not_a_rig.bvh:4:"},
+      {"FBX", dir + "/walk.fbx", "walk.fbx: not a file kine convert reads"},
+  };
+  for (const BadCase& c : cases) {
+    const auto r = runKine("convert " + c.args + " -o " + out);
+    EXPECT_EQ(r.status, 2) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.name;
+  }
+}
+
+TEST(ConvertCli, ExportOfABvhSaysToUseConvert) {
+  const std::string dir = tempDir("export");
+  fs::copy_file(kData + "walk_120.bvh", dir + "/walk.bvh");
+  const auto r = runKine("export " + dir + "/walk.bvh --format glb -o " + dir + "/w.glb");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("walk.bvh: a BVH; kine export takes an action.json, use kine convert"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("JSON"), std::string::npos) << r.err;
+}
+
+TEST(ConvertCli, AFolderIsConvertedAndABadFileSkippedWithExit1) {
+  const std::string dir = tempDir("many");
+  fs::create_directories(dir + "/in");
+  for (int k = 0; k < 5; ++k) fs::copy_file(kData + "walk_120.bvh", dir + "/in/walk" + std::to_string(k) + ".bvh");
+  fs::copy_file(kData + "not_a_rig.bvh", dir + "/in/broken.bvh");
+  const auto r = runKine("convert " + dir + "/in -o " + dir + "/out/ --format glb");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("broken.bvh:4:"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("wrote 5 of 6 files"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("\r"), std::string::npos) << "a progress line on a pipe";
+  for (int k = 0; k < 5; ++k) EXPECT_TRUE(fs::exists(dir + "/out/walk" + std::to_string(k) + ".glb")) << k;
+  EXPECT_FALSE(fs::exists(dir + "/out/broken.glb"));
+  // A quoted glob, all good: exit 0.
+  const auto g = runKine("convert '" + dir + "/in/walk*.bvh' -o " + dir + "/glob --format bvh --units cm");
+  EXPECT_EQ(g.status, 0) << g.err;
+  EXPECT_TRUE(fs::exists(dir + "/glob/walk4.bvh"));
+}
+
+}  // namespace
