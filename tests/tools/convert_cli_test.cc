@@ -243,6 +243,7 @@ TEST(ConvertCli, BadInputIsExit2AndNothingIsWritten) {
       {"unknown names", walk + " --names mixamo", "--names"},
       {"malformed BVH", kData + "not_a_rig.bvh", "not_a_rig.bvh:4:"},
       {"FBX", dir + "/walk.fbx", "walk.fbx: not a file kine convert reads"},
+      {"cs from a glTF (not right yet: refused)", kData + "walk_30.gltf --names cs", "convert it to .bvh first"},
   };
   for (const BadCase& c : cases) {
     const auto r = runKine("convert " + c.args + " -o " + out);
