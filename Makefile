@@ -40,10 +40,12 @@ bench: build
 
 # The whole test suite again, built with AddressSanitizer and UBSan into build-asan/
 # (RelWithDebInfo, so reports have lines). Any report fails its test: ASan and UBSan abort
-# on the first error, LeakSanitizer reports leaks at exit.
+# on the first error, LeakSanitizer reports leaks at exit (but for fontconfig's caches:
+# tools/sanitize/lsan.supp).
 SANITIZE_DIR ?= build-asan
 SANITIZE_OPTIONS = ASAN_OPTIONS=abort_on_error=1:halt_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1:detect_invalid_pointer_pairs=0 \
-                   UBSAN_OPTIONS=halt_on_error=1:abort_on_error=1:print_stacktrace=1
+                   UBSAN_OPTIONS=halt_on_error=1:abort_on_error=1:print_stacktrace=1 \
+                   LSAN_OPTIONS=suppressions=$(CURDIR)/tools/sanitize/lsan.supp:print_suppressions=0
 # ctest -E pattern of tests left to the Release run (none today; see docs/fuzzing.md).
 SANITIZE_EXCLUDE ?=
 
