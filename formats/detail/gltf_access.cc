@@ -67,13 +67,19 @@ const unsigned char* GltfReader::elements(int accessor, int components, int size
   return b.data() + v.byteOffset + a.byteOffset;
 }
 
-std::vector<float> GltfReader::floats(int accessor, int components, const std::string& what) const {
+const tinygltf::Accessor& GltfReader::denseAccessor(int accessor, int components, const std::string& what, std::string& name) const {
   checkIndex(accessor, what);
   const tinygltf::Accessor& a = m_.accessors[accessor];
-  const std::string name = what + " (accessor " + std::to_string(accessor) + ")";
+  name = what + " (accessor " + std::to_string(accessor) + ")";
   if (a.sparse.isSparse) fail("expected a dense accessor for " + name + ", found a sparse one");
   const int have = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
   if (have != components) fail("expected " + std::to_string(components) + " components per element for " + name + ", found " + std::to_string(have));
+  return a;
+}
+
+std::vector<float> GltfReader::floats(int accessor, int components, const std::string& what) const {
+  std::string name;
+  const tinygltf::Accessor& a = denseAccessor(accessor, components, what, name);
   int size = 0;
   switch (a.componentType) {
     case TINYGLTF_COMPONENT_TYPE_FLOAT: size = 4; break;
@@ -115,12 +121,8 @@ std::vector<float> GltfReader::floats(int accessor, int components, const std::s
 }
 
 std::vector<std::uint32_t> GltfReader::unsignedInts(int accessor, int components, const std::string& what) const {
-  checkIndex(accessor, what);
-  const tinygltf::Accessor& a = m_.accessors[accessor];
-  const std::string name = what + " (accessor " + std::to_string(accessor) + ")";
-  if (a.sparse.isSparse) fail("expected a dense accessor for " + name + ", found a sparse one");
-  const int have = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
-  if (have != components) fail("expected " + std::to_string(components) + " components per element for " + name + ", found " + std::to_string(have));
+  std::string name;
+  const tinygltf::Accessor& a = denseAccessor(accessor, components, what, name);
   int size = 0;
   switch (a.componentType) {
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: size = 1; break;

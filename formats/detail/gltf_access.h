@@ -12,6 +12,7 @@
 
 namespace tinygltf {
 class Model;
+struct Accessor;
 }
 
 namespace kine::formats::detail {
@@ -35,6 +36,9 @@ class GltfReader {
 
  private:
   void checkIndex(int accessor, const std::string& what) const;
+  // The accessor, checked in range, dense and of `components` per element; `name` is set to
+  // how messages call it ("what (accessor N)").
+  const tinygltf::Accessor& denseAccessor(int accessor, int components, const std::string& what, std::string& name) const;
   // The first byte of element 0 and the stride, everything checked; null when count is 0 or
   // the accessor has no view (all zeros).
   const unsigned char* elements(int accessor, int components, int size, const std::string& name, std::uint64_t& stride) const;
