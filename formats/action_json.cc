@@ -30,7 +30,7 @@ nlohmann::ordered_json dofObject(const Skeleton& s, int joint, const float* radi
   return o;
 }
 
-nlohmann::ordered_json armJoints(const learn::DoorTask& task, int state) {
+nlohmann::ordered_json armJoints(const learn::Task& task, int state) {
   const Skeleton& s = task.skeleton();
   float upper[3], middle, hand[3];
   task.armAngles(state, upper, middle, hand);
@@ -43,8 +43,10 @@ nlohmann::ordered_json armJoints(const learn::DoorTask& task, int state) {
 }  // namespace
 
 nlohmann::ordered_json actionToJson(const ActionRecord& r) {
-  const learn::DoorTask& task = *r.task;
-  const learn::DoorTaskOptions& to = task.options();
+  const learn::Task& task = *r.task;
+  const learn::TaskOptions& to = task.options();
+  const learn::DoorTask* door = dynamic_cast<const learn::DoorTask*>(&task);
+  const learn::GrabTask* grab = dynamic_cast<const learn::GrabTask*>(&task);
   const learn::TrainingOptions& tr = *r.training;
   const learn::TrainingResult& res = *r.result;
   const BipedOptions& ch = *r.character;
@@ -77,7 +79,7 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
                 {"wall_height", round6(sc.wall_height)},
                 {"door_size", {round6(sc.door_width), round6(sc.door_height), round6(sc.door_thickness)}},
                 {"door_clearance", round6(sc.door_clearance)},
-                {"knob", vec(task.knobPosition())},
+                {"knob", vec(scene.objects[scene.findObject("knob")].box.center)},
                 {"knob_size", round6(sc.knob_size)},
                 {"hinge", {{"pivot", vec(hinge.pivot)}, {"axis", vec(hinge.axis)}}},
                 {"hinge_on_left", sc.hinge_on_left},
@@ -94,6 +96,12 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
                {"rewards", {{"goal", to.goal_reward}, {"illegal", to.illegal_reward}, {"step", to.step_reward}}}};
   // Written only where the route reaches further than the paper's 3 positions ahead.
   if (to.walk_ahead != 3) j["task"]["walk_ahead"] = to.walk_ahead;
+  // The grab task's; door files stay as they were.
+  if (grab) {
+    j["task"]["type"] = "grab";
+    j["task"]["object"] = to.object;
+    j["task"]["lift_cm"] = round4(to.lift_m * 100.0);
+  }
   j["learning"] = {{"gamma", round6(tr.gamma)},
                    {"alpha", round6(tr.alpha)},
                    {"epsilon", {{"start", tr.exploration.start}, {"end", tr.exploration.end}, {"decay_epochs", tr.exploration.decay_epochs}}},
@@ -121,15 +129,34 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
   j["fixed_joints"] = {{s.name(other.upper), dofObject(s, other.upper, hanging)}};
 
   const learn::Solution& sol = res.solution;
-  j["start"] = {{"root", vec(task.rootPosition(sol.states.front()))}, {"door", "closed"}, {"joints", armJoints(task, sol.states.front())}};
+  // Grab: where the object is at each step (where it stands until the hand closes on it).
+  std::optional<learn::TaskData> data;
+  if (grab) data.emplace(task);
+  auto objectAt = [&](int state, bool held) {
+    if (!held) return vec(grab->objectRest());
+    task.poseFor(state, data->pose);
+    updateBodyBoxes(task.world(), data->pose, data->after);
+    return vec(grab->objectRest() + grab->carriedOffset(data->after));
+  };
+  j["start"] = {{"root", vec(task.rootPosition(sol.states.front()))}};
+  if (door) j["start"]["door"] = "closed";
+  if (grab) {
+    j["start"]["hand"] = "open";
+    j["start"]["object"] = objectAt(sol.states.front(), false);
+  }
+  j["start"]["joints"] = armJoints(task, sol.states.front());
   nlohmann::ordered_json actions = nlohmann::ordered_json::array();
   for (std::size_t k = 0; k < sol.actions.size(); ++k) {
     const int state = sol.states[k + 1];
-    const bool opened = sol.door_open[k + 1] && !sol.door_open[k];
+    const bool happened = sol.event[k + 1] && !sol.event[k];
     nlohmann::ordered_json a;
     a["step"] = static_cast<int>(k) + 1;
     a["name"] = task.action(sol.actions[k]).name;
-    a["door"] = opened ? "opens" : (sol.door_open[k + 1] ? "open" : "closed");
+    if (door) a["door"] = happened ? "opens" : (sol.event[k + 1] ? "open" : "closed");
+    if (grab) {
+      a["hand"] = happened ? "closes" : (sol.event[k + 1] ? "holding" : "open");
+      a["object"] = objectAt(state, sol.event[k + 1] != 0);
+    }
     a["root"] = vec(task.rootPosition(state));
     a["joints"] = armJoints(task, state);
     actions.push_back(a);
@@ -195,7 +222,7 @@ void checkLimits(const Skeleton& s, const JsonNode& joints, const std::string& c
 }
 
 // The acting arm's recorded angles are the ones the task simulates for the state.
-void checkArm(const learn::DoorTask& task, int state, const JsonNode& joints, const std::string& context) {
+void checkArm(const learn::Task& task, int state, const JsonNode& joints, const std::string& context) {
   const Skeleton& s = task.skeleton();
   float upper[3], middle, hand[3];
   task.armAngles(state, upper, middle, hand);
@@ -312,7 +339,17 @@ LoadedAction readAction(const detail::JsonDocument& document) {
 
   const JsonNode t = j["task"];
   t.expectObject("an object of task options");
-  learn::DoorTaskOptions& to = a.task_options;
+  learn::TaskOptions& to = a.task_options;
+  if (const std::optional<JsonNode> type = t.find("type")) {
+    if (type->string() != "door" && type->string() != "grab") type->fail("\"door\" or \"grab\"", type->describe());
+    to.kind = learn::parseTaskKind(type->string());
+  }
+  if (to.kind == learn::TaskKind::kGrab) {
+    to.object = t["object"].string();
+    to.lift_m = static_cast<float>(t["lift_cm"].real() / 100.0);
+    options.add("object", t["object"]);
+    options.add("lift_m", t["lift_cm"]);
+  }
   const JsonNode control = j["control"], doorModel = t["door_model"];
   try {
     to.control = learn::parseControl(control.string());
@@ -345,12 +382,14 @@ LoadedAction readAction(const detail::JsonDocument& document) {
   a.solved = j["solved"].boolean();
   if (const std::optional<JsonNode> seed = j.find("seed")) a.seed = seed->unsignedInteger();
   try {
-    a.task = std::make_unique<learn::DoorTask>(makeBiped(a.character), to, a.scene);
+    if (to.kind == learn::TaskKind::kGrab) a.task = std::make_unique<learn::GrabTask>(makeBiped(a.character), to, a.scene);
+    else a.task = std::make_unique<learn::DoorTask>(makeBiped(a.character), to, a.scene);
   } catch (const std::invalid_argument& e) {
     options.rethrow(e);
   }
-  const learn::DoorTask& task = *a.task;
-  const glm::vec3 knobAt = task.knobPosition();
+  const learn::Task& task = *a.task;
+  const Scene& scene = task.world().scene();
+  const glm::vec3 knobAt = scene.objects[scene.findObject("knob")].box.center;
   for (std::size_t k = 0; k < 3; ++k) {
     if (std::fabs(knob[k].real() - knobAt[static_cast<int>(k)]) > kMetresTolerance) {
       knob.failPlain("\"scene.knob\" at [" + number(knobAt.x) + ", " + number(knobAt.y) + ", " + number(knobAt.z) +
@@ -373,7 +412,7 @@ LoadedAction readAction(const detail::JsonDocument& document) {
 
   // Re-simulate the actions by name and check each recorded pose against the simulation.
   a.solution.states.push_back(state);
-  a.solution.door_open.push_back(0);
+  a.solution.event.push_back(0);
   const JsonNode actions = j["actions"];
   actions.expectArray("an array of actions");
   std::string names;
@@ -398,7 +437,7 @@ LoadedAction readAction(const detail::JsonDocument& document) {
     state = step.next;
     a.solution.actions.push_back(index);
     a.solution.states.push_back(state);
-    a.solution.door_open.push_back(data.door_open ? 1 : 0);
+    a.solution.event.push_back(data.event ? 1 : 0);
     if (last) a.solution.reaches_goal = step.outcome == learn::Outcome::kGoal;
     checkLimits(skeleton, action["joints"], "in " + context);
     checkArm(task, state, action["joints"], "in " + context);

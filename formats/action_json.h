@@ -13,6 +13,7 @@
 #include "kine/biped.h"
 #include "kine/scene.h"
 #include "learn/door_task.h"
+#include "learn/grab_task.h"
 #include "learn/trainer.h"
 
 namespace kine::formats {
@@ -20,7 +21,7 @@ namespace kine::formats {
 inline constexpr int kActionFormatVersion = 1;
 
 struct ActionRecord {
-  const learn::DoorTask* task = nullptr;
+  const learn::Task* task = nullptr;  // a DoorTask or a GrabTask
   const BipedOptions* character = nullptr;
   const DoorSceneOptions* scene = nullptr;
   const learn::TrainingOptions* training = nullptr;
@@ -36,14 +37,14 @@ nlohmann::ordered_json actionToJson(const ActionRecord& record);
 struct LoadedAction {
   BipedOptions character;
   DoorSceneOptions scene;
-  learn::DoorTaskOptions task_options;
-  std::unique_ptr<learn::DoorTask> task;
+  learn::TaskOptions task_options;
+  std::unique_ptr<learn::Task> task;  // a DoorTask or a GrabTask (task_options.kind)
   learn::Solution solution;
   bool solved = false;
   std::uint64_t seed = 0;
 };
 // Throws InputError ("file:line:column: expected X, found Y") for anything that is not a
-// kine-action version 1 file of this program's tasks.
+// kine-action version 1 file of this program's tasks (the door; grab, with "task": {"type": "grab"}).
 LoadedAction readActionJson(const std::string& path);
 
 }  // namespace kine::formats

@@ -29,6 +29,7 @@ RawClip shapedLike(const MotionClip& c, int frames, float frameTime) {
   r.rotations.assign(static_cast<std::size_t>(frames) * r.joint_count, glm::quat(1, 0, 0, 0));
   r.translations.assign(static_cast<std::size_t>(frames) * r.track_count, glm::vec3(0.0f));
   r.hinge_angles.assign(static_cast<std::size_t>(frames) * r.hinge_count, 0.0f);
+  r.mover_offsets.assign(static_cast<std::size_t>(frames) * r.mover_count, glm::vec3(0.0f));
   return r;
 }
 
@@ -52,6 +53,7 @@ void sampleInto(const MotionClip& c, double x, RawClip& out, int outFrame) {
     if (r.hasTranslation(j)) out.translation(outFrame, j) = glm::mix(r.translation(f0, j), r.translation(f1, j), uf);
   }
   for (int h = 0; h < r.hinge_count; ++h) out.hinge(outFrame, h) = r.hinge(f0, h) + (r.hinge(f1, h) - r.hinge(f0, h)) * uf;
+  for (int m = 0; m < r.mover_count; ++m) out.mover(outFrame, m) = glm::mix(r.mover(f0, m), r.mover(f1, m), uf);
 }
 
 glm::mat3 reflection(const glm::vec3& n) { return glm::mat3(1.0f) - 2.0f * glm::outerProduct(n, n); }

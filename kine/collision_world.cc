@@ -41,6 +41,7 @@ CollisionState::CollisionState(const CollisionWorld& world)
     : body(world.bodyBoxes().size()),
       scene(world.scene().objects.size()),
       hinge_angles(world.scene().hinges.size(), 0.0f),
+      mover_offsets(world.scene().movers.size(), glm::vec3(0.0f)),
       scene_enabled(world.scene().objects.size(), 1) {
   contacts.reserve(world.bodyPairs().size() + world.bodyBoxes().size() * world.scene().objects.size());
   updateSceneBoxes(world, *this);
@@ -53,7 +54,7 @@ void updateBodyBoxes(const CollisionWorld& world, const Pose& pose, CollisionSta
 
 void updateSceneBoxes(const CollisionWorld& world, CollisionState& state) {
   const Scene& scene = world.scene();
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) state.scene[i] = worldBox(scene, static_cast<int>(i), state.hinge_angles);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) state.scene[i] = worldBox(scene, static_cast<int>(i), state.hinge_angles, state.mover_offsets);
 }
 
 bool anyCollision(const CollisionWorld& world, const CollisionState& state) {

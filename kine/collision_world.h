@@ -63,6 +63,7 @@ struct CollisionState {
   std::vector<Obb> body;                 // world boxes, from updateBodyBoxes
   std::vector<Obb> scene;                // world boxes, from updateSceneBoxes
   std::vector<float> hinge_angles;       // one per scene hinge, radians
+  std::vector<glm::vec3> mover_offsets;  // one per scene mover, metres
   std::vector<unsigned char> scene_enabled;  // 1: the object collides; 0: ignored
   bool body_body = true;                 // test body pairs too
   std::vector<Contact> contacts;         // from findCollisions; capacity for every pair
@@ -70,7 +71,7 @@ struct CollisionState {
 
 // World boxes of the body from a pose whose world transforms are up to date.
 void updateBodyBoxes(const CollisionWorld& world, const Pose& pose, CollisionState& state);
-// World boxes of the scene objects from state.hinge_angles.
+// World boxes of the scene objects from state.hinge_angles and state.mover_offsets.
 void updateSceneBoxes(const CollisionWorld& world, CollisionState& state);
 
 // True at the first overlapping pair (body-scene pairs first, then body pairs).

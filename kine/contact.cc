@@ -6,6 +6,10 @@
 
 namespace kine {
 
+namespace {
+bool senses(const ObjectRule& r) { return r.role == ContactRole::kSensor || r.role == ContactRole::kGrasp; }
+}  // namespace
+
 ContactRules obstacleRules(const CollisionWorld& world) {
   ContactRules r;
   r.objects.resize(world.scene().objects.size());
@@ -22,14 +26,14 @@ void validate(const CollisionWorld& world, const ContactRules& rules) {
   for (std::size_t o = 0; o < objects; ++o) {
     const ObjectRule& r = rules.objects[o];
     const std::string& name = world.scene().objects[o].name;
-    if (!r.bodies.empty() && r.bodies.size() != bodies) {
+    if ((!r.bodies.empty() && r.bodies.size() != bodies) || (!r.sensing.empty() && r.sensing.size() != bodies)) {
       throw std::invalid_argument("contact rules for '" + name + "': expected a flag per body box (" + std::to_string(bodies) + "), got " +
                                   std::to_string(r.bodies.size()));
     }
     if (!(std::isfinite(r.margin) && r.margin >= 0.0f)) throw std::invalid_argument("contact rules for '" + name + "': expected a margin of at least 0");
-    if (r.role == ContactRole::kSensor) ++sensors;
+    if (senses(r)) ++sensors;
     if (r.only_while_sensing >= 0) {
-      if (r.only_while_sensing >= static_cast<int>(objects) || rules.objects[r.only_while_sensing].role != ContactRole::kSensor) {
+      if (r.only_while_sensing >= static_cast<int>(objects) || !senses(rules.objects[r.only_while_sensing])) {
         throw std::invalid_argument("contact rules for '" + name + "': expected only_while_sensing to name a sensor object, got " +
                                     std::to_string(r.only_while_sensing));
       }
@@ -39,9 +43,9 @@ void validate(const CollisionWorld& world, const ContactRules& rules) {
 }
 
 int sensorBit(const ContactRules& rules, int object) {
-  if (object < 0 || object >= static_cast<int>(rules.objects.size()) || rules.objects[object].role != ContactRole::kSensor) return -1;
+  if (object < 0 || object >= static_cast<int>(rules.objects.size()) || !senses(rules.objects[object])) return -1;
   int bit = 0;
-  for (int o = 0; o < object; ++o) bit += rules.objects[o].role == ContactRole::kSensor;
+  for (int o = 0; o < object; ++o) bit += senses(rules.objects[o]);
   return bit;
 }
 
@@ -52,21 +56,26 @@ ContactReport queryContacts(const CollisionWorld& world, const CollisionState& s
   int bit = 0;
   for (std::size_t o = 0; o < objects; ++o) {
     const ObjectRule& r = rules.objects[o];
-    if (r.role != ContactRole::kSensor) continue;
+    if (!senses(r)) continue;
     Obb zone = state.scene[o];
     zone.half_extents += glm::vec3(r.margin);
+    const std::vector<unsigned char>& which = r.role == ContactRole::kSensor ? r.bodies : r.sensing;
     for (std::size_t b = 0; b < bodies; ++b) {
-      if ((r.bodies.empty() || r.bodies[b]) && overlaps(state.body[b], zone)) {
+      if ((which.empty() || which[b]) && overlaps(state.body[b], zone)) {
         report.sensed |= std::uint64_t{1} << bit;
         break;
       }
     }
     ++bit;
   }
+  int grasps = 0;  // sensor bits before object o, for a grasp's own bit
   for (std::size_t o = 0; o < objects; ++o) {
     const ObjectRule& r = rules.objects[o];
-    if (r.role != ContactRole::kObstacle || !state.scene_enabled[o]) continue;
-    const bool allowance = r.only_while_sensing < 0 || (report.sensed >> sensorBit(rules, r.only_while_sensing) & 1u);
+    const int own = grasps;
+    grasps += senses(r);
+    if ((r.role != ContactRole::kObstacle && r.role != ContactRole::kGrasp) || !state.scene_enabled[o]) continue;
+    const int by = r.role == ContactRole::kGrasp ? own : r.only_while_sensing < 0 ? -1 : sensorBit(rules, r.only_while_sensing);
+    const bool allowance = by < 0 || (report.sensed >> by & 1u);
     for (std::size_t b = 0; b < bodies; ++b) {
       if (!overlaps(state.body[b], state.scene[o])) continue;
       if (allowance && !r.bodies.empty() && r.bodies[b]) continue;

@@ -17,15 +17,19 @@
 
 namespace kine {
 
-enum class ContactRole : std::uint8_t { kObstacle, kSensor, kIgnored };
+// kGrasp: a thing to take hold of (a cup): a sensor of the `sensing` body boxes (the gripping
+// hand) within its margin, with a sensor bit like a sensor's, and at once an obstacle to the
+// body, except the `bodies`, which may touch it while it senses.
+enum class ContactRole : std::uint8_t { kObstacle, kSensor, kIgnored, kGrasp };
 
 struct ObjectRule {
   ContactRole role = ContactRole::kObstacle;
-  // obstacle: body boxes (by index, one flag per body box; empty: none) that may touch it
-  // without a collision; sensor: the body boxes it senses (empty: all).
+  // obstacle, grasp: body boxes (by index, one flag per body box; empty: none) that may touch
+  // it without a collision; sensor: the body boxes it senses (empty: all).
   std::vector<unsigned char> bodies;
+  std::vector<unsigned char> sensing;  // grasp: the body boxes it senses (empty: all)
   int only_while_sensing = -1;  // obstacle: the allowance holds only while this sensor object senses
-  float margin = 0.0f;          // sensor: its zone is the object's box grown by this on every side
+  float margin = 0.0f;          // sensor, grasp: its zone is the object's box grown by this on every side
 };
 
 struct ContactRules {
@@ -36,16 +40,16 @@ struct ContactRules {
 // Every object an obstacle, nothing allowed: what "any collision" means.
 ContactRules obstacleRules(const CollisionWorld& world);
 // Checks the rules fit the world (one rule per object, flags per body box, sensors named by
-// only_while_sensing are sensors, at most 64 sensors, finite margins of at least 0); throws
+// only_while_sensing are sensors or grasps, at most 64 sensors, finite margins of at least 0); throws
 // std::invalid_argument saying which.
 void validate(const CollisionWorld& world, const ContactRules& rules);
 
 struct ContactReport {
   bool collision = false;
   Contact first;             // the first collision, in findCollisions' order (objects, then body pairs)
-  std::uint64_t sensed = 0;  // bit k: the k-th sensor object (in object order) senses a body box
+  std::uint64_t sensed = 0;  // bit k: the k-th sensor or grasp object (in object order) senses a body box
 };
-// Which sensor bit an object has, or -1 when it is not a sensor.
+// Which sensor bit an object has, or -1 when it is neither a sensor nor a grasp.
 int sensorBit(const ContactRules& rules, int object);
 
 // The contacts of the boxes in `state` (world boxes up to date) under `rules`. Does not

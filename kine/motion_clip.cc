@@ -22,7 +22,7 @@ void RawClip::addTranslationTrack(int joint, const glm::vec3& fill) {
   track_of_joint[joint] = track_count++;
 }
 
-RawClip makeRestClip(const Skeleton& s, int frames, float frameTime, int hinges) {
+RawClip makeRestClip(const Skeleton& s, int frames, float frameTime, int hinges, int movers) {
   RawClip c;
   c.frame_time = frameTime;
   c.frames = frames;
@@ -34,6 +34,8 @@ RawClip makeRestClip(const Skeleton& s, int frames, float frameTime, int hinges)
   c.track_of_joint.assign(s.jointCount(), -1);
   c.addTranslationTrack(0, s.restOffset(0));
   c.hinge_angles.assign(static_cast<std::size_t>(frames) * hinges, 0.0f);
+  c.mover_count = movers;
+  c.mover_offsets.assign(static_cast<std::size_t>(frames) * movers, glm::vec3(0.0f));
   return c;
 }
 
@@ -46,6 +48,7 @@ MotionClip buildClip(const Skeleton& s, RawClip c) {
   const std::size_t frames = static_cast<std::size_t>(c.frames);
   if (c.rotations.size() != frames * c.joint_count) fail("expected one rotation per joint in every frame");
   if (c.hinge_angles.size() != frames * c.hinge_count) fail("expected one angle per hinge in every frame");
+  if (c.mover_count < 0 || c.mover_offsets.size() != frames * c.mover_count) fail("expected one offset per mover in every frame");
   if (c.track_of_joint.size() != static_cast<std::size_t>(c.joint_count)) fail("expected a track entry for every joint");
   if (c.track_count < 0 || c.translations.size() != frames * c.track_count) fail("expected one translation per track in every frame");
   std::vector<bool> used(c.track_count, false);
@@ -72,6 +75,9 @@ MotionClip buildClip(const Skeleton& s, RawClip c) {
   }
   for (float a : c.hinge_angles) {
     if (!std::isfinite(a)) fail("non-finite hinge angle");
+  }
+  for (const glm::vec3& v : c.mover_offsets) {
+    if (!finite(v)) fail("non-finite mover offset");
   }
   MotionClip out;
   out.raw_ = std::move(c);

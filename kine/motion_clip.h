@@ -1,6 +1,7 @@
 // Motion clips. Per frame: every joint's local rotation and, for the joints whose source moves
 // them (a BVH joint with position channels, a glTF node with a translation channel, a baked
-// root), a local translation track; plus scene tracks (one angle per hinge, e.g. the door).
+// root), a local translation track; plus scene tracks (one angle per hinge, e.g. the door, and
+// one world translation per mover, e.g. a carried cup).
 // The root is not special in storage: a joint without a translation track sits at its rest
 // offset. A RawClip is the editable description; buildClip validates it once against the
 // skeleton and returns an immutable MotionClip that samplers, writers and retargeting trust.
@@ -29,6 +30,8 @@ struct RawClip {
   std::vector<int> track_of_joint;    // per joint: its translation track, or -1 (rest offset)
   std::vector<glm::vec3> translations;  // frame-major: frame * track_count + track; local, metres
   std::vector<float> hinge_angles;    // frame-major: frame * hinge_count + hinge, radians
+  int mover_count = 0;                // scene movers (a carried cup)
+  std::vector<glm::vec3> mover_offsets;  // frame-major: frame * mover_count + mover; world, metres
 
   bool hasTranslation(int joint) const { return track_of_joint[joint] >= 0; }
   glm::quat& rotation(int frame, int joint) { return rotations[static_cast<std::size_t>(frame) * joint_count + joint]; }
@@ -44,13 +47,15 @@ struct RawClip {
   }
   float& hinge(int frame, int h) { return hinge_angles[static_cast<std::size_t>(frame) * hinge_count + h]; }
   float hinge(int frame, int h) const { return hinge_angles[static_cast<std::size_t>(frame) * hinge_count + h]; }
+  glm::vec3& mover(int frame, int m) { return mover_offsets[static_cast<std::size_t>(frame) * mover_count + m]; }
+  const glm::vec3& mover(int frame, int m) const { return mover_offsets[static_cast<std::size_t>(frame) * mover_count + m]; }
   // Gives `joint` a translation track filled with `fill` at every frame (no-op if it has one).
   void addTranslationTrack(int joint, const glm::vec3& fill);
 };
 
 // `frames` frames of the skeleton's rest pose, with a translation track on the root (at its
 // rest offset), as a baked or retargeted motion needs.
-RawClip makeRestClip(const Skeleton& skeleton, int frames, float frame_time, int hinges = 0);
+RawClip makeRestClip(const Skeleton& skeleton, int frames, float frame_time, int hinges = 0, int movers = 0);
 
 class MotionClip {
  public:
@@ -68,6 +73,8 @@ class MotionClip {
     return raw_.hasTranslation(joint) ? raw_.translation(frame, joint) : rest_offsets_[joint];
   }
   float hinge(int frame, int h) const { return raw_.hinge(frame, h); }
+  int moverCount() const { return raw_.mover_count; }
+  const glm::vec3& mover(int frame, int m) const { return raw_.mover(frame, m); }
   // The editable description this clip was built from (copy it to make a changed clip).
   const RawClip& raw() const { return raw_; }
 

@@ -256,8 +256,9 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
   const glm::vec3 restHipsS = srcRest.world[hipsS].translation, restHipsT = trgRest.world[hipsT].translation;
   const int carrier = options.motion_joint >= 0 && options.motion_joint < n ? options.motion_joint : rootMotionJoint(trg, trgRoles, nullptr);
 
-  RawClip out = makeRestClip(trg, clip.frameCount(), clip.frameTime(), clip.hingeCount());
+  RawClip out = makeRestClip(trg, clip.frameCount(), clip.frameTime(), clip.hingeCount(), clip.moverCount());
   out.hinge_angles = clip.raw().hinge_angles;
+  out.mover_offsets = clip.raw().mover_offsets;
   if (carrier != 0) {
     out.addTranslationTrack(carrier, trg.restOffset(carrier));
   }

@@ -27,8 +27,13 @@ int Scene::findHinge(std::string_view name) const {
   return -1;
 }
 
-Obb worldBox(const Scene& scene, int object, std::span<const float> hinge_angles) {
+Obb worldBox(const Scene& scene, int object, std::span<const float> hinge_angles, std::span<const glm::vec3> mover_offsets) {
   const SceneObject& o = scene.objects[object];
+  if (o.mover >= 0) {
+    Obb b = o.box;
+    if (static_cast<std::size_t>(o.mover) < mover_offsets.size()) b.center += mover_offsets[o.mover];
+    return b;
+  }
   if (o.hinge < 0) return o.box;
   const SceneHinge& h = scene.hinges[o.hinge];
   const glm::mat3 r = glm::mat3_cast(axisAngle(h.axis, hinge_angles[o.hinge]));

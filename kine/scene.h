@@ -22,22 +22,32 @@ struct SceneHinge {
   float max_radians = 0.0f;
 };
 
+// A free mover: what carries an object that the character picks up (a cup in the hand). Its
+// value is a world translation from where the object stands, metres.
+struct SceneMover {
+  std::string name;
+};
+
 struct SceneObject {
   std::string name;
-  Obb box;         // world box when its hinge (if any) is at angle 0
+  Obb box;         // world box when its hinge (if any) is at angle 0 and its mover (if any) at 0
   int hinge = -1;  // index into Scene::hinges, or -1 for an object fixed in the world
+  int mover = -1;  // index into Scene::movers, or -1 (an object has a hinge or a mover, not both)
 };
 
 struct Scene {
   std::vector<SceneObject> objects;
   std::vector<SceneHinge> hinges;
+  std::vector<SceneMover> movers;
 
   int findObject(std::string_view name) const;  // -1 if none
   int findHinge(std::string_view name) const;   // -1 if none
 };
 
-// The object's world box with the hinges at the given angles (one per hinge, radians).
-Obb worldBox(const Scene& scene, int object, std::span<const float> hinge_angles);
+// The object's world box with the hinges at the given angles (one per hinge, radians) and the
+// movers at the given translations (one per mover; empty: all at zero).
+Obb worldBox(const Scene& scene, int object, std::span<const float> hinge_angles,
+             std::span<const glm::vec3> mover_offsets = {});
 
 // The paper's scene. The character stands at the origin facing +Z; the wall's near face is
 // the plane z = wall_distance. The door panel sits in the doorway flush with the wall's far

@@ -1,6 +1,8 @@
 add_library(kine_learn
   bake.cc
   door_task.cc
+  grab_task.cc
+  task.cc
   exploration.cc
   q_table.cc
   state_space.cc

@@ -5,6 +5,8 @@
 #include <stdexcept>
 
 #include "kine/ik.h"
+#include "learn/door_task.h"
+#include "learn/grab_task.h"
 
 namespace kine::learn {
 
@@ -14,20 +16,21 @@ constexpr float kPi = 3.14159265358979323846f;
 
 float ease(float u) { return u * u * (3.0f - 2.0f * u); }  // smoothstep: zero velocity at both ends
 
-enum class SegmentKind { kHold, kArm, kWalk, kDoor };
+enum class SegmentKind { kHold, kArm, kWalk, kDoor, kGrasp };
 
 struct Segment {
   SegmentKind kind = SegmentKind::kHold;
   int from = 0, to = 0;  // states
   int frames = 1;
-  bool opens_door = false;  // the door swing follows this arm segment
+  bool opens_door = false;  // the door swing follows this arm segment (the door's event)
+  bool reaches_object = false;  // the grasp follows this arm segment
 };
 
 struct ArmAngles {
   float upper[3], middle, hand[3];
 };
 
-ArmAngles anglesOf(const DoorTask& task, int state) {
+ArmAngles anglesOf(const Task& task, int state) {
   ArmAngles a;
   task.armAngles(state, a.upper, a.middle, a.hand);
   return a;
@@ -57,16 +60,19 @@ void validate(const BakeOptions& o) {
   positive("palm_step_seconds", o.palm_step_seconds);
   positive("walk_step_seconds", o.walk_step_seconds);
   positive("door_swing_seconds", o.door_swing_seconds);
+  positive("grasp_seconds", o.grasp_seconds);
   if (!(o.hold_seconds >= 0.0f)) throw std::invalid_argument("hold_seconds: expected >= 0");
   if (!(o.step_height_m >= 0.0f && o.step_height_m < 0.5f)) throw std::invalid_argument("step_height_m: expected [0, 0.5)");
   if (!(o.pelvis_drop_m >= 0.0f && o.pelvis_drop_m < 0.5f)) throw std::invalid_argument("pelvis_drop_m: expected [0, 0.5)");
 }
 
-MotionClip bakeSolution(const DoorTask& task, const Solution& sol, const BakeOptions& o, BakeReport* report) {
+MotionClip bakeSolution(const Task& task, const Solution& sol, const BakeOptions& o, BakeReport* report) {
   validate(o);
+  const DoorTask* doorTask = dynamic_cast<const DoorTask*>(&task);
+  const GrabTask* grabTask = dynamic_cast<const GrabTask*>(&task);
   const StateSpace& space = task.space();
-  if (sol.states.size() != sol.actions.size() + 1 || sol.door_open.size() != sol.states.size()) {
-    throw std::invalid_argument("bake: expected one more state than actions, and a door flag per state");
+  if (sol.states.size() != sol.actions.size() + 1 || sol.event.size() != sol.states.size()) {
+    throw std::invalid_argument("bake: expected one more state than actions, and an event flag per state");
   }
   for (int s : sol.states) {
     if (s < 0 || s >= task.stateCount()) throw std::invalid_argument("bake: a state of the solution is not a state of the task");
@@ -83,7 +89,11 @@ MotionClip bakeSolution(const DoorTask& task, const Solution& sol, const BakeOpt
     Segment seg;
     seg.from = sol.states[k];
     seg.to = sol.states[k + 1];
-    if (dim.kind == DimensionKind::kWalk) {
+    if (dim.kind == DimensionKind::kEvent) {
+      seg.kind = SegmentKind::kGrasp;  // the hand closes on the object
+      seg.frames = framesFor(o.grasp_seconds, o.fps);
+      if (!segments.empty() && segments.back().kind == SegmentKind::kArm) segments.back().reaches_object = true;
+    } else if (dim.kind == DimensionKind::kWalk) {
       seg.kind = SegmentKind::kWalk;
       seg.frames = framesFor(o.walk_step_seconds * static_cast<float>(std::fabs(dim.step) / 0.35), o.fps);
     } else {
@@ -92,7 +102,7 @@ MotionClip bakeSolution(const DoorTask& task, const Solution& sol, const BakeOpt
                                                              : o.joint_step_seconds * static_cast<float>(dim.step / 20.0);
       seg.frames = framesFor(seconds, o.fps);
     }
-    seg.opens_door = sol.door_open[k + 1] && !sol.door_open[k];
+    seg.opens_door = doorTask && sol.event[k + 1] && !sol.event[k];
     segments.push_back(seg);
     if (seg.opens_door) segments.push_back({SegmentKind::kDoor, seg.to, seg.to, framesFor(o.door_swing_seconds, o.fps), false});
   }
@@ -101,7 +111,8 @@ MotionClip bakeSolution(const DoorTask& task, const Solution& sol, const BakeOpt
   for (const Segment& s : segments) frames += s.frames;
 
   const int hinges = static_cast<int>(task.world().scene().hinges.size());
-  RawClip clip = makeRestClip(skel, frames, 1.0f / o.fps, hinges);
+  const int movers = static_cast<int>(task.world().scene().movers.size());
+  RawClip clip = makeRestClip(skel, frames, 1.0f / o.fps, hinges, movers);
   BakeReport rep;
   rep.frames = frames;
   rep.duration_seconds = static_cast<float>(frames - 1) * (1.0f / o.fps);
@@ -115,9 +126,23 @@ MotionClip bakeSolution(const DoorTask& task, const Solution& sol, const BakeOpt
   int leadFoot = 0;  // the left foot leads the first step
   float door = 0.0f;
   bool doorOpen = false;
-  const float openAngle = task.doorOpenRadians();
+  const float openAngle = doorTask ? doorTask->doorOpenRadians() : 0.0f;
   CollisionState cs(task.world());
   cs.body_body = false;
+  // Grab: the fingers that curl when the hand closes, how far they have (0 to 1), and how far
+  // the object has slid into the hand (0 to 1; 1 and after: carried).
+  std::vector<int> fingers;
+  if (grabTask) {
+    for (int j = 0; j < skel.jointCount(); ++j) {
+      bool below = false;
+      for (int p = skel.parent(j); p >= 0 && !below; p = skel.parent(p)) below = p == task.arm().end;
+      if (!below || skel.dofs(j).size() != 1 || skel.dofs(j)[0].name != "flexion") continue;
+      fingers.push_back(j);
+    }
+  }
+  float curl = 0.0f, taken = 0.0f;
+  bool holding = false;
+  glm::vec3 carryFrom(0.0f);  // the object's offset when the hand closed on it
 
   auto emit = [&](int f, int state, const ArmAngles& arm, glm::vec3 root, const glm::vec3* footTargets, float doorAngle,
                   bool palmMayTouch, int plantedFoot, const glm::vec3* plant) {
@@ -128,6 +153,10 @@ MotionClip bakeSolution(const DoorTask& task, const Solution& sol, const BakeOpt
     pose.local_rotations[arm_.middle] = dofRotation(skel, arm_.middle, std::span<const float>(&arm.middle, 1));
     pose.local_rotations[arm_.end] = dofRotation(skel, arm_.end, std::span<const float>(arm.hand, skel.dofs(arm_.end).size()));
     pose.local_translations[0] = root;
+    for (int j : fingers) {
+      const float a = curl * std::min(skel.dofs(j)[0].max_radians, 50.0f * kPi / 180.0f);
+      pose.local_rotations[j] = dofRotation(skel, j, std::span<const float>(&a, 1));
+    }
     forwardKinematics(skel, pose);
     if (footTargets) {
       for (int side = 0; side < 2; ++side) {
@@ -140,16 +169,33 @@ MotionClip bakeSolution(const DoorTask& task, const Solution& sol, const BakeOpt
     }
     for (int j = 0; j < skel.jointCount(); ++j) clip.rotation(f, j) = pose.local_rotations[j];
     clip.translation(f, 0) = pose.local_translations[0];
-    for (int h = 0; h < hinges; ++h) clip.hinge(f, h) = h == 0 ? doorAngle : 0.0f;
+    for (int h = 0; h < hinges; ++h) clip.hinge(f, h) = h == 0 && doorTask ? doorAngle : 0.0f;
     if (plant && plantedFoot >= 0) {
       rep.max_foot_slide_m = std::max(rep.max_foot_slide_m, glm::distance(pose.world[legs[plantedFoot].end].translation, *plant));
     }
-    // Collisions at this frame.
-    if (rep.first_collision_frame < 0) {
+    if (grabTask) {
+      // The object: where it stands, sliding into the closing hand, then carried.
+      updateBodyBoxes(task.world(), pose, cs);
+      const glm::vec3 offset = !holding ? glm::vec3(0.0f)
+                               : taken < 1.0f ? carryFrom * ease(taken)
+                                              : grabTask->carriedOffset(cs);
+      for (int m = 0; m < movers; ++m) clip.mover(f, m) = offset;
+      if (rep.first_collision_frame < 0) {
+        updateSceneBoxes(task.world(), cs);
+        const GrabTask::Contacts c = grabTask->contacts(cs, holding ? GrabPhase::kHolding : GrabPhase::kReaching, &offset);
+        // Reaching, the hand may touch the object only where it may close on it: the frames
+        // of the move that brings it there are that move's end.
+        if (c.collision && !(palmMayTouch && c.body_hit && task.isPalmBox(c.first.body) && c.first.other == grabTask->object())) {
+          rep.first_collision_frame = f;
+          rep.first_collision = grabTask->describe(c);
+        }
+      }
+    } else if (rep.first_collision_frame < 0) {
+      // Collisions at this frame.
       cs.hinge_angles[0] = doorAngle;
       updateSceneBoxes(task.world(), cs);
       updateBodyBoxes(task.world(), pose, cs);
-      const ContactReport r = queryContacts(task.world(), cs, task.contactRules(palmMayTouch ? DoorPhase::kSwinging : DoorPhase::kOpen));
+      const ContactReport r = queryContacts(task.world(), cs, doorTask->contactRules(palmMayTouch ? DoorPhase::kSwinging : DoorPhase::kOpen));
       if (r.collision) {
         rep.first_collision_frame = f;
         rep.first_collision = describe(task.world(), r.first);
@@ -174,9 +220,26 @@ MotionClip bakeSolution(const DoorTask& task, const Solution& sol, const BakeOpt
           break;
         case SegmentKind::kArm: {
           // On the move that reaches the knob the palm may meet the knob and the panel it is on
-          // before the move ends: that is the touch.
-          emit(f, seg.to, mix(a0, a1, ease(u)), r1, nullptr, door, palmMayTouch || seg.opens_door, -1, nullptr);
+          // before the move ends: that is the touch. So may the hand meet the object it then
+          // closes on.
+          emit(f, seg.to, mix(a0, a1, ease(u)), r1, nullptr, door, palmMayTouch || seg.opens_door || seg.reaches_object, -1, nullptr);
           if (seg.opens_door && k == seg.frames) rep.touch_frame = f;
+          break;
+        }
+        case SegmentKind::kGrasp: {
+          if (!holding) {
+            holding = true;
+            taken = 0.0f;
+            updateBodyBoxes(task.world(), pose, cs);  // the pose of the last frame: where the hand closes
+            carryFrom = grabTask->carriedOffset(cs);
+          }
+          curl = ease(u);
+          taken = u;
+          emit(f, seg.to, a1, r1, nullptr, door, true, -1, nullptr);
+          if (k == seg.frames) {
+            taken = 1.0f;
+            rep.touch_frame = f;
+          }
           break;
         }
         case SegmentKind::kDoor: {

@@ -1,14 +1,14 @@
 // Baking a learned solution into a motion clip: every low-level action becomes a smooth,
 // eased transition; a walk action becomes a procedural step cycle with the stance foot
 // planted by two-bone leg IK; after the palm reaches the knob the door swings open while the
-// character waits. The other arm hangs relaxed throughout. The bake reports foot slide and
+// character waits; the grasp closes the fingers on the object, which then goes with the hand. The other arm hangs relaxed throughout. The bake reports foot slide and
 // checks every frame for collisions with the scene.
 #pragma once
 
 #include <string>
 
 #include "kine/motion_clip.h"
-#include "learn/door_task.h"
+#include "learn/task.h"
 #include "learn/trainer.h"
 
 namespace kine::learn {
@@ -19,6 +19,7 @@ struct BakeOptions {
   float palm_step_seconds = 0.1f;     // one palm step (5 cm)
   float walk_step_seconds = 0.5f;     // one walking step (35 cm), both feet
   float door_swing_seconds = 0.8f;    // the door swinging open after the touch
+  float grasp_seconds = 0.4f;         // the hand closing on the object, which slides into it
   float hold_seconds = 0.3f;          // still frames before the first and after the last action
   float step_height_m = 0.05f;        // how high the swing foot lifts
   float pelvis_drop_m = 0.04f;        // how far the hips sink mid-step, so the legs can reach
@@ -28,7 +29,7 @@ void validate(const BakeOptions& options);
 struct BakeReport {
   int frames = 0;
   float duration_seconds = 0.0f;
-  int touch_frame = -1;             // the palm reaches the knob
+  int touch_frame = -1;             // the palm reaches the knob; grab: the hand has closed on the object
   int door_open_frame = -1;         // the door has finished swinging
   float max_foot_slide_m = 0.0f;    // largest drift of a planted foot within one stance
   int first_collision_frame = -1;   // -1: every frame is collision-free
@@ -36,8 +37,9 @@ struct BakeReport {
 };
 
 // Throws std::invalid_argument for bad options or a solution that is not of this task.
-// The clip has one scene track per hinge of the task's scene (the door).
-MotionClip bakeSolution(const DoorTask& task, const Solution& solution, const BakeOptions& options = {},
+// The clip has one scene track per hinge of the task's scene (the door) and one per mover
+// (grab: the object, which slides into the closing hand and then goes with it).
+MotionClip bakeSolution(const Task& task, const Solution& solution, const BakeOptions& options = {},
                         BakeReport* report = nullptr);
 
 }  // namespace kine::learn

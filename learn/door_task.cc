@@ -8,134 +8,19 @@ namespace kine::learn {
 
 namespace {
 constexpr float kPi = 3.14159265358979323846f;
-float radians(double degrees) { return static_cast<float>(degrees * kPi / 180.0); }
-
-int dofIndex(const Skeleton& s, int joint, const char* name) {
-  const std::span<const Dof> dofs = s.dofs(joint);
-  for (std::size_t k = 0; k < dofs.size(); ++k) {
-    if (dofs[k].name == name) return static_cast<int>(k);
-  }
-  throw std::invalid_argument("door task: expected joint '" + s.name(joint) + "' to have a '" + name + "' degree of freedom");
-}
-
-// A joint dimension: the grid anchor + k * step inside the DOF's limits, one forbidden value
-// past each end.
-Dimension jointDimension(const std::string& name, const Dof& dof, double anchor_degrees, double step_degrees) {
-  const double lo = dof.min_radians * 180.0 / kPi, hi = dof.max_radians * 180.0 / kPi;
-  const int kmin = static_cast<int>(std::ceil((lo - anchor_degrees) / step_degrees - 1e-6));
-  const int kmax = static_cast<int>(std::floor((hi - anchor_degrees) / step_degrees + 1e-6));
-  if (kmax < kmin) throw std::invalid_argument("door task: the range of '" + name + "' holds no grid value");
-  Dimension d;
-  d.name = name;
-  d.kind = DimensionKind::kJoint;
-  d.count = kmax - kmin + 3;
-  d.forbidden_ends = true;
-  d.first = anchor_degrees + (kmin - 1) * step_degrees;
-  d.step = step_degrees;
-  return d;
-}
-
-int nearestIndex(const Dimension& d, double value) {
-  const int i = static_cast<int>(std::lround((value - d.first) / d.step));
-  return std::clamp(i, 0, d.count - 1);
-}
 }  // namespace
 
-const char* controlName(Control c) {
-  switch (c) {
-    case Control::kFk: return "fk";
-    case Control::kIk: return "ik";
-    case Control::kFk6: return "fk6";
-  }
-  return "?";
-}
-
-Control parseControl(std::string_view name) {
-  if (name == "fk") return Control::kFk;
-  if (name == "ik") return Control::kIk;
-  if (name == "fk6") return Control::kFk6;
-  throw std::invalid_argument("control: expected fk, ik or fk6, got '" + std::string(name) + "'");
-}
-
-const char* doorModelName(DoorModel m) { return m == DoorModel::kExternal ? "external" : "markov"; }
-
-DoorModel parseDoorModel(std::string_view name) {
-  if (name == "external") return DoorModel::kExternal;
-  if (name == "markov") return DoorModel::kMarkov;
-  throw std::invalid_argument("door: expected external or markov, got '" + std::string(name) + "'");
-}
-
-void validate(const DoorTaskOptions& o, const DoorSceneOptions& sceneOptions) {
-  if (!(o.step_degrees > 0.0f && o.step_degrees <= 90.0f)) {
-    throw std::invalid_argument("step_degrees: expected (0, 90], got " + std::to_string(o.step_degrees));
-  }
-  if (!(o.walk_step_m > 0.0f && o.walk_step_m <= 2.0f)) {
-    throw std::invalid_argument("walk_step_m: expected (0, 2] metres, got " + std::to_string(o.walk_step_m));
-  }
-  if (!(o.palm_step_m > 0.0f && o.palm_step_m <= 0.5f)) {
-    throw std::invalid_argument("palm_step_m: expected (0, 0.5] metres, got " + std::to_string(o.palm_step_m));
-  }
-  if (o.walk_positions != 0 && (o.walk_positions < 5 || o.walk_positions > 64)) {
-    throw std::invalid_argument("walk_positions: expected 0 (default) or 5 to 64, got " + std::to_string(o.walk_positions));
-  }
-  if (o.walk_ahead < 0 || o.walk_ahead > 63) {
-    throw std::invalid_argument("walk_ahead: expected 0 (default) or 1 to 63, got " + std::to_string(o.walk_ahead));
-  }
-  if (o.palm_grid < 4 || o.palm_grid > 64) {
-    throw std::invalid_argument("palm_grid: expected 4 to 64, got " + std::to_string(o.palm_grid));
-  }
-  if (!(o.grasp_margin_m >= 0.0f && o.grasp_margin_m <= 0.3f)) {
-    throw std::invalid_argument("grasp_margin_m: expected [0, 0.3] metres, got " + std::to_string(o.grasp_margin_m));
-  }
-  if (!(o.open_degrees > 0.0f && o.open_degrees <= sceneOptions.max_open_degrees)) {
-    throw std::invalid_argument("open_degrees: expected (0, " + std::to_string(sceneOptions.max_open_degrees) + "], got " +
-                                std::to_string(o.open_degrees));
-  }
-}
-
-DoorTaskOptions resolved(const DoorTaskOptions& options) {
-  DoorTaskOptions r = options;
-  if (r.walk_positions == 0) r.walk_positions = r.control == Control::kFk ? 6 : r.control == Control::kIk ? 8 : 10;
-  return r;
-}
+void validate(const DoorTaskOptions& options, const DoorSceneOptions& scene) { validate(options, scene.max_open_degrees); }
 
 DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, const DoorSceneOptions& sceneOptions)
-    : skeleton_(skeleton), options_(resolved(options)), world_(skeleton, makeDoorScene(sceneOptions)) {
+    : Task(skeleton, options, makeDoorScene(sceneOptions), sceneOptions.max_open_degrees) {
   const DoorTaskOptions& o = options_;
-  validate(o, sceneOptions);
-  arm_ = armChain(skeleton_, o.arm, o.root_name);
-  const TwoBoneChain other = armChain(skeleton_, o.arm == Side::kLeft ? Side::kRight : Side::kLeft, o.root_name);
-  other_upper_arm_ = other.upper;
-  // Looked up once: poseFor runs for every state evaluation.
-  abduction_acting_ = dofIndex(skeleton_, arm_.upper, "abduction");
-  abduction_other_ = dofIndex(skeleton_, other_upper_arm_, "abduction");
   knob_ = world_.scene().findObject("knob");
   door_ = world_.scene().findObject("door");
-
-  // Palm boxes: the hand and everything below it.
-  palm_box_.assign(world_.bodyBoxes().size(), 0);
-  for (std::size_t b = 0; b < world_.bodyBoxes().size(); ++b) {
-    for (int j = world_.bodyBoxes()[b].joint; j >= 0; j = skeleton_.parent(j)) {
-      if (j == arm_.end) palm_box_[b] = 1;
-    }
-  }
   buildContactRules();
 
-  // Where the character stands and what passing the wall means: its centre past the wall's
-  // far face by the depth of the body behind the centre.
-  const Pose rest(skeleton_);
-  root_start_ = rest.local_translations[0];
-  {
-    Pose hang = rest;
-    poseFor(-1, hang);
-    CollisionState cs(world_);
-    updateBodyBoxes(world_, hang, cs);
-    for (const Obb& b : cs.body) {
-      float zmin = b.center.z;
-      for (int i = 0; i < 3; ++i) zmin -= std::fabs(b.axes[i].z) * b.half_extents[i];
-      back_margin_ = std::max(back_margin_, root_start_.z - zmin);
-    }
-  }
+  // What passing the wall means: the character's centre past the wall's far face by the depth
+  // of the body behind the centre.
   const Obb wall = world_.scene().objects[world_.scene().findObject("wall left")].box;
   wall_far_z_ = wall.center.z + wall.half_extents.z;
   // The route: positions behind the start, the start, and walk_ahead positions ahead (the
@@ -156,130 +41,17 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
                                 std::to_string(o.walk_ahead));
   }
   const int W = o.walk_positions;
-  start_walk_ = W - 1 - o.walk_ahead;
-
-  std::vector<Dimension> dims;
-  auto addJoint = [&](const std::string& name, int joint, const char* dof, double anchor) {
-    const int k = dofIndex(skeleton_, joint, dof);
-    dims.push_back(jointDimension(name, skeleton_.dofs(joint)[k], anchor, o.step_degrees));
-    dim_joint_.push_back(joint);
-    dim_dof_.push_back(k);
-  };
-  auto addOther = [&](Dimension d) {
-    dims.push_back(std::move(d));
-    dim_joint_.push_back(-1);
-    dim_dof_.push_back(-1);
-  };
-  if (o.control == Control::kIk) {
-    palm_dim_ = 0;
-    for (const char* axis : {"palm x", "palm y", "palm z"}) {
-      Dimension d;
-      d.name = axis;
-      d.kind = DimensionKind::kPalm;
-      d.count = o.palm_grid;
-      d.first = 0.0;
-      d.step = o.palm_step_m;
-      addOther(d);
-    }
-  } else {
-    // The arm starts hanging: abduction at its lower limit (-90), the rest at zero.
-    const Dof& abduction = skeleton_.dofs(arm_.upper)[dofIndex(skeleton_, arm_.upper, "abduction")];
-    addJoint("arm up/down", arm_.upper, "abduction", abduction.min_radians * 180.0 / kPi);
-    addJoint("arm forward/backward", arm_.upper, "flexion", 0.0);
-    addJoint("forearm", arm_.middle, "flexion", 0.0);
-    if (o.control == Control::kFk6) {
-      addJoint("arm rotation", arm_.upper, "twist", 0.0);
-      addJoint("hand", arm_.end, "flexion", 0.0);
-    }
-  }
-  Dimension walk;
-  walk.name = "walk";
-  walk.kind = DimensionKind::kWalk;
-  walk.count = W;
-  walk.first = -start_walk_ * static_cast<double>(o.walk_step_m);
-  walk.step = o.walk_step_m;
-  walk_dim_ = static_cast<int>(dims.size());
-  addOther(walk);
-  if (o.door == DoorModel::kMarkov) {
-    Dimension door;
-    door.name = "door";
-    door.kind = DimensionKind::kDoor;
-    door.count = 2;
-    door.first = 0;
-    door.step = 1;
-    door_dim_ = static_cast<int>(dims.size());
-    addOther(door);
-  }
-  space_ = StateSpace(dims);
-
-  const char* names[][2] = {{"arm up", "arm down"},          {"arm forward", "arm backward"},
-                            {"forearm bend", "forearm straighten"}, {"arm rotate in", "arm rotate out"},
-                            {"hand flex", "hand extend"}};
-  const char* palmNames[][2] = {{"palm left", "palm right"}, {"palm up", "palm down"}, {"palm forward", "palm back"}};
-  for (int d = 0; d < space_.dimensionCount(); ++d) {
-    const Dimension& dim = space_.dimension(d);
-    if (dim.kind == DimensionKind::kDoor) continue;
-    const char* const* pair = dim.kind == DimensionKind::kWalk    ? nullptr
-                              : dim.kind == DimensionKind::kPalm ? palmNames[d - palm_dim_]
-                                                                  : names[d];
-    const std::string plus = pair ? pair[0] : "walk forward", minus = pair ? pair[1] : "walk backward";
-    actions_.push_back({plus, d, +1});
-    actions_.push_back({minus, d, -1});
-  }
+  buildSpace(W, W - 1 - o.walk_ahead, o.door == DoorModel::kMarkov ? "door" : "", "");
 
   goal_walk_ = -1;
   for (int i = start_walk_; i < W; ++i) {
-    if (root_start_.z + static_cast<float>(space_.dimension(walk_dim_).value(i)) - back_margin_ > wall_far_z_) {
+    if (root_start_.z + static_cast<float>(space_.dimension(walkDimension()).value(i)) - back_margin_ > wall_far_z_) {
       goal_walk_ = i;
       break;
     }
   }
   if (goal_walk_ < 0) throw std::invalid_argument("door task: the route ends before the character is through the door");
-
-  // IK grid: a cube of palm positions around the hand, centred on the shoulder in x, from
-  // well below the shoulder to just above it, from behind the body to arm's length ahead.
-  if (o.control == Control::kIk) {
-    const glm::vec3 shoulder = rest.world[arm_.upper].translation - root_start_;
-    const float span = o.palm_step_m * static_cast<float>(o.palm_grid - 1);
-    palm_origin_ = glm::vec3(shoulder.x - 0.5f * span, shoulder.y - 0.9f * span, -0.15f * span);
-    buildIkGrid();
-  }
-
-  std::vector<int> coords(space_.dimensionCount(), 0);
-  for (int d = 0; d < space_.dimensionCount(); ++d) {
-    const Dimension& dim = space_.dimension(d);
-    if (dim.kind == DimensionKind::kJoint) coords[d] = nearestIndex(dim, d == 0 ? dim.first + dim.step : 0.0);
-  }
-  coords[walk_dim_] = start_walk_;
-  if (o.control == Control::kIk) {
-    // The palm starts raised in front of the body, forearm forward, as a hand that is about to
-    // reach: 20 cm ahead of the shoulder line and 35 cm below the shoulder.
-    const glm::vec3 shoulder = rest.world[arm_.upper].translation - root_start_;
-    const glm::vec3 startPalm = shoulder + glm::vec3(0.0f, -0.35f, 0.20f);
-    for (int k = 0; k < 3; ++k) {
-      coords[palm_dim_ + k] = std::clamp(static_cast<int>(std::lround((startPalm[k] - palm_origin_[k]) / o.palm_step_m)), 0,
-                                         o.palm_grid - 1);
-    }
-  }
-  start_state_ = space_.pack(coords);
-
-  // The character must start clear of everything (an obstacle placed where it stands is a
-  // mistake in the scene, not a task to learn).
-  {
-    Pose at(skeleton_);
-    poseFor(start_state_, at);
-    CollisionState cs(world_);
-    updateSceneBoxes(world_, cs);
-    updateBodyBoxes(world_, at, cs);
-    const ContactReport r = queryContacts(world_, cs, rules_[static_cast<int>(DoorPhase::kClosed)]);
-    if (r.collision) {
-      const std::string& object = world_.scene().objects[r.first.other].name;
-      const bool user = r.first.other > std::max(knob_, door_);
-      throw std::invalid_argument((user ? "door scene obstacle '" + object + "'" : std::string("door scene")) +
-                                  ": expected the character's start clear of " + (user ? "it" : "'" + object + "'") + ", found " +
-                                  world_.bodyName(r.first.body) + " inside it");
-    }
-  }
+  checkStartClear(rules_[static_cast<int>(DoorPhase::kClosed)], "door scene", std::max(knob_, door_) + 1);
 }
 
 void DoorTask::buildContactRules() {
@@ -304,223 +76,40 @@ void DoorTask::buildContactRules() {
   knob_bit_ = std::uint64_t{1} << sensorBit(rules_[static_cast<int>(DoorPhase::kClosed)], knob_);
 }
 
-void DoorTask::buildIkGrid() {
-  const int n = options_.palm_grid;
-  const int points = n * n * n;
-  ik_angles_.assign(static_cast<std::size_t>(points) * 4, 0.0f);
-  ik_reachable_.assign(points, 0);
-  Pose pose(skeleton_);
-  poseFor(-1, pose);
-  const float side = options_.arm == Side::kLeft ? 1.0f : -1.0f;
-  const glm::vec3 pole(side, -1.0f, 0.0f);  // elbow out and down
-  for (int p = 0; p < points; ++p) {
-    const glm::vec3 local(palm_origin_.x + options_.palm_step_m * static_cast<float>(p % n),
-                          palm_origin_.y + options_.palm_step_m * static_cast<float>((p / n) % n),
-                          palm_origin_.z + options_.palm_step_m * static_cast<float>(p / (n * n)));
-    const IkResult r = solveTwoBoneIk(skeleton_, pose, arm_, root_start_ + local, pole);
-    ik_reachable_[p] = r.reached ? 1 : 0;
-    std::copy(r.upper_radians, r.upper_radians + 3, &ik_angles_[static_cast<std::size_t>(p) * 4]);
-    ik_angles_[static_cast<std::size_t>(p) * 4 + 3] = r.middle_radians;
-  }
-}
-
 glm::vec3 DoorTask::knobPosition() const { return world_.scene().objects[knob_].box.center; }
 
-float DoorTask::doorOpenRadians() const { return radians(options_.open_degrees); }
+float DoorTask::doorOpenRadians() const { return static_cast<float>(static_cast<double>(options_.open_degrees) * kPi / 180.0); }
 
-glm::vec3 DoorTask::palmTarget(int state) const {
-  glm::vec3 local(0.0f);
-  for (int k = 0; k < 3; ++k) {
-    local[k] = palm_origin_[k] + options_.palm_step_m * static_cast<float>(space_.coordinate(state, palm_dim_ + k));
-  }
-  return root_start_ + local + glm::vec3(0, 0, static_cast<float>(space_.dimension(walk_dim_).value(space_.coordinate(state, walk_dim_))));
+void DoorTask::prepare(TaskData& data) const {
+  data.after.hinge_angles[0] = doorOpenRadians();
+  updateSceneBoxes(world_, data.after);
 }
 
-void DoorTask::armAngles(int state, float (&upper)[3], float& middle, float (&hand)[3]) const {
-  // The arm hangs by default: abduction at its lower limit, everything else at zero.
-  upper[0] = upper[1] = upper[2] = 0.0f;
-  hand[0] = hand[1] = hand[2] = 0.0f;
-  middle = 0.0f;
-  upper[abduction_acting_] = skeleton_.dofs(arm_.upper)[abduction_acting_].min_radians;
-  if (state < 0) return;
-  for (int d = 0; d < space_.dimensionCount(); ++d) {
-    const Dimension& dim = space_.dimension(d);
-    if (dim.kind != DimensionKind::kJoint) continue;
-    const float a = radians(dim.value(space_.coordinate(state, d)));
-    const int joint = dim_joint_[d];
-    if (joint == arm_.upper) upper[dim_dof_[d]] = a;
-    else if (joint == arm_.middle) middle = a;
-    else hand[dim_dof_[d]] = a;
-  }
-  if (palm_dim_ >= 0) {
-    const int n = options_.palm_grid;
-    const int p = space_.coordinate(state, palm_dim_) +
-                  n * (space_.coordinate(state, palm_dim_ + 1) + n * space_.coordinate(state, palm_dim_ + 2));
-    const float* cached = &ik_angles_[static_cast<std::size_t>(p) * 4];
-    std::copy(cached, cached + 3, upper);
-    middle = cached[3];
-  }
-}
-
-glm::vec3 DoorTask::rootPosition(int state) const {
-  if (state < 0) return root_start_;
-  return root_start_ + glm::vec3(0.0f, 0.0f, static_cast<float>(space_.dimension(walk_dim_).value(space_.coordinate(state, walk_dim_))));
-}
-
-bool DoorTask::poseFor(int state, Pose& pose) const {
-  setRestPose(skeleton_, pose);
-  // The other arm hangs relaxed.
-  float otherUpper[3] = {0, 0, 0};
-  otherUpper[abduction_other_] = skeleton_.dofs(other_upper_arm_)[abduction_other_].min_radians;
-  pose.local_rotations[other_upper_arm_] =
-      dofRotation(skeleton_, other_upper_arm_, std::span<const float>(otherUpper, skeleton_.dofs(other_upper_arm_).size()));
-  float upper[3], middle, hand[3];
-  armAngles(state, upper, middle, hand);
-  bool legal = true;
-  if (state >= 0 && palm_dim_ >= 0) {
-    const int n = options_.palm_grid;
-    const int p = space_.coordinate(state, palm_dim_) +
-                  n * (space_.coordinate(state, palm_dim_ + 1) + n * space_.coordinate(state, palm_dim_ + 2));
-    legal = ik_reachable_[p] != 0;
-  }
-  pose.local_rotations[arm_.upper] = dofRotation(skeleton_, arm_.upper, std::span<const float>(upper, skeleton_.dofs(arm_.upper).size()));
-  pose.local_rotations[arm_.middle] = dofRotation(skeleton_, arm_.middle, std::span<const float>(&middle, 1));
-  pose.local_rotations[arm_.end] = dofRotation(skeleton_, arm_.end, std::span<const float>(hand, skeleton_.dofs(arm_.end).size()));
-  pose.local_translations[0] = rootPosition(state);
-  forwardKinematics(skeleton_, pose);
-  return legal;
-}
-
-TaskData::TaskData(const DoorTask& task)
-    : pose(task.skeleton()),
-      closed(task.world()),
-      open(task.world()),
-      memo(static_cast<std::size_t>(task.stateCount()) * 2, Outcome::kUnknown),
-      sweep_memo(static_cast<std::size_t>(task.stateCount()) * 2, Outcome::kUnknown),
-      coords(task.space().dimensionCount(), 0) {
-  closed.body_body = false;
-  open.body_body = false;
-  open.hinge_angles[0] = task.doorOpenRadians();
-  updateSceneBoxes(task.world(), open);
-}
-
-Outcome evaluateState(const DoorTask& task, TaskData& data, int state, bool doorOpen) {
-  ++data.evaluations;
-  if (task.space().forbidden(state)) return Outcome::kForbidden;
-  if (!task.poseFor(state, data.pose)) return Outcome::kForbidden;
-  CollisionState& cs = doorOpen ? data.open : data.closed;
-  const CollisionWorld& world = task.world();
-  updateBodyBoxes(world, data.pose, cs);
+Outcome DoorTask::evaluate(TaskData& data, int state, bool doorOpen) const {
+  if (space_.forbidden(state)) return Outcome::kForbidden;
+  if (!poseFor(state, data.pose)) return Outcome::kForbidden;
+  CollisionState& cs = doorOpen ? data.after : data.before;
+  updateBodyBoxes(world_, data.pose, cs);
   // The door's rules (contactRules): closed, the knob is a target for the palm, which may rest
   // on the panel while it touches the knob; once open the knob is part of the door. Anything
   // else touching the scene is a collision.
-  const ContactReport r = queryContacts(world, cs, task.contactRules(doorOpen ? DoorPhase::kOpen : DoorPhase::kClosed));
+  const ContactReport r = queryContacts(world_, cs, contactRules(doorOpen ? DoorPhase::kOpen : DoorPhase::kClosed));
   if (r.collision) return Outcome::kCollision;
-  const bool touch = !doorOpen && (r.sensed & task.knobSensed()) != 0;
-  if (task.space().coordinate(state, task.walkDimension()) >= task.goalWalkIndex()) return Outcome::kGoal;
+  const bool touch = !doorOpen && (r.sensed & knob_bit_) != 0;
+  if (space_.coordinate(state, walkDimension()) >= goal_walk_) return Outcome::kGoal;
   return touch ? Outcome::kTouch : Outcome::kFree;
 }
 
-namespace {
-Outcome memoised(const DoorTask& task, TaskData& data, int state, bool doorOpen) {
-  Outcome& slot = data.memo[static_cast<std::size_t>(doorOpen) * task.stateCount() + state];
-  if (slot == Outcome::kUnknown) slot = evaluateState(task, data, state, doorOpen);
-  return slot;
-}
-}  // namespace
-
-bool sweepCollides(const DoorTask& task, TaskData& data, int lower, bool doorOpen) {
-  Outcome& slot = data.sweep_memo[static_cast<std::size_t>(doorOpen) * task.stateCount() + lower];
-  if (slot == Outcome::kUnknown) slot = evaluateWalkSweep(task, data, lower, doorOpen);
-  return slot == Outcome::kCollision;
-}
-
-Outcome evaluateWalkSweep(const DoorTask& task, TaskData& data, int lower, bool doorOpen) {
-  const StateSpace& space = task.space();
-  const int walk = task.walkDimension();
-  if (space.coordinate(lower, walk) + 1 >= space.dimension(walk).count || space.forbidden(lower)) return Outcome::kFree;
-  if (!task.poseFor(lower, data.pose)) return Outcome::kFree;
-  const float step = static_cast<float>(space.dimension(walk).step);
+Outcome DoorTask::evaluateSweep(TaskData& data, int lower, bool doorOpen) const {
+  const int walk = walkDimension();
+  if (space_.coordinate(lower, walk) + 1 >= space_.dimension(walk).count || space_.forbidden(lower)) return Outcome::kFree;
+  if (!poseFor(lower, data.pose)) return Outcome::kFree;
+  const float step = static_cast<float>(space_.dimension(walk).step);
   const int pieces = std::max(2, static_cast<int>(std::ceil(step / 0.05f)));  // every 5 cm
-  CollisionState& cs = doorOpen ? data.open : data.closed;
-  const ContactReport r = sweptContacts(task.world(), task.skeleton(), data.pose, cs,
-                                        task.contactRules(doorOpen ? DoorPhase::kOpen : DoorPhase::kClosedSweep), glm::vec3(0.0f, 0.0f, step), pieces);
+  CollisionState& cs = doorOpen ? data.after : data.before;
+  const ContactReport r = sweptContacts(world_, skeleton_, data.pose, cs,
+                                        contactRules(doorOpen ? DoorPhase::kOpen : DoorPhase::kClosedSweep), glm::vec3(0.0f, 0.0f, step), pieces);
   return r.collision ? Outcome::kCollision : Outcome::kFree;
-}
-
-int reset(const DoorTask& task, TaskData& data, int state) {
-  data.door_open = false;
-  if (task.doorDimension() >= 0 && task.space().coordinate(state, task.doorDimension()) == 1) {
-    state = task.space().moved(state, task.doorDimension(), -1);
-  }
-  return state;
-}
-
-StepResult step(const DoorTask& task, TaskData& data, int state, int action) {
-  const TaskAction& a = task.action(action);
-  const StateSpace& space = task.space();
-  const DoorTaskOptions& o = task.options();
-  StepResult r;
-  const int c = space.coordinate(state, a.dimension) + a.delta;
-  if (c < 0 || c >= space.dimension(a.dimension).count) {
-    // Off the represented route or palm grid: as illegal as a forbidden joint value.
-    r.next = state;
-    r.reward = o.illegal_reward;
-    r.terminal = true;
-    r.outcome = Outcome::kForbidden;
-    return r;
-  }
-  r.next = space.moved(state, a.dimension, a.delta);
-  bool doorOpen = task.doorDimension() >= 0 ? space.coordinate(r.next, task.doorDimension()) == 1 : data.door_open;
-  // A walking step sweeps the body through the positions between: a thin body must not slip
-  // through the closed door between two states.
-  if (a.dimension == task.walkDimension() && sweepCollides(task, data, a.delta > 0 ? state : r.next, doorOpen)) {
-    r.reward = o.illegal_reward;
-    r.terminal = true;
-    r.outcome = Outcome::kCollision;
-    return r;
-  }
-  r.outcome = memoised(task, data, r.next, doorOpen);
-  if (r.outcome == Outcome::kTouch && !doorOpen) {
-    // The palm on the knob unlatches the door; it swings away. The character must still be
-    // clear of the opened door.
-    doorOpen = true;
-    data.door_open = true;
-    r.door_opened = true;
-    if (task.doorDimension() >= 0) r.next = space.moved(r.next, task.doorDimension(), +1);
-    r.outcome = memoised(task, data, r.next, true);
-  }
-  switch (r.outcome) {
-    case Outcome::kForbidden:
-    case Outcome::kCollision:
-      r.reward = o.illegal_reward;
-      r.terminal = true;
-      break;
-    case Outcome::kGoal:
-      r.reward = o.goal_reward;
-      r.terminal = true;
-      break;
-    default:
-      r.reward = o.step_reward;
-      r.terminal = false;
-  }
-  return r;
-}
-
-int randomStartState(const DoorTask& task, TaskData& data, std::mt19937_64& rng) {
-  const StateSpace& space = task.space();
-  for (int attempt = 0; attempt < 1000; ++attempt) {
-    for (int d = 0; d < space.dimensionCount(); ++d) {
-      const Dimension& dim = space.dimension(d);
-      int lo = dim.forbidden_ends ? 1 : 0, hi = dim.forbidden_ends ? dim.count - 2 : dim.count - 1;
-      if (dim.kind == DimensionKind::kWalk) hi = task.goalWalkIndex() - 1;
-      if (dim.kind == DimensionKind::kDoor) hi = 0;
-      data.coords[d] = std::uniform_int_distribution<int>(lo, std::max(lo, hi))(rng);
-    }
-    const int s = space.pack(data.coords);
-    if (memoised(task, data, s, false) == Outcome::kFree) return s;
-  }
-  return task.startState();
 }
 
 }  // namespace kine::learn

@@ -11,7 +11,7 @@
 
 namespace kine::learn {
 
-enum class DimensionKind { kJoint, kPalm, kWalk, kDoor };
+enum class DimensionKind { kJoint, kPalm, kWalk, kEvent };  // kEvent: the task's event bit (door open, cup held)
 
 struct Dimension {
   std::string name;        // "arm up/down", "walk", ...

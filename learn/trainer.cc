@@ -36,20 +36,22 @@ TrainingOptions resolved(const TrainingOptions& options, Control control) {
   return r;
 }
 
-void greedyRollout(const DoorTask& task, TaskData& data, const QTable& q, int stepCap, Solution& sol) {
+TrainingOptions resolved(const TrainingOptions& options, const Task& task) { return resolved(options, task.options().control); }
+
+void greedyRollout(const Task& task, TaskData& data, const QTable& q, int stepCap, Solution& sol) {
   sol.actions.clear();
   sol.states.clear();
-  sol.door_open.clear();
+  sol.event.clear();
   sol.reaches_goal = false;
   int s = reset(task, data, task.startState());
   sol.states.push_back(s);
-  sol.door_open.push_back(0);
+  sol.event.push_back(0);
   for (int k = 0; k < stepCap; ++k) {
     const int a = greedyAction(q, s, nullptr);
     const StepResult r = step(task, data, s, a);
     sol.actions.push_back(a);
     sol.states.push_back(r.next);
-    sol.door_open.push_back(data.door_open ? 1 : 0);
+    sol.event.push_back(data.event ? 1 : 0);
     s = r.next;
     if (r.terminal) {
       sol.reaches_goal = r.outcome == Outcome::kGoal;
@@ -58,13 +60,13 @@ void greedyRollout(const DoorTask& task, TaskData& data, const QTable& q, int st
   }
 }
 
-Solution greedyRollout(const DoorTask& task, TaskData& data, const QTable& q, int stepCap) {
+Solution greedyRollout(const Task& task, TaskData& data, const QTable& q, int stepCap) {
   Solution sol;
   greedyRollout(task, data, q, stepCap, sol);
   return sol;
 }
 
-TrainingResult train(const DoorTask& task, const TrainingOptions& options) {
+TrainingResult train(const Task& task, const TrainingOptions& options) {
   validate(options);
   using Clock = std::chrono::steady_clock;
   const Clock::time_point begin = Clock::now();
@@ -73,7 +75,7 @@ TrainingResult train(const DoorTask& task, const TrainingOptions& options) {
   QTable q(task.stateCount(), task.actionCount());
   TaskData data(task);
   std::mt19937_64 rng(options.seed);
-  const int randomStarts = resolved(options, task.options().control).random_start_epochs;
+  const int randomStarts = resolved(options, task).random_start_epochs;
   // The moving average's window as a ring; the greedy rollout's buffers are reused, so an
   // epoch allocates nothing once they have grown.
   std::vector<int> window(options.average_window, 0);
@@ -126,7 +128,7 @@ TrainingResult train(const DoorTask& task, const TrainingOptions& options) {
   return result;
 }
 
-Solution shortestSolution(const DoorTask& task, int maxLength) {
+Solution shortestSolution(const Task& task, int maxLength) {
   TaskData data(task);
   const int n = task.stateCount();
   // Node = state + door * n; parent links rebuild the path.
@@ -144,17 +146,17 @@ Solution shortestSolution(const DoorTask& task, int maxLength) {
     const int s = node % n;
     const bool door = node >= n;
     for (int a = 0; a < task.actionCount() && goalNode < 0; ++a) {
-      data.door_open = door;
+      data.event = door;
       const StepResult r = step(task, data, s, a);
       if (r.terminal) {
         if (r.outcome == Outcome::kGoal) {
-          goalNode = r.next + (data.door_open ? n : 0);
+          goalNode = r.next + (data.event ? n : 0);
           goalParent = node;
           goalAction = a;
         }
         continue;
       }
-      const int next = r.next + (data.door_open ? n : 0);
+      const int next = r.next + (data.event ? n : 0);
       if (parent[next] != -2) continue;
       parent[next] = node;
       via[next] = a;
@@ -174,17 +176,17 @@ Solution shortestSolution(const DoorTask& task, int maxLength) {
   sol.actions = actions;
   for (int v : nodes) {
     sol.states.push_back(v % n);
-    sol.door_open.push_back(v >= n ? 1 : 0);
+    sol.event.push_back(v >= n ? 1 : 0);
   }
   sol.reaches_goal = true;
   return sol;
 }
 
-bool validateSolution(const DoorTask& task, const std::vector<int>& actions, std::string* why) {
+bool validateSolution(const Task& task, const std::vector<int>& actions, std::string* why) {
   TaskData data(task);
   const StateSpace& space = task.space();
   int s = reset(task, data, task.startState());
-  bool door = false;
+  bool event = false;
   auto say = [&](const std::string& text) {
     if (why) *why = text;
     return false;
@@ -196,15 +198,25 @@ bool validateSolution(const DoorTask& task, const std::vector<int>& actions, std
     const int c = space.coordinate(s, a.dimension) + a.delta;
     if (c < 0 || c >= space.dimension(a.dimension).count) return say("action " + std::to_string(k) + " leaves the state space");
     const int next = space.moved(s, a.dimension, a.delta);
-    if (a.dimension == task.walkDimension() && evaluateWalkSweep(task, data, a.delta > 0 ? s : next, door) == Outcome::kCollision) {
-      return say("action " + std::to_string(k) + " (" + a.name + ") walks into the scene");
-    }
-    s = next;
-    Outcome o = evaluateState(task, data, s, door);
-    if (o == Outcome::kTouch && !door) {
-      door = true;
-      if (task.doorDimension() >= 0) s = space.moved(s, task.doorDimension(), +1);
+    Outcome o;
+    if (a.dimension == task.eventDimension()) {
+      if (evaluateState(task, data, s, false) != Outcome::kTouch) {
+        return say("action " + std::to_string(k) + " (" + a.name + ") is taken where it cannot happen");
+      }
+      s = next;
+      event = true;
       o = evaluateState(task, data, s, true);
+    } else {
+      if (a.dimension == task.walkDimension() && evaluateWalkSweep(task, data, a.delta > 0 ? s : next, event) == Outcome::kCollision) {
+        return say("action " + std::to_string(k) + " (" + a.name + ") walks into the scene");
+      }
+      s = next;
+      o = evaluateState(task, data, s, event);
+      if (o == Outcome::kTouch && !event && task.eventOnTouch()) {
+        event = true;
+        if (task.eventDimension() >= 0) s = space.moved(s, task.eventDimension(), +1);
+        o = evaluateState(task, data, s, true);
+      }
     }
     if (o == Outcome::kForbidden) return say("action " + std::to_string(k) + " (" + a.name + ") enters a forbidden state");
     if (o == Outcome::kCollision) return say("action " + std::to_string(k) + " (" + a.name + ") collides");
@@ -213,7 +225,8 @@ bool validateSolution(const DoorTask& task, const std::vector<int>& actions, std
       return true;
     }
   }
-  return say("the sequence ends before the character is through the door");
+  return say(task.kind() == TaskKind::kDoor ? "the sequence ends before the character is through the door"
+                                            : "the sequence ends before the object is lifted");
 }
 
 int editDistance(const std::vector<int>& a, const std::vector<int>& b) {
@@ -229,7 +242,7 @@ int editDistance(const std::vector<int>& a, const std::vector<int>& b) {
   return prev[b.size()];
 }
 
-std::vector<TrainingResult> learnVariants(const DoorTask& task, const TrainingOptions& options, int variants) {
+std::vector<TrainingResult> learnVariants(const Task& task, const TrainingOptions& options, int variants) {
   if (variants < 1 || variants > kMaxVariants) {
     throw std::invalid_argument("variants: expected an integer from 1 to " + std::to_string(kMaxVariants) + ", got " +
                                 std::to_string(variants));

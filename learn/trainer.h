@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "learn/door_task.h"
+#include "learn/task.h"
 #include "learn/exploration.h"
 #include "learn/q_table.h"
 
@@ -46,6 +46,7 @@ void validate(const TrainingOptions& options);
 // fk6, whose 2 million states a start from one place explores too slowly, else 0); the one
 // place that default lives. Training, action.json and the CLI all take it from here.
 TrainingOptions resolved(const TrainingOptions& options, Control control);
+TrainingOptions resolved(const TrainingOptions& options, const Task& task);
 
 struct CurvePoint {
   int epoch = 0;
@@ -59,7 +60,7 @@ struct CurvePoint {
 struct Solution {
   std::vector<int> actions;
   std::vector<int> states;             // actions.size() + 1 states, the start first
-  std::vector<unsigned char> door_open;  // per state
+  std::vector<unsigned char> event;  // per state: the task's event has happened (the door open, the cup held)
   bool reaches_goal = false;
 };
 
@@ -77,20 +78,21 @@ struct TrainingResult {
   std::size_t q_bytes = 0;
 };
 
-TrainingResult train(const DoorTask& task, const TrainingOptions& options);
+TrainingResult train(const Task& task, const TrainingOptions& options);
 
 // Follows the greedy policy (lowest-index ties) from the start for at most step_cap steps.
-Solution greedyRollout(const DoorTask& task, TaskData& data, const QTable& q, int step_cap);
+Solution greedyRollout(const Task& task, TaskData& data, const QTable& q, int step_cap);
 // The same into `out`, reusing its storage.
-void greedyRollout(const DoorTask& task, TaskData& data, const QTable& q, int step_cap, Solution& out);
+void greedyRollout(const Task& task, TaskData& data, const QTable& q, int step_cap, Solution& out);
 
-// The shortest solution by breadth-first search over (state, door); empty with
+// The shortest solution by breadth-first search over (state, event); empty with
 // reaches_goal false if none within max_length.
-Solution shortestSolution(const DoorTask& task, int max_length = 64);
+Solution shortestSolution(const Task& task, int max_length = 64);
 
 // Re-simulates `actions` from the start with fresh data and no memo, checking every state:
 // true when it ends at the goal with no illegal move before; else `why` says what happened.
-bool validateSolution(const DoorTask& task, const std::vector<int>& actions, std::string* why = nullptr);
+// The event action is checked to be taken where it can be.
+bool validateSolution(const Task& task, const std::vector<int>& actions, std::string* why = nullptr);
 
 // Levenshtein distance between two action sequences.
 int editDistance(const std::vector<int>& a, const std::vector<int>& b);
@@ -99,6 +101,6 @@ int editDistance(const std::vector<int>& a, const std::vector<int>& b);
 // kMaxVariants (std::invalid_argument otherwise). Each is
 // validated by re-simulation. Results in the order found; fewer than K if no more distinct
 // solutions turned up.
-std::vector<TrainingResult> learnVariants(const DoorTask& task, const TrainingOptions& options, int variants);
+std::vector<TrainingResult> learnVariants(const Task& task, const TrainingOptions& options, int variants);
 
 }  // namespace kine::learn

@@ -42,6 +42,7 @@ BipedOptions loadCharacter(const std::string& path, const RigOptions& rigOptions
 
 struct LearnArgs {
   LearnJob job;
+  std::string task = "door";
   std::string control = "fk";
   std::string door = "external";
   std::string character_file, scene_file;
@@ -51,16 +52,22 @@ struct LearnArgs {
 }  // namespace
 
 Runner addLearnCommand(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("learn", "Learn to open the door and walk through it (Q-learning)");
+  CLI::App* cmd = app.add_subcommand("learn", "Learn an action by Q-learning: open the door and walk through it, or grab a cup and lift it");
   auto a = std::make_shared<LearnArgs>();
+  cmd->add_option("--task", a->task, "Task: door (open the door and walk through it) or grab (take the scene's cup and lift it; try --scene scenes/grab.json)")
+      ->capture_default_str();
   cmd->add_option("--control", a->control, "Control: fk, ik or fk6")->capture_default_str();
+  cmd->add_option("--object", a->job.task.object, "grab: the scene obstacle to take")->capture_default_str();
+  cmd->add_option("--lift", a->job.task.lift_m, "grab: how far to lift it, metres (0, 1]")
+      ->check(numberIn(0, 1, false, true, "a height in metres"))
+      ->capture_default_str();
   cmd->add_option("--character", a->character_file, "The character: a rig (.bvh, .gltf, .glb) measured by joint role, or a Biped JSON {\"height\": 1.6, ...}");
   addRigOptions(*cmd, a->rig, "", "a --character rig");
   cmd->add_option("--height", a->height, "Height in metres to learn on when a --character rig is not a human height (1.0 to 2.3 m)")
       ->check(numberIn(0.5, 3.0, true, true, "a height in metres"))
       ->capture_default_str();
   cmd->add_option("--scene", a->scene_file,
-                  "Scene file (kine-scene JSON, docs/scene-file.md): the door and its wall, obstacles as boxes or meshes; default: the paper's scene, scenes/door.json");
+                  "Scene file (kine-scene JSON, docs/scene-file.md): the door and its wall, obstacles as boxes or meshes (grab: the cup among them); default: the paper's scene, scenes/door.json");
   cmd->add_option("--seed", a->job.training.seed, "Random seed, 0 to 2^64-1")->check(unsigned64())->capture_default_str();
   cmd->add_option("--variants", a->job.variants, "Distinct solutions to learn (seed, seed+1, ...), 1 to 1000")
       ->check(integerIn(1, learn::kMaxVariants))
@@ -82,6 +89,7 @@ Runner addLearnCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--json", a->job.json, "Print a JSON summary on stdout");
   return [a]() {
+    a->job.task.kind = learn::parseTaskKind(a->task);
     a->job.task.control = learn::parseControl(a->control);
     a->job.task.door = learn::parseDoorModel(a->door);
     a->job.inputs = {a->character_file, a->scene_file};

@@ -31,14 +31,21 @@ std::string secondsText(double s) {
   return buf;
 }
 
-std::string actionList(const learn::DoorTask& task, const learn::Solution& sol) {
+std::string actionList(const learn::Task& task, const learn::Solution& sol) {
   std::string out;
   for (std::size_t k = 0; k < sol.actions.size(); ++k) {
     if (!out.empty()) out += ", ";
     out += task.action(sol.actions[k]).name;
-    if (sol.door_open[k + 1] && !sol.door_open[k]) out += " (door opens)";
+    if (sol.event[k + 1] && !sol.event[k]) out += " (" + task.eventName() + ")";
   }
   return out;
+}
+
+std::string taskTitle(const learn::Task& task) {
+  if (task.kind() == learn::TaskKind::kDoor) return "Learning to open the door and walk through it";
+  char lift[32];
+  std::snprintf(lift, sizeof lift, "%.0f cm", task.options().lift_m * 100.0);
+  return "Learning to grab the " + task.options().object + " and lift it " + lift;
 }
 }  // namespace
 
@@ -88,18 +95,25 @@ int runLearnJob(const LearnJob& job) {
   checkOutputsAreNotInputs("--out", learnOutputFiles(job), job.inputs);
 
   const Skeleton skeleton = makeBiped(job.character);
-  learn::DoorTaskOptions taskOptions = job.task;
+  learn::TaskOptions taskOptions = job.task;
   taskOptions.root_name = job.character.root_name;
-  taskOptions.arm = job.scene.hinge_on_left ? Side::kRight : Side::kLeft;  // the hand on the knob's side
-  std::optional<learn::DoorTask> built;
+  if (taskOptions.kind == learn::TaskKind::kDoor) {
+    taskOptions.arm = job.scene.hinge_on_left ? Side::kRight : Side::kLeft;  // the hand on the knob's side
+  }
+  std::unique_ptr<learn::Task> built;
   try {
-    built.emplace(skeleton, taskOptions, job.scene);
+    if (taskOptions.kind == learn::TaskKind::kGrab) built = std::make_unique<learn::GrabTask>(skeleton, taskOptions, job.scene);
+    else built = std::make_unique<learn::DoorTask>(skeleton, taskOptions, job.scene);
   } catch (const std::invalid_argument& e) {
-    // A scene the character cannot start in is the scene file's mistake: say which file.
-    if (!job.scene_file.empty() && std::string(e.what()).rfind("door scene", 0) == 0) throw formats::InputError(job.scene_file + ": " + e.what());
+    // A scene the character cannot start in (or without the object to grab) is the scene
+    // file's mistake: say which file.
+    const std::string what = e.what();
+    const bool sceneMistake = what.rfind("door scene", 0) == 0 || what.rfind("scene", 0) == 0 || what.rfind("grab task: expected an obstacle", 0) == 0 ||
+                              what.rfind("grab task: '", 0) == 0;
+    if (sceneMistake) throw formats::InputError((job.scene_file.empty() ? std::string("the default scene (scenes/door.json)") : job.scene_file) + ": " + what);
     throw;
   }
-  const learn::DoorTask& task = *built;
+  const learn::Task& task = *built;
   // The breadth-first search over every state first: a goal no sequence of actions reaches is
   // said at once, not after every epoch has run.
   const learn::Solution shortest = learn::shortestSolution(task);
@@ -107,7 +121,9 @@ int runLearnJob(const LearnJob& job) {
   if (shortestLength < 0) {
     std::cerr << job.label << ": unsolvable: no sequence of at most 64 of these actions reaches the goal for this body in this scene "
               << "(breadth-first search over its " << task.stateCount() << " states); nothing learned or written. "
-              << "Try another --control, or a --scene with the knob within reach and the way through the door clear\n";
+              << (task.kind() == learn::TaskKind::kDoor ? "Try another --control, or a --scene with the knob within reach and the way through the door clear\n"
+                                                         : "Try another --control, or a --scene with the " + task.options().object +
+                                                               " within reach and room above it to lift it\n");
     return 1;
   }
   prepareOutputFolder(job.out);
@@ -132,12 +148,12 @@ int runLearnJob(const LearnJob& job) {
                                             &main.curve, main.solved ? main.epochs_to_solution : -1,
                                             main.solved ? main.solution_length : -1}};
   formats::writeFileAtomically(job.out + "/curve.svg",
-                               formats::curveSvg(series, "Learning to open the door and walk through it (" +
-                                                             std::string(learn::controlName(taskOptions.control)) + " control)"));
+                               formats::curveSvg(series, taskTitle(task) + " (" + std::string(learn::controlName(taskOptions.control)) + " control)"));
   files.push_back(job.out + "/curve.svg");
 
   if (job.json) {
     nlohmann::ordered_json s;
+    s["task"] = learn::taskKindName(task.kind());
     s["control"] = learn::controlName(taskOptions.control);
     s["seed"] = main.seed;
     s["solved"] = main.solved;
@@ -163,7 +179,8 @@ int runLearnJob(const LearnJob& job) {
     std::cout << s.dump(2) << "\n";
   } else {
     std::ostringstream out;
-    out << job.label << ": " << learn::controlName(taskOptions.control) << " control, seed " << main.seed << ": ";
+    out << job.label << ": " << (task.kind() == learn::TaskKind::kGrab ? "grab task, " : "") << learn::controlName(taskOptions.control)
+        << " control, seed " << main.seed << ": ";
     if (main.solved) {
       out << "solved in " << main.epochs_to_solution << " epochs (" << secondsText(main.wall_seconds) << " s), "
           << main.solution_length << " actions";

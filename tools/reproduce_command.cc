@@ -9,6 +9,7 @@
 #include "formats/curve.h"
 #include "kine/biped.h"
 #include "learn/trainer.h"
+#include "learn/door_task.h"
 #include "tools/commands.h"
 #include "tools/learn_run.h"
 

@@ -14,6 +14,7 @@
 #include "formats/gltf.h"
 #include "kine/biped.h"
 #include "learn/bake.h"
+#include "learn/door_task.h"
 
 namespace kine::formats {
 namespace {

@@ -27,6 +27,7 @@
 #include "kine/ik.h"
 #include "kine/retarget.h"
 #include "learn/bake.h"
+#include "learn/door_task.h"
 #include "kine/roles.h"
 #include "tests/formats/assimp_world.h"
 

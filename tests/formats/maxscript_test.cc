@@ -9,6 +9,7 @@
 
 #include "kine/biped.h"
 #include "learn/bake.h"
+#include "learn/door_task.h"
 
 namespace kine::formats {
 namespace {

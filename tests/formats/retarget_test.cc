@@ -12,6 +12,7 @@
 #include "kine/biped.h"
 #include "kine/ik.h"
 #include "learn/bake.h"
+#include "learn/door_task.h"
 
 namespace kine {
 namespace {

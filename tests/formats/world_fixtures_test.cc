@@ -21,6 +21,7 @@
 #include "kine/body_measure.h"
 #include "kine/retarget.h"
 #include "learn/bake.h"
+#include "learn/door_task.h"
 
 namespace kine::formats {
 namespace {

@@ -1,6 +1,7 @@
 // Baking: timing of each kind of action, planted stance feet, the door swing, and
 // collision-free frames for every control's learned solution.
 #include "learn/bake.h"
+#include "learn/door_task.h"
 
 #include <gtest/gtest.h>
 

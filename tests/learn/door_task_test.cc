@@ -59,12 +59,12 @@ TEST(DoorTask, ScriptedSequenceOpensTheDoorAndPasses) {
     }
     for (int k = 0; k < 2; ++k) {
       EXPECT_FALSE(results[k].terminal) << k;
-      EXPECT_FALSE(results[k].door_opened) << k;
+      EXPECT_FALSE(results[k].event) << k;
       EXPECT_EQ(results[k].reward, 0.0f);
     }
-    EXPECT_TRUE(results[2].door_opened);  // the palm reaches the knob
+    EXPECT_TRUE(results[2].event);  // the palm reaches the knob
     EXPECT_FALSE(results[2].terminal);
-    EXPECT_TRUE(data.door_open);
+    EXPECT_TRUE(data.event);
     EXPECT_FALSE(results[3].terminal);    // in the doorway
     EXPECT_TRUE(results[4].terminal);
     EXPECT_EQ(results[4].outcome, Outcome::kGoal);
@@ -123,8 +123,8 @@ TEST(DoorTask, MemoMatchesAFreshEvaluation) {
       ASSERT_EQ(r.outcome, Outcome::kCollision) << "sample " << k << ": the step sweeps through the scene";
       continue;
     }
-    Outcome expected = evaluateState(task, fresh, r.next, data.door_open);
-    if (r.door_opened) {
+    Outcome expected = evaluateState(task, fresh, r.next, data.event);
+    if (r.event) {
       ++touches;
       expected = evaluateState(task, fresh, r.next, true);
     }
@@ -148,7 +148,7 @@ TEST(DoorTask, AThinBodyCannotWalkThroughTheClosedDoor) {
   EXPECT_EQ(r.outcome, Outcome::kCollision);
   const Solution best = shortestSolution(task);
   ASSERT_TRUE(best.reaches_goal);
-  EXPECT_TRUE(std::find(best.door_open.begin(), best.door_open.end(), 1) != best.door_open.end());
+  EXPECT_TRUE(std::find(best.event.begin(), best.event.end(), 1) != best.event.end());
 }
 
 TEST(DoorTask, ShortestSolutionsAreAsInThePaper) {

@@ -1,6 +1,7 @@
 // Training: each control solves with fixed seeds, runs are deterministic, variants differ,
 // and solutions survive re-simulation from scratch.
 #include "learn/trainer.h"
+#include "learn/door_task.h"
 
 #include <gtest/gtest.h>
 

@@ -8,14 +8,20 @@
 
 #include "kine/biped.h"
 #include "learn/trainer.h"
+#include "learn/door_task.h"
 
 namespace kine::bench {
 
 namespace {
 const learn::DoorTask& task(learn::Control c) {
   static const Skeleton biped = makeBiped();
-  static const learn::DoorTask fk(biped, {learn::Control::kFk}), ik(biped, {learn::Control::kIk}),
-      fk6(biped, {learn::Control::kFk6});
+  auto with = [](learn::Control control) {
+    learn::DoorTaskOptions o;
+    o.control = control;
+    return o;
+  };
+  static const learn::DoorTask fk(biped, with(learn::Control::kFk)), ik(biped, with(learn::Control::kIk)),
+      fk6(biped, with(learn::Control::kFk6));
   return c == learn::Control::kFk ? fk : c == learn::Control::kIk ? ik : fk6;
 }
 

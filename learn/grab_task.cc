@@ -1,0 +1,153 @@
+#include "learn/grab_task.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace kine::learn {
+
+namespace {
+// The scene of the room with the object to take given a mover.
+Scene grabScene(const DoorSceneOptions& options, const std::string& objectName) {
+  Scene scene = makeDoorScene(options);
+  const int object = scene.findObject(objectName);
+  const int firstUser = scene.findObject("knob") + 1;
+  if (object < 0 || object < firstUser) {
+    std::string names;
+    for (std::size_t o = firstUser; o < scene.objects.size(); ++o) names += (names.empty() ? "" : ", ") + scene.objects[o].name;
+    throw std::invalid_argument("grab task: expected an obstacle named '" + objectName + "' in the scene to take, found " +
+                                (names.empty() ? std::string("no obstacles") : "only " + names) +
+                                " (add it to the scene's obstacles, or name another with --object)");
+  }
+  const Obb& box = scene.objects[object].box;
+  const float across = 2.0f * std::max({box.half_extents.x, box.half_extents.y, box.half_extents.z});
+  if (across > 0.3f) {
+    throw std::invalid_argument("grab task: '" + objectName + "' is " + std::to_string(across) +
+                                " m across; expected an object a hand can hold, at most 0.3 m");
+  }
+  scene.objects[object].mover = static_cast<int>(scene.movers.size());
+  scene.movers.push_back({objectName + " carrier"});
+  return scene;
+}
+
+constexpr float kRestingContact = 0.002f;  // the object stands on the table: touching is not hitting
+}  // namespace
+
+GrabTask::GrabTask(const Skeleton& skeleton, const TaskOptions& options, const DoorSceneOptions& sceneOptions)
+    : Task(skeleton, options, grabScene(sceneOptions, options.object), sceneOptions.max_open_degrees) {
+  const TaskOptions& o = options_;
+  object_ = world_.scene().findObject(o.object);
+  hand_box_ = world_.bodyBoxOf(arm_.end);
+  if (hand_box_ < 0) throw std::invalid_argument("grab task: expected a collision box on the hand '" + skeleton_.name(arm_.end) + "'");
+
+  // Reaching: the object is a thing to grasp, sensing the hand's box within the margin; the
+  // hand and fingers may touch it while they do. Holding: it is an obstacle the hand may
+  // touch, and it must keep clear of everything else (collision()).
+  for (ContactRules& r : rules_) r = obstacleRules(world_);
+  ObjectRule& reach = rules_[static_cast<int>(GrabPhase::kReaching)].objects[object_];
+  reach.role = ContactRole::kGrasp;
+  reach.sensing.assign(world_.bodyBoxes().size(), 0);
+  reach.sensing[hand_box_] = 1;
+  reach.bodies = palm_box_;
+  reach.margin = o.grasp_margin_m;
+  rules_[static_cast<int>(GrabPhase::kHolding)].objects[object_].bodies = palm_box_;
+  for (const ContactRules& r : rules_) validate(world_, r);
+  object_bit_ = std::uint64_t{1} << sensorBit(rules_[static_cast<int>(GrabPhase::kReaching)], object_);
+
+  // The route: the positions behind the start, the start, and enough ahead to come within an
+  // arm of the object (at least 3).
+  if (o.walk_ahead == 0) {
+    const float gap = objectRest().z - root_start_.z - 0.35f;
+    const int steps = gap > 0.0f ? static_cast<int>(std::ceil(gap / o.walk_step_m)) + 1 : 0;
+    options_.walk_ahead = std::max(3, steps);
+    if (options.walk_positions == 0) options_.walk_positions += options_.walk_ahead - 3;
+  }
+  if (o.walk_positions > 64) {
+    throw std::invalid_argument("grab task: the " + o.object + " is too far ahead (" + std::to_string(o.walk_positions) +
+                                " walking positions needed, at most 64): bring it nearer or take longer steps");
+  }
+  if (o.walk_ahead >= o.walk_positions) {
+    throw std::invalid_argument("walk_ahead: expected fewer than the " + std::to_string(o.walk_positions) + " walking positions, got " +
+                                std::to_string(o.walk_ahead));
+  }
+  const int W = o.walk_positions;
+  buildSpace(W, W - 1 - o.walk_ahead, "holding", "grasp");
+  checkStartClear(rules_[static_cast<int>(GrabPhase::kReaching)], "scene", world_.scene().findObject("knob") + 1);
+}
+
+glm::vec3 GrabTask::objectRest() const { return world_.scene().objects[object_].box.center; }
+
+glm::vec3 GrabTask::carriedOffset(const CollisionState& state) const {
+  const glm::vec3 grip = state.body[hand_box_].center, rest = objectRest();
+  return glm::vec3(grip.x - rest.x, std::max(grip.y - rest.y, 0.0f), grip.z - rest.z);
+}
+
+void GrabTask::prepare(TaskData&) const {}
+
+GrabTask::Contacts GrabTask::contacts(CollisionState& cs, GrabPhase phase, const glm::vec3* offset) const {
+  const Scene& scene = world_.scene();
+  if (phase == GrabPhase::kHolding) {
+    cs.mover_offsets[0] = offset ? *offset : carriedOffset(cs);
+    cs.scene[object_] = worldBox(scene, object_, cs.hinge_angles, cs.mover_offsets);
+  } else {
+    cs.mover_offsets[0] = glm::vec3(0.0f);
+    cs.scene[object_] = scene.objects[object_].box;
+  }
+  Contacts c;
+  c.lifted = cs.mover_offsets[0].y;
+  const ContactReport r = queryContacts(world_, cs, contactRules(phase));
+  c.sensed = (r.sensed & object_bit_) != 0;
+  if (r.collision) {
+    c.collision = c.body_hit = true;
+    c.first = r.first;
+    return c;
+  }
+  if (phase == GrabPhase::kHolding) {
+    Obb held = cs.scene[object_];
+    held.half_extents -= glm::vec3(kRestingContact);
+    for (std::size_t o = 0; o < cs.scene.size(); ++o) {
+      if (static_cast<int>(o) != object_ && cs.scene_enabled[o] && overlaps(held, cs.scene[o])) {
+        c.collision = true;
+        c.object_hit = static_cast<int>(o);
+        return c;
+      }
+    }
+  }
+  return c;
+}
+
+std::string GrabTask::describe(const Contacts& c) const {
+  if (!c.collision) return {};
+  if (c.body_hit) return kine::describe(world_, c.first);
+  return options_.object + " / " + world_.scene().objects[c.object_hit].name;
+}
+
+Outcome GrabTask::evaluate(TaskData& data, int state, bool holding) const {
+  if (space_.forbidden(state)) return Outcome::kForbidden;
+  if (!poseFor(state, data.pose)) return Outcome::kForbidden;
+  CollisionState& cs = holding ? data.after : data.before;
+  updateBodyBoxes(world_, data.pose, cs);
+  const Contacts c = contacts(cs, holding ? GrabPhase::kHolding : GrabPhase::kReaching);
+  if (c.collision) return Outcome::kCollision;
+  if (holding) return c.lifted >= options_.lift_m - 1e-4f ? Outcome::kGoal : Outcome::kFree;
+  return c.sensed ? Outcome::kTouch : Outcome::kFree;
+}
+
+Outcome GrabTask::evaluateSweep(TaskData& data, int lower, bool holding) const {
+  const int walk = walkDimension();
+  if (space_.coordinate(lower, walk) + 1 >= space_.dimension(walk).count || space_.forbidden(lower)) return Outcome::kFree;
+  if (!poseFor(lower, data.pose)) return Outcome::kFree;
+  const float step = static_cast<float>(space_.dimension(walk).step);
+  const int pieces = std::max(2, static_cast<int>(std::ceil(step / 0.05f)));  // every 5 cm
+  CollisionState& cs = holding ? data.after : data.before;
+  const glm::vec3 root = data.pose.local_translations[0];
+  for (int k = 1; k < pieces; ++k) {
+    data.pose.local_translations[0] = root + glm::vec3(0.0f, 0.0f, step * static_cast<float>(k) / static_cast<float>(pieces));
+    forwardKinematics(skeleton_, data.pose);
+    updateBodyBoxes(world_, data.pose, cs);
+    if (contacts(cs, holding ? GrabPhase::kHolding : GrabPhase::kReaching).collision) return Outcome::kCollision;
+  }
+  return Outcome::kFree;
+}
+
+}  // namespace kine::learn

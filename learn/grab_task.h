@@ -1,0 +1,64 @@
+// The paper's next task: reach the cup on the table, close the hand on it and lift it by
+// lift_m without a collision. The cup is the scene object named options.object (an obstacle
+// of the scene file); the task gives it a mover. Closing the hand (the "grasp" action, the
+// event) is allowed only while the hand's centre is within grasp_margin_m of the cup; from
+// then on the cup goes with the hand, upright, its centre at the hand's centre (never below
+// where it stood: it slides on the table until the hand rises), and must stay clear of the
+// scene. The goal: the cup held and raised by lift_m.
+#pragma once
+
+#include <string>
+
+#include "kine/scene.h"
+#include "learn/task.h"
+
+namespace kine::learn {
+
+enum class GrabPhase { kReaching, kHolding };
+
+class GrabTask final : public Task {
+ public:
+  // Throws std::invalid_argument for options out of range, a skeleton without the arm chain,
+  // a scene without the object (or one a hand cannot hold, or one of the door's own), or a
+  // start inside an obstacle.
+  GrabTask(const Skeleton& skeleton, const TaskOptions& options, const DoorSceneOptions& scene = {});
+
+  TaskKind kind() const override { return TaskKind::kGrab; }
+  std::string eventName() const override { return "hand closes on the " + options_.object; }
+  Outcome evaluate(TaskData& data, int state, bool holding) const override;
+  Outcome evaluateSweep(TaskData& data, int lower, bool holding) const override;
+  bool eventOnTouch() const override { return false; }
+  void prepare(TaskData& data) const override;
+
+  int object() const { return object_; }
+  int handBox() const { return hand_box_; }
+  // Where the object stands (its box centre) before it is taken.
+  glm::vec3 objectRest() const;
+  // The mover's offset for a held object, from world body boxes that are up to date.
+  glm::vec3 carriedOffset(const CollisionState& state) const;
+  const ContactRules& contactRules(GrabPhase phase) const { return rules_[static_cast<int>(phase)]; }
+  std::uint64_t objectSensed() const { return object_bit_; }
+  struct Contacts {
+    bool collision = false;
+    Contact first;         // a body box against a scene object, when body_hit
+    bool body_hit = false;
+    int object_hit = -1;   // else the scene object the held object hits
+    bool sensed = false;   // the hand is where it may close on the object
+    float lifted = 0.0f;   // how far the object is above where it stood
+  };
+  // With the body boxes of `state` up to date: places the object (held or where it stands)
+  // and queries the phase's rules, the held object against the rest of the scene included.
+  // `offset`, if given, places a held object instead of the hand (the bake's object sliding
+  // into the hand). Does not allocate.
+  Contacts contacts(CollisionState& state, GrabPhase phase, const glm::vec3* offset = nullptr) const;
+  // "Bip01 R Forearm / table" or "cup / wall left".
+  std::string describe(const Contacts& contacts) const;
+
+ private:
+  int object_ = -1;
+  int hand_box_ = -1;
+  ContactRules rules_[2];
+  std::uint64_t object_bit_ = 0;
+};
+
+}  // namespace kine::learn

@@ -1,0 +1,222 @@
+// What every task is: states, actions and transitions (reset, step -> {next, reward,
+// terminal}) over one body control, and nothing of learning. Task is the immutable model: the
+// skeleton, the scene as a collision world, the state space of the body control (arm joints
+// or an IK palm grid, a walking route) plus the task's one event bit, the action set, the IK
+// grid. The tasks differ in what a state means (evaluate: a collision, a touch, the goal) and
+// in their one event (the door unlatching on a touch; the hand closing on a cup when asked).
+// TaskData is one learner's mutable data (the event, pose, collision states and the memo of
+// what each state is). The trainer, the breadth-first search, validation and baking work on
+// any Task.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "kine/collision_world.h"
+#include "kine/contact.h"
+#include "kine/fk.h"
+#include "kine/ik.h"
+#include "kine/scene.h"
+#include "kine/side.h"
+#include "kine/skeleton.h"
+#include "learn/state_space.h"
+
+namespace kine::learn {
+
+// door: open the closed door and walk through it (the paper's task). grab: reach the cup on
+// the table, close the hand on it and lift it.
+enum class TaskKind { kDoor, kGrab };
+const char* taskKindName(TaskKind kind);
+// Throws std::invalid_argument("task: expected door or grab, got 'X'").
+TaskKind parseTaskKind(std::string_view name);
+
+// fk: upper arm up/down and forward/backward, forearm, walk (8 actions).
+// ik: palm x, y, z on a grid in the body frame (two-bone IK places the arm), walk (8 actions).
+// fk6: fk plus upper-arm twist and hand flexion, the rotation about the hand's z (12 actions).
+enum class Control { kFk, kIk, kFk6 };
+const char* controlName(Control control);
+// Throws std::invalid_argument("control: expected fk, ik or fk6, got X").
+Control parseControl(std::string_view name);
+
+// external: the door is a variable outside the agent's state, as in the paper (states are
+// aliased before and after the door opens; the deterministic update copes because the
+// states that matter are visited in one door state only). markov: the door bit is a state
+// dimension, doubling the states and making the process Markov. The grab task always keeps
+// its event (holding the cup) in the state.
+enum class DoorModel { kExternal, kMarkov };
+const char* doorModelName(DoorModel model);
+DoorModel parseDoorModel(std::string_view name);
+
+struct TaskOptions {
+  Control control = Control::kFk;
+  DoorModel door = DoorModel::kExternal;
+  Side arm = Side::kRight;            // the knob is on the character's right in the default scene
+  std::string root_name = "Bip01";    // prefix of the Biped joint names
+  float step_degrees = 20.0f;         // joint step (paper: 20)
+  float walk_step_m = 0.35f;          // one walking step (paper: 35 cm)
+  float palm_step_m = 0.05f;          // IK palm step (paper: 5 cm)
+  int walk_positions = 0;             // route positions; 0 = per control (fk 6, ik 8, fk6 10), and more when
+                                      // walk_ahead needs them (the positions behind the start stay)
+  int walk_ahead = 0;                 // of them, ahead of the start; 0 = what the task needs (the door: passing
+                                      // the wall and one more, at least 3; grab: reaching the cup, at least 3)
+  int palm_grid = 16;                 // IK grid values per axis
+  float open_degrees = 90.0f;         // door: how far the door swings once unlatched
+  float grasp_margin_m = 0.05f;       // the palm this close to the knob holds it (fingers close the gap); grab:
+                                      // the hand's centre this close to the cup may close on it
+  float goal_reward = 1.0f;
+  float illegal_reward = -1.0f;       // forbidden state, collision, leaving the route
+  float step_reward = 0.0f;
+  TaskKind kind = TaskKind::kDoor;    // which task these options are for
+  std::string object = "cup";         // grab: the scene object to take
+  float lift_m = 0.10f;               // grab: how far to lift it, (0, 1] metres
+};
+
+// What a state looks like to the task, memoised per (state, event).
+enum class Outcome : std::uint8_t { kUnknown = 0, kFree, kCollision, kTouch, kGoal, kForbidden };
+
+struct StepResult {
+  int next = 0;
+  float reward = 0.0f;
+  bool terminal = false;
+  Outcome outcome = Outcome::kFree;
+  bool event = false;  // this step made the task's event happen (the door unlatched, the hand closed on the cup)
+};
+
+struct TaskAction {
+  std::string name;  // "arm up", "walk forward", "palm left", "grasp", ...
+  int dimension = 0;
+  int delta = 0;     // +1 or -1
+};
+
+struct TaskData;
+
+class Task {
+ public:
+  virtual ~Task() = default;
+  Task(const Task&) = delete;
+  Task& operator=(const Task&) = delete;
+
+  virtual TaskKind kind() const = 0;
+  // How the event reads in an action list ("door opens", "hand closes on the cup").
+  virtual std::string eventName() const = 0;
+  // The outcome of `state` with the event not yet happened or happened, from scratch (FK,
+  // boxes, SAT), without the memo: the independent check used to validate solutions.
+  virtual Outcome evaluate(TaskData& data, int state, bool event) const = 0;
+  // Whether the body, in `lower`'s pose, hits the scene anywhere strictly between `lower`'s
+  // walk position and the next one (sampled every 5 cm), from scratch.
+  virtual Outcome evaluateSweep(TaskData& data, int lower, bool event) const = 0;
+  // True when a touch makes the event happen by itself (the door); false when it takes the
+  // event action, allowed only in a touching state (closing the hand on the cup).
+  virtual bool eventOnTouch() const = 0;
+  // Sets up one learner's collision states (the door's open angle).
+  virtual void prepare(TaskData& data) const = 0;
+
+  const TaskOptions& options() const { return options_; }
+  const Skeleton& skeleton() const { return skeleton_; }
+  const CollisionWorld& world() const { return world_; }
+  const StateSpace& space() const { return space_; }
+  int stateCount() const { return space_.size(); }
+  int actionCount() const { return static_cast<int>(actions_.size()); }
+  const TaskAction& action(int a) const { return actions_[a]; }
+  int startState() const { return start_state_; }
+  const TwoBoneChain& arm() const { return arm_; }
+  int walkDimension() const { return walk_dim_; }
+  // The dimension of the event bit, or -1 when the event is outside the state (the door,
+  // external). An action on it (grab's "grasp") is the event action.
+  int eventDimension() const { return event_dim_; }
+  // The first walking position that is the goal, or the route's length when walking is not.
+  int goalWalkIndex() const { return goal_walk_; }
+
+  // Sets `pose` (sized from skeleton()) to the character in `state`: arm joints from the
+  // state's coordinates (or the IK grid), the other arm hanging, the root on the route.
+  // Returns false for an IK grid point the arm cannot reach (a forbidden state).
+  bool poseFor(int state, Pose& pose) const;
+  // The DOF angles (radians) poseFor gives the acting arm's upper arm, forearm and hand in
+  // `state` (three, one and three angles, in the skeleton's DOF order).
+  void armAngles(int state, float (&upper)[3], float& middle, float (&hand)[3]) const;
+  // The root's world position in `state`.
+  glm::vec3 rootPosition(int state) const;
+  // The palm (IK end joint) target in the world for an IK state.
+  glm::vec3 palmTarget(int state) const;
+  // Body boxes of the acting hand and its fingers.
+  bool isPalmBox(int box) const { return palm_box_[box] != 0; }
+
+ protected:
+  // The body control: the skeleton's arm chains, palm boxes, where the character stands.
+  // Throws std::invalid_argument for a skeleton without the arm chain.
+  Task(const Skeleton& skeleton, const TaskOptions& options, Scene scene, float max_open_degrees);
+  // The state space: the control's dimensions, the walk with `walk_positions` positions of
+  // which the start is `start_walk`, then the event bit if `event_dimension` is not empty,
+  // with one action `event_action` on it unless that is empty; the actions; the IK grid; the
+  // start state.
+  void buildSpace(int walk_positions, int start_walk, const std::string& event_dimension, const std::string& event_action);
+  // Throws std::invalid_argument naming the object when the start state collides under `rules`.
+  void checkStartClear(const ContactRules& rules, const std::string& what, int first_user_object) const;
+
+  Skeleton skeleton_;
+  TaskOptions options_;
+  CollisionWorld world_;
+  StateSpace space_;
+  std::vector<TaskAction> actions_;
+  TwoBoneChain arm_;
+  int goal_walk_ = 0;
+  int start_walk_ = 0;
+  std::vector<unsigned char> palm_box_;
+  glm::vec3 root_start_{0.0f};
+  float back_margin_ = 0.0f;  // body depth behind the root at rest, arm hanging
+
+ private:
+  void buildIkGrid();
+
+  int other_upper_arm_ = -1;
+  int abduction_acting_ = 0, abduction_other_ = 0;  // indices of the upper arms' abduction DOF
+  std::vector<int> dim_joint_;   // per dimension: joint whose DOF it drives (-1 otherwise)
+  std::vector<int> dim_dof_;     // per dimension: index of that DOF within the joint
+  int walk_dim_ = -1, event_dim_ = -1, palm_dim_ = -1;  // palm_dim_: first of x, y, z
+  int start_state_ = 0;
+  glm::vec3 palm_origin_{0.0f};                 // IK grid point (0,0,0), relative to the root
+  std::vector<float> ik_angles_;                // per grid point: upper DOFs (3) + hinge
+  std::vector<unsigned char> ik_reachable_;
+};
+
+// Per-learner data: sized from the task, reused across epochs; step() does not allocate.
+struct TaskData {
+  explicit TaskData(const Task& task);
+  bool event = false;  // the event outside the state (the door, external); mirrors the bit otherwise
+  Pose pose;
+  CollisionState before, after;     // the scene before and after the event
+  std::vector<Outcome> memo;        // 2 * states: [event][state]
+  std::vector<Outcome> sweep_memo;  // 2 * states: [event][state at the lower end of a walking step]
+  std::vector<int> coords;
+  std::size_t evaluations = 0;  // uncached state evaluations, for statistics
+};
+
+// Starts an epoch in `state` (the task's start, or another legal state) before the event;
+// returns the state index to use (the event bit cleared).
+int reset(const Task& task, TaskData& data, int state);
+// One low-level action. Illegal moves (forbidden value, leaving the route, collision, the
+// event action where it cannot happen) end the epoch with the illegal reward; the goal ends
+// it with the goal reward.
+StepResult step(const Task& task, TaskData& data, int state, int action);
+// task.evaluate(), counted in data.evaluations.
+Outcome evaluateState(const Task& task, TaskData& data, int state, bool event);
+// task.evaluateSweep(); and its memoised form used by step().
+Outcome evaluateWalkSweep(const Task& task, TaskData& data, int lower, bool event);
+bool sweepCollides(const Task& task, TaskData& data, int lower, bool event);
+// A legal, collision-free state before the event, uniformly drawn (for random starts).
+int randomStartState(const Task& task, TaskData& data, std::mt19937_64& rng);
+
+// Throws std::invalid_argument naming the option when it is outside its range (step_degrees
+// (0, 90], walk_step_m (0, 2], palm_step_m (0, 0.5], walk_positions 0 or 5-64, walk_ahead
+// 0-63, palm_grid 4-64, grasp_margin_m [0, 0.3], open_degrees (0, max_open_degrees], lift_m
+// (0, 1], object not empty).
+void validate(const TaskOptions& options, float max_open_degrees = 100.0f);
+// The options with every "per control" default made a value (walk_positions 0: 6 for fk, 8
+// for ik, 10 for fk6); the one place those defaults live.
+TaskOptions resolved(const TaskOptions& options);
+
+}  // namespace kine::learn
