@@ -88,10 +88,15 @@ std::string baseName(const std::string& path) {
 }
 
 // The scene objects (wall, door, knob) as box meshes in nodes of their own under root nodes of
-// scene `sceneIndex`, hinged objects under a node per hinge at its pivot; returns the hinge
-// nodes. Data at the end of buffer 0.
-std::vector<int> addSceneObjects(tinygltf::Model& m, Packer& pack, const Scene& scene, int sceneIndex) {
-  std::vector<int> hingeNodes;
+// scene `sceneIndex`, hinged objects under a node per hinge at its pivot, carried ones (a cup)
+// under a node per mover at the origin; returns the hinge and mover nodes. Data at the end of
+// buffer 0.
+struct SceneNodes {
+  std::vector<int> hinges, movers;
+};
+SceneNodes addSceneObjects(tinygltf::Model& m, Packer& pack, const Scene& scene, int sceneIndex) {
+  SceneNodes nodes;
+  std::vector<int>& hingeNodes = nodes.hinges;
   for (const SceneHinge& h : scene.hinges) {
     tinygltf::Node n;
     n.name = h.name;
@@ -100,9 +105,17 @@ std::vector<int> addSceneObjects(tinygltf::Model& m, Packer& pack, const Scene& 
     hingeNodes.push_back(static_cast<int>(m.nodes.size()) - 1);
     m.scenes[sceneIndex].nodes.push_back(hingeNodes.back());
   }
+  for (const SceneMover& mv : scene.movers) {
+    tinygltf::Node n;
+    n.name = mv.name;
+    m.nodes.push_back(n);
+    nodes.movers.push_back(static_cast<int>(m.nodes.size()) - 1);
+    m.scenes[sceneIndex].nodes.push_back(nodes.movers.back());
+  }
   const int wallMaterial = material(m, "wall", {0.85f, 0.84f, 0.80f, 1.0f}, 0.0, 0.9);
   const int doorMaterial = material(m, "door", {0.55f, 0.36f, 0.20f, 1.0f}, 0.0, 0.6);
   const int knobMaterial = material(m, "knob", {0.83f, 0.69f, 0.22f, 1.0f}, 1.0, 0.3);
+  const int carriedMaterial = scene.movers.empty() ? -1 : material(m, "carried", {0.20f, 0.45f, 0.80f, 1.0f}, 0.0, 0.4);
   for (const SceneObject& obj : scene.objects) {
     // The mesh is the box centred at its node, the node carries the box's pose.
     Obb local = obj.box;
@@ -113,7 +126,7 @@ std::vector<int> addSceneObjects(tinygltf::Model& m, Packer& pack, const Scene& 
     tinygltf::Primitive p;
     p.attributes["POSITION"] = pack.floats(positions, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
     p.attributes["NORMAL"] = pack.floats(normals, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
-    p.material = obj.name == "knob" ? knobMaterial : obj.name == "door" ? doorMaterial : wallMaterial;
+    p.material = obj.mover >= 0 ? carriedMaterial : obj.name == "knob" ? knobMaterial : obj.name == "door" ? doorMaterial : wallMaterial;
     p.mode = TINYGLTF_MODE_TRIANGLES;
     tinygltf::Mesh mesh;
     mesh.name = obj.name;
@@ -130,16 +143,31 @@ std::vector<int> addSceneObjects(tinygltf::Model& m, Packer& pack, const Scene& 
     m.nodes.push_back(n);
     const int index = static_cast<int>(m.nodes.size()) - 1;
     if (obj.hinge >= 0) m.nodes[hingeNodes[obj.hinge]].children.push_back(index);
+    else if (obj.mover >= 0) m.nodes[nodes.movers[obj.mover]].children.push_back(index);
     else m.scenes[sceneIndex].nodes.push_back(index);
   }
-  return hingeNodes;
+  return nodes;
 }
 
 // The hinges' swing as rotation channels of `anim` keyed at `input` (one key per clip frame);
 // a hinge that never moves gets none.
 void addHingeChannels(tinygltf::Model& m, Packer& pack, tinygltf::Animation& anim, int input, const Scene& scene, const MotionClip& clip,
-                      const std::vector<int>& hingeNodes) {
+                      const SceneNodes& nodes) {
+  const std::vector<int>& hingeNodes = nodes.hinges;
   const int frames = clip.frameCount();
+  // Movers: a translation channel each, when it moves.
+  for (std::size_t mv = 0; mv < scene.movers.size() && static_cast<int>(mv) < clip.moverCount(); ++mv) {
+    std::vector<float> values;
+    bool moves = false;
+    for (int f = 0; f < frames; ++f) {
+      const glm::vec3& t = clip.mover(f, static_cast<int>(mv));
+      moves = moves || t != clip.mover(0, static_cast<int>(mv));
+      values.insert(values.end(), {t.x, t.y, t.z});
+    }
+    const glm::vec3& t0 = clip.mover(0, static_cast<int>(mv));
+    if (t0 != glm::vec3(0.0f)) m.nodes[nodes.movers[mv]].translation = {t0.x, t0.y, t0.z};
+    if (moves) detail::addLinearChannel(anim, input, pack.floats(values, 3, TINYGLTF_TYPE_VEC3, 0, false), nodes.movers[mv], "translation");
+  }
   for (std::size_t h = 0; h < scene.hinges.size() && static_cast<int>(h) < clip.hingeCount(); ++h) {
     std::vector<float> values;
     bool moves = false;
@@ -230,7 +258,7 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
   }
 
   // Scene objects: a box mesh each, in its own node; hinged objects under their hinge node.
-  const std::vector<int> hingeNodes = scene ? addSceneObjects(m, pack, *scene, 0) : std::vector<int>();
+  const SceneNodes hingeNodes = scene ? addSceneObjects(m, pack, *scene, 0) : SceneNodes();
 
   // Animation: times from 0, strictly increasing; rotations with continuous sign.
   const int frames = clip.frameCount();
@@ -366,7 +394,7 @@ void addDoorScene(tinygltf::Model& m, const Scene& scene, const MotionClip& clip
   Packer pack(m);
   if (m.scenes.empty()) m.scenes.resize(1);
   const int sceneIndex = m.defaultScene >= 0 && m.defaultScene < static_cast<int>(m.scenes.size()) ? m.defaultScene : 0;
-  const std::vector<int> hingeNodes = addSceneObjects(m, pack, scene, sceneIndex);
+  const SceneNodes hingeNodes = addSceneObjects(m, pack, scene, sceneIndex);
   if (clip.frameCount() < 2) return;
   std::vector<float> times(clip.frameCount());
   for (int f = 0; f < clip.frameCount(); ++f) times[f] = static_cast<float>(static_cast<double>(f) * clip.frameTime());

@@ -144,7 +144,7 @@ std::string writeMaxScript(const Skeleton& s, const MotionClip& clip, const Scen
   out += ")\n";
 
   // Scene objects as boxes; hinged ones under a dummy at the hinge.
-  std::vector<std::string> hinges;
+  std::vector<std::string> hinges, movers;
   if (scene) {
     for (std::size_t h = 0; h < scene->hinges.size(); ++h) {
       const std::string var = "kineHinge" + std::to_string(h + 1);
@@ -152,6 +152,11 @@ std::string writeMaxScript(const Skeleton& s, const MotionClip& clip, const Scen
       out += var + " = Dummy name:" + quoted(scene->hinges[h].name) + " boxsize:[5,5,5] pos:";
       point3(out, toMax(glm::dvec3(scene->hinges[h].pivot)) * cm, 4);
       out += "\n";
+    }
+    for (std::size_t mv = 0; mv < scene->movers.size(); ++mv) {
+      const std::string var = "kineMover" + std::to_string(mv + 1);
+      movers.push_back(var);
+      out += var + " = Dummy name:" + quoted(scene->movers[mv].name) + " boxsize:[5,5,5] pos:[0,0,0]\n";
     }
     for (const SceneObject& obj : scene->objects) {
       // Box: width along its X, length along Y, height along Z, pivot at the bottom centre.
@@ -171,6 +176,7 @@ std::string writeMaxScript(const Skeleton& s, const MotionClip& clip, const Scen
       matrix3(out, boxAxes, centre - boxAxes[2] * h.y);
       out += "\n";
       if (obj.hinge >= 0) out += "b.parent = " + hinges[obj.hinge] + "\n";
+      if (obj.mover >= 0) out += "b.parent = " + movers[obj.mover] + "\n";
     }
   }
 
@@ -210,6 +216,11 @@ std::string writeMaxScript(const Skeleton& s, const MotionClip& clip, const Scen
         const glm::dmat3 r = toMax(glm::dmat3(glm::mat3_cast(glm::angleAxis(clip.hinge(f, static_cast<int>(h)), hinge.axis))));
         out += "\t\t" + hinges[h] + ".transform = ";
         matrix3(out, r, toMax(glm::dvec3(hinge.pivot)) * cm);
+        out += "\n";
+      }
+      for (std::size_t mv = 0; mv < movers.size() && static_cast<int>(mv) < clip.moverCount(); ++mv) {
+        out += "\t\t" + movers[mv] + ".pos = ";
+        point3(out, toMax(glm::dvec3(clip.mover(f, static_cast<int>(mv)))) * cm, 4);
         out += "\n";
       }
     }

@@ -30,7 +30,13 @@ Scene grabScene(const DoorSceneOptions& options, const std::string& objectName) 
   return scene;
 }
 
-constexpr float kRestingContact = 0.002f;  // the object stands on the table: touching is not hitting
+constexpr float kRestingContact = 0.002f;
+
+// The joint a body box rides on, from the box in the world and in the joint's frame.
+glm::vec3 wristOf(const Obb& world, const Obb& local) {
+  const glm::mat3 r = world.axes * glm::transpose(local.axes);
+  return world.center - r * local.center;
+}  // the object stands on the table: touching is not hitting
 }  // namespace
 
 GrabTask::GrabTask(const Skeleton& skeleton, const TaskOptions& options, const DoorSceneOptions& sceneOptions)
@@ -39,10 +45,24 @@ GrabTask::GrabTask(const Skeleton& skeleton, const TaskOptions& options, const D
   object_ = world_.scene().findObject(o.object);
   hand_box_ = world_.bodyBoxOf(arm_.end);
   if (hand_box_ < 0) throw std::invalid_argument("grab task: expected a collision box on the hand '" + skeleton_.name(arm_.end) + "'");
+  // What the object stands on: the object under the middle of its base.
+  {
+    const Obb& box = world_.scene().objects[object_].box;
+    glm::vec3 base = box.center;
+    for (int i = 0; i < 3; ++i) base.y -= std::fabs(box.axes[i].y) * box.half_extents[i];
+    support_top_ = base.y;
+    for (std::size_t o = 0; o < world_.scene().objects.size(); ++o) {
+      if (static_cast<int>(o) != object_ && world_.scene().objects[o].hinge < 0 &&
+          contains(world_.scene().objects[o].box, base - glm::vec3(0.0f, 1e-3f, 0.0f), 2e-3f)) {
+        support_ = static_cast<int>(o);
+        break;
+      }
+    }
+  }
 
   // Reaching: the object is a thing to grasp, sensing the hand's box within the margin; the
   // hand and fingers may touch it while they do. Holding: it is an obstacle the hand may
-  // touch, and it must keep clear of everything else (collision()).
+  // touch, and it must keep clear of everything else (contacts()).
   for (ContactRules& r : rules_) r = obstacleRules(world_);
   ObjectRule& reach = rules_[static_cast<int>(GrabPhase::kReaching)].objects[object_];
   reach.role = ContactRole::kGrasp;
@@ -50,7 +70,10 @@ GrabTask::GrabTask(const Skeleton& skeleton, const TaskOptions& options, const D
   reach.sensing[hand_box_] = 1;
   reach.bodies = palm_box_;
   reach.margin = o.grasp_margin_m;
-  rules_[static_cast<int>(GrabPhase::kHolding)].objects[object_].bodies = palm_box_;
+  // Held, the object sits in the palm against the wrist: the forearm may touch it too.
+  std::vector<unsigned char> holders = palm_box_;
+  if (world_.bodyBoxOf(arm_.middle) >= 0) holders[world_.bodyBoxOf(arm_.middle)] = 1;
+  rules_[static_cast<int>(GrabPhase::kHolding)].objects[object_].bodies = holders;
   for (const ContactRules& r : rules_) validate(world_, r);
   object_bit_ = std::uint64_t{1} << sensorBit(rules_[static_cast<int>(GrabPhase::kReaching)], object_);
 
@@ -77,9 +100,32 @@ GrabTask::GrabTask(const Skeleton& skeleton, const TaskOptions& options, const D
 
 glm::vec3 GrabTask::objectRest() const { return world_.scene().objects[object_].box.center; }
 
+glm::vec3 GrabTask::grip(const CollisionState& state) const {
+  // The hand's box centre, half as far again from the wrist (the palm's middle, where a cup
+  // sits clear of the wrist).
+  const Obb& hand = state.body[hand_box_];
+  return hand.center + 0.5f * (hand.center - wristOf(hand, world_.bodyBoxes()[hand_box_].local));
+}
+
+bool GrabTask::canClose(const CollisionState& state) const {
+  // The grip beside the object or over it: within the margin of its sides, between its base
+  // and the margin above its top, so that closing the hand moves it by at most that much.
+  const Obb& box = world_.scene().objects[object_].box;
+  const glm::vec3 d = glm::transpose(box.axes) * (grip(state) - box.center);
+  const float m = options_.grasp_margin_m;
+  return std::fabs(d.x) <= box.half_extents.x + m && std::fabs(d.z) <= box.half_extents.z + m && d.y >= -box.half_extents.y &&
+         d.y <= box.half_extents.y + m;
+}
+
 glm::vec3 GrabTask::carriedOffset(const CollisionState& state) const {
-  const glm::vec3 grip = state.body[hand_box_].center, rest = objectRest();
-  return glm::vec3(grip.x - rest.x, std::max(grip.y - rest.y, 0.0f), grip.z - rest.z);
+  const glm::vec3 grip = this->grip(state);
+  const glm::vec3 rest = objectRest();
+  glm::vec3 offset = grip - rest;
+  // Over what it stood on, the object slides on it: never lower than where it stood.
+  if (support_ >= 0 && contains(world_.scene().objects[support_].box, glm::vec3(grip.x, support_top_ - 1e-3f, grip.z), 1e-3f)) {
+    offset.y = std::max(offset.y, 0.0f);
+  }
+  return offset;
 }
 
 void GrabTask::prepare(TaskData&) const {}
@@ -96,7 +142,7 @@ GrabTask::Contacts GrabTask::contacts(CollisionState& cs, GrabPhase phase, const
   Contacts c;
   c.lifted = cs.mover_offsets[0].y;
   const ContactReport r = queryContacts(world_, cs, contactRules(phase));
-  c.sensed = (r.sensed & object_bit_) != 0;
+  c.sensed = (r.sensed & object_bit_) != 0 && phase == GrabPhase::kReaching && canClose(cs);
   if (r.collision) {
     c.collision = c.body_hit = true;
     c.first = r.first;

@@ -1,10 +1,11 @@
 // The paper's next task: reach the cup on the table, close the hand on it and lift it by
 // lift_m without a collision. The cup is the scene object named options.object (an obstacle
 // of the scene file); the task gives it a mover. Closing the hand (the "grasp" action, the
-// event) is allowed only while the hand's centre is within grasp_margin_m of the cup; from
-// then on the cup goes with the hand, upright, its centre at the hand's centre (never below
-// where it stood: it slides on the table until the hand rises), and must stay clear of the
-// scene. The goal: the cup held and raised by lift_m.
+// event) is allowed only while the grip (the palm's middle) is beside the cup, within
+// grasp_margin_m of its sides and between its base and top; from then
+// on the cup goes with the hand, upright, its centre in the palm (over the table it stands on,
+// never below where it stood: it slides on the table until the hand rises), and must stay
+// clear of the body and the scene. The goal: the cup held and raised by lift_m.
 #pragma once
 
 #include <string>
@@ -34,6 +35,11 @@ class GrabTask final : public Task {
   int handBox() const { return hand_box_; }
   // Where the object stands (its box centre) before it is taken.
   glm::vec3 objectRest() const;
+  // The grip, the middle of the palm, from world body boxes that are up to date.
+  glm::vec3 grip(const CollisionState& state) const;
+  // Whether the hand may close on the object: the grip beside it, within the margin of its
+  // sides and between its base and top.
+  bool canClose(const CollisionState& state) const;
   // The mover's offset for a held object, from world body boxes that are up to date.
   glm::vec3 carriedOffset(const CollisionState& state) const;
   const ContactRules& contactRules(GrabPhase phase) const { return rules_[static_cast<int>(phase)]; }
@@ -57,6 +63,8 @@ class GrabTask final : public Task {
  private:
   int object_ = -1;
   int hand_box_ = -1;
+  int support_ = -1;          // the object it stands on (a table), or -1
+  float support_top_ = 0.0f;  // the height of its base
   ContactRules rules_[2];
   std::uint64_t object_bit_ = 0;
 };

@@ -72,7 +72,8 @@ struct TaskOptions {
   float step_reward = 0.0f;
   TaskKind kind = TaskKind::kDoor;    // which task these options are for
   std::string object = "cup";         // grab: the scene object to take
-  float lift_m = 0.10f;               // grab: how far to lift it, (0, 1] metres
+  float lift_m = 0.20f;               // grab: how far to lift it, (0, 1] metres (more than the hand's
+                                      // closing moves it: half its height and the margin)
 };
 
 // What a state looks like to the task, memoised per (state, event).

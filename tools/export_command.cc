@@ -76,7 +76,7 @@ std::string exportAction(const formats::LoadedAction& a, const std::string& form
     formats::MaxScriptOptions o;
     o.mode = formats::MaxScriptMode::kBiped;
     o.biped = a.character;
-    o.title = std::string("kine ") + learn::controlName(a.task_options.control) + " door action";
+    o.title = std::string("kine ") + learn::controlName(a.task_options.control) + " " + learn::taskKindName(a.task->kind()) + " action";
     formats::writeFileAtomically(out, formats::writeMaxScript(skeleton, clip, &a.task->world().scene(), o));
   } else {
     throw std::invalid_argument("--format: expected bvh, gltf, glb or ms, got '" + format + "'");

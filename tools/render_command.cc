@@ -113,6 +113,7 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
     const std::vector<int> chosen = formats::chooseFrames(clip.frameCount(), request.frames, keep);
     Pose pose(s);
     std::vector<float> angles(scene.hinges.size(), 0.0f);
+    std::vector<glm::vec3> offsets(scene.movers.size(), glm::vec3(0.0f));
     // The user's obstacles near the character's way (within its height of where its root goes)
     // are framed with it; those further away are scenery, drawn but not fitted.
     glm::vec3 wayLo(std::numeric_limits<float>::max()), wayHi(-std::numeric_limits<float>::max());
@@ -144,19 +145,27 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
         appendObb(worldOf(pose.world[j], *s.box(j)), inHand ? kHandColour : kBodyColour, formats::RenderRole::kBody, rf.triangles);
       }
       for (std::size_t h = 0; h < scene.hinges.size(); ++h) angles[h] = clip.hinge(f, static_cast<int>(h));
+      for (std::size_t m = 0; m < scene.movers.size() && static_cast<int>(m) < clip.moverCount(); ++m) offsets[m] = clip.mover(f, static_cast<int>(m));
       for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
         // The door and knob, and the user's obstacles near the way (after them), are framed; the
         // wall is scenery.
         const bool obstacle = i > std::max(knob, door);
-        const bool target = i == knob || i == door || (obstacle && nearTheWay(scene.objects[i].box));
-        appendObb(worldBox(scene, i, angles), i == knob ? kKnobColour : i == door ? kDoorColour : obstacle ? kObstacleColour : kWallColour,
+        const bool carried = scene.objects[i].mover >= 0;
+        const bool doorTask = a.task->kind() == learn::TaskKind::kDoor;
+        const bool target = (doorTask && (i == knob || i == door)) || (obstacle && nearTheWay(scene.objects[i].box));
+        appendObb(worldBox(scene, i, angles, offsets),
+                  carried ? kKnobColour : i == knob ? kKnobColour : i == door ? kDoorColour : obstacle ? kObstacleColour : kWallColour,
                   target ? formats::RenderRole::kTarget : formats::RenderRole::kScenery, rf.triangles, i);
       }
       const float degrees = hinge >= 0 ? glm::degrees(angles[hinge]) : 0.0f;
       if (f == report.touch_frame) {
-        rf.note = "touch";
+        rf.note = a.task->kind() == learn::TaskKind::kGrab ? "grasp" : "touch";
         rf.highlight = true;
-        if (knob >= 0) rf.marks.push_back({{}, worldBox(scene, knob, angles).center, "touch", {0.85f, 0.15f, 0.1f}});
+        const int touched = a.task->kind() == learn::TaskKind::kGrab ? scene.findObject(a.task_options.object) : knob;
+        if (touched >= 0) {
+          rf.marks.push_back({{}, worldBox(scene, touched, angles, offsets).center, a.task->kind() == learn::TaskKind::kGrab ? "grasp" : "touch",
+                              {0.85f, 0.15f, 0.1f}});
+        }
       }
       if (hinge >= 0 && degrees > 0.5f) {
         // The swing on the floor: an arc from the closed door's free edge to where it is now.
@@ -184,7 +193,7 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
     o.heading = {0, 0, 1};
     o.floor_y = 0;
     o.size_hint = a.character.height;
-    o.title = std::string("kine: ") + learn::controlName(a.task_options.control) + " door action";
+    o.title = std::string("kine: ") + learn::controlName(a.task_options.control) + " " + learn::taskKindName(a.task->kind()) + " action";
     result.touch_frame = report.touch_frame;
   } else {
     const Rig rig = loadRig(input, false, request.rig);

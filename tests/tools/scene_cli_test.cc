@@ -3,6 +3,7 @@
 // once, a start inside a pillar is the scene file's mistake, and kine scene inspect reports
 // the boxes a mesh became.
 #include <filesystem>
+#include <cstring>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -87,6 +88,64 @@ TEST(SceneCli, InspectReportsTheBoxesAMeshBecame) {
   const auto bad = runKine("scene inspect " + kScenes + "missing.json");
   EXPECT_EQ(bad.status, 2);
   EXPECT_EQ(runKine("scene").status, 2);
+}
+
+}  // namespace
+
+namespace {
+
+// The GLB's JSON chunk.
+nlohmann::json glbJson(const std::string& path) {
+  const std::string bytes = kine_test::slurpFile(path);
+  std::uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + 12, 4);
+  return nlohmann::json::parse(bytes.substr(20, length));
+}
+
+TEST(SceneCli, TheGrabTaskTakesTheCupOffTheTableAndItsExportsCarryIt) {
+  const std::string out = work() + "/grab";
+  const auto r = runKine("learn --task grab --scene " + kExamples + "grab.json --control ik --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("grasp (hand closes on the cup)"), std::string::npos) << r.out;
+  const nlohmann::json action = nlohmann::json::parse(kine_test::slurpFile(out + "/action.json"));
+  EXPECT_EQ(action["task"]["type"], "grab");
+  const nlohmann::json& start = action["start"]["object"];
+  const nlohmann::json& end = action["actions"].back()["object"];
+  EXPECT_EQ(action["actions"].back()["hand"], "holding");
+  EXPECT_GE(end[1].get<double>() - start[1].get<double>(), 0.2 - 1e-4);
+  // Read back, exported: the cup's carrier node is animated, lifted by the end.
+  const auto e = runKine("export " + out + "/action.json -o " + out + "/grab.glb");
+  ASSERT_EQ(e.status, 0) << e.err;
+  EXPECT_NE(e.out.find("collision-free"), std::string::npos) << e.out;
+  const nlohmann::json g = glbJson(out + "/grab.glb");
+  int carrier = -1;
+  for (std::size_t n = 0; n < g["nodes"].size(); ++n) {
+    if (g["nodes"][n].value("name", "") == "cup carrier") carrier = static_cast<int>(n);
+  }
+  ASSERT_GE(carrier, 0);
+  bool animated = false;
+  for (const auto& c : g["animations"][0]["channels"]) {
+    animated = animated || (c["target"]["node"] == carrier && c["target"]["path"] == "translation");
+  }
+  EXPECT_TRUE(animated);
+  const auto ms = runKine("export " + out + "/action.json -o " + out + "/grab.ms");
+  ASSERT_EQ(ms.status, 0) << ms.err;
+  EXPECT_NE(kine_test::slurpFile(out + "/grab.ms").find("kineMover1.pos = "), std::string::npos);
+  EXPECT_EQ(runKine("render " + out + "/action.json -o " + out + "/strip.png --frames 3 --size 600x240").status, 0);
+}
+
+TEST(SceneCli, AGrabWithoutItsObjectIsTheSceneFilesMistakeAndAnUnreachableCupIsUnsolvable) {
+  const auto missing = runKine("learn --task grab --object vase --scene " + kExamples + "grab.json --out " + work() + "/vase");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("grab.json"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("'vase'"), std::string::npos) << missing.err;
+  // fk's 20-degree steps never bring the palm beside this cup: said at once.
+  const std::string out = work() + "/grab_fk";
+  const auto fk = runKine("learn --task grab --control fk --scene " + kExamples + "grab.json --out " + out);
+  EXPECT_EQ(fk.status, 1);
+  EXPECT_NE(fk.err.find("unsolvable"), std::string::npos) << fk.err;
+  EXPECT_FALSE(std::filesystem::exists(out + "/action.json"));
+  EXPECT_EQ(runKine("learn --task lift --out " + work() + "/lift").status, 2);
 }
 
 }  // namespace

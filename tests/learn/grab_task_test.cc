@@ -1,0 +1,149 @@
+// The grab task: the cup is taken only where the hand can close on it, goes with the hand,
+// and the goal is the cup raised by the lift height; it solves with a fixed seed.
+#include "learn/grab_task.h"
+
+
+#include <gtest/gtest.h>
+
+#include "kine/biped.h"
+#include "learn/bake.h"
+#include "learn/trainer.h"
+
+namespace kine::learn {
+namespace {
+
+DoorSceneOptions grabScene() {
+  DoorSceneOptions s;
+  s.wall_distance = 2.0f;
+  auto box = [](const char* name, glm::vec3 size, glm::vec3 at) {
+    SceneBox b;
+    b.name = name;
+    b.box.center = at;
+    b.box.half_extents = 0.5f * size;
+    return b;
+  };
+  s.obstacles.push_back(box("table", {1.0f, 0.9f, 0.5f}, {-0.2f, 0.45f, 0.87f}));
+  s.obstacles.push_back(box("cup", {0.08f, 0.1f, 0.08f}, {-0.22f, 0.95f, 0.70f}));
+  return s;
+}
+
+TaskOptions grabOptions(Control control) {
+  TaskOptions o;
+  o.kind = TaskKind::kGrab;
+  o.control = control;
+  return o;
+}
+
+TEST(GrabTask, SolvesWithAFixedSeedAndTheSolutionSurvivesResimulation) {
+  const GrabTask task(makeBiped(), grabOptions(Control::kIk), grabScene());
+  TrainingOptions o;
+  o.seed = 1;
+  const TrainingResult r = train(task, o);
+  ASSERT_TRUE(r.solved);
+  std::string why;
+  EXPECT_TRUE(validateSolution(task, r.solution.actions, &why)) << why;
+  const Solution best = shortestSolution(task);
+  ASSERT_TRUE(best.reaches_goal);
+  EXPECT_GE(r.solution_length, static_cast<int>(best.actions.size()));
+  // The hand closes on the cup exactly once, and the goal comes after it.
+  int grasps = 0;
+  for (int a : r.solution.actions) grasps += task.action(a).dimension == task.eventDimension();
+  EXPECT_EQ(grasps, 1);
+  EXPECT_TRUE(r.solution.event.back());
+}
+
+TEST(GrabTask, ClosingTheHandAwayFromTheCupIsIllegal) {
+  const GrabTask task(makeBiped(), grabOptions(Control::kIk), grabScene());
+  TaskData data(task);
+  int grasp = -1;
+  for (int a = 0; a < task.actionCount(); ++a) {
+    if (task.action(a).dimension == task.eventDimension()) grasp = a;
+  }
+  ASSERT_GE(grasp, 0);
+  EXPECT_EQ(task.action(grasp).name, "grasp");
+  const int s = reset(task, data, task.startState());
+  const StepResult r = step(task, data, s, grasp);  // the cup is 0.7 m ahead
+  EXPECT_TRUE(r.terminal);
+  EXPECT_EQ(r.outcome, Outcome::kForbidden);
+  EXPECT_FALSE(data.event);
+}
+
+TEST(GrabTask, TheHeldCupGoesWithTheHandAndTheGoalIsTheLift) {
+  const GrabTask task(makeBiped(), grabOptions(Control::kIk), grabScene());
+  TaskData data(task);
+  const Solution best = shortestSolution(task);
+  ASSERT_TRUE(best.reaches_goal);
+  const glm::vec3 rest = task.objectRest();
+  for (std::size_t k = 0; k < best.states.size(); ++k) {
+    const int s = best.states[k];
+    Pose p(task.skeleton());
+    ASSERT_TRUE(task.poseFor(s, p));
+    CollisionState cs(task.world());
+    updateBodyBoxes(task.world(), p, cs);
+    const bool held = best.event[k] != 0;
+    const GrabTask::Contacts c = task.contacts(cs, held ? GrabPhase::kHolding : GrabPhase::kReaching);
+    EXPECT_FALSE(c.collision) << k << ": " << task.describe(c);
+    const Obb cup = cs.scene[task.object()];
+    if (!held) {
+      EXPECT_EQ(cup.center, rest) << k;
+      continue;
+    }
+    // Held: the cup's centre is the grip (the middle of the palm), or over the table no lower
+    // than it stood; lifted by how far it rose.
+    const glm::vec3 grip = task.grip(cs);
+    EXPECT_NEAR(cup.center.x, grip.x, 1e-5f);
+    EXPECT_NEAR(cup.center.z, grip.z, 1e-5f);
+    EXPECT_NEAR(cup.center.y, std::max(grip.y, rest.y), 1e-5f);
+    EXPECT_NEAR(c.lifted, cup.center.y - rest.y, 1e-5f);
+    const bool last = k + 1 == best.states.size();
+    EXPECT_EQ(c.lifted >= task.options().lift_m - 1e-4f, last) << k << ": lifted " << c.lifted;
+  }
+}
+
+TEST(GrabTask, ASceneWithoutTheObjectOrWithOneTooBigToHoldIsRefused) {
+  DoorSceneOptions empty;
+  try {
+    const GrabTask task(makeBiped(), grabOptions(Control::kIk), empty);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("expected an obstacle named 'cup'"), std::string::npos) << e.what();
+  }
+  DoorSceneOptions big = grabScene();
+  big.obstacles[1].box.half_extents = glm::vec3(0.3f);
+  EXPECT_THROW(GrabTask(makeBiped(), grabOptions(Control::kIk), big), std::invalid_argument);
+  TaskOptions other = grabOptions(Control::kIk);
+  other.object = "table";  // 1 m across
+  EXPECT_THROW(GrabTask(makeBiped(), other, grabScene()), std::invalid_argument);
+  other.object = "knob";  // the door's own
+  EXPECT_THROW(GrabTask(makeBiped(), other, grabScene()), std::invalid_argument);
+}
+
+TEST(GrabTask, TheBakeClosesTheHandAndCarriesTheCupWithoutACollision) {
+  const GrabTask task(makeBiped(), grabOptions(Control::kIk), grabScene());
+  const Solution best = shortestSolution(task);
+  ASSERT_TRUE(best.reaches_goal);
+  BakeReport report;
+  const MotionClip clip = bakeSolution(task, best, {}, &report);
+  EXPECT_EQ(report.first_collision_frame, -1) << report.first_collision;
+  ASSERT_GT(report.touch_frame, 0);
+  ASSERT_EQ(clip.moverCount(), 1);
+  // Before the hand closes the cup stands still; after, it keeps its place in the palm: at the
+  // grip, frame after frame (the palm's middle over the table, never lower than it stood).
+  Pose pose(task.skeleton());
+  CollisionState cs(task.world());
+  for (int f = 0; f < clip.frameCount(); ++f) {
+    poseAtFrame(task.skeleton(), clip, f, pose);
+    updateBodyBoxes(task.world(), pose, cs);
+    const glm::vec3 offset = clip.mover(f, 0);
+    if (f + 12 < report.touch_frame) {
+      EXPECT_EQ(offset, glm::vec3(0.0f)) << f;
+    } else if (f >= report.touch_frame) {
+      const glm::vec3 expected = task.carriedOffset(cs);
+      EXPECT_LT(glm::distance(offset, expected), 1e-5f) << f;
+    }
+  }
+  EXPECT_GE(clip.mover(clip.frameCount() - 1, 0).y, task.options().lift_m - 1e-4f);
+}
+
+}  // namespace
+}  // namespace kine::learn
