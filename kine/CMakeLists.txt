@@ -12,6 +12,7 @@ add_library(kine_kine
   obb_fit.cc
   obb_tree.cc
   retarget.cc
+  rig_names.cc
   roles.cc
   rotation.cc
   scene.cc

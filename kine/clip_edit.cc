@@ -10,6 +10,7 @@
 
 #include "kine/biped_names.h"
 #include "kine/fk.h"
+#include "kine/rig_names.h"
 
 namespace kine {
 
@@ -226,7 +227,8 @@ NameProfile parseNameProfile(const std::string& name) {
   if (name == "keep") return NameProfile::kKeep;
   if (name == "biped") return NameProfile::kBiped;
   if (name == "cs") return NameProfile::kCharacterStudio;
-  throw std::invalid_argument("--names: expected keep, biped or cs, got '" + name + "'");
+  if (name == "mixamo") return NameProfile::kMixamo;
+  throw std::invalid_argument("--names: expected keep, biped, cs or mixamo, got '" + name + "'");
 }
 
 Skeleton renameByRole(const Skeleton& s, const RoleMap& roles, NameProfile profile) {
@@ -239,7 +241,11 @@ Skeleton renameByRole(const Skeleton& s, const RoleMap& roles, NameProfile profi
     names[j] = s.name(j);
     const auto& key = roles.role_of_joint[j];
     const BipedPart* part = key ? bipedPartFor(*key) : nullptr;
-    if (part && profile == NameProfile::kBiped) names[j] = bipedJointName("Bip01", *part);
+    const std::string mixamo = key && profile == NameProfile::kMixamo ? mixamoJointName(*key) : std::string();
+    if (profile == NameProfile::kMixamo) {
+      if (mixamo.empty()) continue;
+      names[j] = mixamo;
+    } else if (part && profile == NameProfile::kBiped) names[j] = bipedJointName("Bip01", *part);
     else if (part && !part->cs_word.empty()) names[j] = std::string(part->cs_word);
     else if (j == 0 && profile == NameProfile::kBiped) names[j] = "Bip01";
     else continue;
@@ -260,6 +266,74 @@ Skeleton renameByRole(const Skeleton& s, const RoleMap& roles, NameProfile profi
   }
   for (int j = 0; j < s.jointCount(); ++j) raw.joints[j].name = names[j];
   return buildSkeleton(raw);
+}
+
+Motion turnWorld(const Skeleton& s, const MotionClip& c, const glm::quat& turnIn) {
+  const glm::quat turn = glm::normalize(turnIn);
+  const glm::quat back = glm::inverse(turn);
+  const glm::mat3 m = glm::mat3_cast(turn);
+  RawSkeleton raw = describeSkeleton(s);
+  for (RawJoint& j : raw.joints) {
+    j.offset = turn * j.offset;
+    j.rest_rotation = glm::normalize(turn * j.rest_rotation * back);
+    for (RawDof& d : j.dofs) d.axis = glm::normalize(turn * d.axis);
+    if (j.box) {
+      j.box->center = turn * j.box->center;
+      j.box->axes = m * j.box->axes;
+    }
+  }
+  Skeleton turned = buildSkeleton(raw);
+  RawClip r = c.raw();
+  for (glm::quat& q : r.rotations) q = glm::normalize(turn * q * back);
+  for (glm::vec3& t : r.translations) t = turn * t;
+  MotionClip clip = buildClip(turned, std::move(r));
+  return {std::move(turned), std::move(clip)};
+}
+
+glm::quat yUpToZUp() { return glm::angleAxis(static_cast<float>(std::numbers::pi / 2), glm::vec3(1.0f, 0.0f, 0.0f)); }
+
+Motion restFromTime(const Skeleton& s, const MotionClip& c, double time) {
+  const double dt = c.frameTime(), duration = static_cast<double>(c.frameCount() - 1) * dt;
+  if (!std::isfinite(time) || time < 0.0 || time > duration + 1e-3 * dt) {
+    throw std::invalid_argument("--rest-from: expected a time within the clip's 0 to " + text(duration) + " s (frames 0 to " +
+                                std::to_string(c.frameCount() - 1) + "), got " + text(time) + " s");
+  }
+  // The pose at `time`, sampled as trimClip samples.
+  RawClip one = shapedLike(c, 1, c.frameTime());
+  sampleInto(c, std::min(time, duration) / dt, one, 0);
+  Pose pose(s);
+  for (int j = 0; j < s.jointCount(); ++j) {
+    pose.local_rotations[j] = one.rotation(0, j);
+    pose.local_translations[j] = one.hasTranslation(j) ? one.translation(0, j) : s.restOffset(j);
+  }
+  forwardKinematics(s, pose);
+  const int n = s.jointCount();
+  auto parentWorld = [&](int j) { return s.parent(j) < 0 ? glm::quat(1, 0, 0, 0) : pose.world[s.parent(j)].rotation; };
+
+  RawSkeleton raw = describeSkeleton(s);
+  for (int j = 0; j < n; ++j) {
+    RawJoint& rj = raw.joints[j];
+    const int p = s.parent(j);
+    rj.offset = p < 0 ? pose.world[j].translation : pose.world[j].translation - pose.world[p].translation;
+    rj.rest_rotation = glm::quat(1, 0, 0, 0);
+    rj.dofs.clear();
+    if (rj.box) {
+      const glm::quat w = pose.world[j].rotation;
+      rj.box->center = w * rj.box->center;
+      rj.box->axes = glm::mat3_cast(w) * rj.box->axes;
+    }
+  }
+  Skeleton rested = buildSkeleton(raw);
+  RawClip r = c.raw();
+  for (int f = 0; f < r.frames; ++f) {
+    for (int j = 0; j < n; ++j) {
+      const glm::quat up = parentWorld(j);
+      r.rotation(f, j) = glm::normalize(up * r.rotation(f, j) * glm::inverse(pose.world[j].rotation));
+      if (r.hasTranslation(j)) r.translation(f, j) = up * r.translation(f, j);
+    }
+  }
+  MotionClip clip = buildClip(rested, std::move(r));
+  return {std::move(rested), std::move(clip)};
 }
 
 Motion addRootAbove(const Skeleton& s, const MotionClip& c, const std::string& name) {

@@ -64,14 +64,42 @@ enum class NameProfile {
   kKeep,              // names as they are
   kBiped,             // 3ds Max Biped names: "Bip01 Pelvis", "Bip01 L UpperArm"; a root without a role "Bip01"
   kCharacterStudio,   // Character Studio BVH words: Hips, LeftHip, LeftShoulder, ...
+  kMixamo,            // Mixamo's: "mixamorig:Hips", "mixamorig:LeftArm" (kine/rig_names.h)
 };
-// "keep", "biped" or "cs"; throws std::invalid_argument.
+// "keep", "biped", "cs" or "mixamo"; throws std::invalid_argument.
 NameProfile parseNameProfile(const std::string& name);
 
 // The skeleton with its joints renamed by role in `profile`; joints without a role (or
 // without a word for it) keep their names, made unique with _2, _3. kCharacterStudio needs
 // the body roles (requireBodyRoles throws otherwise).
 Skeleton renameByRole(const Skeleton& skeleton, const RoleMap& roles, NameProfile profile);
+
+// The motion in a world turned by `turn` (a rotation about the origin): every world position p
+// becomes turn * p and every joint's world rotation W becomes turn * W * inverse(turn), so the
+// joints' frames turn with the world and a rest rotation of identity stays identity (a BVH's
+// zero pose stands along the turned up axis). Offsets, rest rotations, translation tracks,
+// rotations, body boxes and DOF axes are re-expressed; hinge tracks are kept (a scene is not
+// part of the motion).
+Motion turnWorld(const Skeleton& skeleton, const MotionClip& clip, const glm::quat& turn);
+
+// Our +Y-up world as a Z-up one (3ds Max's and Blender's): (x, y, z) -> (x, -z, y), the MAXScript
+// writer's and Blender's glTF importer's mapping; a rotation of +90 degrees about +X. +Y up
+// becomes +Z up and a character facing +Z faces -Y (Max's and Blender's front view).
+glm::quat yUpToZUp();
+
+// The pose at `time_s` (interpolated between frames as trimClip does) made the rest pose, for a
+// file whose rest is not a useful one (an A-pose, a zero pose that is no pose, a bind pose far
+// from the motion). The new skeleton has every rest rotation identity (the library's convention:
+// a BVH's zero pose is the rest) and each joint's offset is its bone at that instant, in world
+// axes: the root's offset is its world position then, every other joint's offset is
+// world(joint) - world(parent) then. Bone lengths are kept; a joint with a translation track
+// takes the length its track has then. The clip is re-expressed so that every world position
+// at every frame is unchanged: with W the world rotations and P the world positions at `time_s`,
+// each local rotation q becomes W(parent) * q * inverse(W(joint)) (identity at `time_s`) and each
+// translation track t becomes W(parent) * t. Body boxes turn with their joints; DOFs are dropped
+// (their limits were about the old rest). Throws for a time outside [0, duration] (by more than
+// a thousandth of a frame).
+Motion restFromTime(const Skeleton& skeleton, const MotionClip& clip, double time_s);
 
 // A new root joint named `name` at the world origin (identity rotation, no box) above the
 // skeleton's root, which keeps its motion: Character Studio wants Hips below a root of its own.

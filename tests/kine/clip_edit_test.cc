@@ -1,5 +1,6 @@
 #include "kine/clip_edit.h"
 
+#include <numbers>
 #include <random>
 #include <stdexcept>
 
@@ -159,13 +160,137 @@ TEST(RenameByRole, BipedAndCharacterStudioNames) {
   EXPECT_EQ(cs.name(s.find("Bip01 L UpperArm")), "LeftShoulder");
   EXPECT_EQ(cs.name(s.find("Bip01 L Thigh")), "LeftHip");
   EXPECT_EQ(renameByRole(cs, mapRoles(cs), NameProfile::kBiped).name(s.find("Bip01 L UpperArm")), "Bip01 L UpperArm");
-  EXPECT_THROW(parseNameProfile("mixamo"), std::invalid_argument);
+  EXPECT_THROW(parseNameProfile("maya"), std::invalid_argument);
   // A rig without the body roles has no Character Studio names.
   RawSkeleton two;
   two.joints.push_back({"root", -1, {0, 1, 0}, {1, 0, 0, 0}, {}, std::nullopt});
   two.joints.push_back({"tip", 0, {0, 1, 0}, {1, 0, 0, 0}, {}, std::nullopt});
   const Skeleton stick = buildSkeleton(two);
   EXPECT_THROW(renameByRole(stick, mapRoles(stick), NameProfile::kCharacterStudio), std::invalid_argument);
+}
+
+// Mixamo's words, spelled here as the Mixamo rig spells them (hierarchy Hips > Spine > Spine1 >
+// Spine2 > Neck > Head; LeftShoulder > LeftArm > LeftForeArm > LeftHand; LeftUpLeg > LeftLeg >
+// LeftFoot > LeftToeBase), for the Biped's joints.
+TEST(RenameByRole, MixamoNamesByRoleAndTheOthersKept) {
+  const Skeleton s = makeBiped();
+  const RoleMap roles = mapRoles(s);
+  const Skeleton m = renameByRole(s, roles, NameProfile::kMixamo);
+  EXPECT_EQ(parseNameProfile("mixamo"), NameProfile::kMixamo);
+  const std::vector<std::pair<const char*, const char*>> cases = {
+      {"Bip01 Pelvis", "mixamorig:Hips"},          {"Bip01 Spine", "mixamorig:Spine"},
+      {"Bip01 Spine1", "mixamorig:Spine1"},        {"Bip01 Neck", "mixamorig:Neck"},
+      {"Bip01 Head", "mixamorig:Head"},            {"Bip01 L Clavicle", "mixamorig:LeftShoulder"},
+      {"Bip01 L UpperArm", "mixamorig:LeftArm"},   {"Bip01 L Forearm", "mixamorig:LeftForeArm"},
+      {"Bip01 L Hand", "mixamorig:LeftHand"},      {"Bip01 R Clavicle", "mixamorig:RightShoulder"},
+      {"Bip01 R UpperArm", "mixamorig:RightArm"},  {"Bip01 R Forearm", "mixamorig:RightForeArm"},
+      {"Bip01 R Hand", "mixamorig:RightHand"},     {"Bip01 L Thigh", "mixamorig:LeftUpLeg"},
+      {"Bip01 L Calf", "mixamorig:LeftLeg"},       {"Bip01 L Foot", "mixamorig:LeftFoot"},
+      {"Bip01 L Toe0", "mixamorig:LeftToeBase"},   {"Bip01 R Thigh", "mixamorig:RightUpLeg"},
+      {"Bip01 R Calf", "mixamorig:RightLeg"},      {"Bip01 R Foot", "mixamorig:RightFoot"},
+      {"Bip01 R Toe0", "mixamorig:RightToeBase"},
+      // No role: the name stays.
+      {"Bip01", "Bip01"},                          {"Bip01 L Finger0", "Bip01 L Finger0"},
+  };
+  for (const auto& [biped, mixamo] : cases) {
+    const int j = s.find(biped);
+    ASSERT_GE(j, 0) << biped;
+    EXPECT_EQ(m.name(j), mixamo) << biped;
+  }
+  // The roles recogniser (written for real Mixamo files) finds every role again in the new names.
+  const RoleMap again = mapRoles(m);
+  for (int j = 0; j < s.jointCount(); ++j) {
+    ASSERT_EQ(again.role_of_joint[j].has_value(), roles.role_of_joint[j].has_value()) << s.name(j) << " -> " << m.name(j);
+    if (roles.role_of_joint[j]) {
+      EXPECT_EQ(roleName(*again.role_of_joint[j]), roleName(*roles.role_of_joint[j])) << m.name(j);
+    }
+  }
+}
+
+// (x, y, z) -> (x, -z, y): the Z-up mapping written out, independent of the quaternion.
+glm::vec3 zUp(const glm::vec3& p) { return {p.x, -p.z, p.y}; }
+
+TEST(TurnWorld, ZUpMapsEveryWorldPositionAndKeepsTheZeroPoseStanding) {
+  // Analytic: a root 1 m up with a child 0.5 m in front (+Z).
+  RawSkeleton raw;
+  raw.joints.push_back({"root", -1, {0, 1, 0}, {1, 0, 0, 0}, {}, std::nullopt});
+  raw.joints.push_back({"nose", 0, {0, 0, 0.5f}, {1, 0, 0, 0}, {}, std::nullopt});
+  const Skeleton two = buildSkeleton(raw);
+  const Motion z = turnWorld(two, buildClip(two, makeRestClip(two, 1, 0.1f)), yUpToZUp());
+  const std::vector<glm::vec3> p = worldPositions(z.skeleton, z.clip);
+  EXPECT_LT(glm::length(p[0] - glm::vec3(0, 0, 1)), 1e-6f);      // up is +Z
+  EXPECT_LT(glm::length(p[1] - glm::vec3(0, -0.5f, 1)), 1e-6f);   // forward is -Y
+  EXPECT_LT(glm::length(z.skeleton.restOffset(1) - glm::vec3(0, -0.5f, 0)), 1e-6f);
+  // A Biped's walk: every joint at every frame, the rest rotations still identity, the boxes along.
+  const Skeleton s = makeBiped();
+  const MotionClip c = randomWalk(s, 20, 30.0);
+  const Motion t = turnWorld(s, c, yUpToZUp());
+  const std::vector<glm::vec3> a = worldPositions(s, c), b = worldPositions(t.skeleton, t.clip);
+  for (std::size_t k = 0; k < a.size(); ++k) ASSERT_LT(glm::length(zUp(a[k]) - b[k]), 1e-5f) << k << " seed " << kSeed;
+  const Pose restA(s), restB(t.skeleton);
+  for (int j = 0; j < s.jointCount(); ++j) {
+    EXPECT_GT(std::fabs(t.skeleton.restRotation(j).w), 1.0f - 1e-6f) << s.name(j);
+    if (!s.box(j)) continue;
+    const glm::vec3 centreA = restA.world[j].apply(s.box(j)->center), centreB = restB.world[j].apply(t.skeleton.box(j)->center);
+    EXPECT_LT(glm::length(zUp(centreA) - centreB), 1e-5f) << s.name(j);
+    EXPECT_LT(glm::length(zUp(glm::mat3_cast(restA.world[j].rotation) * s.box(j)->axes[2]) -
+                          glm::mat3_cast(restB.world[j].rotation) * t.skeleton.box(j)->axes[2]), 1e-5f) << s.name(j);
+  }
+}
+
+TEST(RestFromTime, AnalyticChainTheFramesPoseBecomesTheRest) {
+  // Rest along +X; at frame 1 the root turns 90 degrees about Z, so the bone points up (+Y).
+  RawSkeleton raw;
+  raw.joints.push_back({"root", -1, {0, 0, 0}, {1, 0, 0, 0}, {}, std::nullopt});
+  raw.joints.push_back({"tip", 0, {1, 0, 0}, {1, 0, 0, 0}, {}, std::nullopt});
+  const Skeleton s = buildSkeleton(raw);
+  RawClip clip = makeRestClip(s, 2, 0.5f);
+  clip.rotation(1, 0) = glm::angleAxis(static_cast<float>(std::numbers::pi / 2), glm::vec3(0, 0, 1));
+  const MotionClip c = buildClip(s, clip);
+  const Motion r = restFromTime(s, c, 0.5);
+  EXPECT_LT(glm::length(r.skeleton.restOffset(1) - glm::vec3(0, 1, 0)), 1e-6f);
+  const Pose rest(r.skeleton);
+  EXPECT_LT(glm::length(rest.world[1].translation - glm::vec3(0, 1, 0)), 1e-6f);
+  // Frame 1 is now the rest (identity); frame 0 turns the bone back down to +X: -90 degrees about Z.
+  EXPECT_GT(std::fabs(r.clip.rotation(1, 0).w), 1.0f - 1e-6f);
+  const glm::quat back = glm::angleAxis(static_cast<float>(-std::numbers::pi / 2), glm::vec3(0, 0, 1));
+  EXPECT_GT(std::fabs(glm::dot(r.clip.rotation(0, 0), back)), 1.0f - 1e-6f);
+  const std::vector<glm::vec3> p = worldPositions(r.skeleton, r.clip);
+  EXPECT_LT(glm::length(p[1] - glm::vec3(1, 0, 0)), 1e-6f);
+  EXPECT_LT(glm::length(p[3] - glm::vec3(0, 1, 0)), 1e-6f);
+  // Halfway between the frames: the bone at 45 degrees.
+  const Motion half = restFromTime(s, c, 0.25);
+  const float h = std::sqrt(0.5f);
+  EXPECT_LT(glm::length(half.skeleton.restOffset(1) - glm::vec3(h, h, 0)), 1e-6f);
+  EXPECT_THROW(restFromTime(s, c, 0.6), std::invalid_argument);
+  EXPECT_THROW(restFromTime(s, c, -0.1), std::invalid_argument);
+}
+
+TEST(RestFromTime, EveryWorldPositionIsKeptAndTheRestIsTheChosenFramesPose) {
+  // A Biped with crooked rest rotations (as a glTF bind pose has) and a walking root track.
+  RawSkeleton raw = describeSkeleton(makeBiped());
+  std::mt19937 rng(kSeed);
+  std::uniform_real_distribution<float> angle(-1.0f, 1.0f);
+  for (RawJoint& j : raw.joints) j.rest_rotation = glm::normalize(glm::quat(glm::vec3(angle(rng), angle(rng), angle(rng))));
+  const Skeleton s = buildSkeleton(raw);
+  const MotionClip c = randomWalk(s, 30, 30.0);
+  for (int frame : {0, 7, 29}) {
+    const Motion r = restFromTime(s, c, frame / 30.0);
+    const std::vector<glm::vec3> a = worldPositions(s, c), b = worldPositions(r.skeleton, r.clip);
+    EXPECT_LT(worstDifference(a, b), 1e-5) << "frame " << frame << " seed " << kSeed;
+    const Pose rest(r.skeleton);
+    const int n = s.jointCount();
+    for (int j = 0; j < n; ++j) {
+      EXPECT_LT(glm::length(rest.world[j].translation - a[static_cast<std::size_t>(frame) * n + j]), 1e-5f) << s.name(j) << " frame " << frame;
+      EXPECT_GT(std::fabs(r.skeleton.restRotation(j).w), 1.0f - 1e-6f) << s.name(j);
+      EXPECT_GT(std::fabs(r.clip.rotation(frame, j).w), 1.0f - 1e-5f) << s.name(j) << " frame " << frame;
+      EXPECT_TRUE(r.skeleton.dofs(j).empty());
+      // Bone lengths are kept (a joint without a translation track).
+      if (j > 0 && !c.hasTranslation(j)) {
+        EXPECT_NEAR(glm::length(r.skeleton.restOffset(j)), glm::length(s.restOffset(j)), 1e-5f) << s.name(j);
+      }
+    }
+  }
 }
 
 TEST(ScaleAndRoot, UnitsScaleEveryLengthAndANewRootKeepsTheMotion) {
