@@ -1,8 +1,8 @@
 // `kine convert IN -o OUT [--format bvh|gltf|glb|ms]`: any motion kine reads (a BVH, a glTF
 // or GLB skin and animation, a learned action.json) written in any of our formats, with the
-// everyday edits on the way (kine/clip_edit: --from/--to, --fps, --in-place, --mirror,
-// --names, --out-units). IN may also be a folder or a glob and OUT a folder: each file is
-// converted on its own thread pool slot; a bad file is reported and skipped (exit 1).
+// everyday edits on the way (kine/clip_edit: --rest-from, --from/--to, --fps, --in-place,
+// --mirror, --names, --out-units, --up). IN may also be a folder or a glob and OUT a folder:
+// each file is converted on its own thread pool slot; a bad file is reported and skipped (exit 1).
 #include <glob.h>
 #include <unistd.h>
 
@@ -41,7 +41,8 @@ namespace fs = std::filesystem;
 const std::vector<std::string> kConvertFormats = {"bvh", "gltf", "glb", "ms"};
 
 struct ConvertArgs {
-  std::string in, out, format, from, to, names = "keep", out_units = "cm", order = "ZXY";
+  std::string in, out, format, from, to, rest_from, names = "keep", out_units = "cm", order = "ZXY";
+  std::string up;  // "y", "z" or "" (the format's own: y for BVH and glTF, z for MAXScript)
   RigOptions rig;
   double fps = 0.0;  // 0: the source's rate
   bool in_place = false, mirror = false;
@@ -76,6 +77,22 @@ double parseTime(const std::string& option, const std::string& value, double fra
   return frame ? v * frameTime : v;
 }
 
+// The output's up axis for `format`, checked: "y" or "z". glTF is +Y up by its specification;
+// MAXScript is 3ds Max's Z-up world, which its writer converts to.
+std::string resolvedUp(const std::string& up, const std::string& format) {
+  if (!up.empty() && up != "y" && up != "z") throw std::invalid_argument("--up: expected y or z, got '" + up + "'");
+  if ((format == "gltf" || format == "glb") && up == "z") {
+    throw std::invalid_argument("--up: expected y for glTF output (glTF is always +Y up, by its specification), got z");
+  }
+  if (format == "ms") {
+    if (up == "y") {
+      throw std::invalid_argument("--up: expected z for MAXScript output (3ds Max's world is Z-up: the writer always turns kine's +Y up into Max's +Z), got y");
+    }
+    return "z";
+  }
+  return up.empty() ? "y" : up;
+}
+
 struct Source {
   Skeleton skeleton;
   MotionClip clip;
@@ -105,6 +122,15 @@ std::string convertOne(const std::string& in, const std::string& out, const std:
   MotionClip clip = std::move(src.clip);
   bool moved = false;  // the motion left the action's scene (mirrored, in place)
 
+  if (!a.rest_from.empty()) {
+    if (src.action) {
+      throw std::invalid_argument("--rest-from: expected a BVH or glTF input (a learned action's rest is its Biped's T-pose), got '" + in + "'");
+    }
+    Motion rested = restFromTime(skeleton, clip, parseTime("--rest-from", a.rest_from, clip.frameTime()));
+    skeleton = std::move(rested.skeleton);
+    clip = std::move(rested.clip);
+  }
+
   if (!a.from.empty() || !a.to.empty()) {
     const double duration = clip.duration();
     const double from = a.from.empty() ? 0.0 : parseTime("--from", a.from, clip.frameTime());
@@ -128,6 +154,12 @@ std::string convertOne(const std::string& in, const std::string& out, const std:
   if (names == NameProfile::kCharacterStudio && (endsWith(in, ".gltf") || endsWith(in, ".glb") || endsWith(in, ".GLTF") || endsWith(in, ".GLB"))) {
     throw std::invalid_argument("--names cs: expected a BVH or action.json input (a glTF's Character Studio BVH is not right yet), got '" + in +
                                 "': convert it to .bvh first, then that with --names cs");
+  }
+  if (format == "bvh" && resolvedUp(a.up, format) == "z") {
+    // Last: the edits above take +Y as up (the ground plane, the sagittal plane).
+    Motion turned = turnWorld(skeleton, clip, yUpToZUp());
+    skeleton = std::move(turned.skeleton);
+    clip = std::move(turned.clip);
   }
   const Scene* scene = src.action && !moved ? &src.action->task->world().scene() : nullptr;
 
@@ -219,6 +251,7 @@ int convertMany(const ConvertArgs& a) {
   if (std::find(kConvertFormats.begin(), kConvertFormats.end(), a.format) == kConvertFormats.end()) {
     throw std::invalid_argument("--format: expected bvh, gltf, glb or ms, got '" + a.format + "'");
   }
+  resolvedUp(a.up, a.format);
   const std::vector<std::string> inputs = batchInputs(a.in);
   std::error_code ec;
   if (fs::exists(a.out, ec) && !fs::is_directory(a.out, ec)) {
@@ -317,12 +350,18 @@ Runner addConvertCommand(CLI::App& app) {
   cmd->add_option("--to", a->to, "End of the part kept (included): seconds or a source frame (f90)");
   cmd->add_flag("--in-place", a->in_place, "Remove the root motion on the ground plane (the hips keep their height)");
   cmd->add_flag("--mirror", a->mirror, "Swap left and right (by role) and mirror the motion across the character's sagittal plane");
-  cmd->add_option("--names", a->names, "Joint names: keep, biped (Bip01 L UpperArm) or cs (Character Studio: Hips, LeftHip, ...)")
+  cmd->add_option("--names", a->names,
+                  "Joint names: keep, biped (Bip01 L UpperArm), cs (Character Studio: Hips, LeftHip, ...) or mixamo (mixamorig:LeftArm)")
       ->capture_default_str();
   cmd->add_option("--out-units", a->out_units, "BVH output units: cm, m, mm, in or metres per unit")->capture_default_str();
+  cmd->add_option("--up", a->up, "The output's up axis, y or z (BVH: default y; glTF: always y; MAXScript: always z, Max's world)");
+  cmd->add_option("--rest-from", a->rest_from,
+                  "Make the pose at this time the rest pose: seconds (1.5) or a source frame (f0); world motion unchanged");
   cmd->add_option("--rotation-order", a->order, "BVH rotation channel order: ZXY, XYZ, ...")->capture_default_str();
   return [a]() {
     parseNameProfile(a->names);
+    if (!a->up.empty()) resolvedUp(a->up, "bvh");
+    if (!a->rest_from.empty()) parseTime("--rest-from", a->rest_from, 1.0);
     if (a->out_units != "cm" && a->out_units != "m") formats::parseRigUnits(a->out_units);
     // Seconds on both sides can be compared before anything is read.
     if (!a->from.empty() && !a->to.empty() && a->from[0] != 'f' && a->to[0] != 'f') {
@@ -334,6 +373,7 @@ Runner addConvertCommand(CLI::App& app) {
     if (many) return convertMany(*a);
     inputKind(a->in);
     const std::string format = checkOutputFormat("-o", a->out, a->format, kConvertFormats);
+    resolvedUp(a->up, format);
     checkOutputsAreNotInputs("-o", filesWritten(a->out, format), {a->in});
     std::vector<std::string> notes;
     const std::string summary = convertOne(a->in, a->out, format, *a, notes);

@@ -217,6 +217,110 @@ TEST(ConvertCli, CharacterStudioNamesForBipedLoadMocapFile) {
   EXPECT_LT(glm::length(in.at("Hips")[80] - out.at("Hips")[80]), 1e-4 * kRigSize);
 }
 
+// The rest pose as Assimp reads it (the nodes' own transforms, no animation), in metres.
+World assimpRest(const std::string& path, double metresPerUnit) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(path, 0);
+  EXPECT_NE(scene, nullptr) << path << ": " << importer.GetErrorString();
+  World w = kine::test::assimpWorld(scene, 1, 1.0, false, 1000);  // no animation 1000: the nodes' rest
+  for (auto& [name, positions] : w) {
+    for (glm::dvec3& p : positions) p *= metresPerUnit;
+  }
+  return w;
+}
+
+// A glTF's bind pose as Assimp reads it: each bone's world position, the inverse of its offset
+// matrix (the inverse bind matrix), in metres.
+World assimpBind(const std::string& path) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(path, 0);
+  EXPECT_NE(scene, nullptr) << path << ": " << importer.GetErrorString();
+  World w;
+  for (unsigned m = 0; scene && m < scene->mNumMeshes; ++m) {
+    for (unsigned b = 0; b < scene->mMeshes[m]->mNumBones; ++b) {
+      const aiBone* bone = scene->mMeshes[m]->mBones[b];
+      aiMatrix4x4 bind = bone->mOffsetMatrix;
+      bind.Inverse();
+      w[bone->mName.C_Str()] = {glm::dvec3(bind.a4, bind.b4, bind.c4)};
+    }
+  }
+  return w;
+}
+
+// The input's world with each name as `rename` spells it.
+World renamed(const World& w, const std::string& prefix) {
+  World out;
+  for (const auto& [name, positions] : w) out[prefix + name] = positions;
+  return out;
+}
+
+// --up z: Z-up is (x, y, z) -> (x, -z, y), as 3ds Max and Blender's glTF importer take a Y-up file.
+TEST(ConvertCli, ZUpBvhIsTheYUpMotionTurnedAndItsZeroPoseStandsAlongZ) {
+  const std::string dir = tempDir("up");
+  const auto r = runKine("convert " + kData + "walk_120.bvh -o " + dir + "/z.bvh --up z");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const World in = assimpRead(kData + "walk_120.bvh", 121, 1.0 / 120, 0.01);
+  World turned = in;
+  for (auto& [name, positions] : turned) {
+    for (glm::dvec3& p : positions) p = glm::dvec3(p.x, -p.z, p.y);
+  }
+  EXPECT_EQ(expectSameMotion(turned, assimpRead(dir + "/z.bvh", 121, 1.0 / 120, 0.01), kCmuJoints, "--up z"), 21);
+  // The file's zero pose (offsets alone) is the rest standing along +Z, facing -Y.
+  const World restIn = assimpRest(kData + "walk_120.bvh", 0.01), restOut = assimpRest(dir + "/z.bvh", 0.01);
+  for (const std::string& name : kCmuJoints) {
+    const glm::dvec3 a = restIn.at(name)[0] - restIn.at("Hips")[0], b = restOut.at(name)[0] - restOut.at("Hips")[0];
+    EXPECT_LT(glm::length(glm::dvec3(a.x, -a.z, a.y) - b), 1e-4 * kRigSize) << name;
+  }
+  EXPECT_GT(restOut.at("Head")[0].z - restOut.at("Hips")[0].z, 0.4);
+  // MAXScript is Z-up already: --up z is what it writes anyway; --up y is refused.
+  ASSERT_EQ(runKine("convert " + kData + "walk_120.bvh -o " + dir + "/a.ms").status, 0);
+  ASSERT_EQ(runKine("convert " + kData + "walk_120.bvh -o " + dir + "/b.ms --up z").status, 0);
+  EXPECT_EQ(kine_test::slurpFile(dir + "/a.ms"), kine_test::slurpFile(dir + "/b.ms"));
+  const auto y = runKine("convert " + kData + "walk_120.bvh -o " + dir + "/c.ms --up y");
+  EXPECT_EQ(y.status, 2);
+  EXPECT_NE(y.err.find("--up: expected z for MAXScript"), std::string::npos) << y.err;
+  EXPECT_FALSE(fs::exists(dir + "/c.ms"));
+}
+
+// --names mixamo: the CMU words map one to one onto Mixamo's (LeftShoulder is the clavicle in
+// both), so each output joint "mixamorig:X" must move as the input's "X". Assimp reads the
+// ':' in BVH names (as Blender's importer does: a name is the rest of the line).
+TEST(ConvertCli, MixamoNamesKeepEveryJointsMotion) {
+  const std::string dir = tempDir("mixamo");
+  const World in = renamed(assimpRead(kData + "walk_120.bvh", 121, 1.0 / 120, 0.01), "mixamorig:");
+  for (const std::string format : {"bvh", "glb"}) {
+    const std::string out = dir + "/m." + format;
+    const auto r = runKine("convert " + kData + "walk_120.bvh -o " + out + " --names mixamo");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(expectSameMotion(in, assimpRead(out, 121, 1.0 / 120, format == "bvh" ? 0.01 : 1.0), mixamo(kCmuJoints), "mixamo " + format), 21);
+  }
+  EXPECT_NE(kine_test::slurpFile(dir + "/m.bvh").find("ROOT mixamorig:Hips\n"), std::string::npos);
+  std::string report;
+  EXPECT_TRUE(validatorAccepts(dir + "/m.glb", report)) << report;
+}
+
+// --rest-from: the world motion is the input's at every frame, and the output's rest (a BVH's
+// zero pose; a glTF's bind pose) is the input's pose at the chosen frame.
+TEST(ConvertCli, RestFromAFrameKeepsTheMotionAndMakesThatPoseTheRest) {
+  const std::string dir = tempDir("rest");
+  const World in = assimpRead(kData + "walk_120.bvh", 121, 1.0 / 120, 0.01);
+  for (const std::string format : {"bvh", "glb"}) {
+    const std::string out = dir + "/r." + format;
+    const double mpu = format == "bvh" ? 0.01 : 1.0;
+    const auto r = runKine("convert " + kData + "walk_120.bvh -o " + out + " --rest-from f60");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(expectSameMotion(in, assimpRead(out, 121, 1.0 / 120, mpu), kCmuJoints, "--rest-from " + format), 21);
+    const World rest = format == "bvh" ? assimpRest(out, mpu) : assimpBind(out);
+    for (const std::string& name : kCmuJoints) {
+      const glm::dvec3 expected = in.at(name)[60] - in.at("Hips")[60], actual = rest.at(name)[0] - rest.at("Hips")[0];
+      EXPECT_LT(glm::length(expected - actual), 1e-4 * kRigSize) << format << " " << name;
+    }
+  }
+  // The input's own rest is not frame 60's pose (else the test above could not fail).
+  const World restIn = assimpRest(kData + "walk_120.bvh", 0.01);
+  EXPECT_GT(glm::length((restIn.at("LeftHand")[0] - restIn.at("Hips")[0]) - (in.at("LeftHand")[60] - in.at("Hips")[60])), 0.05);
+}
+
 struct BadCase {
   const char* name;
   std::string args;
@@ -240,7 +344,11 @@ TEST(ConvertCli, BadInputIsExit2AndNothingIsWritten) {
       {"frame past the end", walk + " --to f500", "--to"},
       {"bad time", walk + " --from abc", "--from"},
       {"cs without body roles", dir + "/stick.bvh --names cs", "missing roles"},
-      {"unknown names", walk + " --names mixamo", "--names"},
+      {"unknown names", walk + " --names maya", "--names: expected keep, biped, cs or mixamo"},
+      {"up z for glTF", walk + " --up z", "glTF is always +Y up"},
+      {"up x", walk + " --up x", "--up: expected y or z"},
+      {"rest past the end", walk + " --rest-from f500", "--rest-from"},
+      {"rest not a time", walk + " --rest-from T", "--rest-from: expected seconds"},
       {"malformed BVH", kData + "not_a_rig.bvh", "not_a_rig.bvh:4:"},
       {"FBX", dir + "/walk.fbx", "walk.fbx: not a file kine convert reads"},
       {"cs from a glTF (not right yet: refused)", kData + "walk_30.gltf --names cs", "convert it to .bvh first"},
