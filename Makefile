@@ -33,7 +33,10 @@ pictures: build
 	@cp $(BUILD_DIR)/pictures/curve.svg docs/images/door-curve.svg
 	@./$(BUILD_DIR)/kine learn --scene scenes/furnished.json --out $(BUILD_DIR)/pictures/furnished > /dev/null
 	@./$(BUILD_DIR)/kine render $(BUILD_DIR)/pictures/furnished/action.json -o docs/images/furnished-strip.png --frames 4 --size 1400x450 > /dev/null
-	@echo "wrote docs/images/door-strip.png, docs/images/door-curve.svg and docs/images/furnished-strip.png"
+	@./$(BUILD_DIR)/kine learn --task grab --scene scenes/grab.json --control ik --out $(BUILD_DIR)/pictures/grab > /dev/null
+	@cp $(BUILD_DIR)/pictures/grab/curve.svg docs/images/grab-curve.svg
+	@./$(BUILD_DIR)/kine render $(BUILD_DIR)/pictures/grab/action.json -o docs/images/grab-strip.png --view side --frames 5 --size 1500x420 > /dev/null
+	@echo "wrote docs/images/door-strip.png, door-curve.svg, furnished-strip.png, grab-strip.png and grab-curve.svg"
 
 bench: build
 	@./$(BUILD_DIR)/kine_bench
