@@ -141,13 +141,10 @@ GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options) 
     for (int n = 0; n < nodeCount && meshNode < 0; ++n) {
       if (m.nodes[n].skin == k && m.nodes[n].mesh >= 0) meshNode = n;
     }
-    if (meshNode >= 0) {
-      bindPlace = staticWorld[meshNode];
-    } else {
-      int p = synthetic ? -1 : (jointOfNode[rootNode] >= 0 ? parentNode[rootNode] : rootNode);
-      while (p >= 0 && jointOfNode[p] >= 0) p = parentNode[p];
-      if (p >= 0) bindPlace = staticWorld[p];
-    }
+    // A skin no mesh uses: its inverse bind matrices are in the world already (as a skinned
+    // mesh's are, whose node's transform glTF ignores); placing them by the armature's node
+    // too applied its transform twice (a 0.01-scaled armature came out 100 times too small).
+    if (meshNode >= 0) bindPlace = staticWorld[meshNode];
     for (std::size_t i = 0; i < order.size(); ++i) {
       const int node = order[i];
       if (node < 0) continue;

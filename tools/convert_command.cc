@@ -149,12 +149,6 @@ std::string convertOne(const std::string& in, const std::string& out, const std:
   }
   const NameProfile names = parseNameProfile(a.names);
   if (names == NameProfile::kCharacterStudio) requireBodyRoles(skeleton, roles);
-  // Known wrong today (positions below the hips come out at the armature's scale): refused
-  // rather than written wrong. A glTF converted to BVH first converts right.
-  if (names == NameProfile::kCharacterStudio && (endsWith(in, ".gltf") || endsWith(in, ".glb") || endsWith(in, ".GLTF") || endsWith(in, ".GLB"))) {
-    throw std::invalid_argument("--names cs: expected a BVH or action.json input (a glTF's Character Studio BVH is not right yet), got '" + in +
-                                "': convert it to .bvh first, then that with --names cs");
-  }
   if (format == "bvh" && resolvedUp(a.up, format) == "z") {
     // Last: the edits above take +Y as up (the ground plane, the sagittal plane).
     Motion turned = turnWorld(skeleton, clip, yUpToZUp());

@@ -217,6 +217,22 @@ TEST(ConvertCli, CharacterStudioNamesForBipedLoadMocapFile) {
   EXPECT_LT(glm::length(in.at("Hips")[80] - out.at("Hips")[80]), 1e-4 * kRigSize);
 }
 
+TEST(ConvertCli, CharacterStudioNamesFromAGltfWithAScaledArmature) {
+  // walk_30.gltf: a skin no mesh uses, under a 0.01-scaled armature node. The Character Studio
+  // BVH takes its offsets from the rest: they must come out at the world's size.
+  const std::string dir = tempDir("cs_gltf");
+  const auto r = runKine("convert " + kData + "walk_30.gltf -o " + dir + "/cs.bvh --names cs");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const World in = assimpRead(kData + "walk_30.gltf", 31, 1.0 / 30, 1.0);
+  const World out = assimpRead(dir + "/cs.bvh", 31, 1.0 / 30, 0.01);
+  for (int f : {0, 15, 30}) {
+    EXPECT_LT(glm::length(in.at("mixamorig:LeftHand")[f] - out.at("LeftWrist")[f]), 1e-4 * kRigSize) << f;
+    EXPECT_LT(glm::length(in.at("mixamorig:RightFoot")[f] - out.at("RightAnkle")[f]), 1e-4 * kRigSize) << f;
+    EXPECT_LT(glm::length(in.at("mixamorig:Head")[f] - out.at("Head")[f]), 1e-4 * kRigSize) << f;
+    EXPECT_LT(glm::length(in.at("mixamorig:Hips")[f] - out.at("Hips")[f]), 1e-4 * kRigSize) << f;
+  }
+}
+
 // The rest pose as Assimp reads it (the nodes' own transforms, no animation), in metres.
 World assimpRest(const std::string& path, double metresPerUnit) {
   Assimp::Importer importer;
@@ -351,7 +367,6 @@ TEST(ConvertCli, BadInputIsExit2AndNothingIsWritten) {
       {"rest not a time", walk + " --rest-from T", "--rest-from: expected seconds"},
       {"malformed BVH", kData + "not_a_rig.bvh", "not_a_rig.bvh:4:"},
       {"FBX", dir + "/walk.fbx", "walk.fbx: not a file kine convert reads"},
-      {"cs from a glTF (not right yet: refused)", kData + "walk_30.gltf --names cs", "convert it to .bvh first"},
   };
   for (const BadCase& c : cases) {
     const auto r = runKine("convert " + c.args + " -o " + out);
