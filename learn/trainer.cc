@@ -72,7 +72,7 @@ TrainingResult train(const Task& task, const TrainingOptions& options) {
   const Clock::time_point begin = Clock::now();
   TrainingResult result;
   result.seed = options.seed;
-  QTable q(task.stateCount(), task.actionCount());
+  QTable q(task.stateCount(), task.actionCount(), 0.0f, options.table);
   TaskData data(task);
   std::mt19937_64 rng(options.seed);
   const int randomStarts = resolved(options, task).random_start_epochs;
@@ -124,6 +124,8 @@ TrainingResult train(const Task& task, const TrainingOptions& options) {
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - begin).count();
   result.q_hash = q.hash();
   result.q_bytes = q.bytes();
+  result.q_sparse = q.sparse();
+  result.q_rows = q.rowCount();
   result.states_visited = data.evaluations;  // each (state, door) is evaluated once, then memoised
   return result;
 }

@@ -38,6 +38,7 @@ struct TrainingOptions {
   int stable_epochs = 20;        // solved once the greedy length is unchanged this long, 1 to kMaxEpochs
   int average_window = 20;       // moving average of actions per epoch, for the curve, 1 to 10^6
   std::uint64_t seed = 1;        // any value
+  TableKind table = TableKind::kAuto;  // the Q table's storage; every kind learns the same values
   std::function<void(const TrainingProgress&)> progress;  // called every 16 epochs, if set
 };
 // Throws std::invalid_argument naming the option when out of range.
@@ -76,6 +77,8 @@ struct TrainingResult {
   std::uint64_t q_hash = 0;
   std::size_t states_visited = 0;  // distinct (state, door) pairs the task evaluated
   std::size_t q_bytes = 0;
+  bool q_sparse = false;        // the table was sparse
+  std::size_t q_rows = 0;       // states with a row (sparse), or every state
 };
 
 TrainingResult train(const Task& task, const TrainingOptions& options);

@@ -43,6 +43,7 @@ BipedOptions loadCharacter(const std::string& path, const RigOptions& rigOptions
 struct LearnArgs {
   LearnJob job;
   std::string task = "door";
+  std::string table = "auto";
   std::string control = "fk";
   std::string door = "external";
   std::string character_file, scene_file;
@@ -87,8 +88,11 @@ Runner addLearnCommand(CLI::App& app) {
                   "Epochs started in random states, 0 to 10^8 (-1: 500 for fk6, 0 otherwise)")
       ->check(integerIn(-1, learn::kMaxEpochs))
       ->capture_default_str();
+  cmd->add_option("--table", a->table, "Q table storage: dense, sparse (rows only for the states visited) or auto (sparse above 64 MB); all learn the same")
+      ->capture_default_str();
   cmd->add_flag("--json", a->job.json, "Print a JSON summary on stdout");
   return [a]() {
+    a->job.training.table = learn::parseTableKind(a->table);
     a->job.task.kind = learn::parseTaskKind(a->task);
     a->job.task.control = learn::parseControl(a->control);
     a->job.task.door = learn::parseDoorModel(a->door);

@@ -165,6 +165,7 @@ int runLearnJob(const LearnJob& job) {
     s["shortest_possible"] = shortestLength > 0 ? nlohmann::ordered_json(shortestLength) : nlohmann::ordered_json(nullptr);
     s["wall_seconds"] = main.wall_seconds;
     s["states_visited"] = main.states_visited;
+    s["q_table"] = {{"kind", main.q_sparse ? "sparse" : "dense"}, {"rows", main.q_rows}, {"bytes", main.q_bytes}};
     nlohmann::ordered_json variants = nlohmann::ordered_json::array();
     for (std::size_t v = 0; v < results.size(); ++v) {
       variants.push_back({{"file", files[v]},

@@ -96,3 +96,48 @@ TEST(QLearning, ConvergesOnATinyChainToTheKnownOptimum) {
 
 }  // namespace
 }  // namespace kine::learn
+
+namespace kine::learn {
+namespace {
+
+// A sparse table is the dense one stored differently: the same random updates give the same
+// values, maxima and hash, with rows only for the states written.
+TEST(QTable, SparseHoldsWhatDenseHoldsInLessMemory) {
+  const int states = 100000, actions = 6;
+  QTable dense(states, actions, 0.25f, TableKind::kDense), sparse(states, actions, 0.25f, TableKind::kSparse);
+  EXPECT_FALSE(dense.sparse());
+  EXPECT_TRUE(sparse.sparse());
+  std::mt19937_64 rng(9);
+  std::uniform_int_distribution<int> state(0, 2999), action(0, actions - 1);  // 3,000 of the 100,000 states
+  for (int k = 0; k < 20000; ++k) {
+    const int s = state(rng) * 33, a = action(rng), next = state(rng) * 33;
+    const float reward = (k % 7 == 0) ? -1.0f : 0.0f;
+    updateQ(dense, s, a, reward, next, k % 11 == 0, 0.95f, 0.5f);
+    updateQ(sparse, s, a, reward, next, k % 11 == 0, 0.95f, 0.5f);
+  }
+  const QTable& d = dense;
+  const QTable& sp = sparse;  // reading through a const table never makes a row
+  for (int s = 0; s < states; s += 11) {
+    for (int a = 0; a < actions; ++a) ASSERT_EQ(d.value(s, a), sp.value(s, a)) << s << " " << a;
+    EXPECT_EQ(d.maxValue(s), sp.maxValue(s));
+    EXPECT_EQ(greedyAction(d, s, nullptr), greedyAction(sp, s, nullptr));
+  }
+  EXPECT_EQ(dense.hash(), sparse.hash());
+  EXPECT_LE(sparse.rowCount(), 3000u);
+  EXPECT_LT(sparse.bytes(), dense.bytes() / 10);
+  // Reading a state never written neither makes a row nor differs from the initial value.
+  const std::size_t rows = sparse.rowCount();
+  EXPECT_EQ(sp.value(1, 0), 0.25f);
+  EXPECT_EQ(sparse.rowCount(), rows);
+}
+
+TEST(QTable, AutoGoesSparseAboveTheThresholdAndKindsParse) {
+  EXPECT_FALSE(QTable(1000, 8, 0.0f, TableKind::kAuto).sparse());
+  EXPECT_TRUE(QTable(3'000'000, 12, 0.0f, TableKind::kAuto).sparse());  // 144 MB dense
+  EXPECT_EQ(parseTableKind("sparse"), TableKind::kSparse);
+  EXPECT_EQ(std::string(tableKindName(TableKind::kAuto)), "auto");
+  EXPECT_THROW(parseTableKind("hash"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace kine::learn

@@ -42,6 +42,25 @@ TEST(Training, IkSolves) {
   for (std::uint64_t seed : {1, 2}) expectSolved(task, seed);
 }
 
+// fk6's 2.1 million states: the sparse table (auto's choice) learns exactly what the dense
+// one does, same seed, same solution, same values, in a fraction of the memory.
+TEST(Training, Fk6LearnsTheSameWithASparseTable) {
+  const DoorTask task = makeTask(Control::kFk6);
+  TrainingOptions o;
+  o.seed = 1;
+  o.table = TableKind::kDense;
+  const TrainingResult dense = train(task, o);
+  o.table = TableKind::kAuto;
+  const TrainingResult sparse = train(task, o);
+  ASSERT_TRUE(dense.solved);
+  EXPECT_FALSE(dense.q_sparse);
+  EXPECT_TRUE(sparse.q_sparse);
+  EXPECT_EQ(sparse.solution.actions, dense.solution.actions);
+  EXPECT_EQ(sparse.epochs_to_solution, dense.epochs_to_solution);
+  EXPECT_EQ(sparse.q_hash, dense.q_hash);
+  EXPECT_LT(sparse.q_bytes * 10, dense.q_bytes);
+}
+
 TEST(Training, Fk6SolvesWithRandomStarts) {
   const DoorTask task = makeTask(Control::kFk6);
   TrainingOptions o;
@@ -50,7 +69,9 @@ TEST(Training, Fk6SolvesWithRandomStarts) {
   ASSERT_TRUE(r.solved);
   EXPECT_GT(r.epochs_to_solution, 500);  // the first 500 epochs start in random states
   EXPECT_TRUE(validateSolution(task, r.solution.actions));
-  EXPECT_GE(r.q_bytes, 2000000u * 12 * 4);
+  // Above 64 MB dense, so sparse (auto): a row per state acted from, every one of them visited.
+  EXPECT_TRUE(r.q_sparse);
+  EXPECT_LE(r.q_rows, r.states_visited + 1);
 }
 
 TEST(Training, SameSeedSameTableDifferentSeedStillValid) {

@@ -75,4 +75,23 @@ static void BM_Learn(benchmark::State& state) {
 }
 BENCHMARK(BM_Learn)->Arg(0)->Arg(1)->Arg(2)->ArgName("fk0_ik1_fk6_2")->Unit(benchmark::kMillisecond)->Iterations(3);
 
+// fk6 with the dense table against the sparse one: the same run (same seed, same solution),
+// its time and the table's memory.
+static void BM_LearnFk6Table(benchmark::State& state) {
+  const learn::DoorTask& t = task(learn::Control::kFk6);
+  learn::TrainingOptions o;
+  o.seed = 1;
+  o.table = state.range(0) == 0 ? learn::TableKind::kDense : learn::TableKind::kSparse;
+  std::size_t bytes = 0, rows = 0;
+  for (auto _ : state) {
+    const learn::TrainingResult r = learn::train(t, o);
+    bytes = r.q_bytes;
+    rows = r.q_rows;
+    if (!r.solved) state.SkipWithError("not solved");
+  }
+  state.counters["q_MB"] = static_cast<double>(bytes) / (1024.0 * 1024.0);
+  state.counters["q_rows"] = static_cast<double>(rows);
+}
+BENCHMARK(BM_LearnFk6Table)->Arg(0)->Arg(1)->ArgName("dense0_sparse1")->Unit(benchmark::kMillisecond)->Iterations(3);
+
 }  // namespace kine::bench
