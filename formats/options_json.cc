@@ -72,6 +72,12 @@ auto guarded(const std::string& path, Read read) {
 BipedOptions readBipedJson(const std::string& path) {
   return guarded(path, [&] {
     const detail::JsonDocument document(path);
+    return readBipedJson(document, document.root());
+  });
+}
+
+BipedOptions readBipedJson(const detail::JsonDocument& document, const detail::JsonNode& object) {
+  return guarded(document.path(), [&] {
     detail::OptionFields options(document);
     BipedOptions o;
     std::string type = "biped";
@@ -83,7 +89,7 @@ BipedOptions readBipedJson(const std::string& path) {
         {"forearm", number(p.forearm)},                 {"hand", number(p.hand)},
         {"shoulder_width", number(p.shoulder_width)},   {"hip_width", number(p.hip_width)},
         {"foot_length", number(p.foot_length)}};
-    readObject(document.root(), "a Biped character",
+    readObject(object, "a Biped character",
                {{"type", [&](const JsonNode& v) {
                    type = v.string();
                    if (type != "biped") v.fail("\"biped\"", v.describe());

@@ -24,6 +24,13 @@ inline constexpr double kMaxCharacterHeightM = 3.0;
 // numbers a float cannot hold, whole numbers past an int and values outside the ranges of
 // validate() and makeDoorScene() are InputErrors.
 BipedOptions readBipedJson(const std::string& path);
+// The same object inside another JSON file (a batch manifest's "biped"): errors name that
+// file and the field's way from its root ("characters[0].biped.height").
+namespace detail {
+class JsonDocument;
+class JsonNode;
+}  // namespace detail
+BipedOptions readBipedJson(const detail::JsonDocument& document, const detail::JsonNode& object);
 
 // A scene file (docs/scene-file.md): {"format": "kine-scene", "version": 1, "door": {the
 // fields of DoorSceneOptions, "hinge": "left" or "right"}, "obstacles": [{"name", "box":

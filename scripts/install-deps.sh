@@ -2,6 +2,7 @@
 # Installs what kine needs to build and test on Debian 12, and nothing that is already there.
 # Idempotent; runs as root (no sudo). apt-get update runs only when something is missing.
 # chromium and python3 run kine view's browser test (headless, from file:// and a static server).
+# slurmctld, slurmd, slurm-client and munge: kine batch's test starts a single-node Slurm of its own.
 # With --fuzz: only what make fuzz adds (clang 14 and its libFuzzer/sanitizer runtimes).
 set -euo pipefail
 
@@ -12,6 +13,7 @@ packages=(
   libcairo2-dev fonts-dejavu-core librsvg2-bin
   chromium python3
   libqhull-dev
+  slurmctld slurmd slurm-client munge
 )
 fuzz=0
 if [ "${1:-}" = "--fuzz" ]; then

@@ -144,3 +144,15 @@ if(KINE_BUILD_TOOLS)
   add_dependencies(convert_cli_tests kine_cli)
   gtest_discover_tests(convert_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 endif()
+
+if(KINE_BUILD_TOOLS)
+  # kine batch: manifests, the thread pool, idempotent reruns, and a real single-node Slurm
+  # (started by the test in a temporary folder; skipped only where its daemons cannot start).
+  add_executable(batch_cli_tests tools/batch_cli_test.cc ${PROJECT_SOURCE_DIR}/tools/batch_hash.cc)
+  target_include_directories(batch_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(batch_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main kine_warnings)
+  target_compile_definitions(batch_cli_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_VERSION="${PROJECT_VERSION}"
+                                                     KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_dependencies(batch_cli_tests kine_cli)
+  gtest_discover_tests(batch_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()

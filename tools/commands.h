@@ -87,6 +87,7 @@ Runner addConvertCommand(CLI::App& app);
 Runner addInspectCommand(CLI::App& app);
 Runner addRetargetCommand(CLI::App& app);
 Runner addViewCommand(CLI::App& app);
+Runner addBatchCommand(CLI::App& app);
 
 }  // namespace kine::cli
 

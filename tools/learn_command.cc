@@ -8,6 +8,7 @@
 #include "formats/atomic_file.h"
 #include "formats/options_json.h"
 #include "kine/biped.h"
+#include "tools/character_file.h"
 #include "tools/commands.h"
 #include "tools/learn_run.h"
 #include "tools/render_file.h"
@@ -17,29 +18,6 @@
 namespace kine::cli {
 
 namespace {
-// A character: a Biped JSON, or any rig (BVH, glTF) measured into a Biped of its proportions.
-// A rig whose height is not a human one (the 0.2 m authored-scale soldier, the 3 m robot) is
-// scaled to `height`, and the note says so.
-BipedOptions loadCharacter(const std::string& path, const RigOptions& rigOptions, float height) {
-  if (endsWith(path, ".json")) return formats::readBipedJson(path);
-  if (!endsWith(path, ".bvh") && !endsWith(path, ".gltf") && !endsWith(path, ".glb")) {
-    throw std::invalid_argument("--character: expected a Biped .json, a .bvh, .gltf or .glb, got '" + path + "'");
-  }
-  const Rig rig = loadRig(path, false, rigOptions);
-  printNotes(path, rig);
-  try {
-    BipedOptions o = bipedLike(rig.skeleton, mapRoles(rig.skeleton));
-    if (o.height < formats::kPlausibleHeightMin || o.height > formats::kPlausibleHeightMax) {
-      std::fprintf(stderr, "%s: a %.2f m tall rig is not a human height (%.1f to %.1f m): learning on it scaled to %.2f m (--height)\n",
-                   path.c_str(), o.height, formats::kPlausibleHeightMin, formats::kPlausibleHeightMax, height);
-      o.height = height;
-    }
-    return o;
-  } catch (const std::invalid_argument& e) {
-    throw formats::InputError(path + ": " + e.what());
-  }
-}
-
 struct LearnArgs {
   LearnJob job;
   std::string control = "fk";

@@ -105,6 +105,7 @@ int runLearnJob(const LearnJob& job) {
   const learn::Solution shortest = learn::shortestSolution(task);
   const int shortestLength = shortest.reaches_goal ? static_cast<int>(shortest.actions.size()) : -1;
   if (shortestLength < 0) {
+    if (job.quiet) return 1;
     std::cerr << job.label << ": unsolvable: no sequence of at most 64 of these actions reaches the goal for this body in this scene "
               << "(breadth-first search over its " << task.stateCount() << " states); nothing learned or written. "
               << "Try another --control, or a --scene with the knob within reach and the way through the door clear\n";
@@ -112,9 +113,9 @@ int runLearnJob(const LearnJob& job) {
   }
   prepareOutputFolder(job.out);
   const learn::TrainingOptions training =
-      withProgress(job.training, job.label + " " + learn::controlName(taskOptions.control));
+      job.quiet ? job.training : withProgress(job.training, job.label + " " + learn::controlName(taskOptions.control));
   const std::vector<learn::TrainingResult> results = learn::learnVariants(task, training, job.variants);
-  endProgress();
+  if (!job.quiet) endProgress();
 
   std::vector<std::string> files;
   const learn::TrainingResult& main = results.front();
@@ -136,7 +137,9 @@ int runLearnJob(const LearnJob& job) {
                                                              std::string(learn::controlName(taskOptions.control)) + " control)"));
   files.push_back(job.out + "/curve.svg");
 
-  if (job.json) {
+  if (job.quiet) {
+    return main.solved ? 0 : 1;
+  } else if (job.json) {
     nlohmann::ordered_json s;
     s["control"] = learn::controlName(taskOptions.control);
     s["seed"] = main.seed;

@@ -23,6 +23,9 @@ struct LearnJob {
   std::string scene_file;           // where job.scene was read from, for messages; empty: built in
   bool json = false;
   std::string label = "kine learn";  // how the summary and messages start
+  // No progress line, summary or messages: the caller reports (kine batch, which runs jobs on
+  // several threads at once; a quiet job touches no shared state).
+  bool quiet = false;
 };
 
 // Returns the exit status: 0 solved, 1 not solved (files still written, marked unsolved) or

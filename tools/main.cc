@@ -70,6 +70,7 @@ int main(int argc, char** argv) {
       {"scene", kine::cli::addSceneCommand(app)},
       {"demo", kine::cli::addDemoCommand(app)},
       {"view", kine::cli::addViewCommand(app)},
+      {"batch", kine::cli::addBatchCommand(app)},
   };
 
   std::string known;

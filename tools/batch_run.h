@@ -1,0 +1,44 @@
+// Running a planned batch (DIR/jobs.json): each job is one `kine learn` of one variant, run on a
+// pool of worker threads; a finished job leaves DIR/<out>/done.json holding the hash of its
+// inputs, and a later run skips it while that hash still matches. Also what `kine batch status`
+// and `kine batch slurm` need: the hash, the markers, the sbatch script.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include "tools/batch_manifest.h"
+
+namespace kine::cli {
+
+struct BatchRunOptions {
+  int workers = 0;                     // 0: the CPUs this process may run on
+  int shard = 0, shards = 1;           // the jobs whose index % shards == shard
+  std::optional<std::size_t> index;    // only this job
+  bool json = false;
+};
+
+// Returns the exit status: 0 every selected job solved, 1 one failed (listed at the end).
+// Throws formats::InputError for a bad DIR/jobs.json and std::invalid_argument for a bad option
+// (an --index past the last job), before any job runs.
+int runBatch(const std::string& dir, const BatchRunOptions& options);
+
+// "kine batch status DIR": counts of done, failed and pending jobs.
+int printBatchStatus(const std::string& dir, bool json);
+
+struct SlurmScriptOptions {
+  std::string partition;  // empty: the cluster's default
+  int array_max = 0;      // at most this many array tasks at once; 0: no limit
+};
+// Writes DIR/batch.sbatch and returns its path.
+std::string writeSlurmScript(const std::string& dir, const SlurmScriptOptions& options);
+
+// The largest array index sbatch takes by default (MaxArraySize 1001); a larger batch is cut
+// into this many shards, one per array task.
+inline constexpr std::size_t kMaxSlurmArrayTasks = 1000;
+
+// The CPUs this process may run on (its affinity mask: what Slurm or taskset gave it).
+int availableCpus();
+
+}  // namespace kine::cli
