@@ -184,7 +184,10 @@ std::string describe(const BatchPlan& plan, const Outcome& o) {
   const BatchJob& job = plan.jobs[o.job];
   std::string s = "job " + std::to_string(job.index) + " " + jobName(plan, job) + ": " + o.result;
   if (o.result == "solved" && o.solution_length.is_number()) s += ", " + std::to_string(o.solution_length.get<int>()) + " actions";
-  if (o.result == "not solved") s += " within " + std::to_string(plan.actions[job.action].epochs) + " epochs (best attempt in " + job.out + "/action.json)";
+  if (o.result == "not solved") {
+    const int epochs = plan.actions[job.action].epochs;
+    s += " within " + std::to_string(epochs) + (epochs == 1 ? " epoch" : " epochs") + " (best attempt in " + job.out + "/action.json)";
+  }
   if (o.result == "unsolvable") s += " (no sequence of actions reaches the goal for this body in this scene; nothing written)";
   if (!o.message.empty()) s += ": " + o.message;
   return s;

@@ -88,6 +88,10 @@ TEST(BatchCli, PlanExpandsTheManifestIntoNumberedJobs) {
   EXPECT_EQ(fs::path(plan["folder"].get<std::string>()), fs::absolute(fs::path(kData)).lexically_normal().parent_path());
   // The BVH rig's units were given: nothing guessed, nothing said.
   EXPECT_EQ(r.err, "");
+  // The README's crowd: 8 characters (Bipeds and rigs from BVH and glTF) x 2 controls x 3 variants.
+  const auto crowd = runKine("batch plan " + kData + "crowd.json -o " + work("plan_crowd"));
+  ASSERT_EQ(crowd.status, 0) << crowd.err;
+  EXPECT_NE(crowd.out.find("48 jobs (8 characters x 2 actions x 3 variants)"), std::string::npos) << crowd.out;
 }
 
 TEST(BatchCli, SeedsDependOnNamesNotOnTheManifestsOrder) {
@@ -220,7 +224,7 @@ TEST(BatchCli, FailedJobsAreListedAtTheEndAndTheRunExitsOne) {
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.out.find("1 solved, 2 failed"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("failed: job 1 tall/blocked/v1: unsolvable"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("failed: job 2 tall/hurried/v1: not solved within 1 epochs"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("failed: job 2 tall/hurried/v1: not solved within 1 epoch (best attempt in jobs/tall/hurried/v1/action.json)"), std::string::npos) << r.out;
   // The unsolvable job wrote nothing but its marker; the unsolved one its best attempt, marked so.
   EXPECT_FALSE(fs::exists(dir + "/jobs/tall/blocked/v1/action.json"));
   EXPECT_FALSE(readJson(dir + "/jobs/tall/hurried/v1/action.json")["solved"].get<bool>());
