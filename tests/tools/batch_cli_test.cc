@@ -147,6 +147,20 @@ TEST(BatchCli, RunWritesEveryJobsOutputsAndARerunSkipsThem) {
   EXPECT_NE(text.out.find("4 solved, 0 failed (4 done before with the same inputs, skipped)"), std::string::npos) << text.out;
 }
 
+TEST(BatchCli, AProgressLineOnlyOnATerminal) {
+  const std::string dir = work("progress");
+  ASSERT_EQ(runKine("batch plan " + kData + "small.json -o " + dir).status, 0);
+  const auto piped = runKine("batch run " + dir + " -j 1 --shard 0/2");
+  ASSERT_EQ(piped.status, 0) << piped.err;
+  EXPECT_EQ(piped.err, "");
+  // util-linux's script(1) gives the command a terminal (its stdout and stderr both).
+  const auto tty = kine_test::shell("script -qec '" + std::string(KINE_BINARY) + " batch run " + dir + " -j 1' /dev/null");
+  ASSERT_EQ(tty.status, 0) << tty.out;
+  EXPECT_NE(tty.out.find("\r\033[Kkine batch run: "), std::string::npos) << tty.out;
+  EXPECT_NE(tty.out.find(" of 2 jobs finished, 0 failed, "), std::string::npos) << tty.out;
+  EXPECT_NE(tty.out.find("4 solved, 0 failed (2 done before with the same inputs, skipped)"), std::string::npos) << tty.out;
+}
+
 TEST(BatchCli, ResultsDoNotDependOnWorkersShardsOrOrder) {
   const std::string one = work("det_one"), two = work("det_two"), sharded = work("det_shards"), swapped = work("det_swapped");
   ASSERT_EQ(runKine("batch plan " + kData + "small.json -o " + one).status, 0);
