@@ -43,7 +43,8 @@ void writeText(const std::string& path, const std::string& text) {
 // Every job's output bytes, by job folder, for comparing runs.
 std::map<std::string, std::string> outputs(const std::string& dir, const std::vector<std::string>& names = {"action.json", "done.json"}) {
   std::map<std::string, std::string> files;
-  for (const auto& job : readJson(dir + "/jobs.json")["jobs"]) {
+  const nlohmann::json plan = readJson(dir + "/jobs.json");  // alive through the loop
+  for (const auto& job : plan["jobs"]) {
     for (const std::string& name : names) files[job["out"].get<std::string>() + "/" + name] = slurpFile(dir + "/" + job["out"].get<std::string>() + "/" + name);
   }
   return files;
@@ -99,8 +100,9 @@ TEST(BatchCli, SeedsDependOnNamesNotOnTheManifestsOrder) {
   ASSERT_EQ(runKine("batch plan " + kData + "small.json -o " + a).status, 0);
   ASSERT_EQ(runKine("batch plan " + kData + "swapped.json -o " + b).status, 0);
   std::map<std::string, std::uint64_t> seedsA, seedsB;
-  for (const auto& j : readJson(a + "/jobs.json")["jobs"]) seedsA[j["out"]] = j["seed"];
-  for (const auto& j : readJson(b + "/jobs.json")["jobs"]) seedsB[j["out"]] = j["seed"];
+  const nlohmann::json planA = readJson(a + "/jobs.json"), planB = readJson(b + "/jobs.json");
+  for (const auto& j : planA["jobs"]) seedsA[j["out"]] = j["seed"];
+  for (const auto& j : planB["jobs"]) seedsB[j["out"]] = j["seed"];
   EXPECT_EQ(seedsA, seedsB);
   EXPECT_NE(readJson(a + "/jobs.json")["jobs"][0]["out"], readJson(b + "/jobs.json")["jobs"][0]["out"]);
 }
@@ -403,7 +405,8 @@ TEST(BatchSlurm, AJobArrayOnARealSlurmClusterRunsEveryJob) {
   EXPECT_EQ(status["done"], 4);
   EXPECT_EQ(status["failed"], 0);
   EXPECT_EQ(status["pending"], 0);
-  for (const auto& job : readJson(dir + "/jobs.json")["jobs"]) {
+  const nlohmann::json plan = readJson(dir + "/jobs.json");
+  for (const auto& job : plan["jobs"]) {
     const std::string out = dir + "/" + job["out"].get<std::string>();
     EXPECT_TRUE(readJson(out + "/action.json")["solved"].get<bool>()) << out;
     EXPECT_EQ(readJson(out + "/action.json")["seed"], job["seed"]) << out;
