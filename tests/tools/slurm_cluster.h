@@ -2,7 +2,8 @@
 // packages) started by the test itself in a temporary folder, on free ports, with SLURM_CONF
 // pointing at its slurm.conf. Whatever it started (the daemons, and the job steps they leave
 // behind, which become this process's children: it is made a child subreaper) is stopped and
-// reaped when it goes out of scope, also when the test fails.
+// reaped when it goes out of scope, also when the test fails; the daemons also end should the
+// test process die.
 #pragma once
 
 #include <chrono>
@@ -120,9 +121,14 @@ class SlurmCluster {
   // Starts `argv` with its output in DIR/NAME.out.
   bool spawn(const std::string& name, const std::vector<std::string>& argv) {
     const std::string out = dir_ + "/" + name + ".out";
+    const pid_t parent = ::getpid();
     const pid_t pid = ::fork();
     if (pid < 0) return fail("cannot fork for " + name);
     if (pid == 0) {
+      // Should the test process die without its teardown (a crash, a sanitizer's abort), the
+      // kernel ends the daemon too (the job steps they started end with their jobs).
+      ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (::getppid() != parent) ::_exit(127);
       const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
       if (fd >= 0) {
         ::dup2(fd, 1);
