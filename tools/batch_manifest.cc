@@ -21,7 +21,7 @@ using formats::InputError;
 using formats::detail::JsonDocument;
 using formats::detail::JsonNode;
 
-constexpr std::array<std::pair<const char*, BatchTask>, 1> kTasks = {{{"door", BatchTask::kDoor}}};
+constexpr std::array<std::pair<const char*, BatchTask>, 2> kTasks = {{{"door", BatchTask::kDoor}, {"grab", BatchTask::kGrab}}};
 
 void checkKeys(const JsonNode& node, const std::vector<std::string>& allowed) {
   for (const std::string& key : node.keys()) {

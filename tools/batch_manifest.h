@@ -21,7 +21,7 @@ inline constexpr int kBatchFormatVersion = 1;
 inline constexpr std::size_t kMaxBatchJobs = 100000;  // characters x actions x variants
 
 // The tasks a manifest's action may name; the one place a new task is added.
-enum class BatchTask { kDoor };
+enum class BatchTask { kDoor, kGrab };
 // Throws std::invalid_argument("expected one of door, found 'x'") for another name.
 BatchTask taskKindFromName(const std::string& name);
 const char* taskName(BatchTask task);

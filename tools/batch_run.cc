@@ -132,6 +132,7 @@ Outcome runJob(const std::string& dir, const BatchPlan& plan, const BatchJob& jo
     learn.character = inputs.character;
     learn.scene = inputs.scene;
     learn.scene_file = a.scene;
+    learn.task.kind = a.task == BatchTask::kGrab ? learn::TaskKind::kGrab : learn::TaskKind::kDoor;
     learn.task.control = a.control;
     learn.task.door = a.door;
     learn.training.seed = job.seed;

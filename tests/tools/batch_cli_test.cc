@@ -278,7 +278,7 @@ TEST(BatchCli, BadManifestsAreRefusedNamingTheFileAndKeyAndNothingIsWritten) {
        "\"characters[0].file\", found \"nowhere.bvh\", which does not exist"},
       {"missing_scene", R"({"characters": [{"name": "a", "biped": {}}], "actions": [{"task": "door", "scene": "no_room.json"}]})",
        "\"actions[0].scene\""},
-      {"bad_task", R"({"characters": [{"name": "a", "biped": {}}], "actions": [{"task": "dance"}]})", "one of door, found 'dance'"},
+      {"bad_task", R"({"characters": [{"name": "a", "biped": {}}], "actions": [{"task": "dance"}]})", "one of door, grab, found 'dance'"},
       {"bad_control", R"({"characters": [{"name": "a", "biped": {}}], "actions": [{"task": "door", "control": "fk7"}]})",
        "expected fk, ik or fk6 for \"actions[0].control\""},
       {"no_task", R"({"characters": [{"name": "a", "biped": {}}], "actions": [{"control": "fk"}]})", "\"task\""},
