@@ -186,6 +186,23 @@ std::vector<Obb> fitCollisionBoxes(const TriangleMesh& part) {
   return best;
 }
 
+}  // namespace
+
+Obb detail::readGoal(const JsonNode& node, detail::OptionFields& options) {
+  node.expectObject("a goal region: {\"box\": [w, h, d], \"position\": [x, y, z], \"rotation_degrees\"}");
+  glm::vec3 position(0.0f), rotation(0.0f), size(0.0f);
+  const std::map<std::string, Setter> fields = {
+      {"box", [&](const JsonNode& v) { size = vec3(v, "[width, height, depth] in metres", 1e-2, 200, "metres"); }},
+      {"position", [&](const JsonNode& v) { position = vec3(v, "[x, y, z] in metres", -1000, 1000, "metres"); }},
+      {"rotation_degrees", [&](const JsonNode& v) { rotation = vec3(v, "[x, y, z] in degrees", -360, 360, "degrees"); }}};
+  readObject(node, "a goal region", fields, options);
+  if (!node.has("box")) node.failPlain("a goal region with a \"box\"", "none");
+  options.add("door scene goal", node);
+  return Obb{position, rotationXyz(rotation), 0.5f * size};
+}
+
+namespace {
+
 void readObstacle(const JsonNode& node, const std::string& folder, bool meshes, SceneFile& out, detail::OptionFields& options) {
   node.expectObject("an obstacle: {\"name\", \"box\": [w, h, d] or \"mesh\": FILE, \"position\", \"rotation_degrees\", \"scale\"}");
   std::string name;
@@ -296,7 +313,8 @@ SceneFile readSceneFile(const std::string& path) {
              readObject(v, "the door and its wall", doorFields(o, true), options, "door scene ");
              options.add("door scene", v);  // "door scene: expected the doorway to fit inside the wall"
            }},
-          {"obstacles", [&](const JsonNode& v) { detail::readObstacles(v, folder, true, out, options); }}};
+          {"obstacles", [&](const JsonNode& v) { detail::readObstacles(v, folder, true, out, options); }},
+          {"goal", [&](const JsonNode& v) { o.goal = detail::readGoal(v, options); }}};
       if (!root.has("door")) options.add("door scene", root);
       readObject(root, "a kine scene", fields, options);
       if (!root.has("version")) root.failPlain("a \"version\" (1)", "none");
@@ -313,7 +331,7 @@ SceneFile readSceneFile(const std::string& path) {
 DoorSceneOptions readSceneJson(const std::string& path) { return readSceneFile(path).options; }
 
 nlohmann::ordered_json sceneToJson(const DoorSceneOptions& o) {
-  auto r6 = [](double v) { return std::round(v * 1e6) / 1e6; };
+  auto r6 = [](double v) { return std::round(v * 1e6) / 1e6 + 0.0; };  // + 0.0: no "-0.0"
   nlohmann::ordered_json j;
   j["format"] = "kine-scene";
   j["version"] = kSceneFormatVersion;
@@ -322,12 +340,11 @@ nlohmann::ordered_json sceneToJson(const DoorSceneOptions& o) {
                {"door_thickness", r6(o.door_thickness)}, {"door_clearance", r6(o.door_clearance)}, {"knob_height", r6(o.knob_height)},
                {"knob_inset", r6(o.knob_inset)},         {"knob_size", r6(o.knob_size)},           {"hinge", o.hinge_on_left ? "left" : "right"},
                {"max_open_degrees", r6(o.max_open_degrees)}};
-  nlohmann::ordered_json obstacles = nlohmann::ordered_json::array();
-  for (const SceneBox& b : o.obstacles) {
-    // The box's axes as X, Y, Z rotations (R = Rz Ry Rx), in double: Y from the first column,
-    // Z from it too (any Z at the gimbal, where Y is +-90 degrees), then X from what is left
-    // once Y and Z are undone, so that the three always compose back to R.
-    const glm::dmat3 a(b.box.axes);
+  // The box's axes as X, Y, Z rotations (R = Rz Ry Rx), in double: Y from the first column,
+  // Z from it too (any Z at the gimbal, where Y is +-90 degrees), then X from what is left
+  // once Y and Z are undone, so that the three always compose back to R.
+  auto boxJson = [&](const Obb& box) {
+    const glm::dmat3 a(box.axes);
     const double cy = std::hypot(a[0][0], a[0][1]);
     const double ryd = std::atan2(-a[0][2], cy);
     const double rzd = cy > 1e-6 ? std::atan2(a[0][1], a[0][0]) : 0.0;
@@ -335,12 +352,18 @@ nlohmann::ordered_json sceneToJson(const DoorSceneOptions& o) {
                                                       glm::rotate(glm::dmat4(1.0), ryd, glm::dvec3(0, 1, 0)))) * a;
     const double rxd = std::atan2(undo[1][2], undo[1][1]);
     const double d = 180.0 / 3.14159265358979323846;
-    obstacles.push_back({{"name", b.name},
-                         {"box", {r6(2.0 * b.box.half_extents.x), r6(2.0 * b.box.half_extents.y), r6(2.0 * b.box.half_extents.z)}},
-                         {"position", {r6(b.box.center.x), r6(b.box.center.y), r6(b.box.center.z)}},
-                         {"rotation_degrees", {r6(rxd * d), r6(ryd * d), r6(rzd * d)}}});
+    return nlohmann::ordered_json{{"box", {r6(2.0 * box.half_extents.x), r6(2.0 * box.half_extents.y), r6(2.0 * box.half_extents.z)}},
+                                  {"position", {r6(box.center.x), r6(box.center.y), r6(box.center.z)}},
+                                  {"rotation_degrees", {r6(rxd * d), r6(ryd * d), r6(rzd * d)}}};
+  };
+  nlohmann::ordered_json obstacles = nlohmann::ordered_json::array();
+  for (const SceneBox& b : o.obstacles) {
+    nlohmann::ordered_json entry{{"name", b.name}};
+    entry.update(boxJson(b.box));
+    obstacles.push_back(entry);
   }
   j["obstacles"] = obstacles;
+  if (o.goal) j["goal"] = boxJson(*o.goal);
   return j;
 }
 

@@ -3,6 +3,7 @@
 // The default scene is the paper's: a wall with a doorway, a door panel on a hinge, a knob.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -77,6 +78,9 @@ struct DoorSceneOptions {
   bool hinge_on_left = true;      // on the character's left (+X), so the knob is on its right
   float max_open_degrees = 100.0f;
   std::vector<SceneBox> obstacles;  // added after the door's objects, in order
+  // Where the door task ends: the character's root on the floor inside this box, beyond the
+  // wall; none: just through the doorway (the body past the wall's far face).
+  std::optional<Obb> goal;
 };
 
 // Throws std::invalid_argument naming the option when a size is outside its range (metres:

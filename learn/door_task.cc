@@ -2,12 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 namespace kine::learn {
 
 namespace {
 constexpr float kPi = 3.14159265358979323846f;
+std::string metres(float v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f m", v);
+  return buf;
+}
 }  // namespace
 
 void validate(const DoorTaskOptions& options, const DoorSceneOptions& scene) { validate(options, scene.max_open_degrees); }
@@ -26,9 +33,23 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
   // The route: positions behind the start, the start, and walk_ahead positions ahead (the
   // doorway, through, beyond). Ahead of the start by default are as many as passing the wall
   // takes, and one more (at least 3: the paper's room); the positions behind stay.
+  // With a goal region, its far side.
+  const std::optional<Obb>& goal = sceneOptions.goal;
+  float goalNear = 0.0f, goalFar = 0.0f;
+  if (goal) {
+    float reach = 0.0f;
+    for (int i = 0; i < 3; ++i) reach += std::fabs(goal->axes[i].z) * goal->half_extents[i];
+    goalNear = goal->center.z - reach;
+    goalFar = goal->center.z + reach;
+    if (goalNear < wall_far_z_) {
+      throw std::invalid_argument("door scene goal: expected the region beyond the wall (from z = " + metres(wall_far_z_) +
+                                  " on), found it from z = " + metres(goalNear));
+    }
+  }
   if (o.walk_ahead == 0) {
     const float pass = (wall_far_z_ + back_margin_ - root_start_.z) / o.walk_step_m;
-    const int steps = std::max(0, static_cast<int>(std::floor(pass + 1e-4f)) + 1);
+    int steps = std::max(0, static_cast<int>(std::floor(pass + 1e-4f)) + 1);
+    if (goal) steps = std::max(steps, static_cast<int>(std::floor((goalFar - root_start_.z) / o.walk_step_m + 1e-4f)));
     options_.walk_ahead = std::max(3, steps + 1);
     if (options.walk_positions == 0) options_.walk_positions += options_.walk_ahead - 3;
   }
@@ -44,13 +65,18 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
   buildSpace(W, W - 1 - o.walk_ahead, o.door == DoorModel::kMarkov ? "door" : "", "");
 
   goal_walk_ = -1;
-  for (int i = start_walk_; i < W; ++i) {
-    if (root_start_.z + static_cast<float>(space_.dimension(walkDimension()).value(i)) - back_margin_ > wall_far_z_) {
-      goal_walk_ = i;
-      break;
-    }
+  for (int i = start_walk_; i < W && goal_walk_ < 0; ++i) {
+    const glm::vec3 root = root_start_ + glm::vec3(0.0f, 0.0f, static_cast<float>(space_.dimension(walkDimension()).value(i)));
+    if (root.z - back_margin_ <= wall_far_z_) continue;
+    // In the goal region: the root's point on the floor, at the region's height.
+    if (goal && !contains(*goal, glm::vec3(root.x, goal->center.y, root.z), 1e-4f)) continue;
+    goal_walk_ = i;
   }
-  if (goal_walk_ < 0) throw std::invalid_argument("door task: the route ends before the character is through the door");
+  if (goal_walk_ < 0) {
+    throw std::invalid_argument(goal ? "door scene goal: expected the character's way (x = " + metres(root_start_.x) + ", a position every " +
+                                           metres(o.walk_step_m) + ") to pass through the region, found no position inside it"
+                                     : "door task: the route ends before the character is through the door");
+  }
   checkStartClear(rules_[static_cast<int>(DoorPhase::kClosed)], "door scene", std::max(knob_, door_) + 1);
 }
 

@@ -158,6 +158,20 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
                   target ? formats::RenderRole::kTarget : formats::RenderRole::kScenery, rf.triangles, i);
       }
       const float degrees = hinge >= 0 ? glm::degrees(angles[hinge]) : 0.0f;
+      if (a.scene.goal) {
+        // The goal region's outline on the floor.
+        const Obb& g = *a.scene.goal;
+        formats::RenderMark region;
+        const float sx[5] = {-1, 1, 1, -1, -1}, sz[5] = {-1, -1, 1, 1, -1};
+        for (int k = 0; k < 5; ++k) {
+          glm::vec3 p = g.center + g.axes[0] * (sx[k] * g.half_extents.x) + g.axes[2] * (sz[k] * g.half_extents.z);
+          p.y = 0.005f;
+          region.line.push_back(p);
+        }
+        region.label = "goal";
+        region.colour = {0.15f, 0.6f, 0.25f};
+        rf.marks.push_back(region);
+      }
       if (f == report.touch_frame) {
         rf.note = a.task->kind() == learn::TaskKind::kGrab ? "grasp" : "touch";
         rf.highlight = true;

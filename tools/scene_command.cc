@@ -56,6 +56,13 @@ Runner addSceneCommand(CLI::App& app) {
                            {"hinged", o.hinge >= 0}});
       }
       j["objects"] = objects;
+      if (file.options.goal) {
+        const Obb& g = *file.options.goal;
+        j["goal"] = {{"center", {g.center.x, g.center.y, g.center.z}},
+                     {"size", {2 * g.half_extents.x, 2 * g.half_extents.y, 2 * g.half_extents.z}}};
+      } else {
+        j["goal"] = nullptr;
+      }
       nlohmann::ordered_json meshes = nlohmann::ordered_json::array();
       for (const formats::SceneMeshReport& m : file.meshes) {
         nlohmann::ordered_json parts = nlohmann::ordered_json::array();
@@ -80,6 +87,13 @@ Runner addSceneCommand(CLI::App& app) {
       std::cout << "    " << o.name << ": " << text("at (%.3f, %.3f, %.3f)", o.box.center.x, o.box.center.y, o.box.center.z) << ", "
                 << text("%.3f x %.3f x %.3f m", 2 * o.box.half_extents.x, 2 * o.box.half_extents.y, 2 * o.box.half_extents.z)
                 << (o.hinge >= 0 ? ", on the door's hinge" : "") << "\n";
+    }
+    if (d.goal) {
+      std::cout << "  goal region: " << text("at (%.3f, %.3f, %.3f)", d.goal->center.x, d.goal->center.y, d.goal->center.z) << ", "
+                << text("%.3f x %.3f x %.3f m", 2 * d.goal->half_extents.x, 2 * d.goal->half_extents.y, 2 * d.goal->half_extents.z)
+                << " (the door task ends with the character standing in it)\n";
+    } else {
+      std::cout << "  goal: through the doorway\n";
     }
     for (const formats::SceneMeshReport& m : file.meshes) {
       std::cout << "  mesh '" << m.name << "' (" << m.file << "): " << m.triangles << " triangles, " << m.parts.size()

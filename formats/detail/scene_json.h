@@ -13,5 +13,7 @@ namespace kine::formats::detail {
 // `folder` ends with '/' or is empty: where mesh paths are resolved; `meshes` false refuses
 // them. Each obstacle's node is added to `options` under "door scene obstacle 'NAME'".
 void readObstacles(const JsonNode& list, const std::string& folder, bool meshes, SceneFile& out, OptionFields& options);
+// A goal region {"box", "position", "rotation_degrees"}.
+Obb readGoal(const JsonNode& node, OptionFields& options);
 
 }  // namespace kine::formats::detail

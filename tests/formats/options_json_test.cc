@@ -227,8 +227,15 @@ TEST(SceneFile, RoundTripsThroughItsJson) {
                         glm::angleAxis(glm::radians(degrees.x), glm::vec3(1, 0, 0));
     changed.obstacles.push_back({"tilted " + std::to_string(changed.obstacles.size()), Obb{{3, 1, 2}, glm::mat3_cast(q), {0.5f, 1.0f, 1.5f}}});
   }
+  changed.goal = Obb{{0.2f, 0.0f, 2.1f}, glm::mat3_cast(glm::angleAxis(glm::radians(30.0f), glm::vec3(0, 1, 0))), {0.5f, 0.05f, 0.4f}};
   const std::string path = write("roundtrip-scene.json", sceneToJson(changed).dump(2));
   const SceneFile back = readSceneFile(path);
+  ASSERT_TRUE(back.options.goal.has_value());
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(back.options.goal->center[k], changed.goal->center[k], 2e-6f);
+    EXPECT_NEAR(back.options.goal->half_extents[k], changed.goal->half_extents[k], 2e-6f);
+    EXPECT_NEAR(std::fabs(glm::dot(back.options.goal->axes[k], changed.goal->axes[k])), 1.0f, 1e-6f);
+  }
   EXPECT_EQ(back.version, 1);
   EXPECT_TRUE(back.meshes.empty());  // the mesh came back as its boxes, by value
   EXPECT_EQ(back.options.hinge_on_left, false);
@@ -263,6 +270,9 @@ TEST(SceneFile, MalformedSceneFiles) {
        "door scene obstacle 'knob': expected a name no other object has"},
       {"hinge", R"({"format": "kine-scene", "version": 1, "door": {"hinge": @"up"}})",
        "expected \"left\" or \"right\" (the character's side of the hinge) for \"door.hinge\", found \"up\""},
+      {"goal key", R"({"format": "kine-scene", "version": 1, "goal": {"box": [1, 1, 1], @"radius": 2}})",
+       "expected one of box, position, rotation_degrees, found \"radius\""},
+      {"goal box", R"({"format": "kine-scene", "version": 1, "goal": @{"position": [0, 0, 2]}})", "expected a goal region with a \"box\", found none"},
       {"door too wide", R"({"format": "kine-scene", "version": 1, "door": @{"door_width": 4.5}})",
        "door scene: expected the doorway (4.520000 x 2.010000 m) to fit inside the wall"},
   };

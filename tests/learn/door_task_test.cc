@@ -209,5 +209,36 @@ TEST(DoorTaskOptions, PerControlDefaultsAreResolvedInOnePlace) {
   EXPECT_THROW(validate(o), std::invalid_argument);
 }
 
+// A goal region beyond the wall: the route grows to reach it and the goal is the first
+// position whose root stands in it; one off the way or before the wall is refused.
+TEST(DoorTask, AGoalRegionIsWhereTheWalkEnds) {
+  DoorSceneOptions scene;
+  scene.goal = Obb{{0.0f, 0.0f, 1.9f}, glm::mat3(1.0f), {0.5f, 0.05f, 0.3f}};
+  const DoorTask task(makeBiped(), DoorTaskOptions{}, scene);
+  const StateSpace& space = task.space();
+  const int walk = task.walkDimension();
+  for (int i = 0; i < space.dimension(walk).count; ++i) {
+    const float z = static_cast<float>(space.dimension(walk).value(i));  // the root's z: it starts at 0
+    const bool inside = z >= 1.6f - 1e-4f && z <= 2.2f + 1e-4f;
+    if (i < task.goalWalkIndex()) {
+      EXPECT_FALSE(inside) << i;
+    }
+    if (i == task.goalWalkIndex()) {
+      EXPECT_TRUE(inside) << i << " at " << z;
+    }
+  }
+  const Solution best = shortestSolution(task);
+  ASSERT_TRUE(best.reaches_goal);
+  const glm::vec3 end = task.rootPosition(best.states.back());
+  EXPECT_GE(end.z, 1.6f - 1e-4f);
+  EXPECT_LE(end.z, 2.2f + 1e-4f);
+  DoorSceneOptions off = scene;
+  off.goal->center.x = 2.0f;  // beside the way
+  EXPECT_THROW(DoorTask(makeBiped(), DoorTaskOptions{}, off), std::invalid_argument);
+  DoorSceneOptions before = scene;
+  before.goal->center.z = 0.2f;  // this side of the wall
+  EXPECT_THROW(DoorTask(makeBiped(), DoorTaskOptions{}, before), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace kine::learn

@@ -149,3 +149,26 @@ TEST(SceneCli, AGrabWithoutItsObjectIsTheSceneFilesMistakeAndAnUnreachableCupIsU
 }
 
 }  // namespace
+
+namespace {
+
+TEST(SceneCli, AGoalRegionEndsTheWalkInsideItAndOneBeforeTheWallIsRefused) {
+  const std::string out = work() + "/goal";
+  const auto r = runKine("learn --scene " + kScenes + "goal_far.json --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json action = nlohmann::json::parse(kine_test::slurpFile(out + "/action.json"));
+  ASSERT_TRUE(action["scene"].contains("goal"));
+  const double z = action["actions"].back()["root"][2].get<double>();
+  EXPECT_GE(z, 1.6 - 1e-4);
+  EXPECT_LE(z, 2.2 + 1e-4);
+  // The goal travels with the action: read back, exported, drawn.
+  EXPECT_EQ(runKine("export " + out + "/action.json -o " + out + "/door.glb").status, 0);
+  EXPECT_EQ(runKine("render " + out + "/action.json -o " + out + "/strip.png --frames 3 --size 600x240").status, 0);
+  const auto inspect = runKine("scene inspect " + kScenes + "goal_far.json");
+  EXPECT_NE(inspect.out.find("goal region: at (0.000, 0.000, 1.900)"), std::string::npos) << inspect.out;
+  const auto behind = runKine("learn --scene " + kScenes + "goal_behind.json --out " + work() + "/behind");
+  EXPECT_EQ(behind.status, 2);
+  EXPECT_NE(behind.err.find("goal_behind.json: door scene goal: expected the region beyond the wall"), std::string::npos) << behind.err;
+}
+
+}  // namespace
