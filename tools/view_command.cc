@@ -62,7 +62,11 @@ view::PageInput actionPage(const std::string& path, float fps, view::Curve& curv
   page.summary = std::string(learn::controlName(a.task_options.control)) + " control, seed " + std::to_string(a.seed) + ", " +
                  std::to_string(a.solution.actions.size()) + " actions" + (a.solved ? "" : " (not solved)") + "; " +
                  frameSummary(report.frames, fps);
-  if (report.touch_frame >= 0) page.summary += "; touches the knob at frame " + std::to_string(report.touch_frame);
+  if (report.touch_frame >= 0) {
+    page.summary += (a.task->kind() == learn::TaskKind::kGrab ? "; closes the hand on the " + a.task_options.object + " at frame "
+                                                              : std::string("; touches the knob at frame ")) +
+                    std::to_string(report.touch_frame);
+  }
   const std::string curvePath = (fs::path(path).parent_path() / "curve.csv").string();
   std::error_code ec;
   if (fs::exists(curvePath, ec)) {
