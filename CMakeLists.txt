@@ -41,6 +41,7 @@ find_package(glm CONFIG REQUIRED)
 find_package(Eigen3 3.3 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
+find_package(assimp CONFIG REQUIRED)  # formats/fbx.cc: FBX through Assimp's exporter
 find_package(Threads REQUIRED)
 # cairo draws the PNG filmstrips (formats/render.cc); Debian ships it with a pkg-config file.
 find_package(PkgConfig REQUIRED)

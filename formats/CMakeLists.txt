@@ -12,6 +12,7 @@ add_library(kine_formats
   detail/input_file.cc
   detail/json_text.cc
   detail/number_text.cc
+  fbx.cc
   gltf.cc
   gltf_character.cc
   gltf_pose.cc
@@ -28,8 +29,9 @@ target_include_directories(kine_formats PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(kine_formats PUBLIC kine_learn kine_kine nlohmann_json::nlohmann_json
-  PRIVATE OpenMeshCore Threads::Threads PkgConfig::CAIRO $<BUILD_INTERFACE:kine_warnings>)
-# tinygltf is header-only and used inside gltf.cc only.
+  PRIVATE OpenMeshCore assimp::assimp Threads::Threads PkgConfig::CAIRO $<BUILD_INTERFACE:kine_warnings>)
+# tinygltf is header-only and used inside gltf.cc only. Assimp (Debian's libassimp-dev) writes
+# FBX inside fbx.cc only.
 target_compile_definitions(kine_formats PRIVATE _USE_MATH_DEFINES)
 # stb_image (Debian's libstb-dev, header only here): compiled into detail/gltf_image.cc alone
 # (STB_IMAGE_STATIC), so nothing is linked and consumers of kine::formats need nothing.

@@ -147,6 +147,16 @@ if(KINE_BUILD_TOOLS)
 endif()
 
 if(KINE_BUILD_TOOLS)
+  # kine convert to FBX, read back by Assimp and (when it is on PATH) Blender.
+  add_executable(convert_fbx_tests tools/convert_fbx_test.cc)
+  target_include_directories(convert_fbx_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(convert_fbx_tests PRIVATE assimp::assimp glm::glm GTest::gtest_main kine_warnings)
+  target_compile_definitions(convert_fbx_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_dependencies(convert_fbx_tests kine_cli)
+  gtest_discover_tests(convert_fbx_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180)
+endif()
+
+if(KINE_BUILD_TOOLS)
   # kine batch: manifests, the thread pool, idempotent reruns, and a real single-node Slurm
   # (started by the test in a temporary folder; skipped only where its daemons cannot start).
   add_executable(batch_cli_tests tools/batch_cli_test.cc ${PROJECT_SOURCE_DIR}/tools/batch_hash.cc)

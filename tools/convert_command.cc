@@ -1,4 +1,4 @@
-// `kine convert IN -o OUT [--format bvh|gltf|glb|ms]`: any motion kine reads (a BVH, a glTF
+// `kine convert IN -o OUT [--format bvh|gltf|glb|ms|fbx]`: any motion kine reads (a BVH, a glTF
 // or GLB skin and animation, a learned action.json) written in any of our formats, with the
 // everyday edits on the way (kine/clip_edit: --rest-from, --from/--to, --fps, --in-place,
 // --mirror, --names, --out-units, --up). IN may also be a folder or a glob and OUT a folder:
@@ -21,6 +21,7 @@
 #include "formats/action_json.h"
 #include "formats/atomic_file.h"
 #include "formats/bvh.h"
+#include "formats/fbx.h"
 #include "formats/gltf.h"
 #include "formats/input_error.h"
 #include "formats/maxscript.h"
@@ -38,7 +39,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kConvertFormats = {"bvh", "gltf", "glb", "ms"};
+const std::vector<std::string> kConvertFormats = {"bvh", "gltf", "glb", "ms", "fbx"};
 
 struct ConvertArgs {
   std::string in, out, format, from, to, rest_from, names = "keep", out_units = "cm", order = "ZXY";
@@ -61,7 +62,7 @@ std::string inputKind(const std::string& path) {
   if (e == ".gltf" || e == ".glb") return "gltf";
   if (e == ".json") return "action";
   throw formats::InputError(path + ": not a file kine convert reads (expected a .bvh, .gltf, .glb or action.json" +
-                            (e == ".fbx" ? std::string("; FBX is not supported") : std::string()) + ")");
+                            (e == ".fbx" ? std::string("; FBX is written, not read") : std::string()) + ")");
 }
 
 // A time option: seconds ("1.5") or a frame of the source ("f45").
@@ -83,6 +84,9 @@ std::string resolvedUp(const std::string& up, const std::string& format) {
   if (!up.empty() && up != "y" && up != "z") throw std::invalid_argument("--up: expected y or z, got '" + up + "'");
   if ((format == "gltf" || format == "glb") && up == "z") {
     throw std::invalid_argument("--up: expected y for glTF output (glTF is always +Y up, by its specification), got z");
+  }
+  if (format == "fbx" && up == "z") {
+    throw std::invalid_argument("--up: expected y for FBX output (the file says +Y up, which Blender, Maya and Unity turn to their own), got z");
   }
   if (format == "ms") {
     if (up == "y") {
@@ -202,8 +206,11 @@ std::string convertOne(const std::string& in, const std::string& out, const std:
     if (src.action) o.biped = src.action->character;
     o.title = "kine convert " + fs::path(in).filename().string();
     formats::writeFileAtomically(out, formats::writeMaxScript(named, clip, biped ? scene : nullptr, o));
+  } else if (format == "fbx") {
+    if (a.out_units != "cm") throw std::invalid_argument("--out-units: expected BVH output (FBX is in centimetres), got " + format);
+    formats::writeFbx(withBoneBoxes(renameByRole(skeleton, roles, names)), clip, out);
   } else {
-    throw std::invalid_argument("--format: expected bvh, gltf, glb or ms, got '" + format + "'");
+    throw std::invalid_argument("--format: expected bvh, gltf, glb, ms or fbx, got '" + format + "'");
   }
   char buf[160];
   std::snprintf(buf, sizeof buf, "%d joints, %d frames at %g fps (%.3f s)", skeleton.jointCount(), clip.frameCount(),
@@ -241,9 +248,9 @@ std::vector<std::string> batchInputs(const std::string& in) {
 
 int convertMany(const ConvertArgs& a) {
   const auto start = std::chrono::steady_clock::now();
-  if (a.format.empty()) throw std::invalid_argument("--format: expected bvh, gltf, glb or ms for a folder of outputs, got none");
+  if (a.format.empty()) throw std::invalid_argument("--format: expected bvh, gltf, glb, ms or fbx for a folder of outputs, got none");
   if (std::find(kConvertFormats.begin(), kConvertFormats.end(), a.format) == kConvertFormats.end()) {
-    throw std::invalid_argument("--format: expected bvh, gltf, glb or ms, got '" + a.format + "'");
+    throw std::invalid_argument("--format: expected bvh, gltf, glb, ms or fbx, got '" + a.format + "'");
   }
   resolvedUp(a.up, a.format);
   const std::vector<std::string> inputs = batchInputs(a.in);
@@ -331,11 +338,11 @@ int convertMany(const ConvertArgs& a) {
 }  // namespace
 
 Runner addConvertCommand(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("convert", "Convert a BVH, glTF/GLB or action.json to BVH, glTF, GLB or MAXScript, with edits");
+  CLI::App* cmd = app.add_subcommand("convert", "Convert a BVH, glTF/GLB or action.json to BVH, glTF, GLB, MAXScript or FBX, with edits");
   auto a = std::make_shared<ConvertArgs>();
   cmd->add_option("input", a->in, "A .bvh, .gltf, .glb or action.json; or a folder or a quoted glob ('mocap/*.bvh') of them")->required();
   cmd->add_option("-o,--out", a->out, "Output file; for a folder or glob input, a folder (made if missing)")->required();
-  cmd->add_option("--format", a->format, "bvh, gltf, glb or ms; default: the output's extension (required for a folder)");
+  cmd->add_option("--format", a->format, "bvh, gltf, glb, ms or fbx; default: the output's extension (required for a folder)");
   addRigOptions(*cmd, a->rig, "", "the input");
   cmd->add_option("--animation", a->rig.animation, "glTF: the animation to read, by name or index (default: the first)");
   cmd->add_option("--fps", a->fps, "Resample to this many frames per second, (0, 1000] (default: the source's)")
@@ -348,7 +355,7 @@ Runner addConvertCommand(CLI::App& app) {
                   "Joint names: keep, biped (Bip01 L UpperArm), cs (Character Studio: Hips, LeftHip, ...) or mixamo (mixamorig:LeftArm)")
       ->capture_default_str();
   cmd->add_option("--out-units", a->out_units, "BVH output units: cm, m, mm, in or metres per unit")->capture_default_str();
-  cmd->add_option("--up", a->up, "The output's up axis, y or z (BVH: default y; glTF: always y; MAXScript: always z, Max's world)");
+  cmd->add_option("--up", a->up, "The output's up axis, y or z (BVH: default y; glTF and FBX: always y; MAXScript: always z, Max's world)");
   cmd->add_option("--rest-from", a->rest_from,
                   "Make the pose at this time the rest pose: seconds (1.5) or a source frame (f0); world motion unchanged");
   cmd->add_option("--rotation-order", a->order, "BVH rotation channel order: ZXY, XYZ, ...")->capture_default_str();
