@@ -20,6 +20,7 @@
 #include <tiny_gltf.h>
 
 #include "formats/atomic_file.h"
+#include "formats/detail/gltf_body.h"
 #include "formats/detail/gltf_pack.h"
 #include "formats/detail/gltf_scene.h"
 
@@ -199,63 +200,8 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
   m.scenes.resize(1);
   m.defaultScene = 0;
 
-  // Skeleton nodes, posed as in the first frame (joints that never move keep that pose).
-  const int firstJointNode = 0;
-  for (int j = 0; j < s.jointCount(); ++j) {
-    tinygltf::Node n;
-    n.name = s.name(j);
-    const glm::vec3 t = clip.translation(0, j);
-    n.translation = {t.x, t.y, t.z};
-    const glm::quat q = glm::normalize(clip.rotation(0, j));
-    n.rotation = quatValues(q);
-    m.nodes.push_back(n);
-  }
-  for (int j = 1; j < s.jointCount(); ++j) m.nodes[firstJointNode + s.parent(j)].children.push_back(firstJointNode + j);
-  m.scenes[0].nodes.push_back(firstJointNode);
-
-  // Skin: every joint, inverse bind matrices from the rest pose.
-  const Pose rest(s);
-  tinygltf::Skin skin;
-  skin.name = "body";
-  skin.skeleton = firstJointNode;
-  std::vector<float> ibm;
-  for (int j = 0; j < s.jointCount(); ++j) {
-    skin.joints.push_back(firstJointNode + j);
-    const glm::mat4 inv = glm::inverse(rest.world[j].matrix());
-    ibm.insert(ibm.end(), glm::value_ptr(inv), glm::value_ptr(inv) + 16);
-  }
-  skin.inverseBindMatrices = pack.floats(ibm, 16, TINYGLTF_TYPE_MAT4, 0, false);
-  m.skins.push_back(skin);
-
-  // Body mesh: the body boxes at the rest pose, each vertex bound to its bone.
-  {
-    std::vector<float> positions, normals, weights;
-    std::vector<std::uint8_t> joints;
-    for (int j = 0; j < s.jointCount(); ++j) {
-      if (s.box(j)) appendBox(*s.box(j), rest.world[j].matrix(), j, positions, normals, &joints, &weights);
-    }
-    if (!positions.empty()) {
-      const int bodyMaterial = material(m, "body", {0.55f, 0.62f, 0.75f, 1.0f}, 0.0, 0.7);
-      tinygltf::Primitive p;
-      p.attributes["POSITION"] = pack.floats(positions, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
-      p.attributes["NORMAL"] = pack.floats(normals, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
-      p.attributes["JOINTS_0"] = pack.integers(joints.data(), joints.size() / 4, 4, 1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4,
-                                               TINYGLTF_TARGET_ARRAY_BUFFER);
-      p.attributes["WEIGHTS_0"] = pack.floats(weights, 4, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false);
-      p.material = bodyMaterial;
-      p.mode = TINYGLTF_MODE_TRIANGLES;
-      tinygltf::Mesh mesh;
-      mesh.name = "body boxes";
-      mesh.primitives.push_back(p);
-      m.meshes.push_back(mesh);
-      tinygltf::Node n;
-      n.name = "body";
-      n.mesh = static_cast<int>(m.meshes.size()) - 1;
-      n.skin = 0;
-      m.nodes.push_back(n);
-      m.scenes[0].nodes.push_back(static_cast<int>(m.nodes.size()) - 1);
-    }
-  }
+  const detail::GltfCharacterNodes character = detail::addCharacter(m, pack, s, clip);
+  const int firstJointNode = character.first_joint;
 
   // Scene objects: a box mesh each, in its own node; hinged objects under their hinge node.
   const SceneNodes hingeNodes = scene ? addSceneObjects(m, pack, *scene, 0) : SceneNodes();
@@ -268,33 +214,9 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
     std::vector<float> times(frames);
     for (int f = 0; f < frames; ++f) times[f] = static_cast<float>(static_cast<double>(f) * clip.frameTime());
     const int input = pack.floats(times, 1, TINYGLTF_TYPE_SCALAR, 0, true);
-    auto channel = [&](int node, const char* path, const std::vector<float>& values, int type) {
-      detail::addLinearChannel(anim, input, pack.floats(values, type == TINYGLTF_TYPE_VEC4 ? 4 : 3, type, 0, false), node, path);
-    };
-    // Translation channels: the root always, and every joint with a translation track.
-    for (int j = 0; j < s.jointCount(); ++j) {
-      if (j != 0 && !clip.hasTranslation(j)) continue;
-      std::vector<float> values;
-      for (int f = 0; f < frames; ++f) {
-        const glm::vec3& t = clip.translation(f, j);
-        values.insert(values.end(), {t.x, t.y, t.z});
-      }
-      channel(firstJointNode + j, "translation", values, TINYGLTF_TYPE_VEC3);
-    }
-    for (int j = 0; j < s.jointCount(); ++j) {
-      bool moves = false;
-      for (int f = 1; f < frames && !moves; ++f) moves = std::fabs(glm::dot(clip.rotation(f, j), clip.rotation(0, j))) < 1.0f - 1e-7f;
-      if (!moves) continue;
-      std::vector<float> values;
-      glm::quat previous = glm::normalize(clip.rotation(0, j));
-      for (int f = 0; f < frames; ++f) {
-        glm::quat q = glm::normalize(clip.rotation(f, j));
-        if (glm::dot(q, previous) < 0.0f) q = -q;
-        previous = q;
-        values.insert(values.end(), {q.x, q.y, q.z, q.w});
-      }
-      channel(firstJointNode + j, "rotation", values, TINYGLTF_TYPE_VEC4);
-    }
+    std::vector<int> keyFrames(frames);
+    for (int f = 0; f < frames; ++f) keyFrames[f] = f;
+    detail::addCharacterChannels(anim, pack, input, s, clip, firstJointNode, keyFrames);
     if (scene) addHingeChannels(m, pack, anim, input, *scene, clip, hingeNodes);
     m.animations.push_back(anim);
   }
@@ -328,6 +250,106 @@ void writeGltf(const Skeleton& s, const MotionClip& clip, const Scene* scene, co
 }
 
 namespace detail {
+
+int addMaterial(tinygltf::Model& m, const std::string& name, glm::vec4 colour, double metallic, double roughness) {
+  return material(m, name, colour, metallic, roughness);
+}
+
+GltfCharacterNodes addCharacter(tinygltf::Model& m, GltfPacker& pack, const Skeleton& s, const MotionClip& clip, const GltfCharacterStyle& style) {
+  GltfCharacterNodes out;
+  // Skeleton nodes, posed as in the first frame (joints that never move keep that pose).
+  const int firstJointNode = static_cast<int>(m.nodes.size());
+  out.first_joint = firstJointNode;
+  for (int j = 0; j < s.jointCount(); ++j) {
+    tinygltf::Node n;
+    n.name = style.joint_names.empty() ? s.name(j) : style.joint_names[j];
+    const glm::vec3 t = clip.translation(0, j);
+    n.translation = {t.x, t.y, t.z};
+    const glm::quat q = glm::normalize(clip.rotation(0, j));
+    n.rotation = quatValues(q);
+    m.nodes.push_back(n);
+  }
+  for (int j = 1; j < s.jointCount(); ++j) m.nodes[firstJointNode + s.parent(j)].children.push_back(firstJointNode + j);
+  if (style.parent >= 0) m.nodes[style.parent].children.push_back(firstJointNode);
+  else m.scenes[style.scene].nodes.push_back(firstJointNode);
+
+  // Skin: every joint, inverse bind matrices from the rest pose.
+  const Pose rest(s);
+  tinygltf::Skin skin;
+  skin.name = style.skin_name;
+  skin.skeleton = firstJointNode;
+  std::vector<float> ibm;
+  for (int j = 0; j < s.jointCount(); ++j) {
+    skin.joints.push_back(firstJointNode + j);
+    const glm::mat4 inv = glm::inverse(rest.world[j].matrix());
+    ibm.insert(ibm.end(), glm::value_ptr(inv), glm::value_ptr(inv) + 16);
+  }
+  skin.inverseBindMatrices = pack.floats(ibm, 16, TINYGLTF_TYPE_MAT4, 0, false);
+  m.skins.push_back(skin);
+  out.skin = static_cast<int>(m.skins.size()) - 1;
+
+  // Body mesh: the body boxes at the rest pose, each vertex bound to its bone.
+  std::vector<float> positions, normals, weights;
+  std::vector<std::uint8_t> joints;
+  for (int j = 0; j < s.jointCount(); ++j) {
+    if (s.box(j)) appendBox(*s.box(j), rest.world[j].matrix(), j, positions, normals, &joints, &weights);
+  }
+  if (!positions.empty()) {
+    const int bodyMaterial = style.material >= 0 ? style.material : material(m, "body", {0.55f, 0.62f, 0.75f, 1.0f}, 0.0, 0.7);
+    tinygltf::Primitive p;
+    p.attributes["POSITION"] = pack.floats(positions, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+    p.attributes["NORMAL"] = pack.floats(normals, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+    p.attributes["JOINTS_0"] = pack.integers(joints.data(), joints.size() / 4, 4, 1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4,
+                                             TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.attributes["WEIGHTS_0"] = pack.floats(weights, 4, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+    p.material = bodyMaterial;
+    p.mode = TINYGLTF_MODE_TRIANGLES;
+    tinygltf::Mesh mesh;
+    mesh.name = style.mesh_name;
+    mesh.primitives.push_back(p);
+    m.meshes.push_back(mesh);
+    tinygltf::Node n;
+    n.name = style.body_node_name;
+    n.mesh = static_cast<int>(m.meshes.size()) - 1;
+    n.skin = out.skin;
+    m.nodes.push_back(n);
+    out.body = static_cast<int>(m.nodes.size()) - 1;
+    m.scenes[style.scene].nodes.push_back(out.body);
+  }
+  return out;
+}
+
+void addCharacterChannels(tinygltf::Animation& anim, GltfPacker& pack, int input, const Skeleton& s, const MotionClip& clip, int firstJointNode,
+                          const std::vector<int>& frames) {
+  auto channel = [&](int node, const char* path, const std::vector<float>& values, int type) {
+    addLinearChannel(anim, input, pack.floats(values, type == TINYGLTF_TYPE_VEC4 ? 4 : 3, type, 0, false), node, path);
+  };
+  // Translation channels: the root always, and every joint with a translation track.
+  for (int j = 0; j < s.jointCount(); ++j) {
+    if (j != 0 && !clip.hasTranslation(j)) continue;
+    std::vector<float> values;
+    for (const int f : frames) {
+      const glm::vec3& t = clip.translation(f, j);
+      values.insert(values.end(), {t.x, t.y, t.z});
+    }
+    channel(firstJointNode + j, "translation", values, TINYGLTF_TYPE_VEC3);
+  }
+  const int f0 = frames.empty() ? 0 : frames.front();
+  for (int j = 0; j < s.jointCount(); ++j) {
+    bool moves = false;
+    for (std::size_t k = 1; k < frames.size() && !moves; ++k) moves = std::fabs(glm::dot(clip.rotation(frames[k], j), clip.rotation(f0, j))) < 1.0f - 1e-7f;
+    if (!moves) continue;
+    std::vector<float> values;
+    glm::quat previous = glm::normalize(clip.rotation(f0, j));
+    for (const int f : frames) {
+      glm::quat q = glm::normalize(clip.rotation(f, j));
+      if (glm::dot(q, previous) < 0.0f) q = -q;
+      previous = q;
+      values.insert(values.end(), {q.x, q.y, q.z, q.w});
+    }
+    channel(firstJointNode + j, "rotation", values, TINYGLTF_TYPE_VEC4);
+  }
+}
 
 GltfPacker::GltfPacker(tinygltf::Model& m) : m_(m) {
   if (m_.buffers.empty()) m_.buffers.resize(1);

@@ -1,9 +1,11 @@
 #include "formats/maxscript.h"
 
+#include "formats/detail/maxscript_character.h"
 #include "kine/biped_names.h"
 
 #include <charconv>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
 #include <glm/gtc/quaternion.hpp>
@@ -91,35 +93,38 @@ glm::dmat3 maxRestBoneFrame(const Skeleton& s, int joint) {
   return glm::dmat3(x, y, z);
 }
 
-std::string writeMaxScript(const Skeleton& s, const MotionClip& clip, const Scene* scene, const MaxScriptOptions& o) {
-  if (clip.jointCount() != s.jointCount() || clip.frameCount() < 1) {
-    throw std::invalid_argument("MAXScript: expected a motion of the skeleton's " + std::to_string(s.jointCount()) + " joints");
-  }
-  const int frames = clip.frameCount();
-  const double cm = 100.0;
-  std::string out;
-  out += "-- " + o.title + ", written by kine. Run it in 3ds Max with MAXScript > Run Script.\n";
-  out += "-- Max's world is Z-up in centimetres: Max (x, y, z) = kine (x, -z, y) * 100.\n";
-  out += "units.SystemType = #centimeters\n";
-  out += "frameRate = " + std::to_string(static_cast<int>(std::lround(1.0 / clip.frameTime()))) + "\n";
-  out += "animationRange = interval 0 " + std::to_string(frames - 1) + "\n";
+namespace detail {
 
+MaxCharacter appendMaxCharacter(std::string& out, const Skeleton& s, const MaxScriptOptions& o, const MaxPlacement& placement) {
+  const double cm = 100.0;
   // The animated nodes, root first, and how to reach each of them.
-  std::vector<int> joints;
+  MaxCharacter c;
+  std::vector<int>& joints = c.joints;
   std::vector<std::string> lookups;
   const std::string root = s.name(0);
+  const std::string& nodesVar = placement.nodes_variable;
+  auto nameOf = [&](int j) {
+    if (placement.root_name.empty()) return s.name(j);
+    const std::string& n = s.name(j);
+    return n.rfind(root, 0) == 0 ? placement.root_name + n.substr(root.size()) : placement.root_name + " " + n;
+  };
   if (o.mode == MaxScriptMode::kBiped) {
     validate(o.biped);
     if (root != o.biped.root_name) throw std::invalid_argument("MAXScript Biped mode: expected the root '" + o.biped.root_name + "', found '" + root + "'");
     const BipedOptions& b = o.biped;
     out += "bip = biped.createNew ";
     number(out, b.height * cm, 3);
-    out += " (-90.0) [0.0,0.0,0.0] arms:true neckLinks:" + std::to_string(b.neck_links) + " spineLinks:" + std::to_string(b.spine_links) +
+    out += " (-90.0) ";
+    if (placement.place == glm::dvec3(0.0)) out += "[0.0,0.0,0.0]";
+    else point3(out, toMax(placement.place) * cm, 4);
+    out += " arms:true neckLinks:" + std::to_string(b.neck_links) + " spineLinks:" + std::to_string(b.spine_links) +
            " legLinks:3 tailLinks:0 ponytail1Links:0 ponytail2Links:0 fingers:" + std::to_string(b.fingers) +
            " fingerLinks:" + std::to_string(b.finger_links) + " toes:" + std::to_string(std::max(1, b.toes)) +
            " toeLinks:" + std::to_string(b.toe_links) + " ankleAttach:0.2 trianglePelvis:false triangleNeck:true\n";
-    out += "bip.controller.rootName = " + quoted(root) + "\n";
-    out += "-- angle (-90) faces the biped along -Y, Max's view of kine's +Z; clavicles on the top spine link, thighs on the pelvis.\n";
+    out += "bip.controller.rootName = " + quoted(nameOf(0)) + "\n";
+    if (!placement.quiet) {
+      out += "-- angle (-90) faces the biped along -Y, Max's view of kine's +Z; clavicles on the top spine link, thighs on the pelvis.\n";
+    }
     joints.push_back(0);
     lookups.push_back("bip");
     for (int j = 1; j < s.jointCount(); ++j) {
@@ -134,14 +139,79 @@ std::string writeMaxScript(const Skeleton& s, const MotionClip& clip, const Scen
   } else {
     for (int j = 0; j < s.jointCount(); ++j) {
       joints.push_back(j);
-      lookups.push_back("getNodeByName " + quoted(s.name(j)) + " exact:true");
-      out += "p = Point name:" + quoted(s.name(j)) + " size:4 box:true cross:false\n";
-      if (s.parent(j) >= 0) out += "p.parent = getNodeByName " + quoted(s.name(s.parent(j))) + " exact:true\n";
+      lookups.push_back("getNodeByName " + quoted(nameOf(j)) + " exact:true");
+      out += "p = Point name:" + quoted(nameOf(j)) + " size:4 box:true cross:false\n";
+      if (s.parent(j) >= 0) out += "p.parent = getNodeByName " + quoted(nameOf(s.parent(j))) + " exact:true\n";
     }
   }
-  out += "kineNodes = #(";
+  out += nodesVar + " = #(";
   for (std::size_t k = 0; k < lookups.size(); ++k) out += (k ? ", " : "") + std::string("(") + lookups[k] + ")";
   out += ")\n";
+  c.rest.resize(joints.size());
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    c.rest[k] = o.mode == MaxScriptMode::kBiped ? maxRestBoneFrame(s, joints[k]) : glm::dmat3(1.0);
+  }
+  c.biped = o.mode == MaxScriptMode::kBiped;
+  return c;
+}
+
+void appendMaxKeys(std::string& out, const Skeleton& s, const MotionClip& clip, const MaxCharacter& c, const MaxPlacement& placement,
+                   const std::function<void(std::string&, int)>& more) {
+  const double cm = 100.0;
+  Pose pose(s);
+  const int keys = placement.frames.empty() ? clip.frameCount() : static_cast<int>(placement.frames.size());
+  out += "with animate on\n(\n";
+  for (int g = 0; g < keys; ++g) {
+    const int f = placement.frames.empty() ? g : placement.frames[g];
+    poseAtFrame(s, clip, f, pose);
+    out += "\tat time " + std::to_string(g) + "\n\t(\n";
+    for (std::size_t k = 0; k < c.joints.size(); ++k) {
+      const int j = c.joints[k];
+      const glm::dmat3 world = toMax(glm::dmat3(glm::mat3_cast(pose.world[j].rotation))) * c.rest[k];
+      glm::dvec3 at(pose.world[j].translation);
+      if (placement.place != glm::dvec3(0.0)) at += placement.place;
+      const glm::dvec3 pos = toMax(at) * cm;
+      const std::string node = placement.nodes_variable + "[" + std::to_string(k + 1) + "]";
+      if (c.biped) {
+        if (k == 0) {
+          out += "\t\tbiped.setTransform " + node + " #pos ";
+          point3(out, pos, 4);
+          out += " true\n";
+        }
+        out += "\t\tbiped.setTransform " + node + " #rotation (";
+        matrix3(out, world, glm::dvec3(0.0));
+        out += " as quat) true\n";
+      } else {
+        out += "\t\t" + node + ".transform = ";
+        matrix3(out, world, pos);
+        out += "\n";
+      }
+    }
+    if (more) more(out, f);
+    out += "\t)\n";
+  }
+  out += ")\n";
+}
+
+void appendMaxHeader(std::string& out, const std::string& title, float frame_time, int frames) {
+  out += "-- " + title + ", written by kine. Run it in 3ds Max with MAXScript > Run Script.\n";
+  out += "-- Max's world is Z-up in centimetres: Max (x, y, z) = kine (x, -z, y) * 100.\n";
+  out += "units.SystemType = #centimeters\n";
+  out += "frameRate = " + std::to_string(static_cast<int>(std::lround(1.0 / frame_time))) + "\n";
+  out += "animationRange = interval 0 " + std::to_string(frames - 1) + "\n";
+}
+
+}  // namespace detail
+
+std::string writeMaxScript(const Skeleton& s, const MotionClip& clip, const Scene* scene, const MaxScriptOptions& o) {
+  if (clip.jointCount() != s.jointCount() || clip.frameCount() < 1) {
+    throw std::invalid_argument("MAXScript: expected a motion of the skeleton's " + std::to_string(s.jointCount()) + " joints");
+  }
+  const double cm = 100.0;
+  std::string out;
+  detail::appendMaxHeader(out, o.title, clip.frameTime(), clip.frameCount());
+  const detail::MaxPlacement placement;
+  const detail::MaxCharacter character = detail::appendMaxCharacter(out, s, o, placement);
 
   // Scene objects as boxes; hinged ones under a dummy at the hinge.
   std::vector<std::string> hinges, movers;
@@ -180,53 +250,22 @@ std::string writeMaxScript(const Skeleton& s, const MotionClip& clip, const Scen
     }
   }
 
-  // Keys at every frame.
-  Pose pose(s);
-  std::vector<glm::dmat3> rest(joints.size());
-  for (std::size_t k = 0; k < joints.size(); ++k) {
-    rest[k] = o.mode == MaxScriptMode::kBiped ? maxRestBoneFrame(s, joints[k]) : glm::dmat3(1.0);
-  }
-  out += "with animate on\n(\n";
-  for (int f = 0; f < frames; ++f) {
-    poseAtFrame(s, clip, f, pose);
-    out += "\tat time " + std::to_string(f) + "\n\t(\n";
-    for (std::size_t k = 0; k < joints.size(); ++k) {
-      const int j = joints[k];
-      const glm::dmat3 world = toMax(glm::dmat3(glm::mat3_cast(pose.world[j].rotation))) * rest[k];
-      const glm::dvec3 pos = toMax(glm::dvec3(pose.world[j].translation)) * cm;
-      const std::string node = "kineNodes[" + std::to_string(k + 1) + "]";
-      if (o.mode == MaxScriptMode::kBiped) {
-        if (k == 0) {
-          out += "\t\tbiped.setTransform " + node + " #pos ";
-          point3(out, pos, 4);
-          out += " true\n";
-        }
-        out += "\t\tbiped.setTransform " + node + " #rotation (";
-        matrix3(out, world, glm::dvec3(0.0));
-        out += " as quat) true\n";
-      } else {
-        out += "\t\t" + node + ".transform = ";
-        matrix3(out, world, pos);
-        out += "\n";
-      }
+  // Keys at every frame, with the hinges' and movers' keys in each frame's block.
+  detail::appendMaxKeys(out, s, clip, character, placement, [&](std::string& text, int f) {
+    if (!scene) return;
+    for (std::size_t h = 0; h < hinges.size() && static_cast<int>(h) < clip.hingeCount(); ++h) {
+      const SceneHinge& hinge = scene->hinges[h];
+      const glm::dmat3 r = toMax(glm::dmat3(glm::mat3_cast(glm::angleAxis(clip.hinge(f, static_cast<int>(h)), hinge.axis))));
+      text += "\t\t" + hinges[h] + ".transform = ";
+      matrix3(text, r, toMax(glm::dvec3(hinge.pivot)) * cm);
+      text += "\n";
     }
-    if (scene) {
-      for (std::size_t h = 0; h < hinges.size() && static_cast<int>(h) < clip.hingeCount(); ++h) {
-        const SceneHinge& hinge = scene->hinges[h];
-        const glm::dmat3 r = toMax(glm::dmat3(glm::mat3_cast(glm::angleAxis(clip.hinge(f, static_cast<int>(h)), hinge.axis))));
-        out += "\t\t" + hinges[h] + ".transform = ";
-        matrix3(out, r, toMax(glm::dvec3(hinge.pivot)) * cm);
-        out += "\n";
-      }
-      for (std::size_t mv = 0; mv < movers.size() && static_cast<int>(mv) < clip.moverCount(); ++mv) {
-        out += "\t\t" + movers[mv] + ".pos = ";
-        point3(out, toMax(glm::dvec3(clip.mover(f, static_cast<int>(mv)))) * cm, 4);
-        out += "\n";
-      }
+    for (std::size_t mv = 0; mv < movers.size() && static_cast<int>(mv) < clip.moverCount(); ++mv) {
+      text += "\t\t" + movers[mv] + ".pos = ";
+      point3(text, toMax(glm::dvec3(clip.mover(f, static_cast<int>(mv)))) * cm, 4);
+      text += "\n";
     }
-    out += "\t)\n";
-  }
-  out += ")\n";
+  });
   return out;
 }
 

@@ -1,0 +1,53 @@
+// One character as kine's glTF writers put it into a tinygltf model: its joints as nodes (posed
+// as the clip's first frame), a skin with inverse bind matrices from the rest pose, the body
+// boxes as one rigidly skinned mesh, and its joints' animation channels. `kine export` writes
+// one character with these; `kine crowd` (formats/crowd_gltf.h) writes many. Internal to
+// formats (tinygltf is only declared here).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include "formats/detail/gltf_pack.h"
+#include "kine/motion_clip.h"
+#include "kine/skeleton.h"
+
+namespace tinygltf {
+class Model;
+struct Animation;
+}  // namespace tinygltf
+
+namespace kine::formats::detail {
+
+struct GltfCharacterStyle {
+  int scene = 0;                         // the scene whose roots get the body node (and the root joint)
+  int parent = -1;                       // the node the root joint goes under; -1: a root of `scene`
+  std::vector<std::string> joint_names;  // empty: the skeleton's own names
+  std::string skin_name = "body", mesh_name = "body boxes", body_node_name = "body";
+  int material = -1;                     // -1: a new material "body" (only when there are boxes)
+};
+
+struct GltfCharacterNodes {
+  int first_joint = 0;  // joint j is node first_joint + j
+  int skin = -1;
+  int body = -1;        // the skinned mesh's node; -1 when the skeleton has no boxes
+};
+
+// The skinned mesh node is a root of the scene (glTF ignores a skinned node's own transform),
+// so a character is moved by its root joint's parent (`parent`), not by the mesh node.
+GltfCharacterNodes addCharacter(tinygltf::Model& m, GltfPacker& pack, const Skeleton& s, const MotionClip& clip,
+                                const GltfCharacterStyle& style = {});
+
+// The joints' channels keyed at `input`: key k takes clip frame frames[k] (so a character may
+// hold its first or last pose on a longer timeline). The root's translation always; every
+// other joint's translation when it has a track; rotations of the joints that move, with
+// their sign continuous from key to key.
+void addCharacterChannels(tinygltf::Animation& anim, GltfPacker& pack, int input, const Skeleton& s, const MotionClip& clip,
+                          int first_joint, const std::vector<int>& frames);
+
+// A material with the metallic-roughness factors, its index.
+int addMaterial(tinygltf::Model& m, const std::string& name, glm::vec4 colour, double metallic, double roughness);
+
+}  // namespace kine::formats::detail
