@@ -4,6 +4,9 @@ add_library(kine_formats
   bvh_animation.cc
   bvh_read.cc
   bvh_write.cc
+  crowd.cc
+  crowd_gltf.cc
+  crowd_maxscript.cc
   curve.cc
   detail/gltf_access.cc
   detail/gltf_anim.cc

@@ -1,4 +1,4 @@
-// `kine batch plan|run|slurm|status`: many learning jobs (characters x actions x variants) from
+// `kine batch plan|run|slurm|status|merge`: many learning jobs (characters x actions x variants) from
 // one manifest, run on every core here or as a Slurm job array (docs/batch.md).
 #include <charconv>
 #include <filesystem>
@@ -7,6 +7,7 @@
 
 #include "formats/atomic_file.h"
 #include "tools/batch_manifest.h"
+#include "tools/batch_merge.h"
 #include "tools/batch_run.h"
 #include "tools/commands.h"
 #include "tools/output_path.h"
@@ -16,7 +17,7 @@ namespace kine::cli {
 namespace {
 
 struct BatchArgs {
-  std::string manifest, dir;
+  std::string manifest, dir, library;
   BatchRunOptions run;
   std::string shard;
   long long index = -1;
@@ -68,7 +69,15 @@ Runner addBatchCommand(CLI::App& app) {
   status->add_option("dir", a->dir, "The batch folder (kine batch plan's -o)")->required();
   status->add_flag("--json", a->json, "Print {\"jobs\", \"done\", \"failed\", \"pending\", ...} on stdout");
 
-  return [a, plan, run, slurm, status]() {
+  CLI::App* merge = cmd->add_subcommand("merge", "Gather the finished jobs of DIR into a library for kine crowd: their action.json files and an index");
+  merge->add_option("dir", a->dir, "The batch folder (kine batch plan's -o)")->required();
+  merge->add_option("-o,--out", a->library, "The library folder: library.json and a copy of each finished job's action.json")->required();
+
+  return [a, plan, run, slurm, status, merge]() {
+    if (merge->parsed()) {
+      checkOutputsAreNotInputs("-o", {a->library + "/" + kLibraryIndexName}, {jobsFilePath(a->dir)});
+      return mergeBatch(a->dir, a->library);
+    }
     if (plan->parsed()) {
       const BatchPlan p = readManifest(a->manifest);
       const std::string jobs = jobsFilePath(a->dir);

@@ -383,25 +383,43 @@ int runBatch(const std::string& dir, const BatchRunOptions& options) {
   return solved == selected.size() ? 0 : 1;
 }
 
+std::vector<BatchJobState> batchJobStates(const std::string& dir, const BatchPlan& plan) {
+  InputHasher hasher;
+  std::vector<BatchJobState> states;
+  for (const BatchJob& job : plan.jobs) {
+    BatchJobState st;
+    st.inputs_hash = hasher.job(plan, job);
+    const std::optional<Marker> marker = readMarker(jobFolder(dir, job) + "/" + kMarkerName);
+    const bool current = marker && marker->hash == st.inputs_hash;
+    if (marker) st.result = marker->result;
+    if (marker && marker->solution_length.is_number_integer()) st.solution_length = marker->solution_length.get<int>();
+    st.kind = current && marker->result == "solved" ? BatchJobState::kDone : current ? BatchJobState::kFailed : BatchJobState::kPending;
+    st.inputs_changed = marker.has_value() && !current;
+    states.push_back(st);
+  }
+  return states;
+}
+
+const char* batchMarkerName() { return kMarkerName; }
+
 int printBatchStatus(const std::string& dir, bool json) {
   const BatchPlan plan = readJobsFile(dir);
-  InputHasher hasher;
+  const std::vector<BatchJobState> states = batchJobStates(dir, plan);
   std::vector<std::string> done, failed, pending;
   std::size_t stale = 0;
   nlohmann::ordered_json failedList = nlohmann::ordered_json::array(), pendingList = nlohmann::ordered_json::array();
   for (const BatchJob& job : plan.jobs) {
-    const std::optional<Marker> marker = readMarker(jobFolder(dir, job) + "/" + kMarkerName);
-    const bool current = marker && marker->hash == hasher.job(plan, job);
+    const BatchJobState& st = states[job.index];
     const std::string name = "job " + std::to_string(job.index) + " " + jobName(plan, job);
-    if (current && marker->result == "solved") {
+    if (st.kind == BatchJobState::kDone) {
       done.push_back(name);
-    } else if (current) {
-      failed.push_back(name + ": " + marker->result);
-      failedList.push_back({{"index", job.index}, {"name", jobName(plan, job)}, {"result", marker->result}});
+    } else if (st.kind == BatchJobState::kFailed) {
+      failed.push_back(name + ": " + st.result);
+      failedList.push_back({{"index", job.index}, {"name", jobName(plan, job)}, {"result", st.result}});
     } else {
-      stale += marker.has_value();
-      pending.push_back(name + (marker ? " (inputs changed since it ran)" : ""));
-      pendingList.push_back({{"index", job.index}, {"name", jobName(plan, job)}, {"inputs_changed", marker.has_value()}});
+      stale += st.inputs_changed;
+      pending.push_back(name + (st.inputs_changed ? " (inputs changed since it ran)" : ""));
+      pendingList.push_back({{"index", job.index}, {"name", jobName(plan, job)}, {"inputs_changed", st.inputs_changed}});
     }
   }
   if (json) {

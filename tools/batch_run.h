@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "tools/batch_manifest.h"
 
@@ -23,6 +24,21 @@ struct BatchRunOptions {
 // Throws formats::InputError for a bad DIR/jobs.json and std::invalid_argument for a bad option
 // (an --index past the last job), before any job runs.
 int runBatch(const std::string& dir, const BatchRunOptions& options);
+
+// Where each job of a plan stands, as `status` counts and `merge` takes them: done (its marker
+// holds the hash of its inputs as they are now and says solved), failed (current, says
+// otherwise), pending (no marker, or inputs changed since it ran).
+struct BatchJobState {
+  enum Kind { kDone, kFailed, kPending } kind = kPending;
+  std::string result;             // the marker's result (solved, not solved, unsolvable); empty without one
+  std::string inputs_hash;        // the hash of the job's inputs now
+  int solution_length = -1;       // from the marker; -1 when it has none
+  bool inputs_changed = false;    // pending with a marker of other inputs
+};
+std::vector<BatchJobState> batchJobStates(const std::string& dir, const BatchPlan& plan);
+
+// The name of a job's marker in its folder ("done.json") and the files a job writes there.
+const char* batchMarkerName();
 
 // "kine batch status DIR": counts of done, failed and pending jobs.
 int printBatchStatus(const std::string& dir, bool json);

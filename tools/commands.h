@@ -88,6 +88,7 @@ Runner addInspectCommand(CLI::App& app);
 Runner addRetargetCommand(CLI::App& app);
 Runner addViewCommand(CLI::App& app);
 Runner addBatchCommand(CLI::App& app);
+Runner addCrowdCommand(CLI::App& app);
 
 }  // namespace kine::cli
 

@@ -71,6 +71,7 @@ int main(int argc, char** argv) {
       {"demo", kine::cli::addDemoCommand(app)},
       {"view", kine::cli::addViewCommand(app)},
       {"batch", kine::cli::addBatchCommand(app)},
+      {"crowd", kine::cli::addCrowdCommand(app)},
   };
 
   std::string known;

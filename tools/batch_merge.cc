@@ -1,0 +1,84 @@
+#include "tools/batch_merge.h"
+
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "formats/atomic_file.h"
+#include "formats/detail/input_file.h"
+#include "formats/input_error.h"
+#include "tools/batch_hash.h"
+#include "tools/batch_manifest.h"
+#include "tools/batch_run.h"
+#include "tools/commands.h"
+
+namespace kine::cli {
+
+int mergeBatch(const std::string& dir, const std::string& library) {
+  const BatchPlan plan = readJobsFile(dir);
+  const std::vector<BatchJobState> states = batchJobStates(dir, plan);
+  nlohmann::ordered_json index;
+  index["format"] = "kine-crowd-library";
+  index["version"] = 1;
+  index["kine"] = KINE_VERSION;
+  index["batch"] = std::filesystem::absolute(dir).lexically_normal().string();
+  index["characters"] = nlohmann::ordered_json::array();
+  for (const BatchCharacter& c : plan.characters) index["characters"].push_back(c.name);
+  index["actions"] = nlohmann::ordered_json::array();
+  for (const BatchAction& a : plan.actions) index["actions"].push_back(a.name);
+  nlohmann::ordered_json entries = nlohmann::ordered_json::array(), leftOut = nlohmann::ordered_json::array();
+  std::vector<formats::FileContents> files;
+  std::vector<std::string> notDone;
+  for (const BatchJob& job : plan.jobs) {
+    const BatchJobState& st = states[job.index];
+    const std::string name = jobName(plan, job);
+    if (st.kind != BatchJobState::kDone) {
+      const std::string state = st.kind == BatchJobState::kFailed ? "failed" : "pending";
+      nlohmann::ordered_json e = {{"job", job.index}, {"name", name}, {"state", state}};
+      if (st.kind == BatchJobState::kFailed) e["result"] = st.result;
+      leftOut.push_back(e);
+      notDone.push_back("job " + std::to_string(job.index) + " " + name + ": " +
+                        (st.kind == BatchJobState::kFailed ? st.result : st.inputs_changed ? "pending (inputs changed since it ran)" : "pending"));
+      continue;
+    }
+    // The copy, and the bytes it records, are of the action.json the marker vouches for.
+    const std::string source = dir + "/" + job.out + "/action.json";
+    const std::string bytes = formats::detail::readText(source);
+    const BatchCharacter& c = plan.characters[job.character];
+    const BatchAction& a = plan.actions[job.action];
+    const std::string file = c.name + "/" + a.name + "/v" + std::to_string(job.variant) + ".json";
+    files.push_back({library + "/" + file, bytes});
+    entries.push_back({{"character", c.name},
+                       {"action", a.name},
+                       {"variant", job.variant},
+                       {"file", file},
+                       {"solution_length", st.solution_length},
+                       {"sha256", sha256Hex(bytes)},
+                       {"inputs_hash", st.inputs_hash},
+                       {"job", job.index},
+                       {"seed", job.seed}});
+  }
+  if (entries.empty()) {
+    throw formats::InputError(jobsFilePath(dir) + ": expected at least one finished job to merge, found none of " + std::to_string(plan.jobs.size()) +
+                              " done (run kine batch run " + dir + " first)");
+  }
+  index["entries"] = entries;
+  index["left_out"] = leftOut;
+  const std::string indexPath = library + "/" + kLibraryIndexName;
+  files.push_back({indexPath, index.dump(2) + "\n"});  // last: a library is only there once its copies are
+  std::error_code ec;
+  for (const formats::FileContents& f : files) {
+    std::filesystem::create_directories(std::filesystem::path(f.path).parent_path(), ec);
+    if (ec) throw OutputError("cannot write to " + std::filesystem::path(f.path).parent_path().string() + ": " + ec.message());
+  }
+  formats::writeFilesAtomically(files);
+  const auto plural = [](std::size_t n, const char* word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); };
+  std::cout << "kine batch merge: " << entries.size() << " of " << plural(plan.jobs.size(), "job") << " (" << plural(plan.characters.size(), "character")
+            << " x " << plural(plan.actions.size(), "action") << " x " << plural(static_cast<std::size_t>(plan.variants), "variant") << ") in "
+            << indexPath << "\n";
+  for (const std::string& n : notDone) std::cerr << "kine batch merge: left out " << n << "\n";
+  return notDone.empty() ? kExitOk : kExitFailed;
+}
+
+}  // namespace kine::cli
