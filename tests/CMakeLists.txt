@@ -157,3 +157,15 @@ if(KINE_BUILD_TOOLS)
   add_dependencies(batch_cli_tests kine_cli)
   gtest_discover_tests(batch_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()
+
+if(KINE_BUILD_TOOLS)
+  # kine batch merge and kine crowd: the library's index, the crowd read back by Assimp against
+  # each variant exported alone, the Khronos validator, and bad input.
+  add_executable(crowd_cli_tests tools/crowd_cli_test.cc ${PROJECT_SOURCE_DIR}/tools/batch_hash.cc)
+  target_include_directories(crowd_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(crowd_cli_tests PRIVATE nlohmann_json::nlohmann_json assimp::assimp glm::glm GTest::gtest_main kine_warnings)
+  target_compile_definitions(crowd_cli_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_NODE="${KINE_NODE}"
+                                                     KINE_VALIDATOR="${PROJECT_SOURCE_DIR}/tools/gltf-validator")
+  add_dependencies(crowd_cli_tests kine_cli)
+  gtest_discover_tests(crowd_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()

@@ -238,8 +238,10 @@ Runner addCrowdCommand(CLI::App& app) {
       std::cerr << "kine crowd: " << n << " characters but " << order.size() << " variants in the library: characters " << order.size() + 1 << " to "
                 << n << " repeat the variants of characters 1 to " << n - order.size() << " in turn (each at its own place and offset)\n";
     }
-    for (const std::string& c : collisions) std::cerr << "kine crowd: " << c << "\n";
-    return collisions.empty() ? kExitOk : kExitFailed;
+    // The crowd has no door, so a variant's baked contact with its own scene is a note here;
+    // kine export of that variant reports it (exit 1).
+    for (const std::string& c : collisions) std::cerr << "kine crowd: note: " << c << " in its own scene (not part of the crowd)\n";
+    return kExitOk;
   };
 }
 

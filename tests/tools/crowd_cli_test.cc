@@ -1,0 +1,263 @@
+// kine batch merge and kine crowd as a user runs them: a small batch (8 Bipeds x the door
+// under fk x 3 variants) learned, merged into a library whose index matches the jobs, and
+// placed as a crowd whose glTF Assimp reads as 8 skeletons at their places, each moving as
+// the single-character export of its variant (also read by Assimp) moved by its place and
+// started at its offset; the Khronos validator finds no error; bad input is exit 2 naming
+// the file or option, with nothing written.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <string>
+
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/formats/assimp_world.h"
+#include "tests/tools/cli_run.h"
+#include "tools/batch_hash.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using kine_test::runKine;
+using kine_test::slurpFile;
+
+std::string work(const std::string& name) {
+  const std::string d = testing::TempDir() + "kine_crowd_cli_" + std::to_string(::getpid()) + "/" + name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(slurpFile(path)); }
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+// 8 Bipeds of different heights x the door under fk x `variants` variants, learned and merged
+// into DIR/library. Returns DIR.
+std::string learnedLibrary(const std::string& name, int variants = 3) {
+  const std::string dir = work(name);
+  std::string characters;
+  const char* heights[] = {"1.30", "1.36", "1.42", "1.48", "1.54", "1.60", "1.66", "1.72"};
+  for (int k = 0; k < 8; ++k) {
+    characters += std::string(k ? ", " : "") + "{\"name\": \"c" + std::to_string(k + 1) + "\", \"biped\": {\"height\": " + heights[k] + "}}";
+  }
+  writeText(dir + "/manifest.json", "{\"characters\": [" + characters + "], \"actions\": [{\"task\": \"door\", \"control\": \"fk\"}], \"variants\": " +
+                                        std::to_string(variants) + ", \"seed\": 7}\n");
+  const auto plan = runKine("batch plan " + dir + "/manifest.json -o " + dir + "/batch");
+  EXPECT_EQ(plan.status, 0) << plan.err;
+  const auto run = runKine("batch run " + dir + "/batch");
+  EXPECT_EQ(run.status, 0) << run.err;
+  const auto merge = runKine("batch merge " + dir + "/batch -o " + dir + "/library");
+  EXPECT_EQ(merge.status, 0) << merge.err;
+  return dir;
+}
+
+bool validatorAccepts(const std::string& file, std::string& report) {
+  const std::string command = std::string(KINE_NODE) + " " + KINE_VALIDATOR + "/validate.mjs " + file + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return false;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) report.append(buf, n);
+  return pclose(pipe) == 0 && report.find(" 0 errors") != std::string::npos;
+}
+
+// "  Bip003: c3 door-fk v1 at (1.50, 1.50), from 0.53 s" lines of kine crowd's summary.
+struct Placed {
+  std::string root, label;
+  double seconds = 0;
+};
+std::vector<Placed> placedLines(const std::string& out) {
+  std::vector<Placed> placed;
+  const std::regex line(R"(\n  (\S+): (.+) at \(\S+, \S+\), from (\S+) s)");
+  for (std::sregex_iterator it(out.begin(), out.end(), line), end; it != end; ++it) placed.push_back({(*it)[1], (*it)[2], std::stod((*it)[3])});
+  return placed;
+}
+
+TEST(BatchMerge, TheIndexMatchesTheJobsAndCopiesTheirActions) {
+  const std::string dir = learnedLibrary("merge", 2);
+  const nlohmann::json plan = readJson(dir + "/batch/jobs.json");
+  const nlohmann::json index = readJson(dir + "/library/library.json");
+  EXPECT_EQ(index["format"], "kine-crowd-library");
+  EXPECT_EQ(index["version"], 1);
+  ASSERT_EQ(index["entries"].size(), plan["jobs"].size());
+  EXPECT_TRUE(index["left_out"].empty());
+  for (std::size_t k = 0; k < plan["jobs"].size(); ++k) {
+    const nlohmann::json& job = plan["jobs"][k];
+    const nlohmann::json& e = index["entries"][k];
+    const std::string out = dir + "/batch/" + job["out"].get<std::string>();
+    const nlohmann::json done = readJson(out + "/done.json");
+    EXPECT_EQ(e["character"], job["character"]);
+    EXPECT_EQ(e["action"], job["action"]);
+    EXPECT_EQ(e["variant"], job["variant"]);
+    EXPECT_EQ(e["job"], job["index"]);
+    EXPECT_EQ(e["seed"], job["seed"]);
+    EXPECT_EQ(e["solution_length"], done["solution_length"]);
+    EXPECT_EQ(e["inputs_hash"], done["inputs_hash"]);
+    const std::string copy = slurpFile(dir + "/library/" + e["file"].get<std::string>());
+    EXPECT_EQ(copy, slurpFile(out + "/action.json")) << e["file"];
+    EXPECT_EQ(e["sha256"], kine::cli::sha256Hex(copy));
+  }
+
+  // A job not done is left out, said, and the exit status is 1; the rest are merged.
+  const std::string leftOut = dir + "/batch/" + plan["jobs"][3]["out"].get<std::string>() + "/done.json";
+  fs::remove(leftOut);
+  const auto r = runKine("batch merge " + dir + "/batch -o " + dir + "/partial");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("left out job 3 " + plan["jobs"][3]["character"].get<std::string>() + "/door-fk/v2: pending"), std::string::npos) << r.err;
+  const nlohmann::json partial = readJson(dir + "/partial/library.json");
+  EXPECT_EQ(partial["entries"].size(), plan["jobs"].size() - 1);
+  ASSERT_EQ(partial["left_out"].size(), 1u);
+  EXPECT_EQ(partial["left_out"][0]["job"], 3);
+
+  // No job done: exit 2, nothing written.
+  for (const auto& job : plan["jobs"]) fs::remove(dir + "/batch/" + job["out"].get<std::string>() + "/done.json");
+  const auto none = runKine("batch merge " + dir + "/batch -o " + dir + "/none");
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.err.find("jobs.json: expected at least one finished job"), std::string::npos) << none.err;
+  EXPECT_FALSE(fs::exists(dir + "/none"));
+}
+
+TEST(Crowd, EightCharactersOfThreeVariantsInAssimpAtTheirPlacesMovingAsTheirVariants) {
+  const std::string dir = learnedLibrary("crowd");
+  const auto r = runKine("crowd " + dir + "/library -n 8 -o " + dir + "/crowd.glb -o " + dir + "/crowd.ms --seed 3");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("repeat"), std::string::npos) << r.err;  // 24 variants for 8 places: none repeats
+  const std::vector<Placed> placed = placedLines(r.out);
+  ASSERT_EQ(placed.size(), 8u) << r.out;
+  std::set<std::string> labels, bodies;
+  for (const Placed& p : placed) {
+    labels.insert(p.label);
+    bodies.insert(p.label.substr(0, p.label.find(' ')));
+  }
+  EXPECT_EQ(labels.size(), 8u) << "each plays a different variant";
+  EXPECT_EQ(bodies.size(), 8u) << "and is a different body";
+
+  const double frameTime = 1.0 / 30;
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(dir + "/crowd.glb", 0);
+  ASSERT_NE(scene, nullptr) << importer.GetErrorString();
+  EXPECT_EQ(scene->mNumMeshes, 8u);
+  for (unsigned k = 0; k < scene->mNumMeshes; ++k) EXPECT_GT(scene->mMeshes[k]->mNumBones, 10u) << "mesh " << k << " is skinned";
+  ASSERT_EQ(scene->mNumAnimations, 1u);
+  const double ticks = scene->mAnimations[0]->mTicksPerSecond > 0 ? scene->mAnimations[0]->mTicksPerSecond : 1.0;
+  const int frames = static_cast<int>(std::lround(scene->mAnimations[0]->mDuration / ticks / frameTime)) + 1;
+  const auto crowd = kine::test::assimpWorld(scene, frames, frameTime);
+
+  // The places: 3 columns 1.5 m apart along X, rows along -Z, centred on the origin.
+  for (int k = 0; k < 8; ++k) {
+    const Placed& p = placed[k];
+    const glm::dvec3 place((k % 3 - 1) * 1.5, 0.0, -(k / 3 - 1) * 1.5);
+    const aiNode* root = scene->mRootNode->FindNode(p.root.c_str());
+    ASSERT_NE(root, nullptr) << p.root;
+    ASSERT_NE(root->mParent, nullptr);
+    const aiMatrix4x4& t = root->mParent->mTransformation;
+    EXPECT_NEAR(t.a4, place.x, 1e-6) << p.root;
+    EXPECT_NEAR(t.b4, place.y, 1e-6) << p.root;
+    EXPECT_NEAR(t.c4, place.z, 1e-6) << p.root;
+
+    // Its variant exported alone, read by Assimp: the same joints, moved by the place, from
+    // the offset on (its first pose held before, its last after).
+    const std::string character = p.label.substr(0, p.label.find(' '));
+    const std::string variant = p.label.substr(p.label.rfind(' ') + 1);
+    const std::string single = dir + "/single_" + std::to_string(k) + ".glb";
+    const auto e = runKine("export " + dir + "/library/" + character + "/door-fk/" + variant + ".json -o " + single);
+    ASSERT_TRUE(e.status == 0 || (e.status == 1 && e.out.find("COLLISION") != std::string::npos)) << e.err;  // 1: a contact, said, file written
+    Assimp::Importer alone;
+    const aiScene* one = alone.ReadFile(single, 0);
+    ASSERT_NE(one, nullptr) << alone.GetErrorString();
+    const int oneFrames =
+        static_cast<int>(std::lround(one->mAnimations[0]->mDuration / (one->mAnimations[0]->mTicksPerSecond > 0 ? one->mAnimations[0]->mTicksPerSecond : 1.0) / frameTime)) + 1;
+    const auto world = kine::test::assimpWorld(one, oneFrames, frameTime);
+    const int offset = static_cast<int>(std::lround(p.seconds / frameTime));
+    ASSERT_LE(offset + oneFrames, frames);
+    int compared = 0;
+    for (const auto& [name, positions] : world) {
+      if (name.rfind("Bip01", 0) != 0) continue;  // the joints, not the door scene
+      const std::string crowdName = p.root + name.substr(5);
+      const auto it = crowd.find(crowdName);
+      ASSERT_NE(it, crowd.end()) << crowdName;
+      for (int g = 0; g < frames; ++g) {
+        const glm::dvec3 expected = positions[std::clamp(g - offset, 0, oneFrames - 1)] + place;
+        ASSERT_LT(glm::length(it->second[g] - expected), 1e-4) << crowdName << " at crowd frame " << g;
+      }
+      ++compared;
+    }
+    EXPECT_GT(compared, 20) << p.root;
+  }
+
+  std::string report;
+  EXPECT_TRUE(validatorAccepts(dir + "/crowd.glb", report)) << report;
+
+  // The MAXScript: one Biped per character, at its place, its root renamed as in the glTF.
+  const std::string ms = slurpFile(dir + "/crowd.ms");
+  std::size_t created = 0;
+  for (std::size_t at = ms.find("biped.createNew"); at != std::string::npos; at = ms.find("biped.createNew", at + 1)) ++created;
+  EXPECT_EQ(created, 8u);
+  for (const Placed& p : placed) EXPECT_NE(ms.find("bip.controller.rootName = \"" + p.root + "\""), std::string::npos) << p.root;
+  EXPECT_NE(ms.find("animationRange = interval 0 " + std::to_string(frames - 1) + "\n"), std::string::npos);
+}
+
+TEST(Crowd, TheSameSeedWritesTheSameBytesAndMorePlacesThanVariantsRepeatThemSaidSo) {
+  const std::string dir = learnedLibrary("repeat", 1);
+  const std::string lib = dir + "/library";
+  ASSERT_EQ(runKine("crowd " + lib + " -n 4 --layout line -o " + dir + "/a.gltf").status, 0);
+  ASSERT_EQ(runKine("crowd " + lib + " -n 4 --layout line -o " + dir + "/b.gltf").status, 0);
+  EXPECT_EQ(slurpFile(dir + "/a.bin"), slurpFile(dir + "/b.bin"));
+  std::string report;
+  EXPECT_TRUE(validatorAccepts(dir + "/a.gltf", report)) << report;
+
+  const auto r = runKine("crowd " + lib + " -n 11 -o " + dir + "/c.glb --max-offset 0");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("11 characters but 8 variants in the library: characters 9 to 11 repeat the variants of characters 1 to 3"), std::string::npos)
+      << r.err;
+  const std::vector<Placed> placed = placedLines(r.out);
+  ASSERT_EQ(placed.size(), 11u);
+  for (int k = 8; k < 11; ++k) EXPECT_EQ(placed[k].label, placed[k - 8].label);
+  for (const Placed& p : placed) EXPECT_EQ(p.seconds, 0.0);
+}
+
+TEST(Crowd, BadInputIsExitTwoNamingTheFileOrOptionAndNothingIsWritten) {
+  const std::string dir = learnedLibrary("bad", 1);
+  const std::string lib = dir + "/library";
+  const std::string out = dir + "/out.glb";
+  auto refused = [&](const std::string& args, const std::string& said) {
+    const auto r = runKine("crowd " + args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(said), std::string::npos) << args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+    EXPECT_FALSE(fs::exists(dir + "/out.ms")) << args;
+  };
+  refused(lib + " -n 0 -o " + out, "--count: expected an integer from 1 to 10000, got 0");
+  refused(lib + " -n 3 --layout circle -o " + out, "--layout");
+  refused(lib + " -n 3 -o " + dir + "/out.fbx", "-o");
+  refused(dir + "/nowhere -n 3 -o " + out, dir + "/nowhere/library.json");
+  refused(lib + " -n 3 --action door-ik -o " + out, "--action");
+
+  fs::create_directories(dir + "/empty");
+  writeText(dir + "/empty/library.json", "{\"format\": \"kine-crowd-library\", \"version\": 1, \"entries\": []}\n");
+  refused(dir + "/empty -n 3 -o " + out, dir + "/empty/library.json: expected at least one entry, found none");
+
+  // A file of the index missing, or changed after the merge: named, and nothing written (the
+  // MAXScript asked for beside the glTF neither).
+  const nlohmann::json index = readJson(lib + "/library.json");
+  const std::string second = lib + "/" + index["entries"][1]["file"].get<std::string>();
+  const std::string bytes = slurpFile(second);
+  writeText(second, bytes + " ");
+  refused(lib + " -n 3 -o " + out + " -o " + dir + "/out.ms", second + ": expected the bytes library.json records");
+  fs::remove(second);
+  refused(lib + " -n 3 -o " + out + " -o " + dir + "/out.ms", second);
+}
+
+}  // namespace
