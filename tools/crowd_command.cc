@@ -114,7 +114,7 @@ glm::vec3 placeOf(int k, int n, const std::string& layout, float spacing) {
 
 std::string number2(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", v);
+  std::snprintf(buf, sizeof buf, "%.2f", v + 0.0);  // no "-0.00"
   return buf;
 }
 
