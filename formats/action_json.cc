@@ -444,6 +444,27 @@ LoadedAction readAction(const detail::JsonDocument& document) {
     checkLimits(skeleton, action["joints"], "in " + context);
     checkArm(task, state, action["joints"], "in " + context);
     checkRoot(action["root"], task.rootPosition(state), "in " + context);
+    if (const auto* grab = dynamic_cast<const learn::GrabTask*>(&task)) {
+      // The hand and the cup where the simulation has them.
+      const JsonNode hand = action["hand"];
+      const std::string expected = step.event ? "closes" : data.event ? "holding" : "open";
+      if (hand.string() != expected) hand.failPlain("\"" + expected + "\" as the task simulates it (" + context + ")", hand.describe());
+      glm::vec3 at = grab->objectRest();
+      if (data.event) {
+        task.poseFor(state, data.pose);
+        updateBodyBoxes(task.world(), data.pose, data.after);
+        at += grab->carriedOffset(data.after);
+      }
+      const JsonNode object = action["object"];
+      object.expectArray("[x, y, z] in metres", 3);
+      for (std::size_t c = 0; c < 3; ++c) {
+        if (std::fabs(object[c].real() - at[static_cast<int>(c)]) > kMetresTolerance) {
+          object.failPlain("the " + to.object + " at [" + number(at.x) + ", " + number(at.y) + ", " + number(at.z) + "] as the task simulates it (" +
+                               context + ")",
+                           object.describe());
+        }
+      }
+    }
   }
   return a;
 }

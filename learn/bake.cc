@@ -23,7 +23,7 @@ struct Segment {
   int from = 0, to = 0;  // states
   int frames = 1;
   bool opens_door = false;  // the door swing follows this arm segment (the door's event)
-  bool reaches_object = false;  // the grasp follows this arm segment
+  bool reaches_object = false;  // the grasp follows this segment (an arm move or a step)
 };
 
 struct ArmAngles {
@@ -92,7 +92,7 @@ MotionClip bakeSolution(const Task& task, const Solution& sol, const BakeOptions
     if (dim.kind == DimensionKind::kEvent) {
       seg.kind = SegmentKind::kGrasp;  // the hand closes on the object
       seg.frames = framesFor(o.grasp_seconds, o.fps);
-      if (!segments.empty() && segments.back().kind == SegmentKind::kArm) segments.back().reaches_object = true;
+      if (!segments.empty()) segments.back().reaches_object = true;  // the move (an arm's or a step) that brings the hand there
     } else if (dim.kind == DimensionKind::kWalk) {
       seg.kind = SegmentKind::kWalk;
       seg.frames = framesFor(o.walk_step_seconds * static_cast<float>(std::fabs(dim.step) / 0.35), o.fps);
@@ -182,10 +182,11 @@ MotionClip bakeSolution(const Task& task, const Solution& sol, const BakeOptions
       for (int m = 0; m < movers; ++m) clip.mover(f, m) = offset;
       if (rep.first_collision_frame < 0) {
         updateSceneBoxes(task.world(), cs);
-        const GrabTask::Contacts c = grabTask->contacts(cs, holding ? GrabPhase::kHolding : GrabPhase::kReaching, &offset);
-        // Reaching, the hand may touch the object only where it may close on it: the frames
-        // of the move that brings it there are that move's end.
-        if (c.collision && !(palmMayTouch && c.body_hit && task.isPalmBox(c.first.body) && c.first.other == grabTask->object())) {
+        // Reaching, the hand may touch the object where it then closes on it: the frames of the
+        // move that brings it there (kTouching).
+        const GrabPhase phase = holding ? GrabPhase::kHolding : palmMayTouch ? GrabPhase::kTouching : GrabPhase::kReaching;
+        const GrabTask::Contacts c = grabTask->contacts(cs, phase, &offset);
+        if (c.collision) {
           rep.first_collision_frame = f;
           rep.first_collision = grabTask->describe(c);
         }
@@ -261,7 +262,7 @@ MotionClip bakeSolution(const Task& task, const Solution& sol, const BakeOptions
           if (u > 0.5f) targets[second] = feetStart[second] + glm::vec3(0, 0, d * ease(h));
           targets[swing].y += o.step_height_m * std::sin(kPi * h);
           const glm::vec3 plant = targets[stance];
-          emit(f, seg.to, a1, root, targets, door, palmMayTouch, stance, &plant);
+          emit(f, seg.to, a1, root, targets, door, palmMayTouch || seg.reaches_object, stance, &plant);
           break;
         }
       }

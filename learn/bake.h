@@ -22,7 +22,7 @@ struct BakeOptions {
   float grasp_seconds = 0.4f;         // the hand closing on the object, which slides into it
   float hold_seconds = 0.3f;          // still frames before the first and after the last action
   float step_height_m = 0.05f;        // how high the swing foot lifts
-  float pelvis_drop_m = 0.04f;        // how far the hips sink mid-step, so the legs can reach
+  float pelvis_drop_m = kStepPelvisDropM;  // how far the hips sink mid-step, so the legs can reach
 };
 void validate(const BakeOptions& options);
 

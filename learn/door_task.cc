@@ -33,14 +33,13 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
   // The route: positions behind the start, the start, and walk_ahead positions ahead (the
   // doorway, through, beyond). Ahead of the start by default are as many as passing the wall
   // takes, and one more (at least 3: the paper's room); the positions behind stay.
-  // With a goal region, its far side.
+  // With a goal region, its near side.
   const std::optional<Obb>& goal = sceneOptions.goal;
-  float goalNear = 0.0f, goalFar = 0.0f;
+  float goalNear = 0.0f;
   if (goal) {
     float reach = 0.0f;
     for (int i = 0; i < 3; ++i) reach += std::fabs(goal->axes[i].z) * goal->half_extents[i];
     goalNear = goal->center.z - reach;
-    goalFar = goal->center.z + reach;
     if (goalNear < wall_far_z_) {
       throw std::invalid_argument("door scene goal: expected the region beyond the wall (from z = " + metres(wall_far_z_) +
                                   " on), found it from z = " + metres(goalNear));
@@ -49,13 +48,14 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
   if (o.walk_ahead == 0) {
     const float pass = (wall_far_z_ + back_margin_ - root_start_.z) / o.walk_step_m;
     int steps = std::max(0, static_cast<int>(std::floor(pass + 1e-4f)) + 1);
-    if (goal) steps = std::max(steps, static_cast<int>(std::floor((goalFar - root_start_.z) / o.walk_step_m + 1e-4f)));
+    // With a goal region: as far as the first position inside it (its near side, rounded up).
+    if (goal) steps = std::max(steps, static_cast<int>(std::ceil((goalNear - root_start_.z) / o.walk_step_m - 1e-4f)));
     options_.walk_ahead = std::max(3, steps + 1);
     if (options.walk_positions == 0) options_.walk_positions += options_.walk_ahead - 3;
   }
   if (o.walk_positions > 64) {
-    throw std::invalid_argument("door task: the wall is too far ahead (" + std::to_string(o.walk_positions) +
-                                " walking positions needed, at most 64): bring it nearer or take longer steps");
+    throw std::invalid_argument(std::string(goal ? "door scene goal: the region is" : "door scene: the wall is") + " too far ahead (" +
+                                std::to_string(o.walk_positions) + " walking positions needed, at most 64): bring it nearer or take longer steps");
   }
   if (o.walk_ahead >= o.walk_positions) {
     throw std::invalid_argument("walk_ahead: expected fewer than the " + std::to_string(o.walk_positions) + " walking positions, got " +

@@ -2,13 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace kine::learn {
 
 namespace {
 // The scene of the room with the object to take given a mover.
-Scene grabScene(const DoorSceneOptions& options, const std::string& objectName) {
+Scene grabScene(const DoorSceneOptions& options, const TaskOptions& task) {
+  const std::string& objectName = task.object;
+  if (objectName.empty()) throw std::invalid_argument("--object: expected the name of a scene obstacle to take, got an empty name");
+  if (options.goal) {
+    throw std::invalid_argument("scene goal: expected none for the grab task, whose goal is the lift (--lift); a goal region is the door task's");
+  }
   Scene scene = makeDoorScene(options);
   const int object = scene.findObject(objectName);
   const int firstUser = scene.findObject("knob") + 1;
@@ -25,6 +31,16 @@ Scene grabScene(const DoorSceneOptions& options, const std::string& objectName) 
     throw std::invalid_argument("grab task: '" + objectName + "' is " + std::to_string(across) +
                                 " m across; expected an object a hand can hold, at most 0.3 m");
   }
+  // Closing the hand moves the object by up to half its height and the margin upward
+  // (canClose): a lift must be more than that, so that the arm does some of it.
+  const float jump = std::fabs(box.axes[0].y) * box.half_extents.x + std::fabs(box.axes[1].y) * box.half_extents.y +
+                     std::fabs(box.axes[2].y) * box.half_extents.z + task.grasp_margin_m;
+  if (!(task.lift_m > jump + 0.01f)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "--lift: expected more than %.2f m for '%s' (closing the hand alone may raise it %.2f m: half its height and the grasp margin), got %.2f m",
+                  jump + 0.01f, objectName.c_str(), jump, task.lift_m);
+    throw std::invalid_argument(buf);
+  }
   scene.objects[object].mover = static_cast<int>(scene.movers.size());
   scene.movers.push_back({objectName + " carrier"});
   return scene;
@@ -40,7 +56,7 @@ glm::vec3 wristOf(const Obb& world, const Obb& local) {
 }  // namespace
 
 GrabTask::GrabTask(const Skeleton& skeleton, const TaskOptions& options, const DoorSceneOptions& sceneOptions)
-    : Task(skeleton, options, grabScene(sceneOptions, options.object), sceneOptions.max_open_degrees) {
+    : Task(skeleton, options, grabScene(sceneOptions, options), sceneOptions.max_open_degrees) {
   const TaskOptions& o = options_;
   object_ = world_.scene().findObject(o.object);
   hand_box_ = world_.bodyBoxOf(arm_.end);
@@ -74,6 +90,7 @@ GrabTask::GrabTask(const Skeleton& skeleton, const TaskOptions& options, const D
   std::vector<unsigned char> holders = palm_box_;
   if (world_.bodyBoxOf(arm_.middle) >= 0) holders[world_.bodyBoxOf(arm_.middle)] = 1;
   rules_[static_cast<int>(GrabPhase::kHolding)].objects[object_].bodies = holders;
+  rules_[static_cast<int>(GrabPhase::kTouching)].objects[object_].bodies = palm_box_;
   for (const ContactRules& r : rules_) validate(world_, r);
   object_bit_ = std::uint64_t{1} << sensorBit(rules_[static_cast<int>(GrabPhase::kReaching)], object_);
 
@@ -86,7 +103,7 @@ GrabTask::GrabTask(const Skeleton& skeleton, const TaskOptions& options, const D
     if (options.walk_positions == 0) options_.walk_positions += options_.walk_ahead - 3;
   }
   if (o.walk_positions > 64) {
-    throw std::invalid_argument("grab task: the " + o.object + " is too far ahead (" + std::to_string(o.walk_positions) +
+    throw std::invalid_argument("scene obstacle '" + o.object + "': too far ahead to take (" + std::to_string(o.walk_positions) +
                                 " walking positions needed, at most 64): bring it nearer or take longer steps");
   }
   if (o.walk_ahead >= o.walk_positions) {
@@ -150,7 +167,7 @@ GrabTask::Contacts GrabTask::contacts(CollisionState& cs, GrabPhase phase, const
   }
   if (phase == GrabPhase::kHolding) {
     Obb held = cs.scene[object_];
-    held.half_extents -= glm::vec3(kRestingContact);
+    held.half_extents = glm::max(held.half_extents - glm::vec3(kRestingContact), glm::vec3(0.0f));
     for (std::size_t o = 0; o < cs.scene.size(); ++o) {
       if (static_cast<int>(o) != object_ && cs.scene_enabled[o] && overlaps(held, cs.scene[o])) {
         c.collision = true;
@@ -188,7 +205,10 @@ Outcome GrabTask::evaluateSweep(TaskData& data, int lower, bool holding) const {
   CollisionState& cs = holding ? data.after : data.before;
   const glm::vec3 root = data.pose.local_translations[0];
   for (int k = 1; k < pieces; ++k) {
-    data.pose.local_translations[0] = root + glm::vec3(0.0f, 0.0f, step * static_cast<float>(k) / static_cast<float>(pieces));
+    // The hips sink mid-step as the bake walks (kStepPelvisDropM): a hand held just above the
+    // table goes down with them.
+    const float u = static_cast<float>(k) / static_cast<float>(pieces);
+    data.pose.local_translations[0] = root + glm::vec3(0.0f, -kStepPelvisDropM * std::sin(3.14159265f * u), step * u);
     forwardKinematics(skeleton_, data.pose);
     updateBodyBoxes(world_, data.pose, cs);
     if (contacts(cs, holding ? GrabPhase::kHolding : GrabPhase::kReaching).collision) return Outcome::kCollision;

@@ -15,7 +15,9 @@
 
 namespace kine::learn {
 
-enum class GrabPhase { kReaching, kHolding };
+// kReaching: the hand may touch the cup only where it may close on it; kTouching (the bake's
+// frames of the move that brings the hand there): the hand may touch it; kHolding: it is held.
+enum class GrabPhase { kReaching, kTouching, kHolding };
 
 class GrabTask final : public Task {
  public:
@@ -65,7 +67,7 @@ class GrabTask final : public Task {
   int hand_box_ = -1;
   int support_ = -1;          // the object it stands on (a table), or -1
   float support_top_ = 0.0f;  // the height of its base
-  ContactRules rules_[2];
+  ContactRules rules_[3];
   std::uint64_t object_bit_ = 0;
 };
 

@@ -87,6 +87,10 @@ struct StepResult {
   bool event = false;  // this step made the task's event happen (the door unlatched, the hand closed on the cup)
 };
 
+// How far the hips sink mid-step in the baked walk (BakeOptions::pelvis_drop_m's default); the
+// grab task's walking check follows it, its hand being near the table.
+inline constexpr float kStepPelvisDropM = 0.04f;
+
 struct TaskAction {
   std::string name;  // "arm up", "walk forward", "palm left", "grasp", ...
   int dimension = 0;

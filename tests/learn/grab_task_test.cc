@@ -74,6 +74,7 @@ TEST(GrabTask, TheHeldCupGoesWithTheHandAndTheGoalIsTheLift) {
   const Solution best = shortestSolution(task);
   ASSERT_TRUE(best.reaches_goal);
   const glm::vec3 rest = task.objectRest();
+  float gripAtGrasp = 0.0f, gripAtEnd = 0.0f;
   for (std::size_t k = 0; k < best.states.size(); ++k) {
     const int s = best.states[k];
     Pose p(task.skeleton());
@@ -91,6 +92,8 @@ TEST(GrabTask, TheHeldCupGoesWithTheHandAndTheGoalIsTheLift) {
     // Held: the cup's centre is the grip (the middle of the palm), or over the table no lower
     // than it stood; lifted by how far it rose.
     const glm::vec3 grip = task.grip(cs);
+    if (best.event[k - 1] == 0) gripAtGrasp = grip.y;
+    gripAtEnd = grip.y;
     EXPECT_NEAR(cup.center.x, grip.x, 1e-5f);
     EXPECT_NEAR(cup.center.z, grip.z, 1e-5f);
     EXPECT_NEAR(cup.center.y, std::max(grip.y, rest.y), 1e-5f);
@@ -98,6 +101,26 @@ TEST(GrabTask, TheHeldCupGoesWithTheHandAndTheGoalIsTheLift) {
     const bool last = k + 1 == best.states.size();
     EXPECT_EQ(c.lifted >= task.options().lift_m - 1e-4f, last) << k << ": lifted " << c.lifted;
   }
+  // The arm lifts it, not the closing hand alone: the grip rises after the grasp by at least
+  // the lift less what closing may raise it (half the cup's height, 5 cm, and the margin).
+  EXPECT_GE(gripAtEnd - gripAtGrasp, task.options().lift_m - (0.05f + task.options().grasp_margin_m) - 1e-4f);
+}
+
+TEST(GrabTask, ALiftTheClosingHandAloneCouldReachIsRefused) {
+  TaskOptions o = grabOptions(Control::kIk);
+  o.lift_m = 0.08f;  // closing the hand may raise the 10 cm cup by 5 cm + the 5 cm margin
+  try {
+    const GrabTask task(makeBiped(), o, grabScene());
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--lift: expected more than 0.11 m"), std::string::npos) << e.what();
+  }
+  DoorSceneOptions withGoal = grabScene();
+  withGoal.goal = Obb{{0, 0, 2}, glm::mat3(1.0f), {1, 1, 1}};
+  EXPECT_THROW(GrabTask(makeBiped(), grabOptions(Control::kIk), withGoal), std::invalid_argument);
+  o = grabOptions(Control::kIk);
+  o.object = "";
+  EXPECT_THROW(GrabTask(makeBiped(), o, grabScene()), std::invalid_argument);
 }
 
 TEST(GrabTask, ASceneWithoutTheObjectOrWithOneTooBigToHoldIsRefused) {

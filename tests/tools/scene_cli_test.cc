@@ -3,6 +3,7 @@
 // once, a start inside a pillar is the scene file's mistake, and kine scene inspect reports
 // the boxes a mesh became.
 #include <filesystem>
+#include <fstream>
 #include <cstring>
 #include <string>
 
@@ -132,6 +133,14 @@ TEST(SceneCli, TheGrabTaskTakesTheCupOffTheTableAndItsExportsCarryIt) {
   ASSERT_EQ(ms.status, 0) << ms.err;
   EXPECT_NE(kine_test::slurpFile(out + "/grab.ms").find("kineMover1.pos = "), std::string::npos);
   EXPECT_EQ(runKine("render " + out + "/action.json -o " + out + "/strip.png --frames 3 --size 600x240").status, 0);
+  // The recorded hand and cup are checked against the simulation when read back.
+  nlohmann::json edited = action;
+  edited["actions"].back()["object"] = {5, 5, 5};
+  std::ofstream(out + "/edited.json") << edited.dump(2);
+  const auto bad = runKine("export " + out + "/edited.json -o " + out + "/edited.glb");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("as the task simulates it"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(out + "/edited.glb"));
 }
 
 TEST(SceneCli, AGrabWithoutItsObjectIsTheSceneFilesMistakeAndAnUnreachableCupIsUnsolvable) {
@@ -146,6 +155,9 @@ TEST(SceneCli, AGrabWithoutItsObjectIsTheSceneFilesMistakeAndAnUnreachableCupIsU
   EXPECT_NE(fk.err.find("unsolvable"), std::string::npos) << fk.err;
   EXPECT_FALSE(std::filesystem::exists(out + "/action.json"));
   EXPECT_EQ(runKine("learn --task lift --out " + work() + "/lift").status, 2);
+  const auto low = runKine("learn --task grab --lift 0.05 --scene " + kExamples + "grab.json --out " + work() + "/low");
+  EXPECT_EQ(low.status, 2);
+  EXPECT_NE(low.err.find("--lift: expected more than 0.11 m"), std::string::npos) << low.err;
 }
 
 }  // namespace
