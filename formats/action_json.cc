@@ -133,12 +133,7 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
   // Grab: where the object is at each step (where it stands until the hand closes on it).
   std::optional<learn::TaskData> data;
   if (grab) data.emplace(task);
-  auto objectAt = [&](int state, bool held) {
-    if (!held) return vec(grab->objectRest());
-    task.poseFor(state, data->pose);
-    updateBodyBoxes(task.world(), data->pose, data->after);
-    return vec(grab->objectRest() + grab->carriedOffset(data->after));
-  };
+  auto objectAt = [&](int state, bool held) { return vec(grab->objectAt(*data, state, held)); };
   j["start"] = {{"root", vec(task.rootPosition(sol.states.front()))}};
   if (door) j["start"]["door"] = "closed";
   if (grab) {
@@ -449,12 +444,7 @@ LoadedAction readAction(const detail::JsonDocument& document) {
       const JsonNode hand = action["hand"];
       const std::string expected = step.event ? "closes" : data.event ? "holding" : "open";
       if (hand.string() != expected) hand.failPlain("\"" + expected + "\" as the task simulates it (" + context + ")", hand.describe());
-      glm::vec3 at = grab->objectRest();
-      if (data.event) {
-        task.poseFor(state, data.pose);
-        updateBodyBoxes(task.world(), data.pose, data.after);
-        at += grab->carriedOffset(data.after);
-      }
+      const glm::vec3 at = grab->objectAt(data, state, data.event);
       const JsonNode object = action["object"];
       object.expectArray("[x, y, z] in metres", 3);
       for (std::size_t c = 0; c < 3; ++c) {

@@ -1,10 +1,7 @@
 #include "formats/crowd_gltf.h"
 
 #include <cstdio>
-#include <sstream>
 #include <stdexcept>
-
-#include <nlohmann/json.hpp>
 
 #define TINYGLTF_NO_STB_IMAGE
 #define TINYGLTF_NO_STB_IMAGE_WRITE
@@ -29,16 +26,6 @@ std::string numbered(std::size_t k) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "%02zu", k + 1);
   return buf;
-}
-
-std::string replaceExtension(const std::string& name, const std::string& ext) {
-  const std::size_t slash = name.find_last_of('/'), dot = name.find_last_of('.');
-  return (dot == std::string::npos || (slash != std::string::npos && dot < slash) ? name : name.substr(0, dot)) + ext;
-}
-
-std::string baseName(const std::string& path) {
-  const std::size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
 }  // namespace
@@ -91,29 +78,12 @@ GltfBytes crowdGltfBytes(const std::vector<CrowdMember>& crowd, const std::strin
     m.animations.push_back(anim);
   }
 
-  GltfBytes out;
-  tinygltf::TinyGLTF writer;
-  std::ostringstream stream;
-  if (o.binary) {
-    if (!writer.WriteGltfSceneToStream(&m, stream, false, true)) throw std::runtime_error("glTF: tinygltf could not serialise the model");
-    out.main = stream.str();
-    return out;
-  }
-  out.bin.assign(m.buffers[0].data.begin(), m.buffers[0].data.end());
-  out.bin_name = replaceExtension(baseName(fileName), ".bin");
-  m.buffers[0].data.clear();
-  if (!writer.WriteGltfSceneToStream(&m, stream, true, false)) throw std::runtime_error("glTF: tinygltf could not serialise the model");
-  nlohmann::ordered_json j = nlohmann::ordered_json::parse(stream.str());
-  j["buffers"] = nlohmann::ordered_json::array({{{"byteLength", out.bin.size()}, {"uri", out.bin_name}}});
-  out.main = j.dump(2) + "\n";
-  return out;
+  return detail::serialiseModel(m, fileName, o.binary);
 }
 
 void writeCrowdGltf(const std::vector<CrowdMember>& crowd, const std::string& path, const GltfWriteOptions& o) {
   const std::string target = resolveOutputPath(path);
-  const GltfBytes bytes = crowdGltfBytes(crowd, target, o);
-  if (o.binary) return writeFileAtomically(path, bytes.main);
-  writeFilesAtomically({{replaceExtension(target, ".bin"), bytes.bin}, {path, bytes.main}});
+  detail::writeGltfBytes(crowdGltfBytes(crowd, target, o), path, o.binary);
 }
 
 }  // namespace kine::formats

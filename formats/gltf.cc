@@ -221,10 +221,22 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
     m.animations.push_back(anim);
   }
 
+  return detail::serialiseModel(m, fileName, o.binary);
+}
+
+void writeGltf(const Skeleton& s, const MotionClip& clip, const Scene* scene, const std::string& path, const GltfWriteOptions& o) {
+  // Through a symlink, the .bin goes beside the file the JSON lands in, named as it says.
+  const std::string target = resolveOutputPath(path);
+  detail::writeGltfBytes(gltfBytes(s, clip, scene, target, o), path, o.binary);
+}
+
+namespace detail {
+
+GltfBytes serialiseModel(tinygltf::Model& m, const std::string& fileName, bool binary) {
   GltfBytes out;
   tinygltf::TinyGLTF writer;
   std::ostringstream stream;
-  if (o.binary) {
+  if (binary) {
     if (!writer.WriteGltfSceneToStream(&m, stream, false, true)) throw std::runtime_error("glTF: tinygltf could not serialise the model");
     out.main = stream.str();
     return out;
@@ -240,16 +252,11 @@ GltfBytes gltfBytes(const Skeleton& s, const MotionClip& clip, const Scene* scen
   return out;
 }
 
-void writeGltf(const Skeleton& s, const MotionClip& clip, const Scene* scene, const std::string& path, const GltfWriteOptions& o) {
+void writeGltfBytes(const GltfBytes& bytes, const std::string& path, bool binary) {
+  if (binary) return writeFileAtomically(path, bytes.main);
   // Through a symlink, the .bin goes beside the file the JSON lands in, named as it says.
-  const std::string target = resolveOutputPath(path);
-  const GltfBytes bytes = gltfBytes(s, clip, scene, target, o);
-  if (o.binary) return writeFileAtomically(path, bytes.main);
-  // The .bin first: a reader never meets a new .gltf without its buffer.
-  writeFilesAtomically({{replaceExtension(target, ".bin"), bytes.bin}, {path, bytes.main}});
+  writeFilesAtomically({{replaceExtension(resolveOutputPath(path), ".bin"), bytes.bin}, {path, bytes.main}});
 }
-
-namespace detail {
 
 int addMaterial(tinygltf::Model& m, const std::string& name, glm::vec4 colour, double metallic, double roughness) {
   return material(m, name, colour, metallic, roughness);

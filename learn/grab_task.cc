@@ -145,6 +145,13 @@ glm::vec3 GrabTask::carriedOffset(const CollisionState& state) const {
   return offset;
 }
 
+glm::vec3 GrabTask::objectAt(TaskData& data, int state, bool held) const {
+  if (!held) return objectRest();
+  poseFor(state, data.pose);
+  updateBodyBoxes(world_, data.pose, data.after);
+  return objectRest() + carriedOffset(data.after);
+}
+
 void GrabTask::prepare(TaskData&) const {}
 
 GrabTask::Contacts GrabTask::contacts(CollisionState& cs, GrabPhase phase, const glm::vec3* offset) const {

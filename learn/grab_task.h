@@ -44,6 +44,9 @@ class GrabTask final : public Task {
   bool canClose(const CollisionState& state) const;
   // The mover's offset for a held object, from world body boxes that are up to date.
   glm::vec3 carriedOffset(const CollisionState& state) const;
+  // Where the object's centre is in `state`: where it stands, or in the hand when held (poses
+  // the body in data.pose and data.after).
+  glm::vec3 objectAt(TaskData& data, int state, bool held) const;
   const ContactRules& contactRules(GrabPhase phase) const { return rules_[static_cast<int>(phase)]; }
   std::uint64_t objectSensed() const { return object_bit_; }
   struct Contacts {

@@ -11,6 +11,7 @@
 #include <glm/vec4.hpp>
 
 #include "formats/detail/gltf_pack.h"
+#include "formats/gltf.h"
 #include "kine/motion_clip.h"
 #include "kine/skeleton.h"
 
@@ -46,6 +47,12 @@ GltfCharacterNodes addCharacter(tinygltf::Model& m, GltfPacker& pack, const Skel
 // their sign continuous from key to key.
 void addCharacterChannels(tinygltf::Animation& anim, GltfPacker& pack, int input, const Skeleton& s, const MotionClip& clip,
                           int first_joint, const std::vector<int>& frames);
+
+// The model as a .glb (binary) or as .gltf JSON with its buffer in a .bin named after
+// `file_name` (beside it); and the bytes written atomically to `path`, the .bin first, so a
+// reader never meets a new .gltf without its buffer.
+GltfBytes serialiseModel(tinygltf::Model& m, const std::string& file_name, bool binary);
+void writeGltfBytes(const GltfBytes& bytes, const std::string& path, bool binary);
 
 // A material with the metallic-roughness factors, its index.
 int addMaterial(tinygltf::Model& m, const std::string& name, glm::vec4 colour, double metallic, double roughness);
