@@ -11,6 +11,8 @@
 
 namespace kine::formats {
 
+float radiansFromDegrees(double degrees) { return static_cast<float>(degrees * 3.14159265358979323846 / 180.0); }
+
 namespace {
 double round6(double v) {
   const double r = std::round(v * 1e6) / 1e6;
@@ -20,8 +22,31 @@ double round4(double v) {
   const double r = std::round(v * 1e4) / 1e4;
   return r == 0.0 ? 0.0 : r;
 }
-double degrees(float radians) { return round4(radians * 180.0 / 3.14159265358979323846); }  // float radians: 1e-4 degrees is what they hold
-nlohmann::ordered_json vec(const glm::vec3& v) { return {round6(v.x), round6(v.y), round6(v.z)}; }
+double degrees4(float radians) { return round4(radians * 180.0 / 3.14159265358979323846); }  // version 1's rounding
+constexpr double kPi = 3.14159265358979323846;
+// Recorded values are written with the fewest decimals (at least 4 for degrees, 6 for metres)
+// that read back to the same float, so that baking the file gives what baking the learned
+// solution gives, to the bit: 20 degrees is written 20, an IK angle 37.1593256.
+double roundTo(double v, int decimals) {
+  const double scale = std::pow(10.0, decimals);
+  const double r = std::round(v * scale) / scale;
+  return r == 0.0 ? 0.0 : r;
+}
+double degrees(float radians) {
+  const double d = radians * 180.0 / kPi;
+  for (int decimals = 4; decimals <= 12; ++decimals) {
+    if (radiansFromDegrees(roundTo(d, decimals)) == radians) return roundTo(d, decimals);
+  }
+  return d;
+}
+double metres(float m) {
+  for (int decimals = 6; decimals <= 12; ++decimals) {
+    if (static_cast<float>(roundTo(m, decimals)) == m) return roundTo(m, decimals);
+  }
+  return m;
+}
+nlohmann::ordered_json vec(const glm::vec3& v) { return {round6(v.x), round6(v.y), round6(v.z)}; }  // scene positions, as v1 had them
+nlohmann::ordered_json exactVec(const glm::vec3& v) { return {metres(v.x), metres(v.y), metres(v.z)}; }
 
 nlohmann::ordered_json dofObject(const Skeleton& s, int joint, const float* radians) {
   nlohmann::ordered_json o = nlohmann::ordered_json::object();
@@ -133,8 +158,8 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
   // Grab: where the object is at each step (where it stands until the hand closes on it).
   std::optional<learn::TaskData> data;
   if (grab) data.emplace(task);
-  auto objectAt = [&](int state, bool held) { return vec(grab->objectAt(*data, state, held)); };
-  j["start"] = {{"root", vec(task.rootPosition(sol.states.front()))}};
+  auto objectAt = [&](int state, bool held) { return exactVec(grab->objectAt(*data, state, held)); };
+  j["start"] = {{"root", exactVec(task.rootPosition(sol.states.front()))}};
   if (door) j["start"]["door"] = "closed";
   if (grab) {
     j["start"]["hand"] = "open";
@@ -153,7 +178,7 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
       a["hand"] = happened ? "closes" : (sol.event[k + 1] ? "holding" : "open");
       a["object"] = objectAt(state, sol.event[k + 1] != 0);
     }
-    a["root"] = vec(task.rootPosition(state));
+    a["root"] = exactVec(task.rootPosition(state));
     a["joints"] = armJoints(task, state);
     actions.push_back(a);
   }
@@ -177,7 +202,7 @@ std::string number(double v) {
   return s.str();
 }
 
-double degreesOf(float radians) { return degrees(radians); }  // as written: rounded to 1e-4
+double degreesOf(float radians) { return degrees4(radians); }  // as version 1 wrote them and as messages show limits
 
 // Recorded values are rounded to 1e-4 degrees and 1e-6 metres; what is further off was not
 // written by this task.
@@ -248,6 +273,169 @@ void checkRoot(const JsonNode& root, const glm::vec3& simulated, const std::stri
   }
 }
 
+// Version 1 recorded its angles rounded to 1e-4 degrees: the actions are re-simulated by name
+// and each recorded pose checked against the simulation, and the poses baked are the
+// simulation's (so a version-1 file exports as it always did).
+void readVersion1(const JsonNode& j, const learn::Task& task, LoadedAction& a) {
+  const learn::TaskOptions& to = a.task_options;
+  // Recorded poses: within the joints' limits, and the acting arm where the simulation puts it.
+  const Skeleton& skeleton = task.skeleton();
+  if (const std::optional<JsonNode> fixed = j.find("fixed_joints")) checkLimits(skeleton, *fixed, "in fixed_joints");
+  learn::TaskData data(task);
+  learn::Solution solution;
+  int state = learn::reset(task, data, task.startState());
+  if (const std::optional<JsonNode> start = j.find("start")) {
+    start->expectObject("an object with the start pose");
+    checkLimits(skeleton, (*start)["joints"], "at the start");
+    checkArm(task, state, (*start)["joints"], "at the start");
+    checkRoot((*start)["root"], task.rootPosition(state), "at the start");
+  }
+
+  // Re-simulate the actions by name and check each recorded pose against the simulation.
+  solution.states.push_back(state);
+  solution.event.push_back(0);
+  const JsonNode actions = j["actions"];
+  actions.expectArray("an array of actions");
+  std::string names;
+  for (int k = 0; k < task.actionCount(); ++k) names += (k ? ", " : "") + task.action(k).name;
+  for (std::size_t k = 0; k < actions.size(); ++k) {
+    const JsonNode action = actions[k];
+    action.expectObject("an object {\"name\", \"root\", \"joints\", ...}");
+    const JsonNode nameNode = action["name"];
+    const std::string name = nameNode.string();
+    int index = -1;
+    for (int m = 0; m < task.actionCount(); ++m) {
+      if (task.action(m).name == name) index = m;
+    }
+    if (index < 0) nameNode.fail("one of the " + std::string(learn::controlName(to.control)) + " actions (" + names + ")", nameNode.describe());
+    const std::string context = "action " + std::to_string(k + 1) + ", '" + name + "'";
+    const learn::StepResult step = learn::step(task, data, state, index);
+    const bool last = k + 1 == actions.size();
+    if (step.terminal && step.outcome != learn::Outcome::kGoal) {
+      nameNode.failPlain("a legal move (" + context + ")", "a collision or a forbidden state");
+    }
+    if (step.terminal && !last) nameNode.failPlain("the move that reaches the goal last (" + context + ")", "more actions after it");
+    state = step.next;
+    solution.actions.push_back(index);
+    solution.states.push_back(state);
+    solution.event.push_back(data.event ? 1 : 0);
+    if (last) solution.reaches_goal = step.outcome == learn::Outcome::kGoal;
+    checkLimits(skeleton, action["joints"], "in " + context);
+    checkArm(task, state, action["joints"], "in " + context);
+    checkRoot(action["root"], task.rootPosition(state), "in " + context);
+    if (const auto* grab = dynamic_cast<const learn::GrabTask*>(&task)) {
+      // The hand and the cup where the simulation has them.
+      const JsonNode hand = action["hand"];
+      const std::string expected = step.event ? "closes" : data.event ? "holding" : "open";
+      if (hand.string() != expected) hand.failPlain("\"" + expected + "\" as the task simulates it (" + context + ")", hand.describe());
+      const glm::vec3 at = grab->objectAt(data, state, data.event);
+      const JsonNode object = action["object"];
+      object.expectArray("[x, y, z] in metres", 3);
+      for (std::size_t c = 0; c < 3; ++c) {
+        if (std::fabs(object[c].real() - at[static_cast<int>(c)]) > kMetresTolerance) {
+          object.failPlain("the " + to.object + " at [" + number(at.x) + ", " + number(at.y) + ", " + number(at.z) + "] as the task simulates it (" +
+                               context + ")",
+                           object.describe());
+        }
+      }
+    }
+  }
+  a.recorded = learn::recordSolution(task, solution);
+}
+
+// A recorded joint set, {"joint": {"dof": degrees}}: within the limits (checkLimits), every DOF
+// of each joint given.
+std::vector<learn::JointAngles> jointsOf(const Skeleton& s, const JsonNode& joints, const std::string& context) {
+  checkLimits(s, joints, context);
+  std::vector<learn::JointAngles> out;
+  for (const std::string& name : joints.keys()) {
+    const JsonNode joint = joints[name];
+    learn::JointAngles ja;
+    ja.joint = s.find(name);
+    const std::span<const Dof> dofs = s.dofs(ja.joint);
+    if (dofs.size() > 3) joint.failPlain("a joint of at most 3 degrees of freedom (" + context + ")", quoted(name));
+    ja.count = static_cast<int>(dofs.size());
+    for (int k = 0; k < ja.count; ++k) ja.radians[k] = radiansFromDegrees(joint[dofs[k].name].json().get<double>());
+    out.push_back(ja);
+  }
+  return out;
+}
+
+glm::vec3 pointOf(const JsonNode& node) {
+  node.expectArray("[x, y, z] in metres", 3);
+  return {node[0].real(), node[1].real(), node[2].real()};
+}
+
+// Version 2 records each pose exactly: it is read as it stands, nothing re-simulated (that is
+// kine inspect --verify, learn::verifyRecorded).
+void readRecorded(const JsonNode& j, const learn::Task& task, LoadedAction& a) {
+  const Skeleton& skeleton = task.skeleton();
+  const bool grab = task.kind() == learn::TaskKind::kGrab;
+  learn::RecordedAction& r = a.recorded;
+  if (const std::optional<JsonNode> fixed = j.find("fixed_joints")) r.fixed = jointsOf(skeleton, *fixed, "in fixed_joints");
+  // The event as a step records it: the door "closed", "opens" (this action unlatches it) or
+  // "open"; the hand "open", "closes" or "holding".
+  const std::string field = grab ? "hand" : "door";
+  const char* before = grab ? "open" : "closed";
+  const char* happens = grab ? "closes" : "opens";
+  const char* after = grab ? "holding" : "open";
+  auto eventOf = [&](const JsonNode& step, bool previous, bool start, const std::string& context) {
+    const JsonNode node = step[field];
+    const std::string v = node.string();
+    if (start) {
+      if (v != before) node.failPlain("\"" + std::string(before) + "\" (" + context + ")", node.describe());
+      return false;
+    }
+    if (!previous && v != before && v != happens) {
+      node.failPlain("\"" + std::string(before) + "\" or \"" + happens + "\" (" + context + ")", node.describe());
+    }
+    if (previous && v != after) node.failPlain("\"" + std::string(after) + "\" once it has happened (" + context + ")", node.describe());
+    return v != before;
+  };
+  std::vector<std::string> moved;
+  auto poseOf = [&](const JsonNode& step, bool previous, bool start, const std::string& context) {
+    step.expectObject(start ? "an object with the start pose" : "an object {\"name\", \"root\", \"joints\", ...}");
+    learn::RecordedPose p;
+    p.root = pointOf(step["root"]);
+    const JsonNode joints = step["joints"];
+    p.joints = jointsOf(skeleton, joints, context);
+    if (start) {
+      moved = joints.keys();
+    } else if (joints.keys() != moved) {
+      std::string names;
+      for (const std::string& m : moved) names += (names.empty() ? "" : ", ") + m;
+      joints.failPlain("the joints the start records (" + names + ") (" + context + ")", joints.describe());
+    }
+    p.event = eventOf(step, previous, start, context);
+    if (grab) {
+      p.has_object = true;
+      p.object = pointOf(step["object"]);
+    }
+    return p;
+  };
+  r.poses.push_back(poseOf(j["start"], false, true, "at the start"));
+  const JsonNode actions = j["actions"];
+  actions.expectArray("an array of actions");
+  std::string names;
+  for (int k = 0; k < task.actionCount(); ++k) names += (k ? ", " : "") + task.action(k).name;
+  for (std::size_t k = 0; k < actions.size(); ++k) {
+    const JsonNode action = actions[k];
+    action.expectObject("an object {\"name\", \"root\", \"joints\", ...}");
+    const JsonNode nameNode = action["name"];
+    const std::string name = nameNode.string();
+    int index = -1;
+    for (int m = 0; m < task.actionCount(); ++m) {
+      if (task.action(m).name == name) index = m;
+    }
+    if (index < 0) {
+      nameNode.fail("one of the " + std::string(learn::controlName(a.task_options.control)) + " actions (" + names + ")", nameNode.describe());
+    }
+    r.actions.push_back(index);
+    r.poses.push_back(poseOf(action, r.poses.back().event, false, "in action " + std::to_string(k + 1) + ", '" + name + "'"));
+  }
+  r.reaches_goal = j["reaches_goal"].boolean();
+}
+
 LoadedAction readAction(const detail::JsonDocument& document) {
   const JsonNode j = document.root();
   j.expectObject("a kine-action JSON object");
@@ -259,7 +447,8 @@ LoadedAction readAction(const detail::JsonDocument& document) {
   if (version.json().is_number_unsigned() && version.json().get<std::uint64_t>() > static_cast<std::uint64_t>(kActionFormatVersion)) {
     version.fail(thisVersion + " (the file is from a newer kine: this one reads up to " + thisVersion + ")", version.describe());
   }
-  if (version.json().get<std::int64_t>() != kActionFormatVersion) version.fail(thisVersion, version.describe());
+  const std::int64_t fileVersion = version.json().get<std::int64_t>();
+  if (fileVersion != 1 && fileVersion != kActionFormatVersion) version.fail("version 1 or " + std::to_string(kActionFormatVersion), version.describe());
 
   detail::OptionFields options(document);
   LoadedAction a;
@@ -395,66 +584,11 @@ LoadedAction readAction(const detail::JsonDocument& document) {
     }
   }
 
-  // Recorded poses: within the joints' limits, and the acting arm where the simulation puts it.
-  const Skeleton& skeleton = task.skeleton();
-  if (const std::optional<JsonNode> fixed = j.find("fixed_joints")) checkLimits(skeleton, *fixed, "in fixed_joints");
-  learn::TaskData data(task);
-  int state = learn::reset(task, data, task.startState());
-  if (const std::optional<JsonNode> start = j.find("start")) {
-    start->expectObject("an object with the start pose");
-    checkLimits(skeleton, (*start)["joints"], "at the start");
-    checkArm(task, state, (*start)["joints"], "at the start");
-    checkRoot((*start)["root"], task.rootPosition(state), "at the start");
-  }
-
-  // Re-simulate the actions by name and check each recorded pose against the simulation.
-  a.solution.states.push_back(state);
-  a.solution.event.push_back(0);
-  const JsonNode actions = j["actions"];
-  actions.expectArray("an array of actions");
-  std::string names;
-  for (int k = 0; k < task.actionCount(); ++k) names += (k ? ", " : "") + task.action(k).name;
-  for (std::size_t k = 0; k < actions.size(); ++k) {
-    const JsonNode action = actions[k];
-    action.expectObject("an object {\"name\", \"root\", \"joints\", ...}");
-    const JsonNode nameNode = action["name"];
-    const std::string name = nameNode.string();
-    int index = -1;
-    for (int m = 0; m < task.actionCount(); ++m) {
-      if (task.action(m).name == name) index = m;
-    }
-    if (index < 0) nameNode.fail("one of the " + std::string(learn::controlName(to.control)) + " actions (" + names + ")", nameNode.describe());
-    const std::string context = "action " + std::to_string(k + 1) + ", '" + name + "'";
-    const learn::StepResult step = learn::step(task, data, state, index);
-    const bool last = k + 1 == actions.size();
-    if (step.terminal && step.outcome != learn::Outcome::kGoal) {
-      nameNode.failPlain("a legal move (" + context + ")", "a collision or a forbidden state");
-    }
-    if (step.terminal && !last) nameNode.failPlain("the move that reaches the goal last (" + context + ")", "more actions after it");
-    state = step.next;
-    a.solution.actions.push_back(index);
-    a.solution.states.push_back(state);
-    a.solution.event.push_back(data.event ? 1 : 0);
-    if (last) a.solution.reaches_goal = step.outcome == learn::Outcome::kGoal;
-    checkLimits(skeleton, action["joints"], "in " + context);
-    checkArm(task, state, action["joints"], "in " + context);
-    checkRoot(action["root"], task.rootPosition(state), "in " + context);
-    if (const auto* grab = dynamic_cast<const learn::GrabTask*>(&task)) {
-      // The hand and the cup where the simulation has them.
-      const JsonNode hand = action["hand"];
-      const std::string expected = step.event ? "closes" : data.event ? "holding" : "open";
-      if (hand.string() != expected) hand.failPlain("\"" + expected + "\" as the task simulates it (" + context + ")", hand.describe());
-      const glm::vec3 at = grab->objectAt(data, state, data.event);
-      const JsonNode object = action["object"];
-      object.expectArray("[x, y, z] in metres", 3);
-      for (std::size_t c = 0; c < 3; ++c) {
-        if (std::fabs(object[c].real() - at[static_cast<int>(c)]) > kMetresTolerance) {
-          object.failPlain("the " + to.object + " at [" + number(at.x) + ", " + number(at.y) + ", " + number(at.z) + "] as the task simulates it (" +
-                               context + ")",
-                           object.describe());
-        }
-      }
-    }
+  a.version = static_cast<int>(fileVersion);
+  if (fileVersion == 1) {
+    readVersion1(j, task, a);
+  } else {
+    readRecorded(j, task, a);
   }
   return a;
 }

@@ -5,6 +5,7 @@ add_library(kine_learn
   task.cc
   exploration.cc
   q_table.cc
+  recorded.cc
   state_space.cc
   trainer.cc
 )

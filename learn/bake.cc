@@ -20,30 +20,19 @@ enum class SegmentKind { kHold, kArm, kWalk, kDoor, kGrasp };
 
 struct Segment {
   SegmentKind kind = SegmentKind::kHold;
-  int from = 0, to = 0;  // states
+  int from = 0, to = 0;  // recorded poses
   int frames = 1;
   bool opens_door = false;  // the door swing follows this arm segment (the door's event)
   bool reaches_object = false;  // the grasp follows this segment (an arm move or a step)
 };
 
-struct ArmAngles {
-  float upper[3], middle, hand[3];
-};
+using Joints = std::vector<JointAngles>;
 
-ArmAngles anglesOf(const Task& task, int state) {
-  ArmAngles a;
-  task.armAngles(state, a.upper, a.middle, a.hand);
-  return a;
-}
-
-ArmAngles mix(const ArmAngles& a, const ArmAngles& b, float t) {
-  ArmAngles m;
-  for (int k = 0; k < 3; ++k) {
-    m.upper[k] = a.upper[k] + (b.upper[k] - a.upper[k]) * t;
-    m.hand[k] = a.hand[k] + (b.hand[k] - a.hand[k]) * t;
+void mix(const Joints& a, const Joints& b, float t, Joints& m) {
+  m = a;
+  for (std::size_t j = 0; j < a.size(); ++j) {
+    for (int k = 0; k < a[j].count; ++k) m[j].radians[k] = a[j].radians[k] + (b[j].radians[k] - a[j].radians[k]) * t;
   }
-  m.middle = a.middle + (b.middle - a.middle) * t;
-  return m;
 }
 
 int framesFor(float seconds, float fps) { return std::max(1, static_cast<int>(std::lround(seconds * fps))); }
@@ -68,27 +57,35 @@ void validate(const BakeOptions& o) {
 
 MotionClip bakeSolution(const Task& task, const Solution& sol, const BakeOptions& o, BakeReport* report) {
   validate(o);
-  const DoorTask* doorTask = dynamic_cast<const DoorTask*>(&task);
-  const GrabTask* grabTask = dynamic_cast<const GrabTask*>(&task);
-  const StateSpace& space = task.space();
   if (sol.states.size() != sol.actions.size() + 1 || sol.event.size() != sol.states.size()) {
     throw std::invalid_argument("bake: expected one more state than actions, and an event flag per state");
   }
   for (int s : sol.states) {
     if (s < 0 || s >= task.stateCount()) throw std::invalid_argument("bake: a state of the solution is not a state of the task");
   }
+  return bakeRecorded(task, recordSolution(task, sol), o, report);
+}
+
+MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeOptions& o, BakeReport* report) {
+  validate(o);
+  checkShape(task, rec);
+  const DoorTask* doorTask = dynamic_cast<const DoorTask*>(&task);
+  const GrabTask* grabTask = dynamic_cast<const GrabTask*>(&task);
+  const StateSpace& space = task.space();
+  const std::vector<RecordedPose>& poses = rec.poses;
   const Skeleton& skel = task.skeleton();
 
   // 1. The timeline.
   std::vector<Segment> segments;
   const int holdFrames = static_cast<int>(std::lround(o.hold_seconds * o.fps));
-  if (holdFrames > 0) segments.push_back({SegmentKind::kHold, sol.states.front(), sol.states.front(), holdFrames, false});
-  for (std::size_t k = 0; k < sol.actions.size(); ++k) {
-    const TaskAction& a = task.action(sol.actions[k]);
+  const int last = static_cast<int>(poses.size()) - 1;
+  if (holdFrames > 0) segments.push_back({SegmentKind::kHold, 0, 0, holdFrames, false});
+  for (std::size_t k = 0; k < rec.actions.size(); ++k) {
+    const TaskAction& a = task.action(rec.actions[k]);
     const Dimension& dim = space.dimension(a.dimension);
     Segment seg;
-    seg.from = sol.states[k];
-    seg.to = sol.states[k + 1];
+    seg.from = static_cast<int>(k);
+    seg.to = static_cast<int>(k) + 1;
     if (dim.kind == DimensionKind::kEvent) {
       seg.kind = SegmentKind::kGrasp;  // the hand closes on the object
       seg.frames = framesFor(o.grasp_seconds, o.fps);
@@ -102,11 +99,11 @@ MotionClip bakeSolution(const Task& task, const Solution& sol, const BakeOptions
                                                              : o.joint_step_seconds * static_cast<float>(dim.step / 20.0);
       seg.frames = framesFor(seconds, o.fps);
     }
-    seg.opens_door = doorTask && sol.event[k + 1] && !sol.event[k];
+    seg.opens_door = doorTask && poses[k + 1].event && !poses[k].event;
     segments.push_back(seg);
     if (seg.opens_door) segments.push_back({SegmentKind::kDoor, seg.to, seg.to, framesFor(o.door_swing_seconds, o.fps), false});
   }
-  if (holdFrames > 0) segments.push_back({SegmentKind::kHold, sol.states.back(), sol.states.back(), holdFrames, false});
+  if (holdFrames > 0) segments.push_back({SegmentKind::kHold, last, last, holdFrames, false});
   int frames = 1;
   for (const Segment& s : segments) frames += s.frames;
 
@@ -120,8 +117,18 @@ MotionClip bakeSolution(const Task& task, const Solution& sol, const BakeOptions
   // 2. Frames. Feet: world ankle targets; the stance foot stays where it was planted.
   const TwoBoneChain legs[2] = {legChain(skel, Side::kLeft, task.options().root_name),
                                 legChain(skel, Side::kRight, task.options().root_name)};
+  // A recorded pose: the task's base pose (the other arm hanging), the fixed joints, the moved
+  // joints and the root.
   Pose pose(skel);
-  task.poseFor(sol.states.front(), pose);
+  auto place = [&](const Joints& joints, const glm::vec3& root) {
+    task.poseFor(-1, pose);
+    for (const Joints* list : {&rec.fixed, &joints}) {
+      for (const JointAngles& j : *list) pose.local_rotations[j.joint] = dofRotation(skel, j.joint, std::span<const float>(j.radians, j.count));
+    }
+    pose.local_translations[0] = root;
+  };
+  place(poses.front().joints, poses.front().root);
+  forwardKinematics(skel, pose);
   glm::vec3 feet[2] = {pose.world[legs[0].end].translation, pose.world[legs[1].end].translation};
   int leadFoot = 0;  // the left foot leads the first step
   float door = 0.0f;
@@ -144,15 +151,10 @@ MotionClip bakeSolution(const Task& task, const Solution& sol, const BakeOptions
   bool holding = false;
   glm::vec3 carryFrom(0.0f);  // the object's offset when the hand closed on it
 
-  auto emit = [&](int f, int state, const ArmAngles& arm, glm::vec3 root, const glm::vec3* footTargets, float doorAngle,
-                  bool palmMayTouch, int plantedFoot, const glm::vec3* plant) {
-    // Arm and root from the task's pose for the state, then the interpolated arm angles.
-    task.poseFor(state, pose);
-    const TwoBoneChain& arm_ = task.arm();
-    pose.local_rotations[arm_.upper] = dofRotation(skel, arm_.upper, std::span<const float>(arm.upper, skel.dofs(arm_.upper).size()));
-    pose.local_rotations[arm_.middle] = dofRotation(skel, arm_.middle, std::span<const float>(&arm.middle, 1));
-    pose.local_rotations[arm_.end] = dofRotation(skel, arm_.end, std::span<const float>(arm.hand, skel.dofs(arm_.end).size()));
-    pose.local_translations[0] = root;
+  auto emit = [&](int f, const Joints& joints, glm::vec3 root, const glm::vec3* footTargets, float doorAngle, bool palmMayTouch,
+                  int plantedFoot, const glm::vec3* plant) {
+    // The recorded (interpolated) joints and root.
+    place(joints, root);
     for (int j : fingers) {
       const float a = curl * std::min(skel.dofs(j)[0].max_radians, 50.0f * kPi / 180.0f);
       pose.local_rotations[j] = dofRotation(skel, j, std::span<const float>(&a, 1));
@@ -204,12 +206,13 @@ MotionClip bakeSolution(const Task& task, const Solution& sol, const BakeOptions
     }
   };
 
-  emit(0, sol.states.front(), anglesOf(task, sol.states.front()), task.rootPosition(sol.states.front()), nullptr, 0.0f, false,
-       -1, nullptr);
+  emit(0, poses.front().joints, poses.front().root, nullptr, 0.0f, false, -1, nullptr);
   int f = 1;
+  Joints between;
   for (const Segment& seg : segments) {
-    const ArmAngles a0 = anglesOf(task, seg.from), a1 = anglesOf(task, seg.to);
-    const glm::vec3 r0 = task.rootPosition(seg.from), r1 = task.rootPosition(seg.to);
+    const Joints& a0 = poses[seg.from].joints;
+    const Joints& a1 = poses[seg.to].joints;
+    const glm::vec3 r0 = poses[seg.from].root, r1 = poses[seg.to].root;
     const float d = r1.z - r0.z;
     const glm::vec3 feetStart[2] = {feet[0], feet[1]};
     for (int k = 1; k <= seg.frames; ++k, ++f) {
@@ -217,13 +220,14 @@ MotionClip bakeSolution(const Task& task, const Solution& sol, const BakeOptions
       const bool palmMayTouch = doorOpen ? door < openAngle : false;
       switch (seg.kind) {
         case SegmentKind::kHold:
-          emit(f, seg.to, a1, r1, nullptr, door, palmMayTouch, -1, nullptr);
+          emit(f, a1, r1, nullptr, door, palmMayTouch, -1, nullptr);
           break;
         case SegmentKind::kArm: {
           // On the move that reaches the knob the palm may meet the knob and the panel it is on
           // before the move ends: that is the touch. So may the hand meet the object it then
           // closes on.
-          emit(f, seg.to, mix(a0, a1, ease(u)), r1, nullptr, door, palmMayTouch || seg.opens_door || seg.reaches_object, -1, nullptr);
+          mix(a0, a1, ease(u), between);
+          emit(f, between, r1, nullptr, door, palmMayTouch || seg.opens_door || seg.reaches_object, -1, nullptr);
           if (seg.opens_door && k == seg.frames) rep.touch_frame = f;
           break;
         }
@@ -236,7 +240,7 @@ MotionClip bakeSolution(const Task& task, const Solution& sol, const BakeOptions
           }
           curl = ease(u);
           taken = u;
-          emit(f, seg.to, a1, r1, nullptr, door, true, -1, nullptr);
+          emit(f, a1, r1, nullptr, door, true, -1, nullptr);
           if (k == seg.frames) {
             taken = 1.0f;
             rep.touch_frame = f;
@@ -246,7 +250,7 @@ MotionClip bakeSolution(const Task& task, const Solution& sol, const BakeOptions
         case SegmentKind::kDoor: {
           door = openAngle * ease(u);
           doorOpen = true;
-          emit(f, seg.to, a1, r1, nullptr, door, true, -1, nullptr);
+          emit(f, a1, r1, nullptr, door, true, -1, nullptr);
           if (k == seg.frames) rep.door_open_frame = f;
           break;
         }
@@ -262,7 +266,7 @@ MotionClip bakeSolution(const Task& task, const Solution& sol, const BakeOptions
           if (u > 0.5f) targets[second] = feetStart[second] + glm::vec3(0, 0, d * ease(h));
           targets[swing].y += o.step_height_m * std::sin(kPi * h);
           const glm::vec3 plant = targets[stance];
-          emit(f, seg.to, a1, root, targets, door, palmMayTouch || seg.reaches_object, stance, &plant);
+          emit(f, a1, root, targets, door, palmMayTouch || seg.reaches_object, stance, &plant);
           break;
         }
       }

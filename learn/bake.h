@@ -8,6 +8,7 @@
 #include <string>
 
 #include "kine/motion_clip.h"
+#include "learn/recorded.h"
 #include "learn/task.h"
 #include "learn/trainer.h"
 
@@ -40,6 +41,12 @@ struct BakeReport {
 // The clip has one scene track per hinge of the task's scene (the door) and one per mover
 // (grab: the object, which slides into the closing hand and then goes with it).
 MotionClip bakeSolution(const Task& task, const Solution& solution, const BakeOptions& options = {},
+                        BakeReport* report = nullptr);
+// The same from recorded poses (what action.json holds): the task serves only as the model (the
+// skeleton, the scene, the contact rules and the timing of its actions); nothing is simulated,
+// so the poses, edited or not, are what gets baked. bakeSolution(task, s) is
+// bakeRecorded(task, recordSolution(task, s)). Throws std::invalid_argument as checkShape().
+MotionClip bakeRecorded(const Task& task, const RecordedAction& recorded, const BakeOptions& options = {},
                         BakeReport* report = nullptr);
 
 }  // namespace kine::learn

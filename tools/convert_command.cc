@@ -110,7 +110,7 @@ Source loadSource(const std::string& path, const ConvertArgs& a) {
     auto action = std::make_shared<formats::LoadedAction>(formats::readActionJson(path));
     learn::BakeOptions bake;
     bake.fps = a.fps > 0 ? static_cast<float>(a.fps) : 30.0f;
-    MotionClip clip = learn::bakeSolution(*action->task, action->solution, bake, nullptr);
+    MotionClip clip = learn::bakeRecorded(*action->task, action->recorded, bake, nullptr);
     return {action->task->skeleton(), std::move(clip), action, {}};
   }
   Rig rig = loadRig(path, false, a.rig);

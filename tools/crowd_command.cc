@@ -183,7 +183,7 @@ Runner addCrowdCommand(CLI::App& app) {
       }
       actions.push_back(formats::readActionJson(path));
       learn::BakeReport report;
-      clips.push_back(learn::bakeSolution(*actions.back().task, actions.back().solution, bake, &report));
+      clips.push_back(learn::bakeRecorded(*actions.back().task, actions.back().recorded, bake, &report));
       if (report.first_collision_frame >= 0) collisions.push_back(e.label() + ": collision at frame " + std::to_string(report.first_collision_frame));
       loadedOf[order[k]] = k;
     }

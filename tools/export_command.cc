@@ -58,7 +58,7 @@ std::string exportAction(const formats::LoadedAction& a, const std::string& form
   learn::BakeOptions bake;
   bake.fps = fps;
   learn::BakeReport report;
-  const MotionClip clip = learn::bakeSolution(*a.task, a.solution, bake, &report);
+  const MotionClip clip = learn::bakeRecorded(*a.task, a.recorded, bake, &report);
   const Skeleton& skeleton = a.task->skeleton();
   if (format == "bvh") {
     formats::BvhWriteOptions o;
@@ -96,7 +96,7 @@ std::string exportOntoCharacter(const formats::LoadedAction& a, const std::strin
   learn::BakeOptions bake;
   bake.fps = fps;
   learn::BakeReport report;
-  const MotionClip clip = learn::bakeSolution(*a.task, a.solution, bake, &report);
+  const MotionClip clip = learn::bakeRecorded(*a.task, a.recorded, bake, &report);
   const Skeleton& biped = a.task->skeleton();
   const Rig character = loadRig(characterPath, false, rigOptions);
   printNotes(characterPath, character);

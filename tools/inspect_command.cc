@@ -1,5 +1,7 @@
-// `kine inspect FILE [--world] [--json]`: what a BVH or action.json holds; with --world, the
-// world position of every joint at every frame in the file's own axes and units.
+// `kine inspect FILE [--world] [--json] [--verify]`: what a BVH or action.json holds; with
+// --world, the world position of every joint at every frame in the file's own axes and units;
+// with --verify (an action.json), its actions re-simulated on the task its options make and
+// every recorded pose compared with the simulation (exit 1 when one differs).
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -22,7 +24,7 @@ namespace kine::cli {
 namespace {
 struct InspectArgs {
   std::string file;
-  bool world = false, json = false, roles = false;
+  bool world = false, json = false, roles = false, verify = false;
   RigOptions rig;
 };
 
@@ -72,9 +74,12 @@ Runner addInspectCommand(CLI::App& app) {
   cmd->add_option("file", a->file, "A .bvh, .gltf or .glb file, or an action.json")->required();
   cmd->add_flag("--world", a->world, "World joint positions at every frame (file's axes and units)");
   cmd->add_flag("--json", a->json, "Print JSON");
+  cmd->add_flag("--verify", a->verify,
+                "action.json: re-simulate its actions on the task and check every recorded pose (exit 1 when one differs)");
   cmd->add_flag("--roles", a->roles, "Which joints map to which body roles (for retargeting), found by name or by structure, and which are left over");
   addRigOptions(*cmd, a->rig);
   return [a]() {
+    if (a->verify && !endsWith(a->file, ".json")) throw std::invalid_argument("--verify: expected an action.json, got '" + a->file + "'");
     if (endsWith(a->file, ".bvh")) {
       const formats::BvhParseResult r = formats::parseBvh(formats::detail::readText(a->file), a->file);
       if (!r.ok) throw formats::InputError(r.error);
@@ -185,29 +190,46 @@ Runner addInspectCommand(CLI::App& app) {
     if (endsWith(a->file, ".json")) {
       const formats::LoadedAction action = formats::readActionJson(a->file);
       learn::BakeReport report;
-      const MotionClip clip = learn::bakeSolution(*action.task, action.solution, {}, &report);
+      const MotionClip clip = learn::bakeRecorded(*action.task, action.recorded, {}, &report);
       if (printRequested(*a, action.task->skeleton(), clip)) return kExitOk;
       std::string names;
-      for (std::size_t k = 0; k < action.solution.actions.size(); ++k) {
-        names += (k ? ", " : "") + action.task->action(action.solution.actions[k]).name;
+      for (std::size_t k = 0; k < action.recorded.actions.size(); ++k) {
+        names += (k ? ", " : "") + action.task->action(action.recorded.actions[k]).name;
       }
+      learn::Verification verified;
+      if (a->verify) verified = learn::verifyRecorded(*action.task, action.recorded);
       if (a->json) {
         nlohmann::ordered_json j;
         j["format"] = "kine-action";
+        j["version"] = action.version;
         j["control"] = learn::controlName(action.task_options.control);
         j["solved"] = action.solved;
-        j["actions"] = static_cast<int>(action.solution.actions.size());
+        j["actions"] = static_cast<int>(action.recorded.actions.size());
         j["frames"] = report.frames;
         j["frame_time"] = clip.frameTime();
         j["duration_seconds"] = report.duration_seconds;
         j["collision_free"] = report.first_collision_frame < 0;
         j["max_foot_slide_m"] = report.max_foot_slide_m;
+        if (a->verify) {
+          j["verified"] = verified.ok;
+          if (!verified.ok) j["verify_step"] = verified.step, j["verify_error"] = verified.why;
+        }
         std::cout << j.dump(2) << "\n";
       } else {
         std::printf("%s: kine action, %s control, %s, %zu actions: %s\n  baked: %d frames at 30 fps (%.2f s), %s, foot slide %.4f m\n",
                     a->file.c_str(), learn::controlName(action.task_options.control), action.solved ? "solved" : "NOT solved",
-                    action.solution.actions.size(), names.c_str(), report.frames, report.duration_seconds,
+                    action.recorded.actions.size(), names.c_str(), report.frames, report.duration_seconds,
                     report.first_collision_frame < 0 ? "collision-free" : "with a collision", report.max_foot_slide_m);
+        if (a->verify && verified.ok) {
+          std::printf("  verified: the %zu actions re-simulated on the task give every recorded pose (joints within 0.001 degrees, "
+                      "root%s within 0.1 mm)%s\n",
+                      action.recorded.actions.size(), action.task->kind() == learn::TaskKind::kGrab ? " and object" : "",
+                      verified.solution.reaches_goal ? " and reach the goal" : "");
+        }
+      }
+      if (a->verify && !verified.ok) {
+        std::fprintf(stderr, "kine inspect: %s: does not verify: %s\n", a->file.c_str(), verified.why.c_str());
+        return kExitFailed;
       }
       return kExitOk;
     }

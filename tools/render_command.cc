@@ -102,7 +102,7 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
   if (action) {
     const formats::LoadedAction a = formats::readActionJson(input);
     learn::BakeReport report;
-    const MotionClip clip = learn::bakeSolution(*a.task, a.solution, {}, &report);
+    const MotionClip clip = learn::bakeRecorded(*a.task, a.recorded, {}, &report);
     const Skeleton& s = a.task->skeleton();
     const Scene& scene = a.task->world().scene();
     const int knob = scene.findObject("knob"), door = scene.findObject("door");

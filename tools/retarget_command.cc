@@ -135,7 +135,7 @@ Runner addRetargetCommand(CLI::App& app) {
       action = std::make_unique<formats::LoadedAction>(formats::readActionJson(a->source));
       source = action->task->skeleton();
       learn::BakeReport bake;
-      motion = learn::bakeSolution(*action->task, action->solution, {}, &bake);
+      motion = learn::bakeRecorded(*action->task, action->recorded, {}, &bake);
       scene = &action->task->world().scene();
       contacts = knobContacts(*action, motion, bake);
     } else {

@@ -49,7 +49,7 @@ view::PageInput actionPage(const std::string& path, float fps, view::Curve& curv
   learn::BakeOptions bake;
   bake.fps = fps;
   learn::BakeReport report;
-  const MotionClip clip = learn::bakeSolution(*a.task, a.solution, bake, &report);
+  const MotionClip clip = learn::bakeRecorded(*a.task, a.recorded, bake, &report);
   formats::GltfWriteOptions o;
   o.binary = true;
   o.generator = std::string("kine ") + KINE_VERSION;
@@ -60,7 +60,7 @@ view::PageInput actionPage(const std::string& path, float fps, view::Curve& curv
   page.touch_frame = report.touch_frame;
   page.door_open_frame = report.door_open_frame;
   page.summary = std::string(learn::controlName(a.task_options.control)) + " control, seed " + std::to_string(a.seed) + ", " +
-                 std::to_string(a.solution.actions.size()) + " actions" + (a.solved ? "" : " (not solved)") + "; " +
+                 std::to_string(a.recorded.actions.size()) + " actions" + (a.solved ? "" : " (not solved)") + "; " +
                  frameSummary(report.frames, fps);
   if (report.touch_frame >= 0) {
     page.summary += (a.task->kind() == learn::TaskKind::kGrab ? "; closes the hand on the " + a.task_options.object + " at frame "

@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <regex>
@@ -111,11 +113,94 @@ TEST(ActionJson, ReadsBackWhatEachControlWrote) {
     ASSERT_TRUE(l.result.solved) << learn::controlName(control);
     const std::string path = writeFile(std::string("roundtrip-") + learn::controlName(control) + ".json", l.json().dump(2));
     const LoadedAction a = readActionJson(path);
+    EXPECT_EQ(a.version, kActionFormatVersion);
     EXPECT_EQ(a.task_options.control, control);
-    EXPECT_EQ(a.solution.actions, l.result.solution.actions) << learn::controlName(control);
-    EXPECT_TRUE(a.solution.reaches_goal);
+    EXPECT_EQ(a.recorded.actions, l.result.solution.actions) << learn::controlName(control);
+    EXPECT_TRUE(a.recorded.reaches_goal);
     EXPECT_EQ(a.seed, 1u);
+    // Every recorded value reads back to the float the task computed, to the bit.
+    const learn::RecordedAction want = learn::recordSolution(l.task, l.result.solution);
+    ASSERT_EQ(a.recorded.poses.size(), want.poses.size());
+    for (std::size_t k = 0; k < want.poses.size(); ++k) {
+      const learn::RecordedPose &got = a.recorded.poses[k], &truth = want.poses[k];
+      EXPECT_EQ(got.event, truth.event) << k;
+      for (int c = 0; c < 3; ++c) EXPECT_EQ(got.root[c], truth.root[c]) << k;
+      ASSERT_EQ(got.joints.size(), truth.joints.size());
+      for (const learn::JointAngles& t : truth.joints) {
+        const auto g = std::find_if(got.joints.begin(), got.joints.end(), [&](const learn::JointAngles& j) { return j.joint == t.joint; });
+        ASSERT_NE(g, got.joints.end());
+        for (int d = 0; d < t.count; ++d) EXPECT_EQ(g->radians[d], t.radians[d]) << learn::controlName(control) << " pose " << k;
+      }
+    }
+    ASSERT_EQ(a.recorded.fixed.size(), 1u);
+    EXPECT_EQ(a.recorded.fixed[0].radians[0], want.fixed[0].radians[0]);
+    EXPECT_TRUE(learn::verifyRecorded(*a.task, a.recorded).ok);
   }
+}
+
+TEST(ActionJson, FkAnglesAreWrittenAsTheyAreAndIkAnglesWithTheDecimalsTheyNeed) {
+  const Learned fk(learn::Control::kFk), ik(learn::Control::kIk);
+  // FK angles are whole steps of 20 degrees from -90: written as such.
+  EXPECT_EQ(fk.json()["actions"][0]["joints"]["Bip01 R UpperArm"]["abduction"].dump(), "-70.0");
+  // Where 4 decimals would not give the same float back, more are written, and only there.
+  bool longer = false;
+  const nlohmann::ordered_json j = ik.json();  // kept: a range-for over a temporary's member would dangle
+  for (const auto& a : j["actions"]) {
+    for (const auto& joint : a["joints"]) {
+      for (const auto& dof : joint) {
+        const double v = dof.get<double>(), v4 = std::round(v * 1e4) / 1e4;
+        if (v4 != v) {
+          longer = true;
+          EXPECT_NE(radiansFromDegrees(v4), radiansFromDegrees(v)) << v;
+        }
+      }
+    }
+  }
+  EXPECT_TRUE(longer);
+}
+
+TEST(ActionJson, AnEditedPoseIsReadAsWrittenAndVerifyingSaysWhereItDiffers) {
+  const Learned l;
+  const LoadedAction unedited = readActionJson(writeFile("verify-unedited.json", l.json().dump(2)));
+  EXPECT_TRUE(learn::verifyRecorded(*unedited.task, unedited.recorded).ok);
+
+  nlohmann::ordered_json j = l.json();
+  j["actions"][0]["joints"]["Bip01 R Forearm"]["flexion"] = 40;
+  const LoadedAction edited = readActionJson(writeFile("verify-edited.json", j.dump(2)));
+  const std::vector<learn::JointAngles>& joints = edited.recorded.poses[1].joints;
+  const auto forearm = std::find_if(joints.begin(), joints.end(), [&](const learn::JointAngles& a) { return a.joint == l.task.arm().middle; });
+  ASSERT_NE(forearm, joints.end());
+  EXPECT_FLOAT_EQ(forearm->radians[0], 40.0f * 3.14159265f / 180.0f);  // what gets baked
+  const learn::Verification v = learn::verifyRecorded(*edited.task, edited.recorded);
+  EXPECT_FALSE(v.ok);
+  EXPECT_EQ(v.step, 1);
+  EXPECT_NE(v.why.find("Bip01 R Forearm flexion is 40 degrees; the task simulates 0"), std::string::npos) << v.why;
+
+  // An illegal move is read (the poses are what they are); verifying says it is illegal.
+  nlohmann::ordered_json illegal = l.json();
+  illegal["actions"][0]["name"] = "arm down";
+  const LoadedAction down = readActionJson(writeFile("verify-illegal.json", illegal.dump(2)));
+  const learn::Verification d = learn::verifyRecorded(*down.task, down.recorded);
+  EXPECT_FALSE(d.ok);
+  EXPECT_NE(d.why.find("action 1 'arm down' is not a legal move"), std::string::npos) << d.why;
+
+  // A root moved, the hanging arm lifted, the goal claimed where the actions stop short.
+  nlohmann::ordered_json moved = l.json();
+  moved["actions"][1]["root"][2] = 5;
+  const LoadedAction m = readActionJson(writeFile("verify-root.json", moved.dump(2)));
+  const std::string second = moved["actions"][1]["name"];
+  EXPECT_NE(learn::verifyRecorded(*m.task, m.recorded).why.find("after action 2 '" + second + "': the root is at"), std::string::npos);
+  nlohmann::ordered_json fixed = l.json();
+  fixed["fixed_joints"]["Bip01 L UpperArm"]["abduction"] = 0;
+  const LoadedAction f = readActionJson(writeFile("verify-fixed.json", fixed.dump(2)));
+  EXPECT_NE(learn::verifyRecorded(*f.task, f.recorded).why.find("in the fixed joints: Bip01 L UpperArm abduction is 0 degrees; the task holds it at -90"),
+            std::string::npos)
+      << learn::verifyRecorded(*f.task, f.recorded).why;
+  nlohmann::ordered_json shorter = l.json();
+  shorter["actions"].erase(shorter["actions"].size() - 1);
+  const LoadedAction sh = readActionJson(writeFile("verify-short.json", shorter.dump(2)));
+  EXPECT_NE(learn::verifyRecorded(*sh.task, sh.recorded).why.find("the re-simulated actions end before it"), std::string::npos)
+      << learn::verifyRecorded(*sh.task, sh.recorded).why;
 }
 
 // A malformed action.json: the learned file edited at one place. The edit writes "@@" where the
@@ -134,6 +219,13 @@ nlohmann::ordered_json& at(nlohmann::ordered_json& j, const std::string& pointer
 }
 std::function<void(nlohmann::ordered_json&)> mark(const std::string& pointer) {
   return [pointer](nlohmann::ordered_json& j) { at(j, pointer) = "@@"; };
+}
+// The same edit in the file marked version 1.
+std::function<void(nlohmann::ordered_json&)> v1(std::function<void(nlohmann::ordered_json&)> edit) {
+  return [edit](nlohmann::ordered_json& j) {
+    j["version"] = 1;
+    edit(j);
+  };
 }
 std::string position(const std::string& text, std::size_t offset) {
   int line = 1, column = 1;
@@ -163,10 +255,10 @@ TEST(ActionJson, MalformedFilesAreRefusedAtTheirField) {
   const nlohmann::ordered_json root = original["actions"][0]["root"];
 
   const ActionEdit cases[] = {
-      {"version past 32 bits", mark("/version"), "4294967297", {"expected version 1", "for \"version\", found 4294967297"}},
-      {"version from the future", mark("/version"), "2", {"newer kine", "found 2"}},
-      {"version zero", mark("/version"), "0", {"expected version 1 for \"version\", found 0"}},
-      {"version as text", mark("/version"), "\"1\"", {"expected version 1 for \"version\", found \"1\""}},
+      {"version past 32 bits", mark("/version"), "4294967297", {"newer kine", "for \"version\", found 4294967297"}},
+      {"version from the future", mark("/version"), "3", {"newer kine", "found 3"}},
+      {"version zero", mark("/version"), "0", {"expected version 1 or 2 for \"version\", found 0"}},
+      {"version as text", mark("/version"), "\"1\"", {"expected version 2 for \"version\", found \"1\""}},
       {"format", mark("/format"), "\"kine-motion\"", {"expected \"kine-action\" for \"format\", found \"kine-motion\""}},
       {"spine links past 32 bits", mark("/character/spine_links"), "4294967298",
        {"expected a whole number from -2147483648 to 2147483647 for \"character.spine_links\", found 4294967298"}},
@@ -201,7 +293,8 @@ TEST(ActionJson, MalformedFilesAreRefusedAtTheirField) {
        {"expected Bip01 R UpperArm abduction within its limits, -90 to 90 degrees " + a1 + ", found 999"}},
       {"forearm below its limit", mark("/actions/0/joints/Bip01 R Forearm/flexion"), "-5",
        {"expected Bip01 R Forearm flexion within its limits, 0 to 150 degrees " + a1 + ", found -5"}},
-      {"angle not the simulated one", mark("/actions/0/joints/Bip01 R Forearm/flexion"), "40",
+      // Version 1 (rounded angles) is re-simulated on reading and each pose checked.
+      {"version 1: angle not the simulated one", v1(mark("/actions/0/joints/Bip01 R Forearm/flexion")), "40",
        {"expected Bip01 R Forearm flexion at 0 degrees as the task simulates it " + a1 + ", found 40"}},
       {"joint value as text", mark("/actions/0/joints/Bip01 R Forearm/flexion"), "\"bent\"",
        {"expected a number of degrees for \"actions[0].joints.Bip01 R Forearm.flexion\", found \"bent\""}},
@@ -212,19 +305,29 @@ TEST(ActionJson, MalformedFilesAreRefusedAtTheirField) {
       {"missing degree of freedom", [](nlohmann::ordered_json& j) { j["actions"][0]["joints"]["Bip01 R Forearm"].erase("flexion"); }, "",
        {"expected a \"flexion\" field in \"actions[0].joints.Bip01 R Forearm\", found none"}},
       {"unknown action", mark("/actions/0/name"), "\"fly\"", {"expected one of the fk actions (", "for \"actions[0].name\", found \"fly\""}},
-      {"illegal move", mark("/actions/0/name"), "\"arm down\"",
+      {"version 1: illegal move", v1(mark("/actions/0/name")), "\"arm down\"",
        {"expected a legal move (action 1, 'arm down'), found a collision or a forbidden state"}},
       {"actions not an array", mark("/actions"), "{}", {"expected an array of actions for \"actions\", found an empty object"}},
       {"action not an object", mark("/actions/0"), "7", {"for \"actions[0]\", found 7"}},
-      {"root moved", mark("/actions/0/root"), "[" + root[0].dump() + ", " + root[1].dump() + ", 5]",
-       {"as the task simulates it " + a1 + ", found [0.0,0.9275,5]"}},
+      {"version 1: root moved", v1(mark("/actions/0/root")), "[" + root[0].dump() + ", " + root[1].dump() + ", 5]",
+       {"as the task simulates it " + a1 + ", found [0.0,", ",5]"}},
       {"root as text", mark("/actions/0/root"), "\"here\"", {"expected [x, y, z] in metres for \"actions[0].root\", found \"here\""}},
       {"fixed joint past its limit", mark("/fixed_joints/Bip01 L UpperArm/abduction"), "-91",
        {"expected Bip01 L UpperArm abduction within its limits, -90 to 90 degrees (in fixed_joints), found -91"}},
       {"start past a limit", mark("/start/joints/Bip01 R UpperArm/flexion"), "181",
        {"expected Bip01 R UpperArm flexion within its limits, -90 to 180 degrees (at the start), found 181"}},
-      {"start not the task's", mark("/start/joints/Bip01 R UpperArm/abduction"), "-70",
+      {"version 1: start not the task's", v1(mark("/start/joints/Bip01 R UpperArm/abduction")), "-70",
        {"expected Bip01 R UpperArm abduction at -90 degrees as the task simulates it (at the start), found -70"}},
+      // Version 2 is read as it stands: the event in order, the same joints at every step.
+      {"door open at the start", mark("/start/door"), "\"open\"", {"expected \"closed\" (at the start), found \"open\""}},
+      {"door open before it opens", mark("/actions/0/door"), "\"open\"",
+       {"expected \"closed\" or \"opens\" " + a1 + ", found \"open\""}},
+      {"door closed again", mark("/actions/" + std::to_string(original["actions"].size() - 1) + "/door"), "\"closed\"",
+       {"expected \"open\" once it has happened"}},
+      {"a step without the hand", [](nlohmann::ordered_json& j) { j["actions"][0]["joints"].erase("Bip01 R Hand"); }, "",
+       {"expected the joints the start records (Bip01 R Forearm, Bip01 R Hand, Bip01 R UpperArm) " + a1}},
+      {"no reaches_goal", [](nlohmann::ordered_json& j) { j.erase("reaches_goal"); }, "", {"expected a \"reaches_goal\" field"}},
+      {"no start", [](nlohmann::ordered_json& j) { j.erase("start"); }, "", {"expected a \"start\" field"}},
       {"missing knob", [](nlohmann::ordered_json& j) { j["scene"].erase("knob"); }, "", {"expected a \"knob\" field in \"scene\", found none"}},
       {"nested too deep", [&](nlohmann::ordered_json& j) { j["stats"] = "@@"; }, deep, {"expected at most 128 nested arrays and objects"}},
   };

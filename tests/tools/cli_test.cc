@@ -476,4 +476,69 @@ TEST(Cli, DemoWritesTheActionAndCurve) {
   EXPECT_FALSE(slurp(dir + "/curve.svg").empty());
 }
 
+// Version-1 action files (tests/data/action_v1: written by kine 0.x before version 2, with the
+// BVH that version exported from each) still export to the same bytes; and learning the same
+// action now (a version-2 file, its poses read as recorded, nothing re-simulated) exports to
+// those bytes too.
+TEST(Cli, VersionOneActionFilesExportAsTheyAlwaysDidAndVersionTwoToTheSameBytes) {
+  const std::string data = std::string(KINE_TEST_DATA) + "/action_v1/";
+  const std::string dir = testing::TempDir() + "action_v1";
+  std::filesystem::create_directories(dir);
+  const std::string scenes = std::string(KINE_TEST_DATA) + "/../../scenes/";
+  const std::pair<const char*, std::string> cases[] = {{"fk", "--control fk --seed 3"},
+                                                       {"ik", "--control ik --seed 3"},
+                                                       {"grab", "--task grab --control ik --seed 1 --scene " + scenes + "grab.json"}};
+  for (const auto& [name, learnArgs] : cases) {
+    const std::string golden = slurp(data + name + ".bvh");
+    ASSERT_FALSE(golden.empty()) << name;
+    const std::string v1 = std::string(data) + name + ".action.json";
+    ASSERT_NE(slurp(v1).find("\"version\": 1,"), std::string::npos) << name;
+    const CommandResult e1 = run("export " + v1 + " -o " + dir + "/" + name + "-v1.bvh");
+    ASSERT_EQ(e1.status, 0) << e1.err;
+    EXPECT_TRUE(slurp(dir + "/" + name + "-v1.bvh") == golden) << name << ": the version-1 file exports differently";
+    const CommandResult verify1 = run("inspect --verify " + v1);
+    EXPECT_EQ(verify1.status, 0) << verify1.err;
+
+    const std::string out = dir + "/" + name;
+    const CommandResult learned = run("learn " + learnArgs + " --out " + out);
+    ASSERT_EQ(learned.status, 0) << learned.err;
+    ASSERT_NE(slurp(out + "/action.json").find("\"version\": 2,"), std::string::npos) << name;
+    const CommandResult e2 = run("export " + out + "/action.json -o " + out + "/v2.bvh");
+    ASSERT_EQ(e2.status, 0) << e2.err;
+    EXPECT_TRUE(slurp(out + "/v2.bvh") == golden) << name << ": the version-2 file exports differently";
+    const CommandResult verify2 = run("inspect --verify " + out + "/action.json");
+    EXPECT_EQ(verify2.status, 0) << verify2.err;
+    EXPECT_NE(verify2.out.find("verified: the "), std::string::npos) << verify2.out;
+  }
+}
+
+// A version-2 file is baked as it stands: an edited angle changes the export, and --verify says
+// where the file and the task part (exit 1).
+TEST(Cli, AnEditedActionExportsAsEditedAndInspectVerifySaysWhereItDiffers) {
+  const std::string dir = testing::TempDir() + "edited_action";
+  ASSERT_EQ(run("learn --seed 3 --out " + dir).status, 0);
+  nlohmann::json j = nlohmann::json::parse(slurp(dir + "/action.json"));
+  const double was = j["actions"][0]["joints"]["Bip01 R Forearm"]["flexion"];
+  j["actions"][0]["joints"]["Bip01 R Forearm"]["flexion"] = was + 30;
+  std::ofstream(dir + "/edited.json") << j.dump(2);
+  ASSERT_EQ(run("export " + dir + "/action.json -o " + dir + "/a.bvh").status, 0);
+  const CommandResult e = run("export " + dir + "/edited.json -o " + dir + "/e.bvh");
+  EXPECT_TRUE(e.status == 0 || e.status == 1) << e.err;  // 1: the edited arm collides (the export says where)
+  EXPECT_FALSE(slurp(dir + "/e.bvh").empty());
+  EXPECT_NE(slurp(dir + "/a.bvh"), slurp(dir + "/e.bvh"));
+  const CommandResult v = run("inspect --verify " + dir + "/edited.json");
+  EXPECT_EQ(v.status, 1);
+  EXPECT_NE(v.err.find("edited.json: does not verify: after action 1 '" + j["actions"][0]["name"].get<std::string>() + "': Bip01 R Forearm flexion is "),
+            std::string::npos)
+      << v.err;
+  const CommandResult json = run("inspect --verify --json " + dir + "/edited.json");
+  EXPECT_EQ(json.status, 1);
+  const nlohmann::json summary = nlohmann::json::parse(json.out);
+  EXPECT_EQ(summary["verified"], false);
+  EXPECT_EQ(summary["verify_step"], 1);
+  EXPECT_EQ(summary["version"], 2);
+  // --verify is for action files.
+  EXPECT_EQ(run("inspect --verify " + dir + "/a.bvh").status, 2);
+}
+
 }  // namespace

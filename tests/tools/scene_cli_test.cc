@@ -133,14 +133,26 @@ TEST(SceneCli, TheGrabTaskTakesTheCupOffTheTableAndItsExportsCarryIt) {
   ASSERT_EQ(ms.status, 0) << ms.err;
   EXPECT_NE(kine_test::slurpFile(out + "/grab.ms").find("kineMover1.pos = "), std::string::npos);
   EXPECT_EQ(runKine("render " + out + "/action.json -o " + out + "/strip.png --frames 3 --size 600x240").status, 0);
-  // The recorded hand and cup are checked against the simulation when read back.
+  // The file as learned verifies; the recorded hand and cup are checked against the simulation.
+  const auto verified = runKine("inspect --verify " + out + "/action.json");
+  EXPECT_EQ(verified.status, 0) << verified.err;
+  EXPECT_NE(verified.out.find("verified: the "), std::string::npos) << verified.out;
+  EXPECT_NE(verified.out.find("root and object within 0.1 mm) and reach the goal"), std::string::npos) << verified.out;
   nlohmann::json edited = action;
   edited["actions"].back()["object"] = {5, 5, 5};
   std::ofstream(out + "/edited.json") << edited.dump(2);
-  const auto bad = runKine("export " + out + "/edited.json -o " + out + "/edited.glb");
-  EXPECT_EQ(bad.status, 2);
-  EXPECT_NE(bad.err.find("as the task simulates it"), std::string::npos) << bad.err;
-  EXPECT_FALSE(std::filesystem::exists(out + "/edited.glb"));
+  const auto bad = runKine("inspect --verify " + out + "/edited.json");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("edited.json: does not verify: after action " + std::to_string(edited["actions"].size())), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("the cup is at [5, 5, 5]; the task simulates ["), std::string::npos) << bad.err;
+  // A hand that closes where the simulation has it open is a malformed file (exit 2).
+  nlohmann::json early = action;
+  early["actions"][0]["hand"] = "holding";
+  std::ofstream(out + "/early.json") << early.dump(2);
+  const auto malformed = runKine("export " + out + "/early.json -o " + out + "/early.glb");
+  EXPECT_EQ(malformed.status, 2);
+  EXPECT_NE(malformed.err.find("expected \"open\" or \"closes\" (in action 1"), std::string::npos) << malformed.err;
+  EXPECT_FALSE(std::filesystem::exists(out + "/early.glb"));
 }
 
 TEST(SceneCli, AGrabWithoutItsObjectIsTheSceneFilesMistakeAndAnUnreachableCupIsUnsolvable) {

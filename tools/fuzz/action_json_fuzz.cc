@@ -1,4 +1,4 @@
-// libFuzzer target: action.json (formats::readActionJson: the task rebuilt and the actions re-simulated).
+// libFuzzer target: action.json (formats::readActionJson: the options made into a task, the recorded poses read; version 1 re-simulated).
 // The structure-aware JSON mutator (tools/fuzz/json_mutator.h) changes values, not bytes.
 #include <cstddef>
 #include <cstdint>

@@ -1,0 +1,187 @@
+#include "learn/recorded.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "learn/grab_task.h"
+
+namespace kine::learn {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+std::string point(const glm::vec3& p) { return "[" + number(p.x) + ", " + number(p.y) + ", " + number(p.z) + "]"; }
+
+// The acting arm's joints as poseFor sets them in `state`.
+std::vector<JointAngles> armJoints(const Task& task, int state) {
+  const Skeleton& s = task.skeleton();
+  float upper[3], middle, hand[3];
+  task.armAngles(state, upper, middle, hand);
+  std::vector<JointAngles> joints(3);
+  const std::pair<int, const float*> arm[] = {{task.arm().upper, upper}, {task.arm().middle, &middle}, {task.arm().end, hand}};
+  for (int k = 0; k < 3; ++k) {
+    joints[k].joint = arm[k].first;
+    joints[k].count = static_cast<int>(s.dofs(arm[k].first).size());
+    for (int d = 0; d < joints[k].count; ++d) joints[k].radians[d] = arm[k].second[d];
+  }
+  return joints;
+}
+
+RecordedPose poseOf(const Task& task, TaskData* data, int state, bool event) {
+  RecordedPose p;
+  p.root = task.rootPosition(state);
+  p.joints = armJoints(task, state);
+  p.event = event;
+  if (const auto* grab = dynamic_cast<const GrabTask*>(&task)) {
+    p.has_object = true;
+    p.object = grab->objectAt(*data, state, event);
+  }
+  return p;
+}
+
+}  // namespace
+
+RecordedAction recordSolution(const Task& task, const Solution& sol) {
+  if (sol.states.size() != sol.actions.size() + 1 || sol.event.size() != sol.states.size()) {
+    throw std::invalid_argument("record: expected one more state than actions, and an event flag per state");
+  }
+  RecordedAction r;
+  // The other arm hangs, as poseFor puts it.
+  const Skeleton& s = task.skeleton();
+  const TwoBoneChain other = armChain(s, task.options().arm == Side::kLeft ? Side::kRight : Side::kLeft, task.options().root_name);
+  JointAngles hanging;
+  hanging.joint = other.upper;
+  hanging.count = static_cast<int>(s.dofs(other.upper).size());
+  for (int k = 0; k < hanging.count; ++k) {
+    if (s.dofs(other.upper)[k].name == "abduction") hanging.radians[k] = s.dofs(other.upper)[k].min_radians;
+  }
+  r.fixed.push_back(hanging);
+  r.actions = sol.actions;
+  TaskData data(task);
+  for (std::size_t k = 0; k < sol.states.size(); ++k) r.poses.push_back(poseOf(task, &data, sol.states[k], sol.event[k] != 0));
+  r.reaches_goal = sol.reaches_goal;
+  return r;
+}
+
+void checkShape(const Task& task, const RecordedAction& r) {
+  if (r.poses.size() != r.actions.size() + 1) throw std::invalid_argument("bake: expected one more pose than actions");
+  for (int a : r.actions) {
+    if (a < 0 || a >= task.actionCount()) throw std::invalid_argument("bake: an action that is not one of the task's");
+  }
+  const Skeleton& s = task.skeleton();
+  auto checkJoint = [&](const JointAngles& j) {
+    if (j.joint < 0 || j.joint >= s.jointCount() || j.count != static_cast<int>(s.dofs(j.joint).size())) {
+      throw std::invalid_argument("bake: a recorded joint that is not the skeleton's, or not all its degrees of freedom");
+    }
+  };
+  for (const JointAngles& j : r.fixed) checkJoint(j);
+  for (const RecordedPose& p : r.poses) {
+    if (p.joints.size() != r.poses.front().joints.size()) throw std::invalid_argument("bake: poses that move different joints");
+    for (std::size_t k = 0; k < p.joints.size(); ++k) {
+      checkJoint(p.joints[k]);
+      if (p.joints[k].joint != r.poses.front().joints[k].joint) throw std::invalid_argument("bake: poses that move different joints");
+    }
+  }
+}
+
+Verification verifyRecorded(const Task& task, const RecordedAction& r, double degrees, double metres) {
+  Verification v;
+  auto fail = [&](int step, const std::string& why) {
+    v.ok = false;
+    v.step = step;
+    v.why = why;
+    return v;
+  };
+  try {
+    checkShape(task, r);
+  } catch (const std::invalid_argument& e) {
+    return fail(0, e.what());
+  }
+  const Skeleton& s = task.skeleton();
+  TaskData data(task);
+  // Compares the recorded pose `k` with the task's in `state`.
+  auto compare = [&](int k, int state) -> std::string {
+    const RecordedPose& recorded = r.poses[k];
+    const RecordedPose simulated = poseOf(task, &data, state, data.event);
+    if (recorded.event != simulated.event) {
+      return std::string("the event (") + task.eventName() + ") is recorded as " + (recorded.event ? "happened" : "not happened") +
+             "; the task simulates " + (simulated.event ? "happened" : "not happened");
+    }
+    if (glm::length(recorded.root - simulated.root) > metres) {
+      return "the root is at " + point(recorded.root) + "; the task simulates " + point(simulated.root);
+    }
+    if (simulated.has_object && (!recorded.has_object || glm::length(recorded.object - simulated.object) > metres)) {
+      return "the " + task.options().object + " is " + (recorded.has_object ? "at " + point(recorded.object) : std::string("not recorded")) +
+             "; the task simulates " + point(simulated.object);
+    }
+    // The recorded joints the task moves must hold its angles; the others (not moved) their rest.
+    for (const JointAngles& sim : simulated.joints) {
+      const JointAngles* rec = nullptr;
+      for (const JointAngles& j : recorded.joints) {
+        if (j.joint == sim.joint) rec = &j;
+      }
+      for (int d = 0; d < sim.count; ++d) {
+        const double want = sim.radians[d] * 180.0 / kPi;
+        const double got = rec ? rec->radians[d] * 180.0 / kPi : 0.0;
+        if (std::fabs(got - want) > degrees) {
+          return s.name(sim.joint) + " " + s.dofs(sim.joint)[d].name + " is " + (rec ? number(got) + " degrees" : std::string("not recorded")) +
+                 "; the task simulates " + number(want);
+        }
+      }
+    }
+    return {};
+  };
+  // The fixed joints hold what the task holds them at.
+  const RecordedAction expected = recordSolution(task, Solution{{}, {task.startState()}, {0}, false});
+  for (const JointAngles& want : expected.fixed) {
+    const JointAngles* got = nullptr;
+    for (const JointAngles& j : r.fixed) {
+      if (j.joint == want.joint) got = &j;
+    }
+    for (int d = 0; d < want.count; ++d) {
+      const double w = want.radians[d] * 180.0 / kPi, g = got ? got->radians[d] * 180.0 / kPi : 0.0;
+      if (!got || std::fabs(g - w) > degrees) {
+        return fail(0, "in the fixed joints: " + s.name(want.joint) + " " + s.dofs(want.joint)[d].name + " is " +
+                           (got ? number(g) + " degrees" : std::string("not recorded")) + "; the task holds it at " + number(w));
+      }
+    }
+  }
+  int state = reset(task, data, task.startState());
+  v.solution.states.push_back(state);
+  v.solution.event.push_back(0);
+  if (std::string why = compare(0, state); !why.empty()) return fail(0, "at the start: " + why);
+  for (std::size_t k = 0; k < r.actions.size(); ++k) {
+    const std::string name = "action " + std::to_string(k + 1) + " '" + task.action(r.actions[k]).name + "'";
+    const StepResult step = learn::step(task, data, state, r.actions[k]);
+    const bool last = k + 1 == r.actions.size();
+    if (step.terminal && step.outcome != Outcome::kGoal) {
+      return fail(static_cast<int>(k) + 1, name + " is not a legal move: " +
+                                               (step.outcome == Outcome::kForbidden ? "it enters a forbidden state" : "it collides or leaves the route"));
+    }
+    if (step.terminal && !last) return fail(static_cast<int>(k) + 1, name + " reaches the goal, and more actions follow it");
+    state = step.next;
+    v.solution.actions.push_back(r.actions[k]);
+    v.solution.states.push_back(state);
+    v.solution.event.push_back(data.event ? 1 : 0);
+    if (last) v.solution.reaches_goal = step.outcome == Outcome::kGoal;
+    if (std::string why = compare(static_cast<int>(k) + 1, state); !why.empty()) return fail(static_cast<int>(k) + 1, "after " + name + ": " + why);
+  }
+  if (r.reaches_goal && !v.solution.reaches_goal) {
+    return fail(static_cast<int>(r.actions.size()), "the recording says it reaches the goal; the re-simulated actions end before it");
+  }
+  if (!r.reaches_goal && v.solution.reaches_goal) {
+    return fail(static_cast<int>(r.actions.size()), "the recording says it does not reach the goal; the re-simulated actions do");
+  }
+  v.ok = true;
+  v.step = static_cast<int>(r.actions.size());
+  return v;
+}
+
+}  // namespace kine::learn
