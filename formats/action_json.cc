@@ -55,7 +55,7 @@ nlohmann::ordered_json dofObject(const Skeleton& s, int joint, const float* radi
   return o;
 }
 
-nlohmann::ordered_json armJoints(const learn::Task& task, int state) {
+nlohmann::ordered_json armJoints(const learn::Task& task, learn::StateIndex state) {
   const Skeleton& s = task.skeleton();
   float upper[3], middle, hand[3];
   task.armAngles(state, upper, middle, hand);
@@ -63,6 +63,12 @@ nlohmann::ordered_json armJoints(const learn::Task& task, int state) {
   j[s.name(task.arm().upper)] = dofObject(s, task.arm().upper, upper);
   j[s.name(task.arm().middle)] = dofObject(s, task.arm().middle, &middle);
   j[s.name(task.arm().end)] = dofObject(s, task.arm().end, hand);
+  if (task.options().both_arms) {  // the other arm's too; one-arm files stay as they were
+    task.otherArmAngles(state, upper, middle, hand);
+    j[s.name(task.otherArm().upper)] = dofObject(s, task.otherArm().upper, upper);
+    j[s.name(task.otherArm().middle)] = dofObject(s, task.otherArm().middle, &middle);
+    j[s.name(task.otherArm().end)] = dofObject(s, task.otherArm().end, hand);
+  }
   return j;
 }
 }  // namespace
@@ -88,7 +94,7 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
   j["character"] = {{"type", "biped"},          {"height", round6(ch.height)},     {"root_name", ch.root_name},
                     {"spine_links", ch.spine_links}, {"neck_links", ch.neck_links}, {"fingers", ch.fingers},
                     {"finger_links", ch.finger_links}, {"toes", ch.toes},          {"toe_links", ch.toe_links},
-                    {"arm", to.arm == Side::kLeft ? "left" : "right"}};
+                    {"arm", to.both_arms ? "both" : to.arm == Side::kLeft ? "left" : "right"}};
   const BipedProportions& pr = ch.proportions;
   j["character"]["proportions"] = {{"shoulder_height", round6(pr.shoulder_height)}, {"chin_height", round6(pr.chin_height)},
                                    {"hip_height", round6(pr.hip_height)},           {"knee_height", round6(pr.knee_height)},
@@ -152,13 +158,13 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
   for (std::size_t k = 0; k < s.dofs(other.upper).size(); ++k) {
     if (s.dofs(other.upper)[k].name == "abduction") hanging[k] = s.dofs(other.upper)[k].min_radians;
   }
-  j["fixed_joints"] = {{s.name(other.upper), dofObject(s, other.upper, hanging)}};
+  if (!to.both_arms) j["fixed_joints"] = {{s.name(other.upper), dofObject(s, other.upper, hanging)}};
 
   const learn::Solution& sol = res.solution;
   // Grab: where the object is at each step (where it stands until the hand closes on it).
   std::optional<learn::TaskData> data;
   if (grab) data.emplace(task);
-  auto objectAt = [&](int state, bool held) { return exactVec(grab->objectAt(*data, state, held)); };
+  auto objectAt = [&](learn::StateIndex state, bool held) { return exactVec(grab->objectAt(*data, state, held)); };
   j["start"] = {{"root", exactVec(task.rootPosition(sol.states.front()))}};
   if (door) j["start"]["door"] = "closed";
   if (grab) {
@@ -168,7 +174,7 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
   j["start"]["joints"] = armJoints(task, sol.states.front());
   nlohmann::ordered_json actions = nlohmann::ordered_json::array();
   for (std::size_t k = 0; k < sol.actions.size(); ++k) {
-    const int state = sol.states[k + 1];
+    const learn::StateIndex state = sol.states[k + 1];
     const bool happened = sol.event[k + 1] && !sol.event[k];
     nlohmann::ordered_json a;
     a["step"] = static_cast<int>(k) + 1;
@@ -243,7 +249,7 @@ void checkLimits(const Skeleton& s, const JsonNode& joints, const std::string& c
 }
 
 // The acting arm's recorded angles are the ones the task simulates for the state.
-void checkArm(const learn::Task& task, int state, const JsonNode& joints, const std::string& context) {
+void checkArm(const learn::Task& task, learn::StateIndex state, const JsonNode& joints, const std::string& context) {
   const Skeleton& s = task.skeleton();
   float upper[3], middle, hand[3];
   task.armAngles(state, upper, middle, hand);
@@ -283,7 +289,7 @@ void readVersion1(const JsonNode& j, const learn::Task& task, LoadedAction& a) {
   if (const std::optional<JsonNode> fixed = j.find("fixed_joints")) checkLimits(skeleton, *fixed, "in fixed_joints");
   learn::TaskData data(task);
   learn::Solution solution;
-  int state = learn::reset(task, data, task.startState());
+  learn::StateIndex state = learn::reset(task, data, task.startState());
   if (const std::optional<JsonNode> start = j.find("start")) {
     start->expectObject("an object with the start pose");
     checkLimits(skeleton, (*start)["joints"], "at the start");
@@ -482,7 +488,7 @@ LoadedAction readAction(const detail::JsonDocument& document) {
   }
   const JsonNode armNode = ch["arm"];
   const std::string arm = armNode.string();
-  if (arm != "left" && arm != "right") armNode.fail("\"left\" or \"right\"", armNode.describe());
+  if (arm != "left" && arm != "right" && arm != "both") armNode.fail("\"left\", \"right\" or \"both\"", armNode.describe());
 
   const JsonNode sc = j["scene"];
   sc.expectObject("an object describing the door scene");
@@ -548,6 +554,9 @@ LoadedAction readAction(const detail::JsonDocument& document) {
     doorModel.fail("external or markov", doorModel.describe());
   }
   to.arm = arm == "left" ? Side::kLeft : Side::kRight;
+  // Both arms: the one on the knob's side acts first, as kine learn has it.
+  to.both_arms = arm == "both";
+  if (to.both_arms) to.arm = a.scene.hinge_on_left ? Side::kRight : Side::kLeft;
   to.root_name = a.character.root_name;
   to.step_degrees = t["step_degrees"].real();
   to.walk_step_m = static_cast<float>(t["walk_step_cm"].real() / 100.0);

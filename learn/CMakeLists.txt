@@ -6,6 +6,7 @@ add_library(kine_learn
   exploration.cc
   q_table.cc
   recorded.cc
+  state_memo.cc
   state_space.cc
   trainer.cc
 )

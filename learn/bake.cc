@@ -60,7 +60,7 @@ MotionClip bakeSolution(const Task& task, const Solution& sol, const BakeOptions
   if (sol.states.size() != sol.actions.size() + 1 || sol.event.size() != sol.states.size()) {
     throw std::invalid_argument("bake: expected one more state than actions, and an event flag per state");
   }
-  for (int s : sol.states) {
+  for (StateIndex s : sol.states) {
     if (s < 0 || s >= task.stateCount()) throw std::invalid_argument("bake: a state of the solution is not a state of the task");
   }
   return bakeRecorded(task, recordSolution(task, sol), o, report);

@@ -1,7 +1,7 @@
 // Baking a learned solution into a motion clip: every low-level action becomes a smooth,
 // eased transition; a walk action becomes a procedural step cycle with the stance foot
 // planted by two-bone leg IK; after the palm reaches the knob the door swings open while the
-// character waits; the grasp closes the fingers on the object, which then goes with the hand. The other arm hangs relaxed throughout. The bake reports foot slide and
+// character waits; the grasp closes the fingers on the object, which then goes with the hand. The other arm hangs relaxed throughout (or moves as its state says, both arms driven). The bake reports foot slide and
 // checks every frame for collisions with the scene.
 #pragma once
 

@@ -111,7 +111,7 @@ void DoorTask::prepare(TaskData& data) const {
   updateSceneBoxes(world_, data.after);
 }
 
-Outcome DoorTask::evaluate(TaskData& data, int state, bool doorOpen) const {
+Outcome DoorTask::evaluate(TaskData& data, StateIndex state, bool doorOpen) const {
   if (space_.forbidden(state)) return Outcome::kForbidden;
   if (!poseFor(state, data.pose)) return Outcome::kForbidden;
   CollisionState& cs = doorOpen ? data.after : data.before;
@@ -126,7 +126,7 @@ Outcome DoorTask::evaluate(TaskData& data, int state, bool doorOpen) const {
   return touch ? Outcome::kTouch : Outcome::kFree;
 }
 
-Outcome DoorTask::evaluateSweep(TaskData& data, int lower, bool doorOpen) const {
+Outcome DoorTask::evaluateSweep(TaskData& data, StateIndex lower, bool doorOpen) const {
   const int walk = walkDimension();
   if (space_.coordinate(lower, walk) + 1 >= space_.dimension(walk).count || space_.forbidden(lower)) return Outcome::kFree;
   if (!poseFor(lower, data.pose)) return Outcome::kFree;

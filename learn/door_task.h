@@ -30,8 +30,8 @@ class DoorTask final : public Task {
 
   TaskKind kind() const override { return TaskKind::kDoor; }
   std::string eventName() const override { return "door opens"; }
-  Outcome evaluate(TaskData& data, int state, bool door_open) const override;
-  Outcome evaluateSweep(TaskData& data, int lower, bool door_open) const override;
+  Outcome evaluate(TaskData& data, StateIndex state, bool door_open) const override;
+  Outcome evaluateSweep(TaskData& data, StateIndex lower, bool door_open) const override;
   bool eventOnTouch() const override { return true; }
   void prepare(TaskData& data) const override;
 

@@ -2,7 +2,7 @@
 
 namespace kine::learn {
 
-int greedyAction(const QTable& q, int s, std::mt19937_64* rng) {
+int greedyAction(const QTable& q, StateIndex s, std::mt19937_64* rng) {
   const float* r = q.row(s);
   int best = 0, ties = 1;
   for (int a = 1; a < q.actionCount(); ++a) {
@@ -18,7 +18,7 @@ int greedyAction(const QTable& q, int s, std::mt19937_64* rng) {
   return best;
 }
 
-int selectAction(const QTable& q, int s, double epsilon, std::mt19937_64& rng) {
+int selectAction(const QTable& q, StateIndex s, double epsilon, std::mt19937_64& rng) {
   if (epsilon > 0.0 && std::uniform_real_distribution<double>(0.0, 1.0)(rng) < epsilon) {
     return std::uniform_int_distribution<int>(0, q.actionCount() - 1)(rng);
   }

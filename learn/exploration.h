@@ -23,8 +23,8 @@ struct EpsilonGreedy {
 
 // The best action in s; ties broken uniformly with `rng`, or toward the lowest index when
 // rng is null (deterministic rollouts).
-int greedyAction(const QTable& q, int s, std::mt19937_64* rng);
+int greedyAction(const QTable& q, StateIndex s, std::mt19937_64* rng);
 // With probability epsilon a uniformly random action, else greedyAction with random ties.
-int selectAction(const QTable& q, int s, double epsilon, std::mt19937_64& rng);
+int selectAction(const QTable& q, StateIndex s, double epsilon, std::mt19937_64& rng);
 
 }  // namespace kine::learn

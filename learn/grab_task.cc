@@ -58,6 +58,7 @@ glm::vec3 wristOf(const Obb& world, const Obb& local) {
 GrabTask::GrabTask(const Skeleton& skeleton, const TaskOptions& options, const DoorSceneOptions& sceneOptions)
     : Task(skeleton, options, grabScene(sceneOptions, options), sceneOptions.max_open_degrees) {
   const TaskOptions& o = options_;
+  if (o.both_arms) throw std::invalid_argument("both_arms (--arm both): expected the door task, got grab (the grab task closes one hand)");
   object_ = world_.scene().findObject(o.object);
   hand_box_ = world_.bodyBoxOf(arm_.end);
   if (hand_box_ < 0) throw std::invalid_argument("grab task: expected a collision box on the hand '" + skeleton_.name(arm_.end) + "'");
@@ -145,7 +146,7 @@ glm::vec3 GrabTask::carriedOffset(const CollisionState& state) const {
   return offset;
 }
 
-glm::vec3 GrabTask::objectAt(TaskData& data, int state, bool held) const {
+glm::vec3 GrabTask::objectAt(TaskData& data, StateIndex state, bool held) const {
   if (!held) return objectRest();
   poseFor(state, data.pose);
   updateBodyBoxes(world_, data.pose, data.after);
@@ -192,7 +193,7 @@ std::string GrabTask::describe(const Contacts& c) const {
   return options_.object + " / " + world_.scene().objects[c.object_hit].name;
 }
 
-Outcome GrabTask::evaluate(TaskData& data, int state, bool holding) const {
+Outcome GrabTask::evaluate(TaskData& data, StateIndex state, bool holding) const {
   if (space_.forbidden(state)) return Outcome::kForbidden;
   if (!poseFor(state, data.pose)) return Outcome::kForbidden;
   CollisionState& cs = holding ? data.after : data.before;
@@ -203,7 +204,7 @@ Outcome GrabTask::evaluate(TaskData& data, int state, bool holding) const {
   return c.sensed ? Outcome::kTouch : Outcome::kFree;
 }
 
-Outcome GrabTask::evaluateSweep(TaskData& data, int lower, bool holding) const {
+Outcome GrabTask::evaluateSweep(TaskData& data, StateIndex lower, bool holding) const {
   const int walk = walkDimension();
   if (space_.coordinate(lower, walk) + 1 >= space_.dimension(walk).count || space_.forbidden(lower)) return Outcome::kFree;
   if (!poseFor(lower, data.pose)) return Outcome::kFree;

@@ -28,8 +28,8 @@ class GrabTask final : public Task {
 
   TaskKind kind() const override { return TaskKind::kGrab; }
   std::string eventName() const override { return "hand closes on the " + options_.object; }
-  Outcome evaluate(TaskData& data, int state, bool holding) const override;
-  Outcome evaluateSweep(TaskData& data, int lower, bool holding) const override;
+  Outcome evaluate(TaskData& data, StateIndex state, bool holding) const override;
+  Outcome evaluateSweep(TaskData& data, StateIndex lower, bool holding) const override;
   bool eventOnTouch() const override { return false; }
   void prepare(TaskData& data) const override;
 
@@ -46,7 +46,7 @@ class GrabTask final : public Task {
   glm::vec3 carriedOffset(const CollisionState& state) const;
   // Where the object's centre is in `state`: where it stands, or in the hand when held (poses
   // the body in data.pose and data.after).
-  glm::vec3 objectAt(TaskData& data, int state, bool held) const;
+  glm::vec3 objectAt(TaskData& data, StateIndex state, bool held) const;
   const ContactRules& contactRules(GrabPhase phase) const { return rules_[static_cast<int>(phase)]; }
   std::uint64_t objectSensed() const { return object_bit_; }
   struct Contacts {

@@ -19,14 +19,18 @@ std::string number(double v) {
 }
 std::string point(const glm::vec3& p) { return "[" + number(p.x) + ", " + number(p.y) + ", " + number(p.z) + "]"; }
 
-// The acting arm's joints as poseFor sets them in `state`.
-std::vector<JointAngles> armJoints(const Task& task, int state) {
+// The acting arm's joints as poseFor sets them in `state` (and the other arm's, both arms driven).
+std::vector<JointAngles> armJoints(const Task& task, StateIndex state) {
   const Skeleton& s = task.skeleton();
-  float upper[3], middle, hand[3];
+  float upper[3], middle, hand[3], otherUpper[3], otherMiddle, otherHand[3];
   task.armAngles(state, upper, middle, hand);
-  std::vector<JointAngles> joints(3);
-  const std::pair<int, const float*> arm[] = {{task.arm().upper, upper}, {task.arm().middle, &middle}, {task.arm().end, hand}};
-  for (int k = 0; k < 3; ++k) {
+  task.otherArmAngles(state, otherUpper, otherMiddle, otherHand);
+  const int count = task.options().both_arms ? 6 : 3;
+  std::vector<JointAngles> joints(count);
+  const std::pair<int, const float*> arm[] = {{task.arm().upper, upper},           {task.arm().middle, &middle},
+                                              {task.arm().end, hand},              {task.otherArm().upper, otherUpper},
+                                              {task.otherArm().middle, &otherMiddle}, {task.otherArm().end, otherHand}};
+  for (int k = 0; k < count; ++k) {
     joints[k].joint = arm[k].first;
     joints[k].count = static_cast<int>(s.dofs(arm[k].first).size());
     for (int d = 0; d < joints[k].count; ++d) joints[k].radians[d] = arm[k].second[d];
@@ -34,7 +38,7 @@ std::vector<JointAngles> armJoints(const Task& task, int state) {
   return joints;
 }
 
-RecordedPose poseOf(const Task& task, TaskData* data, int state, bool event) {
+RecordedPose poseOf(const Task& task, TaskData* data, StateIndex state, bool event) {
   RecordedPose p;
   p.root = task.rootPosition(state);
   p.joints = armJoints(task, state);
@@ -62,7 +66,7 @@ RecordedAction recordSolution(const Task& task, const Solution& sol) {
   for (int k = 0; k < hanging.count; ++k) {
     if (s.dofs(other.upper)[k].name == "abduction") hanging.radians[k] = s.dofs(other.upper)[k].min_radians;
   }
-  r.fixed.push_back(hanging);
+  if (!task.options().both_arms) r.fixed.push_back(hanging);  // both arms driven: none fixed
   r.actions = sol.actions;
   TaskData data(task);
   for (std::size_t k = 0; k < sol.states.size(); ++k) r.poses.push_back(poseOf(task, &data, sol.states[k], sol.event[k] != 0));
@@ -107,7 +111,7 @@ Verification verifyRecorded(const Task& task, const RecordedAction& r, double de
   const Skeleton& s = task.skeleton();
   TaskData data(task);
   // Compares the recorded pose `k` with the task's in `state`.
-  auto compare = [&](int k, int state) -> std::string {
+  auto compare = [&](int k, StateIndex state) -> std::string {
     const RecordedPose& recorded = r.poses[k];
     const RecordedPose simulated = poseOf(task, &data, state, data.event);
     if (recorded.event != simulated.event) {
@@ -153,7 +157,7 @@ Verification verifyRecorded(const Task& task, const RecordedAction& r, double de
       }
     }
   }
-  int state = reset(task, data, task.startState());
+  StateIndex state = reset(task, data, task.startState());
   v.solution.states.push_back(state);
   v.solution.event.push_back(0);
   if (std::string why = compare(0, state); !why.empty()) return fail(0, "at the start: " + why);

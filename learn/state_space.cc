@@ -12,24 +12,27 @@ StateSpace::StateSpace(std::vector<Dimension> dims) : dims_(std::move(dims)) {
       throw std::invalid_argument("state dimension '" + d.name + "': expected at least " + std::to_string(least) +
                                   " values, got " + std::to_string(d.count));
     }
-    strides_.push_back(static_cast<int>(size));
+    strides_.push_back(size);
+    if (size > (std::int64_t{1} << 62) / d.count) {
+      throw std::invalid_argument("state space: expected at most 2^62 states, got more at dimension '" + d.name + "'");
+    }
     size *= d.count;
-    if (size > (std::int64_t{1} << 31) - 1) throw std::invalid_argument("state space: more than 2^31 states");
   }
-  size_ = static_cast<int>(size);
+  size_ = size;
+  small_ = size_ < (std::int64_t{1} << 31);
 }
 
-int StateSpace::pack(std::span<const int> coords) const {
-  int s = 0;
+StateIndex StateSpace::pack(std::span<const int> coords) const {
+  StateIndex s = 0;
   for (std::size_t d = 0; d < dims_.size(); ++d) s += coords[d] * strides_[d];
   return s;
 }
 
-void StateSpace::unpack(int state, std::span<int> coords) const {
-  for (std::size_t d = 0; d < dims_.size(); ++d) coords[d] = (state / strides_[d]) % dims_[d].count;
+void StateSpace::unpack(StateIndex state, std::span<int> coords) const {
+  for (std::size_t d = 0; d < dims_.size(); ++d) coords[d] = coordinate(state, static_cast<int>(d));
 }
 
-bool StateSpace::forbidden(int state) const {
+bool StateSpace::forbidden(StateIndex state) const {
   for (std::size_t d = 0; d < dims_.size(); ++d) {
     if (dims_[d].forbidden(coordinate(state, static_cast<int>(d)))) return true;
   }

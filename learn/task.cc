@@ -97,6 +97,13 @@ void validate(const TaskOptions& o, float maxOpenDegrees) {
   }
   if (!(o.lift_m > 0.0f && o.lift_m <= 1.0f)) throw std::invalid_argument("lift_m: expected (0, 1] metres, got " + std::to_string(o.lift_m));
   if (o.object.empty()) throw std::invalid_argument("object: expected the name of a scene object to grab, got an empty name");
+  if (o.both_arms && o.control == Control::kIk) {
+    throw std::invalid_argument("both_arms (--arm both): expected fk or fk6 control, got ik (the IK grid places one arm)");
+  }
+  if (o.both_arms && o.kind != TaskKind::kDoor) {
+    throw std::invalid_argument(std::string("both_arms (--arm both): expected the door task, got ") + taskKindName(o.kind) +
+                                " (the grab task closes one hand)");
+  }
   if (!(o.open_degrees > 0.0f && o.open_degrees <= maxOpenDegrees)) {
     throw std::invalid_argument("open_degrees: expected (0, " + std::to_string(maxOpenDegrees) + "], got " +
                                 std::to_string(o.open_degrees));
@@ -114,17 +121,17 @@ Task::Task(const Skeleton& skeleton, const TaskOptions& options, Scene scene, fl
   const TaskOptions& o = options_;
   validate(o, maxOpenDegrees);
   arm_ = armChain(skeleton_, o.arm, o.root_name);
-  const TwoBoneChain other = armChain(skeleton_, o.arm == Side::kLeft ? Side::kRight : Side::kLeft, o.root_name);
-  other_upper_arm_ = other.upper;
+  other_arm_ = armChain(skeleton_, o.arm == Side::kLeft ? Side::kRight : Side::kLeft, o.root_name);
+  other_upper_arm_ = other_arm_.upper;
   // Looked up once: poseFor runs for every state evaluation.
   abduction_acting_ = dofIndex(skeleton_, arm_.upper, "abduction");
   abduction_other_ = dofIndex(skeleton_, other_upper_arm_, "abduction");
 
-  // Palm boxes: the hand and everything below it.
+  // Palm boxes: the hand and everything below it (both hands when both arms are driven).
   palm_box_.assign(world_.bodyBoxes().size(), 0);
   for (std::size_t b = 0; b < world_.bodyBoxes().size(); ++b) {
     for (int j = world_.bodyBoxes()[b].joint; j >= 0; j = skeleton_.parent(j)) {
-      if (j == arm_.end) palm_box_[b] = 1;
+      if (j == arm_.end || (o.both_arms && j == other_arm_.end)) palm_box_[b] = 1;
     }
   }
   // Where the character stands, and the depth of its body behind the root.
@@ -145,16 +152,26 @@ void Task::buildSpace(int W, int startWalk, const std::string& eventDimension, c
   const TaskOptions& o = options_;
   start_walk_ = startWalk;
   std::vector<Dimension> dims;
-  auto addJoint = [&](const std::string& name, int joint, const char* dof, double anchor) {
+  std::vector<std::string> plusNames, minusNames;  // per dimension: its actions (empty: the walk, palm or event's)
+  std::vector<int> startCoords;                    // per dimension: its value in the start state
+  auto addJoint = [&](const std::string& name, int joint, const char* dof, double anchor, const std::string& plus, const std::string& minus,
+                      bool hangs) {
     const int k = dofIndex(skeleton_, joint, dof);
     dims.push_back(jointDimension(name, skeleton_.dofs(joint)[k], anchor, o.step_degrees));
     dim_joint_.push_back(joint);
     dim_dof_.push_back(k);
+    plusNames.push_back(plus);
+    minusNames.push_back(minus);
+    // The arm starts hanging: abduction at its lower limit (the first legal value), the rest at zero.
+    startCoords.push_back(hangs ? nearestIndex(dims.back(), dims.back().first + dims.back().step) : nearestIndex(dims.back(), 0.0));
   };
   auto addOther = [&](Dimension d) {
     dims.push_back(std::move(d));
     dim_joint_.push_back(-1);
     dim_dof_.push_back(-1);
+    plusNames.emplace_back();
+    minusNames.emplace_back();
+    startCoords.push_back(0);
   };
   if (o.control == Control::kIk) {
     palm_dim_ = 0;
@@ -168,15 +185,21 @@ void Task::buildSpace(int W, int startWalk, const std::string& eventDimension, c
       addOther(d);
     }
   } else {
-    // The arm starts hanging: abduction at its lower limit (-90), the rest at zero.
-    const Dof& abduction = skeleton_.dofs(arm_.upper)[dofIndex(skeleton_, arm_.upper, "abduction")];
-    addJoint("arm up/down", arm_.upper, "abduction", abduction.min_radians * 180.0 / kPi);
-    addJoint("arm forward/backward", arm_.upper, "flexion", 0.0);
-    addJoint("forearm", arm_.middle, "flexion", 0.0);
-    if (o.control == Control::kFk6) {
-      addJoint("arm rotation", arm_.upper, "twist", 0.0);
-      addJoint("hand", arm_.end, "flexion", 0.0);
-    }
+    // Each arm's joints: the acting arm's, then (both_arms) the other's, their dimensions and
+    // actions named by side ("left arm up/down", "left arm up"); one arm keeps the paper's names.
+    auto addArm = [&](const TwoBoneChain& chain, const std::string& prefix) {
+      const Dof& abduction = skeleton_.dofs(chain.upper)[dofIndex(skeleton_, chain.upper, "abduction")];
+      addJoint(prefix + "arm up/down", chain.upper, "abduction", abduction.min_radians * 180.0 / kPi, prefix + "arm up", prefix + "arm down", true);
+      addJoint(prefix + "arm forward/backward", chain.upper, "flexion", 0.0, prefix + "arm forward", prefix + "arm backward", false);
+      addJoint(prefix + "forearm", chain.middle, "flexion", 0.0, prefix + "forearm bend", prefix + "forearm straighten", false);
+      if (o.control == Control::kFk6) {
+        addJoint(prefix + "arm rotation", chain.upper, "twist", 0.0, prefix + "arm rotate in", prefix + "arm rotate out", false);
+        addJoint(prefix + "hand", chain.end, "flexion", 0.0, prefix + "hand flex", prefix + "hand extend", false);
+      }
+    };
+    auto sideName = [](Side side) { return std::string(side == Side::kLeft ? "left " : "right "); };
+    addArm(arm_, o.both_arms ? sideName(o.arm) : "");
+    if (o.both_arms) addArm(other_arm_, sideName(o.arm == Side::kLeft ? Side::kRight : Side::kLeft));
   }
   Dimension walk;
   walk.name = "walk";
@@ -198,9 +221,6 @@ void Task::buildSpace(int W, int startWalk, const std::string& eventDimension, c
   }
   space_ = StateSpace(dims);
 
-  const char* names[][2] = {{"arm up", "arm down"},          {"arm forward", "arm backward"},
-                            {"forearm bend", "forearm straighten"}, {"arm rotate in", "arm rotate out"},
-                            {"hand flex", "hand extend"}};
   const char* palmNames[][2] = {{"palm left", "palm right"}, {"palm up", "palm down"}, {"palm forward", "palm back"}};
   for (int d = 0; d < space_.dimensionCount(); ++d) {
     const Dimension& dim = space_.dimension(d);
@@ -208,10 +228,9 @@ void Task::buildSpace(int W, int startWalk, const std::string& eventDimension, c
       if (!eventAction.empty()) actions_.push_back({eventAction, d, +1});
       continue;
     }
-    const char* const* pair = dim.kind == DimensionKind::kWalk    ? nullptr
-                              : dim.kind == DimensionKind::kPalm ? palmNames[d - palm_dim_]
-                                                                  : names[d];
-    const std::string plus = pair ? pair[0] : "walk forward", minus = pair ? pair[1] : "walk backward";
+    std::string plus = "walk forward", minus = "walk backward";
+    if (dim.kind == DimensionKind::kPalm) plus = palmNames[d - palm_dim_][0], minus = palmNames[d - palm_dim_][1];
+    if (dim.kind == DimensionKind::kJoint) plus = plusNames[d], minus = minusNames[d];
     actions_.push_back({plus, d, +1});
     actions_.push_back({minus, d, -1});
   }
@@ -226,11 +245,7 @@ void Task::buildSpace(int W, int startWalk, const std::string& eventDimension, c
     buildIkGrid();
   }
 
-  std::vector<int> coords(space_.dimensionCount(), 0);
-  for (int d = 0; d < space_.dimensionCount(); ++d) {
-    const Dimension& dim = space_.dimension(d);
-    if (dim.kind == DimensionKind::kJoint) coords[d] = nearestIndex(dim, d == 0 ? dim.first + dim.step : 0.0);
-  }
+  std::vector<int> coords = startCoords;
   coords[walk_dim_] = start_walk_;
   if (o.control == Control::kIk) {
     // The palm starts raised in front of the body, forearm forward, as a hand that is about to
@@ -283,7 +298,7 @@ void Task::buildIkGrid() {
   }
 }
 
-glm::vec3 Task::palmTarget(int state) const {
+glm::vec3 Task::palmTarget(StateIndex state) const {
   glm::vec3 local(0.0f);
   for (int k = 0; k < 3; ++k) {
     local[k] = palm_origin_[k] + options_.palm_step_m * static_cast<float>(space_.coordinate(state, palm_dim_ + k));
@@ -291,22 +306,33 @@ glm::vec3 Task::palmTarget(int state) const {
   return root_start_ + local + glm::vec3(0, 0, static_cast<float>(space_.dimension(walk_dim_).value(space_.coordinate(state, walk_dim_))));
 }
 
-void Task::armAngles(int state, float (&upper)[3], float& middle, float (&hand)[3]) const {
+void Task::chainAngles(StateIndex state, const TwoBoneChain& chain, int abduction, float (&upper)[3], float& middle,
+                       float (&hand)[3]) const {
   // The arm hangs by default: abduction at its lower limit, everything else at zero.
   upper[0] = upper[1] = upper[2] = 0.0f;
   hand[0] = hand[1] = hand[2] = 0.0f;
   middle = 0.0f;
-  upper[abduction_acting_] = skeleton_.dofs(arm_.upper)[abduction_acting_].min_radians;
+  upper[abduction] = skeleton_.dofs(chain.upper)[abduction].min_radians;
   if (state < 0) return;
   for (int d = 0; d < space_.dimensionCount(); ++d) {
     const Dimension& dim = space_.dimension(d);
     if (dim.kind != DimensionKind::kJoint) continue;
-    const float a = radians(dim.value(space_.coordinate(state, d)));
     const int joint = dim_joint_[d];
-    if (joint == arm_.upper) upper[dim_dof_[d]] = a;
-    else if (joint == arm_.middle) middle = a;
+    if (joint != chain.upper && joint != chain.middle && joint != chain.end) continue;
+    const float a = radians(dim.value(space_.coordinate(state, d)));
+    if (joint == chain.upper) upper[dim_dof_[d]] = a;
+    else if (joint == chain.middle) middle = a;
     else hand[dim_dof_[d]] = a;
   }
+}
+
+void Task::otherArmAngles(StateIndex state, float (&upper)[3], float& middle, float (&hand)[3]) const {
+  chainAngles(options_.both_arms ? state : -1, other_arm_, abduction_other_, upper, middle, hand);
+}
+
+void Task::armAngles(StateIndex state, float (&upper)[3], float& middle, float (&hand)[3]) const {
+  chainAngles(state, arm_, abduction_acting_, upper, middle, hand);
+  if (state < 0) return;
   if (palm_dim_ >= 0) {
     const int n = options_.palm_grid;
     const int p = space_.coordinate(state, palm_dim_) +
@@ -317,18 +343,27 @@ void Task::armAngles(int state, float (&upper)[3], float& middle, float (&hand)[
   }
 }
 
-glm::vec3 Task::rootPosition(int state) const {
+glm::vec3 Task::rootPosition(StateIndex state) const {
   if (state < 0) return root_start_;
   return root_start_ + glm::vec3(0.0f, 0.0f, static_cast<float>(space_.dimension(walk_dim_).value(space_.coordinate(state, walk_dim_))));
 }
 
-bool Task::poseFor(int state, Pose& pose) const {
+bool Task::poseFor(StateIndex state, Pose& pose) const {
   setRestPose(skeleton_, pose);
-  // The other arm hangs relaxed.
-  float otherUpper[3] = {0, 0, 0};
-  otherUpper[abduction_other_] = skeleton_.dofs(other_upper_arm_)[abduction_other_].min_radians;
-  pose.local_rotations[other_upper_arm_] =
-      dofRotation(skeleton_, other_upper_arm_, std::span<const float>(otherUpper, skeleton_.dofs(other_upper_arm_).size()));
+  if (options_.both_arms) {
+    float upper[3], middle, hand[3];
+    otherArmAngles(state, upper, middle, hand);
+    const TwoBoneChain& c = other_arm_;
+    pose.local_rotations[c.upper] = dofRotation(skeleton_, c.upper, std::span<const float>(upper, skeleton_.dofs(c.upper).size()));
+    pose.local_rotations[c.middle] = dofRotation(skeleton_, c.middle, std::span<const float>(&middle, 1));
+    pose.local_rotations[c.end] = dofRotation(skeleton_, c.end, std::span<const float>(hand, skeleton_.dofs(c.end).size()));
+  } else {
+    // The other arm hangs relaxed.
+    float otherUpper[3] = {0, 0, 0};
+    otherUpper[abduction_other_] = skeleton_.dofs(other_upper_arm_)[abduction_other_].min_radians;
+    pose.local_rotations[other_upper_arm_] =
+        dofRotation(skeleton_, other_upper_arm_, std::span<const float>(otherUpper, skeleton_.dofs(other_upper_arm_).size()));
+  }
   float upper[3], middle, hand[3];
   armAngles(state, upper, middle, hand);
   bool legal = true;
@@ -350,36 +385,44 @@ TaskData::TaskData(const Task& task)
     : pose(task.skeleton()),
       before(task.world()),
       after(task.world()),
-      memo(static_cast<std::size_t>(task.stateCount()) * 2, Outcome::kUnknown),
-      sweep_memo(static_cast<std::size_t>(task.stateCount()) * 2, Outcome::kUnknown),
+      memo(task.stateCount() * 2),
+      sweep_memo(task.stateCount() * 2),
       coords(task.space().dimensionCount(), 0) {
   before.body_body = false;
   after.body_body = false;
   task.prepare(*this);
 }
 
-Outcome evaluateState(const Task& task, TaskData& data, int state, bool event) {
+Outcome evaluateState(const Task& task, TaskData& data, StateIndex state, bool event) {
   ++data.evaluations;
   return task.evaluate(data, state, event);
 }
 
-Outcome evaluateWalkSweep(const Task& task, TaskData& data, int lower, bool event) { return task.evaluateSweep(data, lower, event); }
+Outcome evaluateWalkSweep(const Task& task, TaskData& data, StateIndex lower, bool event) { return task.evaluateSweep(data, lower, event); }
 
 namespace {
-Outcome memoised(const Task& task, TaskData& data, int state, bool event) {
-  Outcome& slot = data.memo[static_cast<std::size_t>(event) * task.stateCount() + state];
-  if (slot == Outcome::kUnknown) slot = evaluateState(task, data, state, event);
-  return slot;
+Outcome memoised(const Task& task, TaskData& data, StateIndex state, bool event) {
+  const StateIndex index = (event ? task.stateCount() : 0) + state;
+  Outcome o = data.memo.get(index);
+  if (o == Outcome::kUnknown) {
+    o = evaluateState(task, data, state, event);
+    data.memo.set(index, o);
+  }
+  return o;
 }
 }  // namespace
 
-bool sweepCollides(const Task& task, TaskData& data, int lower, bool event) {
-  Outcome& slot = data.sweep_memo[static_cast<std::size_t>(event) * task.stateCount() + lower];
-  if (slot == Outcome::kUnknown) slot = evaluateWalkSweep(task, data, lower, event);
-  return slot == Outcome::kCollision;
+bool sweepCollides(const Task& task, TaskData& data, StateIndex lower, bool event) {
+  const StateIndex index = (event ? task.stateCount() : 0) + lower;
+  Outcome o = data.sweep_memo.get(index);
+  if (o == Outcome::kUnknown) {
+    o = evaluateWalkSweep(task, data, lower, event);
+    data.sweep_memo.set(index, o);
+  }
+  return o == Outcome::kCollision;
 }
 
-int reset(const Task& task, TaskData& data, int state) {
+StateIndex reset(const Task& task, TaskData& data, StateIndex state) {
   data.event = false;
   if (task.eventDimension() >= 0 && task.space().coordinate(state, task.eventDimension()) == 1) {
     state = task.space().moved(state, task.eventDimension(), -1);
@@ -387,7 +430,7 @@ int reset(const Task& task, TaskData& data, int state) {
   return state;
 }
 
-StepResult step(const Task& task, TaskData& data, int state, int action) {
+StepResult step(const Task& task, TaskData& data, StateIndex state, int action) {
   const TaskAction& a = task.action(action);
   const StateSpace& space = task.space();
   const TaskOptions& o = task.options();
@@ -446,7 +489,7 @@ StepResult step(const Task& task, TaskData& data, int state, int action) {
   return r;
 }
 
-int randomStartState(const Task& task, TaskData& data, std::mt19937_64& rng) {
+StateIndex randomStartState(const Task& task, TaskData& data, std::mt19937_64& rng) {
   const StateSpace& space = task.space();
   for (int attempt = 0; attempt < 1000; ++attempt) {
     for (int d = 0; d < space.dimensionCount(); ++d) {
@@ -456,7 +499,7 @@ int randomStartState(const Task& task, TaskData& data, std::mt19937_64& rng) {
       if (dim.kind == DimensionKind::kEvent) hi = 0;
       data.coords[d] = std::uniform_int_distribution<int>(lo, std::max(lo, hi))(rng);
     }
-    const int s = space.pack(data.coords);
+    const StateIndex s = space.pack(data.coords);
     if (memoised(task, data, s, false) == Outcome::kFree) return s;
   }
   return task.startState();

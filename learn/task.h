@@ -23,6 +23,7 @@
 #include "kine/scene.h"
 #include "kine/side.h"
 #include "kine/skeleton.h"
+#include "learn/state_memo.h"
 #include "learn/state_space.h"
 
 namespace kine::learn {
@@ -37,6 +38,8 @@ TaskKind parseTaskKind(std::string_view name);
 // fk: upper arm up/down and forward/backward, forearm, walk (8 actions).
 // ik: palm x, y, z on a grid in the body frame (two-bone IK places the arm), walk (8 actions).
 // fk6: fk plus upper-arm twist and hand flexion, the rotation about the hand's z (12 actions).
+// With TaskOptions::both_arms, fk and fk6 drive both arms: the joint dimensions (and actions)
+// of each arm, then the walk (fk 14 actions, fk6 22).
 enum class Control { kFk, kIk, kFk6 };
 const char* controlName(Control control);
 // Throws std::invalid_argument("control: expected fk, ik or fk6, got X").
@@ -74,13 +77,13 @@ struct TaskOptions {
   std::string object = "cup";         // grab: the scene object to take
   float lift_m = 0.20f;               // grab: how far to lift it, (0, 1] metres (more than the hand's
                                       // closing moves it: half its height and the margin)
+  bool both_arms = false;             // door with fk or fk6 control only: both arms are driven, `arm`'s
+                                      // dimensions first, and either palm on the knob unlatches the door;
+                                      // false: the other arm hangs
 };
 
-// What a state looks like to the task, memoised per (state, event).
-enum class Outcome : std::uint8_t { kUnknown = 0, kFree, kCollision, kTouch, kGoal, kForbidden };
-
 struct StepResult {
-  int next = 0;
+  StateIndex next = 0;
   float reward = 0.0f;
   bool terminal = false;
   Outcome outcome = Outcome::kFree;
@@ -110,10 +113,10 @@ class Task {
   virtual std::string eventName() const = 0;
   // The outcome of `state` with the event not yet happened or happened, from scratch (FK,
   // boxes, SAT), without the memo: the independent check used to validate solutions.
-  virtual Outcome evaluate(TaskData& data, int state, bool event) const = 0;
+  virtual Outcome evaluate(TaskData& data, StateIndex state, bool event) const = 0;
   // Whether the body, in `lower`'s pose, hits the scene anywhere strictly between `lower`'s
   // walk position and the next one (sampled every 5 cm), from scratch.
-  virtual Outcome evaluateSweep(TaskData& data, int lower, bool event) const = 0;
+  virtual Outcome evaluateSweep(TaskData& data, StateIndex lower, bool event) const = 0;
   // True when a touch makes the event happen by itself (the door); false when it takes the
   // event action, allowed only in a touching state (closing the hand on the cup).
   virtual bool eventOnTouch() const = 0;
@@ -124,11 +127,13 @@ class Task {
   const Skeleton& skeleton() const { return skeleton_; }
   const CollisionWorld& world() const { return world_; }
   const StateSpace& space() const { return space_; }
-  int stateCount() const { return space_.size(); }
+  StateIndex stateCount() const { return space_.size(); }
   int actionCount() const { return static_cast<int>(actions_.size()); }
   const TaskAction& action(int a) const { return actions_[a]; }
-  int startState() const { return start_state_; }
+  StateIndex startState() const { return start_state_; }
   const TwoBoneChain& arm() const { return arm_; }
+  // The other arm: hanging, or driven too when options().both_arms.
+  const TwoBoneChain& otherArm() const { return other_arm_; }
   int walkDimension() const { return walk_dim_; }
   // The dimension of the event bit, or -1 when the event is outside the state (the door,
   // external). An action on it (grab's "grasp") is the event action.
@@ -137,17 +142,20 @@ class Task {
   int goalWalkIndex() const { return goal_walk_; }
 
   // Sets `pose` (sized from skeleton()) to the character in `state`: arm joints from the
-  // state's coordinates (or the IK grid), the other arm hanging, the root on the route.
-  // Returns false for an IK grid point the arm cannot reach (a forbidden state).
-  bool poseFor(int state, Pose& pose) const;
+  // state's coordinates (or the IK grid), the other arm hanging (or from the state's
+  // coordinates too, both_arms), the root on the route. Returns false for an IK grid point
+  // the arm cannot reach (a forbidden state).
+  bool poseFor(StateIndex state, Pose& pose) const;
   // The DOF angles (radians) poseFor gives the acting arm's upper arm, forearm and hand in
-  // `state` (three, one and three angles, in the skeleton's DOF order).
-  void armAngles(int state, float (&upper)[3], float& middle, float (&hand)[3]) const;
+  // `state` (three, one and three angles, in the skeleton's DOF order); state -1: hanging.
+  void armAngles(StateIndex state, float (&upper)[3], float& middle, float (&hand)[3]) const;
+  // The same for the other arm: hanging unless both_arms.
+  void otherArmAngles(StateIndex state, float (&upper)[3], float& middle, float (&hand)[3]) const;
   // The root's world position in `state`.
-  glm::vec3 rootPosition(int state) const;
+  glm::vec3 rootPosition(StateIndex state) const;
   // The palm (IK end joint) target in the world for an IK state.
-  glm::vec3 palmTarget(int state) const;
-  // Body boxes of the acting hand and its fingers.
+  glm::vec3 palmTarget(StateIndex state) const;
+  // Body boxes of the acting hand and its fingers (and of the other hand, both_arms).
   bool isPalmBox(int box) const { return palm_box_[box] != 0; }
 
  protected:
@@ -176,49 +184,55 @@ class Task {
 
  private:
   void buildIkGrid();
+  void chainAngles(StateIndex state, const TwoBoneChain& chain, int abduction, float (&upper)[3], float& middle, float (&hand)[3]) const;
 
+  TwoBoneChain other_arm_;
   int other_upper_arm_ = -1;
   int abduction_acting_ = 0, abduction_other_ = 0;  // indices of the upper arms' abduction DOF
   std::vector<int> dim_joint_;   // per dimension: joint whose DOF it drives (-1 otherwise)
   std::vector<int> dim_dof_;     // per dimension: index of that DOF within the joint
   int walk_dim_ = -1, event_dim_ = -1, palm_dim_ = -1;  // palm_dim_: first of x, y, z
-  int start_state_ = 0;
+  StateIndex start_state_ = 0;
   glm::vec3 palm_origin_{0.0f};                 // IK grid point (0,0,0), relative to the root
   std::vector<float> ik_angles_;                // per grid point: upper DOFs (3) + hinge
   std::vector<unsigned char> ik_reachable_;
 };
 
-// Per-learner data: sized from the task, reused across epochs; step() does not allocate.
+// Per-learner data: sized from the task, reused across epochs; step() does not allocate
+// (but for a sparse memo's amortised growth).
 struct TaskData {
   explicit TaskData(const Task& task);
   bool event = false;  // the event outside the state (the door, external); mirrors the bit otherwise
   Pose pose;
-  CollisionState before, after;     // the scene before and after the event
-  std::vector<Outcome> memo;        // 2 * states: [event][state]
-  std::vector<Outcome> sweep_memo;  // 2 * states: [event][state at the lower end of a walking step]
+  CollisionState before, after;  // the scene before and after the event
+  // Indexed event * states + state: dense up to kDenseMemoMaxIndices (fk, ik, fk6), sparse
+  // above (two arms), so memory follows the states visited, not the nominal count.
+  StateMemo memo;        // what each (state, event) is
+  StateMemo sweep_memo;  // whether a walking step up from (state, event) hits the scene
   std::vector<int> coords;
   std::size_t evaluations = 0;  // uncached state evaluations, for statistics
 };
 
 // Starts an epoch in `state` (the task's start, or another legal state) before the event;
 // returns the state index to use (the event bit cleared).
-int reset(const Task& task, TaskData& data, int state);
+StateIndex reset(const Task& task, TaskData& data, StateIndex state);
 // One low-level action. Illegal moves (forbidden value, leaving the route, collision, the
 // event action where it cannot happen) end the epoch with the illegal reward; the goal ends
 // it with the goal reward.
-StepResult step(const Task& task, TaskData& data, int state, int action);
+StepResult step(const Task& task, TaskData& data, StateIndex state, int action);
 // task.evaluate(), counted in data.evaluations.
-Outcome evaluateState(const Task& task, TaskData& data, int state, bool event);
+Outcome evaluateState(const Task& task, TaskData& data, StateIndex state, bool event);
 // task.evaluateSweep(); and its memoised form used by step().
-Outcome evaluateWalkSweep(const Task& task, TaskData& data, int lower, bool event);
-bool sweepCollides(const Task& task, TaskData& data, int lower, bool event);
-// A legal, collision-free state before the event, uniformly drawn (for random starts).
-int randomStartState(const Task& task, TaskData& data, std::mt19937_64& rng);
+Outcome evaluateWalkSweep(const Task& task, TaskData& data, StateIndex lower, bool event);
+bool sweepCollides(const Task& task, TaskData& data, StateIndex lower, bool event);
+// A legal, collision-free state before the event, uniformly drawn over the joint ranges and
+// the route before the goal (for random starts); at most 1000 draws, then the start.
+StateIndex randomStartState(const Task& task, TaskData& data, std::mt19937_64& rng);
 
 // Throws std::invalid_argument naming the option when it is outside its range (step_degrees
 // (0, 90], walk_step_m (0, 2], palm_step_m (0, 0.5], walk_positions 0 or 5-64, walk_ahead
 // 0-63, palm_grid 4-64, grasp_margin_m [0, 0.3], open_degrees (0, max_open_degrees], lift_m
-// (0, 1], object not empty).
+// (0, 1], object not empty, both_arms only for the door with fk or fk6 control).
 void validate(const TaskOptions& options, float max_open_degrees = 100.0f);
 // The options with every "per control" default made a value (walk_positions 0: 6 for fk, 8
 // for ik, 10 for fk6); the one place those defaults live.

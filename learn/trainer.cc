@@ -4,6 +4,7 @@
 #include <chrono>
 #include <deque>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace kine::learn {
 
@@ -43,7 +44,7 @@ void greedyRollout(const Task& task, TaskData& data, const QTable& q, int stepCa
   sol.states.clear();
   sol.event.clear();
   sol.reaches_goal = false;
-  int s = reset(task, data, task.startState());
+  StateIndex s = reset(task, data, task.startState());
   sol.states.push_back(s);
   sol.event.push_back(0);
   for (int k = 0; k < stepCap; ++k) {
@@ -86,7 +87,7 @@ TrainingResult train(const Task& task, const TrainingOptions& options) {
   result.curve.reserve(std::min(options.max_epochs, 100000));
   for (int epoch = 1; epoch <= options.max_epochs; ++epoch) {
     const double epsilon = options.exploration.at(epoch - 1);
-    int s = reset(task, data, epoch <= randomStarts ? randomStartState(task, data, rng) : task.startState());
+    StateIndex s = reset(task, data, epoch <= randomStarts ? randomStartState(task, data, rng) : task.startState());
     int actions = 0;
     for (; actions < options.step_cap;) {
       const int a = selectAction(q, s, epsilon, rng);
@@ -127,25 +128,74 @@ TrainingResult train(const Task& task, const TrainingOptions& options) {
   result.q_sparse = q.sparse();
   result.q_rows = q.rowCount();
   result.states_visited = data.evaluations;  // each (state, door) is evaluated once, then memoised
+  result.memo_bytes = data.memo.bytes() + data.sweep_memo.bytes();
+  result.memo_sparse = data.memo.sparse();
   return result;
 }
 
-Solution shortestSolution(const Task& task, int maxLength) {
+namespace {
+// Where the search has been: per (state, event) node its parent (-1: the start), the action
+// that led there and its depth. Dense arrays for a space the dense memo holds (as fast as
+// ever); a hash map of the nodes reached for a larger one.
+class SearchNodes {
+ public:
+  explicit SearchNodes(StateIndex nodes) : dense_(nodes <= kDenseMemoMaxIndices) {
+    if (dense_) {
+      parent_.assign(static_cast<std::size_t>(nodes), -2);
+      via_.assign(static_cast<std::size_t>(nodes), -1);
+      depth_.assign(static_cast<std::size_t>(nodes), 0);
+    }
+  }
+  bool reached(StateIndex node) const { return dense_ ? parent_[static_cast<std::size_t>(node)] != -2 : map_.count(node) != 0; }
+  void add(StateIndex node, StateIndex parent, int via, int depth) {
+    ++count_;
+    if (!dense_) {
+      map_.emplace(node, Entry{parent, via, depth});
+      return;
+    }
+    parent_[static_cast<std::size_t>(node)] = parent;
+    via_[static_cast<std::size_t>(node)] = via;
+    depth_[static_cast<std::size_t>(node)] = depth;
+  }
+  StateIndex parent(StateIndex node) const { return dense_ ? parent_[static_cast<std::size_t>(node)] : map_.at(node).parent; }
+  int via(StateIndex node) const { return dense_ ? via_[static_cast<std::size_t>(node)] : map_.at(node).via; }
+  int depth(StateIndex node) const { return dense_ ? depth_[static_cast<std::size_t>(node)] : map_.at(node).depth; }
+  bool dense() const { return dense_; }
+  std::size_t count() const { return count_; }
+
+ private:
+  struct Entry {
+    StateIndex parent;
+    int via, depth;
+  };
+  bool dense_;
+  std::vector<StateIndex> parent_;
+  std::vector<int> via_, depth_;
+  std::unordered_map<StateIndex, Entry> map_;
+  std::size_t count_ = 0;
+};
+}  // namespace
+
+ShortestSearch searchShortest(const Task& task, int maxLength, std::size_t maxNodes) {
+  if (maxNodes < 1) throw std::invalid_argument("shortest search: expected a node budget of 1 or more, got 0");
   TaskData data(task);
-  const int n = task.stateCount();
-  // Node = state + door * n; parent links rebuild the path.
-  std::vector<int> parent(static_cast<std::size_t>(2) * n, -2), via(static_cast<std::size_t>(2) * n, -1);
-  std::vector<int> depth(static_cast<std::size_t>(2) * n, 0);
-  std::deque<int> queue;
-  const int start = reset(task, data, task.startState());
-  parent[start] = -1;
+  const StateIndex n = task.stateCount();
+  // Node = state + event * n; parent links rebuild the path.
+  SearchNodes nodes(2 * n);
+  std::deque<StateIndex> queue;
+  const StateIndex start = reset(task, data, task.startState());
+  nodes.add(start, -1, -1, 0);
   queue.push_back(start);
-  int goalNode = -1, goalParent = -1, goalAction = -1;
-  while (!queue.empty() && goalNode < 0) {
-    const int node = queue.front();
+  ShortestSearch search;
+  StateIndex goalNode = -1, goalParent = -1;
+  int goalAction = -1;
+  bool outOfBudget = false;
+  while (!queue.empty() && goalNode < 0 && !outOfBudget) {
+    const StateIndex node = queue.front();
     queue.pop_front();
-    if (depth[node] >= maxLength) continue;
-    const int s = node % n;
+    const int depth = nodes.depth(node);
+    if (depth >= maxLength) continue;
+    const StateIndex s = node % n;
     const bool door = node >= n;
     for (int a = 0; a < task.actionCount() && goalNode < 0; ++a) {
       data.event = door;
@@ -158,36 +208,46 @@ Solution shortestSolution(const Task& task, int maxLength) {
         }
         continue;
       }
-      const int next = r.next + (data.event ? n : 0);
-      if (parent[next] != -2) continue;
-      parent[next] = node;
-      via[next] = a;
-      depth[next] = depth[node] + 1;
+      const StateIndex next = r.next + (data.event ? n : 0);
+      if (nodes.reached(next)) continue;
+      if (!nodes.dense() && nodes.count() >= maxNodes) {
+        outOfBudget = true;
+        break;
+      }
+      nodes.add(next, node, a, depth + 1);
       queue.push_back(next);
     }
   }
-  Solution sol;
-  if (goalNode < 0) return sol;
-  std::vector<int> nodes{goalNode}, actions{goalAction};
-  for (int v = goalParent; v >= 0; v = parent[v]) {
-    nodes.push_back(v);
-    if (parent[v] >= 0) actions.push_back(via[v]);
+  search.nodes = nodes.count();
+  if (goalNode < 0) {
+    search.result = outOfBudget ? SearchResult::kUnknown : SearchResult::kNone;
+    return search;
   }
-  std::reverse(nodes.begin(), nodes.end());
+  std::vector<StateIndex> path{goalNode};
+  std::vector<int> actions{goalAction};
+  for (StateIndex v = goalParent; v >= 0; v = nodes.parent(v)) {
+    path.push_back(v);
+    if (nodes.parent(v) >= 0) actions.push_back(nodes.via(v));
+  }
+  std::reverse(path.begin(), path.end());
   std::reverse(actions.begin(), actions.end());
+  Solution& sol = search.solution;
   sol.actions = actions;
-  for (int v : nodes) {
+  for (StateIndex v : path) {
     sol.states.push_back(v % n);
     sol.event.push_back(v >= n ? 1 : 0);
   }
   sol.reaches_goal = true;
-  return sol;
+  search.result = SearchResult::kFound;
+  return search;
 }
+
+Solution shortestSolution(const Task& task, int maxLength) { return searchShortest(task, maxLength).solution; }
 
 bool validateSolution(const Task& task, const std::vector<int>& actions, std::string* why) {
   TaskData data(task);
   const StateSpace& space = task.space();
-  int s = reset(task, data, task.startState());
+  StateIndex s = reset(task, data, task.startState());
   bool event = false;
   auto say = [&](const std::string& text) {
     if (why) *why = text;
@@ -199,7 +259,7 @@ bool validateSolution(const Task& task, const std::vector<int>& actions, std::st
     const TaskAction& a = task.action(actions[k]);
     const int c = space.coordinate(s, a.dimension) + a.delta;
     if (c < 0 || c >= space.dimension(a.dimension).count) return say("action " + std::to_string(k) + " leaves the state space");
-    const int next = space.moved(s, a.dimension, a.delta);
+    const StateIndex next = space.moved(s, a.dimension, a.delta);
     Outcome o;
     if (a.dimension == task.eventDimension()) {
       if (evaluateState(task, data, s, false) != Outcome::kTouch) {

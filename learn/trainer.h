@@ -60,7 +60,7 @@ struct CurvePoint {
 // A sequence of actions from the start and the states it passes through.
 struct Solution {
   std::vector<int> actions;
-  std::vector<int> states;             // actions.size() + 1 states, the start first
+  std::vector<StateIndex> states;      // actions.size() + 1 states, the start first
   std::vector<unsigned char> event;  // per state: the task's event has happened (the door open, the cup held)
   bool reaches_goal = false;
 };
@@ -79,6 +79,8 @@ struct TrainingResult {
   std::size_t q_bytes = 0;
   bool q_sparse = false;        // the table was sparse
   std::size_t q_rows = 0;       // states with a row (sparse), or every state
+  std::size_t memo_bytes = 0;   // the task's memos of what each state is (dense or sparse)
+  bool memo_sparse = false;     // the memos were sparse (a space past kDenseMemoMaxIndices)
 };
 
 TrainingResult train(const Task& task, const TrainingOptions& options);
@@ -88,8 +90,22 @@ Solution greedyRollout(const Task& task, TaskData& data, const QTable& q, int st
 // The same into `out`, reusing its storage.
 void greedyRollout(const Task& task, TaskData& data, const QTable& q, int step_cap, Solution& out);
 
-// The shortest solution by breadth-first search over (state, event); empty with
-// reaches_goal false if none within max_length.
+// The breadth-first search's answer: a shortest solution, none within max_length, or unknown
+// (the search met its node budget first).
+enum class SearchResult { kFound, kNone, kUnknown };
+struct ShortestSearch {
+  SearchResult result = SearchResult::kNone;
+  Solution solution;      // when found
+  std::size_t nodes = 0;  // (state, event) pairs reached
+};
+// Spaces whose (state, event) pairs fit the dense memo are searched whole; larger ones (two
+// arms: about 10^12 pairs) until this many pairs have been reached, then the answer is unknown.
+inline constexpr std::size_t kShortestNodeBudget = 2'000'000;
+
+// The shortest solution by breadth-first search over (state, event); max_nodes: the budget
+// of a large space (1 or more; std::invalid_argument otherwise).
+ShortestSearch searchShortest(const Task& task, int max_length = 64, std::size_t max_nodes = kShortestNodeBudget);
+// Its solution: empty with reaches_goal false if none within max_length (or unknown).
 Solution shortestSolution(const Task& task, int max_length = 64);
 
 // Re-simulates `actions` from the start with fresh data and no memo, checking every state:

@@ -24,6 +24,7 @@ struct LearnArgs {
   std::string table = "auto";
   std::string control = "fk";
   std::string door = "external";
+  std::string arm = "knob";
   std::string character_file, scene_file;
   RigOptions rig;
   float height = 1.75f;
@@ -36,6 +37,10 @@ Runner addLearnCommand(CLI::App& app) {
   cmd->add_option("--task", a->task, "Task: door (open the door and walk through it) or grab (take the scene's cup and lift it; try --scene scenes/grab.json)")
       ->capture_default_str();
   cmd->add_option("--control", a->control, "Control: fk, ik or fk6")->capture_default_str();
+  cmd->add_option("--arm", a->arm,
+                  "Arms: knob (the hand on the knob's side reaches, the other hangs) or both (the door task with fk or fk6: "
+                  "both arms are driven and either hand may open the door)")
+      ->capture_default_str();
   cmd->add_option("--object", a->job.task.object, "grab: the scene obstacle to take")->capture_default_str();
   cmd->add_option("--lift", a->job.task.lift_m, "grab: how far to lift it, metres (0, 1]")
       ->check(numberIn(0, 1, false, true, "a height in metres"))
@@ -74,6 +79,8 @@ Runner addLearnCommand(CLI::App& app) {
     a->job.task.kind = learn::parseTaskKind(a->task);
     a->job.task.control = learn::parseControl(a->control);
     a->job.task.door = learn::parseDoorModel(a->door);
+    if (a->arm != "knob" && a->arm != "both") throw std::invalid_argument("--arm: expected knob or both, got '" + a->arm + "'");
+    a->job.task.both_arms = a->arm == "both";
     a->job.inputs = {a->character_file, a->scene_file};
     if (!a->character_file.empty()) a->job.character = loadCharacter(a->character_file, a->rig, a->height);
     if (!a->scene_file.empty()) {

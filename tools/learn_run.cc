@@ -115,10 +115,17 @@ int runLearnJob(const LearnJob& job) {
   }
   const learn::Task& task = *built;
   // The breadth-first search over every state first: a goal no sequence of actions reaches is
-  // said at once, not after every epoch has run.
-  const learn::Solution shortest = learn::shortestSolution(task);
+  // said at once, not after every epoch has run. A space too large for it (two arms) gives up
+  // after learn::kShortestNodeBudget (state, event) pairs: the shortest is then unknown, and
+  // learning goes on.
+  const learn::ShortestSearch search = learn::searchShortest(task);
+  const learn::Solution& shortest = search.solution;
   const int shortestLength = shortest.reaches_goal ? static_cast<int>(shortest.actions.size()) : -1;
-  if (shortestLength < 0) {
+  if (search.result == learn::SearchResult::kUnknown && !job.quiet) {
+    std::cerr << job.label << ": the shortest solution is unknown (the breadth-first search stopped after " << search.nodes
+              << " of the " << 2 * task.stateCount() << " (state, door) pairs without reaching the goal); learning anyway\n";
+  }
+  if (search.result == learn::SearchResult::kNone) {
     if (job.quiet) return 1;
     std::cerr << job.label << ": unsolvable: no sequence of at most 64 of these actions reaches the goal for this body in this scene "
               << "(breadth-first search over its " << task.stateCount() << " states); nothing learned or written. "
@@ -169,6 +176,7 @@ int runLearnJob(const LearnJob& job) {
     s["wall_seconds"] = main.wall_seconds;
     s["states_visited"] = main.states_visited;
     s["q_table"] = {{"kind", main.q_sparse ? "sparse" : "dense"}, {"rows", main.q_rows}, {"bytes", main.q_bytes}};
+    s["memo"] = {{"kind", main.memo_sparse ? "sparse" : "dense"}, {"bytes", main.memo_bytes}};
     nlohmann::ordered_json variants = nlohmann::ordered_json::array();
     for (std::size_t v = 0; v < results.size(); ++v) {
       variants.push_back({{"file", files[v]},
@@ -189,6 +197,7 @@ int runLearnJob(const LearnJob& job) {
       out << "solved in " << main.epochs_to_solution << " epochs (" << secondsText(main.wall_seconds) << " s), "
           << main.solution_length << " actions";
       if (shortestLength > 0) out << " (shortest possible " << shortestLength << ")";
+      if (search.result == learn::SearchResult::kUnknown) out << " (shortest possible unknown)";
     } else {
       out << "not solved in " << main.epochs_run << " epochs (" << secondsText(main.wall_seconds) << " s)";
     }
@@ -210,7 +219,9 @@ int runLearnJob(const LearnJob& job) {
   }
   if (!main.solved) {
     std::cerr << job.label << ": not solved within " << job.training.max_epochs << " epochs; wrote the best attempt, marked unsolved, to "
-              << files.front() << " (a solution of " << shortestLength << " actions exists: try more --epochs)\n";
+              << files.front()
+              << (shortestLength > 0 ? " (a solution of " + std::to_string(shortestLength) + " actions exists: try more --epochs)\n"
+                                     : std::string(" (try more --epochs)\n"));
     return 1;
   }
   return 0;
