@@ -22,7 +22,7 @@ inline constexpr StateIndex kDenseMemoMaxIndices = StateIndex{1} << 26;
 class StateMemo {
  public:
   StateMemo() = default;
-  // Indices 0 to size - 1 (size at most 2^62).
+  // Indices 0 to size - 1 (a task's: twice its states, below 2^63).
   explicit StateMemo(StateIndex size);
 
   bool sparse() const { return sparse_; }

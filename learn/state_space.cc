@@ -13,8 +13,9 @@ StateSpace::StateSpace(std::vector<Dimension> dims) : dims_(std::move(dims)) {
                                   " values, got " + std::to_string(d.count));
     }
     strides_.push_back(size);
-    if (size > (std::int64_t{1} << 62) / d.count) {
-      throw std::invalid_argument("state space: expected at most 2^62 states, got more at dimension '" + d.name + "'");
+    // Below 2^62, so that a memo's (state, event) index, up to twice the size, fits.
+    if (size >= ((std::int64_t{1} << 62) + d.count - 1) / d.count) {
+      throw std::invalid_argument("state space: expected fewer than 2^62 states, got 2^62 or more at dimension '" + d.name + "'");
     }
     size *= d.count;
   }

@@ -33,7 +33,7 @@ class StateSpace {
  public:
   StateSpace() = default;
   // Throws std::invalid_argument if a dimension has fewer than one value (three with
-  // forbidden ends) or the product passes 2^62.
+  // forbidden ends) or the product reaches 2^62.
   explicit StateSpace(std::vector<Dimension> dims);
 
   StateIndex size() const { return size_; }

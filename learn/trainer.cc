@@ -135,11 +135,11 @@ TrainingResult train(const Task& task, const TrainingOptions& options) {
 
 namespace {
 // Where the search has been: per (state, event) node its parent (-1: the start), the action
-// that led there and its depth. Dense arrays for a space the dense memo holds (as fast as
-// ever); a hash map of the nodes reached for a larger one.
+// that led there and its depth. Dense arrays for a small space (as fast as ever); a hash map
+// of the nodes reached for a larger one.
 class SearchNodes {
  public:
-  explicit SearchNodes(StateIndex nodes) : dense_(nodes <= kDenseMemoMaxIndices) {
+  explicit SearchNodes(StateIndex nodes) : dense_(nodes <= kDenseSearchMaxNodes) {
     if (dense_) {
       parent_.assign(static_cast<std::size_t>(nodes), -2);
       via_.assign(static_cast<std::size_t>(nodes), -1);

@@ -98,8 +98,10 @@ struct ShortestSearch {
   Solution solution;      // when found
   std::size_t nodes = 0;  // (state, event) pairs reached
 };
-// Spaces whose (state, event) pairs fit the dense memo are searched whole; larger ones (two
-// arms: about 10^12 pairs) until this many pairs have been reached, then the answer is unknown.
+// Spaces of up to kDenseSearchMaxNodes (state, event) pairs (fk, ik, fk6: 4.2 million) are
+// searched whole in dense arrays; larger ones (two arms: fk 44 million pairs, fk6 about 10^12)
+// in a hash map until kShortestNodeBudget pairs have been reached, then the answer is unknown.
+inline constexpr StateIndex kDenseSearchMaxNodes = StateIndex{1} << 23;
 inline constexpr std::size_t kShortestNodeBudget = 2'000'000;
 
 // The shortest solution by breadth-first search over (state, event); max_nodes: the budget

@@ -20,8 +20,10 @@ gtest_discover_tests(kine_tests DISCOVERY_TIMEOUT 60)
 add_executable(learn_tests
   learn/bake_test.cc
   learn/door_task_test.cc
+  learn/door_task_two_arms_test.cc
   learn/grab_task_test.cc
   learn/q_table_test.cc
+  learn/state_memo_test.cc
   learn/state_space_test.cc
   learn/trainer_test.cc
 )

@@ -50,7 +50,7 @@ TEST(DoorTask, ScriptedSequenceOpensTheDoorAndPasses) {
   for (const DoorModel model : {DoorModel::kExternal, DoorModel::kMarkov}) {
     const DoorTask task = makeTask(Control::kFk, model);
     TaskData data(task);
-    int s = reset(task, data, task.startState());
+    StateIndex s = reset(task, data, task.startState());
     const char* script[] = {"arm up", "arm forward", "arm forward", "walk forward", "walk forward"};
     std::vector<StepResult> results;
     for (const char* name : script) {
@@ -81,7 +81,7 @@ TEST(DoorTask, CollisionsAndForbiddenStatesEndEpochsNegatively) {
   TaskData data(task);
   const float illegal = task.options().illegal_reward;
   // Into the closed door.
-  int s = reset(task, data, task.startState());
+  StateIndex s = reset(task, data, task.startState());
   StepResult r = step(task, data, s, actionNamed(task, "walk forward"));
   EXPECT_TRUE(r.terminal);
   EXPECT_EQ(r.outcome, Outcome::kCollision);
@@ -113,7 +113,7 @@ TEST(DoorTask, MemoMatchesAFreshEvaluation) {
   std::uniform_int_distribution<int> any(0, task.stateCount() - 1), action(0, task.actionCount() - 1);
   int touches = 0;
   for (int k = 0; k < 20000; ++k) {
-    int s = reset(task, data, any(rng));
+    StateIndex s = reset(task, data, any(rng));
     const int a = action(rng);
     const StepResult r = step(task, data, s, a);
     if (r.outcome == Outcome::kForbidden && r.next == s) continue;  // off the grid: no state
@@ -140,7 +140,7 @@ TEST(DoorTask, AThinBodyCannotWalkThroughTheClosedDoor) {
   small.height = 1.2f;
   const DoorTask task(makeBiped(small), DoorTaskOptions{});
   TaskData data(task);
-  int s = reset(task, data, task.startState());
+  StateIndex s = reset(task, data, task.startState());
   StepResult r = step(task, data, s, actionNamed(task, "walk forward"));
   ASSERT_FALSE(r.terminal);
   r = step(task, data, r.next, actionNamed(task, "walk forward"));

@@ -61,7 +61,7 @@ TEST(GrabTask, ClosingTheHandAwayFromTheCupIsIllegal) {
   }
   ASSERT_GE(grasp, 0);
   EXPECT_EQ(task.action(grasp).name, "grasp");
-  const int s = reset(task, data, task.startState());
+  const StateIndex s = reset(task, data, task.startState());
   const StepResult r = step(task, data, s, grasp);  // the cup is 0.7 m ahead
   EXPECT_TRUE(r.terminal);
   EXPECT_EQ(r.outcome, Outcome::kForbidden);
@@ -76,7 +76,7 @@ TEST(GrabTask, TheHeldCupGoesWithTheHandAndTheGoalIsTheLift) {
   const glm::vec3 rest = task.objectRest();
   float gripAtGrasp = 0.0f, gripAtEnd = 0.0f;
   for (std::size_t k = 0; k < best.states.size(); ++k) {
-    const int s = best.states[k];
+    const StateIndex s = best.states[k];
     Pose p(task.skeleton());
     ASSERT_TRUE(task.poseFor(s, p));
     CollisionState cs(task.world());

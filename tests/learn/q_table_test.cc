@@ -139,5 +139,30 @@ TEST(QTable, AutoGoesSparseAboveTheThresholdAndKindsParse) {
   EXPECT_THROW(parseTableKind("hash"), std::invalid_argument);
 }
 
+// Two arms under fk6: 4.5 x 10^11 states. Sparse keys past 2^31 stay apart (a 32-bit key
+// would fold s and s + 2^32 together); auto goes sparse; dense is refused, not attempted.
+TEST(QTable, SparseKeysPast2To31) {
+  const StateIndex states = 446'054'400'000;
+  QTable q(states, 22, 0.0f, TableKind::kAuto);
+  ASSERT_TRUE(q.sparse());
+  const StateIndex low = 12345, high = low + (StateIndex{1} << 32), last = states - 1;
+  q.value(low, 3) = 1.0f;
+  q.value(high, 3) = 2.0f;
+  q.value(last, 21) = 3.0f;
+  const QTable& r = q;
+  EXPECT_EQ(r.value(low, 3), 1.0f);
+  EXPECT_EQ(r.value(high, 3), 2.0f);
+  EXPECT_EQ(r.value(last, 21), 3.0f);
+  EXPECT_EQ(r.value(high + 1, 3), 0.0f);
+  EXPECT_EQ(q.rowCount(), 3u);
+  EXPECT_EQ(greedyAction(r, last, nullptr), 21);
+  // The hash: of the rows written only, and it sees each of them.
+  const std::uint64_t h = q.hash();
+  q.value(high, 3) = 2.5f;
+  EXPECT_NE(q.hash(), h);
+  EXPECT_THROW(QTable(states, 22, 0.0f, TableKind::kDense), std::invalid_argument);
+  EXPECT_THROW(QTable(kMaxDenseStates + 1, 1, 0.0f, TableKind::kDense), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace kine::learn

@@ -37,5 +37,32 @@ TEST(StateSpace, ForbiddenValuesArePastEachEndOfJointRanges) {
   EXPECT_THROW(StateSpace({Dimension{"x", DimensionKind::kJoint, 2, true, 0, 1}}), std::invalid_argument);
 }
 
+// 64-bit indices: a space past 2^31 packs and unpacks exactly; one of 2^62 or more is refused
+// (a memo's (state, event) index, twice the states, must fit in 63 bits).
+TEST(StateSpace, IndicesPast2To31AndTheLimitAt2To62) {
+  std::vector<Dimension> dims;
+  for (int d = 0; d < 10; ++d) dims.push_back(Dimension{"d" + std::to_string(d), DimensionKind::kJoint, 16, true, 0, 20});
+  const StateSpace s(dims);  // 16^10 = 2^40
+  EXPECT_EQ(s.size(), StateIndex{1} << 40);
+  std::vector<int> coords{15, 0, 7, 3, 14, 1, 9, 2, 13, 11}, back(10);
+  StateIndex expected = 0;
+  for (int d = 9; d >= 0; --d) expected = expected * 16 + coords[d];
+  EXPECT_EQ(s.pack(coords), expected);
+  s.unpack(expected, back);
+  EXPECT_EQ(back, coords);
+  EXPECT_EQ(s.coordinate(expected, 9), 11);
+  EXPECT_EQ(s.coordinate(s.moved(expected, 9, -1), 9), 10);
+  EXPECT_TRUE(s.forbidden(expected));       // 15 is past the top of d0
+  coords[0] = 14;
+  coords[1] = 1;
+  EXPECT_FALSE(s.forbidden(s.pack(coords)));
+  // 3 x 4^30 = 0.75 x 2^62 is allowed; 4^31 = 2^62 is not.
+  std::vector<Dimension> big(30, Dimension{"x", DimensionKind::kWalk, 4, false, 0, 1});
+  big.push_back(Dimension{"y", DimensionKind::kWalk, 3, false, 0, 1});
+  EXPECT_EQ(StateSpace(big).size(), 3 * (StateIndex{1} << 60));
+  big.back().count = 4;
+  EXPECT_THROW(StateSpace{big}, std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace kine::learn

@@ -31,7 +31,7 @@ void stepLoop(benchmark::State& state, learn::Control c) {
   learn::TaskData data(t);
   std::mt19937_64 rng(5);
   std::uniform_int_distribution<int> action(0, t.actionCount() - 1);
-  int s = learn::reset(t, data, t.startState());
+  learn::StateIndex s = learn::reset(t, data, t.startState());
   for (auto _ : state) {
     const learn::StepResult r = learn::step(t, data, s, action(rng));
     s = r.terminal ? learn::reset(t, data, t.startState()) : r.next;
@@ -93,5 +93,34 @@ static void BM_LearnFk6Table(benchmark::State& state) {
   state.counters["q_rows"] = static_cast<double>(rows);
 }
 BENCHMARK(BM_LearnFk6Table)->Arg(0)->Arg(1)->ArgName("dense0_sparse1")->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// Both arms under fk6 (TaskOptions::both_arms): 4.5 x 10^11 nominal states, 22 actions, the
+// door task solved in sparse memory (Q table and memos hold the states visited only). Seed 2
+// within 200,000 epochs; the default 20,000 epochs do not suffice.
+static void BM_LearnTwoArmFk6(benchmark::State& state) {
+  static const Skeleton biped = makeBiped();
+  learn::DoorTaskOptions options;
+  options.control = learn::Control::kFk6;
+  options.both_arms = true;
+  static const learn::DoorTask t(biped, options);
+  learn::TrainingOptions o;
+  o.seed = static_cast<std::uint64_t>(state.range(0));
+  o.max_epochs = 200000;
+  learn::TrainingResult r;
+  for (auto _ : state) {
+    r = learn::train(t, o);
+    if (!r.solved) state.SkipWithError("not solved");
+  }
+  state.counters["states_M"] = static_cast<double>(t.stateCount()) / 1e6;
+  state.counters["epochs"] = r.epochs_to_solution;
+  state.counters["length"] = r.solution_length;
+  state.counters["visited"] = static_cast<double>(r.states_visited);
+  state.counters["q_MB"] = static_cast<double>(r.q_bytes) / (1024.0 * 1024.0);
+  state.counters["memo_MB"] = static_cast<double>(r.memo_bytes) / (1024.0 * 1024.0);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  state.counters["peak_rss_MB"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+BENCHMARK(BM_LearnTwoArmFk6)->Arg(1)->Arg(2)->ArgName("seed")->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace kine::bench
