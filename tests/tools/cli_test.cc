@@ -184,6 +184,37 @@ TEST(Cli, UnsolvedExitsOneAndStillWritesTheBestAttempt) {
   EXPECT_FALSE(slurp(dir + "/curve.svg").empty());
 }
 
+// --arm both: both arms under fk6 (4.5 x 10^11 states, 22 actions) learn the door with a
+// fixed seed in more epochs; action.json records both arms' joints at every step and reads
+// back, verifies and exports. ik or the grab task with both arms, or another --arm, is bad usage.
+TEST(Cli, LearnWithBothArmsRecordsBothArmsJoints) {
+  const std::string dir = testing::TempDir() + "learn_two_arms";
+  const CommandResult r = run("learn --arm both --control fk6 --seed 2 --epochs 200000 --json --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json summary = nlohmann::json::parse(r.out);
+  EXPECT_EQ(summary["states"], 446054400000);
+  EXPECT_EQ(summary["actions_per_state"], 22);
+  EXPECT_EQ(summary["q_table"]["kind"], "sparse");
+  EXPECT_EQ(summary["memo"]["kind"], "sparse");
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/action.json"));
+  EXPECT_EQ(j["character"]["arm"], "both");
+  EXPECT_FALSE(j.contains("fixed_joints"));
+  for (const nlohmann::json& step : j["actions"]) {
+    for (const char* joint : {"Bip01 R UpperArm", "Bip01 R Forearm", "Bip01 R Hand", "Bip01 L UpperArm", "Bip01 L Forearm", "Bip01 L Hand"}) {
+      EXPECT_TRUE(step["joints"].contains(joint)) << step["name"] << " " << joint;
+    }
+  }
+  const CommandResult v = run("inspect --verify " + dir + "/action.json");
+  EXPECT_EQ(v.status, 0) << v.err;
+  EXPECT_EQ(run("export " + dir + "/action.json --format bvh -o " + dir + "/a.bvh").status, 0);
+  const CommandResult ik = run("learn --arm both --control ik --out " + dir + "/ik");
+  EXPECT_EQ(ik.status, 2);
+  EXPECT_NE(ik.err.find("both_arms (--arm both): expected fk or fk6 control, got ik"), std::string::npos) << ik.err;
+  const CommandResult left = run("learn --arm left --out " + dir + "/left");
+  EXPECT_EQ(left.status, 2);
+  EXPECT_NE(left.err.find("--arm: expected knob or both, got 'left'"), std::string::npos) << left.err;
+}
+
 TEST(Cli, ReproduceReportsOursBesideThePapers) {
   const CommandResult r = run("reproduce --json --out " + testing::TempDir() + "reproduce");
   ASSERT_EQ(r.status, 0) << r.err;
