@@ -137,6 +137,7 @@ namespace {
 // Where the search has been: per (state, event) node its parent (-1: the start), the action
 // that led there and its depth. Dense arrays for a small space (as fast as ever); a hash map
 // of the nodes reached for a larger one.
+static_assert(kDenseSearchMaxNodes < (StateIndex{1} << 31), "dense search nodes are 32-bit");
 class SearchNodes {
  public:
   explicit SearchNodes(StateIndex nodes) : dense_(nodes <= kDenseSearchMaxNodes) {
@@ -153,7 +154,7 @@ class SearchNodes {
       map_.emplace(node, Entry{parent, via, depth});
       return;
     }
-    parent_[static_cast<std::size_t>(node)] = parent;
+    parent_[static_cast<std::size_t>(node)] = static_cast<std::int32_t>(parent);
     via_[static_cast<std::size_t>(node)] = via;
     depth_[static_cast<std::size_t>(node)] = depth;
   }
@@ -169,7 +170,7 @@ class SearchNodes {
     int via, depth;
   };
   bool dense_;
-  std::vector<StateIndex> parent_;
+  std::vector<std::int32_t> parent_;  // dense: at most kDenseSearchMaxNodes nodes, 32 bits as ever
   std::vector<int> via_, depth_;
   std::unordered_map<StateIndex, Entry> map_;
   std::size_t count_ = 0;
