@@ -271,7 +271,7 @@ TEST(ActionJson, MalformedFilesAreRefusedAtTheirField) {
        {"expected a number of metres from 0.5 to 3 for \"character.height\", found 9"}},
       {"proportion out of range", mark("/character/proportions/upper_arm"), "1.5",
        {"proportions.upper_arm: expected a fraction of the height in (0, 1), got 1.500000"}},
-      {"arm", mark("/character/arm"), "\"middle\"", {"expected \"left\" or \"right\" for \"character.arm\", found \"middle\""}},
+      {"arm", mark("/character/arm"), "\"middle\"", {"expected \"left\", \"right\" or \"both\" for \"character.arm\", found \"middle\""}},
       {"wall distance past a float", mark("/scene/wall_distance"), "1e39",
        {"a number a float can hold", "for \"scene.wall_distance\", found 1e+39"}},
       {"wall distance too close", mark("/scene/wall_distance"), "0.001", {"door scene wall_distance: expected 0.05 to 10 metres, got 0.001"}},
