@@ -201,6 +201,15 @@ Obb detail::readGoal(const JsonNode& node, detail::OptionFields& options) {
   return Obb{position, rotationXyz(rotation), 0.5f * size};
 }
 
+void detail::readStart(const JsonNode& node, DoorSceneOptions& scene, detail::OptionFields& options) {
+  node.expectObject("the start: {\"position\": [x, y, z], \"heading_degrees\": h}");
+  const std::map<std::string, Setter> fields = {
+      {"position", [&](const JsonNode& v) { scene.start_position = vec3(v, "[x, y, z] in metres", -1000, 1000, "metres"); }},
+      {"heading_degrees", [&](const JsonNode& v) { scene.start_heading_degrees = v.real(-360, 360, "degrees"); }}};
+  readObject(node, "the start", fields, options);
+  options.add("door scene start", node);
+}
+
 namespace {
 
 void readObstacle(const JsonNode& node, const std::string& folder, bool meshes, SceneFile& out, detail::OptionFields& options) {
@@ -314,7 +323,8 @@ SceneFile readSceneFile(const std::string& path) {
              options.add("door scene", v);  // "door scene: expected the doorway to fit inside the wall"
            }},
           {"obstacles", [&](const JsonNode& v) { detail::readObstacles(v, folder, true, out, options); }},
-          {"goal", [&](const JsonNode& v) { o.goal = detail::readGoal(v, options); }}};
+          {"goal", [&](const JsonNode& v) { o.goal = detail::readGoal(v, options); }},
+          {"start", [&](const JsonNode& v) { detail::readStart(v, o, options); }}};
       if (!root.has("door")) options.add("door scene", root);
       readObject(root, "a kine scene", fields, options);
       if (!root.has("version")) root.failPlain("a \"version\" (1)", "none");
@@ -364,6 +374,11 @@ nlohmann::ordered_json sceneToJson(const DoorSceneOptions& o) {
   }
   j["obstacles"] = obstacles;
   if (o.goal) j["goal"] = boxJson(*o.goal);
+  // Written only for a start other than the origin facing +Z, so files without one stay as they were.
+  if (!startPlacement(o).identity()) {
+    j["start"] = {{"position", {r6(o.start_position.x), r6(o.start_position.y), r6(o.start_position.z)}},
+                  {"heading_degrees", r6(o.start_heading_degrees)}};
+  }
   return j;
 }
 

@@ -292,6 +292,18 @@ Motion turnWorld(const Skeleton& s, const MotionClip& c, const glm::quat& turnIn
   return {std::move(turned), std::move(clip)};
 }
 
+MotionClip placeClip(const Skeleton& s, const MotionClip& c, const glm::quat& turnIn, const glm::vec3& position) {
+  const glm::quat turn = glm::normalize(turnIn);
+  RawClip r = c.raw();
+  if (!r.hasTranslation(0)) r.addTranslationTrack(0, s.restOffset(0));
+  for (int f = 0; f < r.frames; ++f) {
+    r.rotation(f, 0) = glm::normalize(turn * r.rotation(f, 0));
+    r.translation(f, 0) = turn * r.translation(f, 0) + position;
+    for (int m = 0; m < r.mover_count; ++m) r.mover(f, m) = turn * r.mover(f, m);
+  }
+  return buildClip(s, std::move(r));
+}
+
 glm::quat yUpToZUp() { return glm::angleAxis(static_cast<float>(std::numbers::pi / 2), glm::vec3(1.0f, 0.0f, 0.0f)); }
 
 Motion restFromTime(const Skeleton& s, const MotionClip& c, double time) {

@@ -82,6 +82,13 @@ Skeleton renameByRole(const Skeleton& skeleton, const RoleMap& roles, NameProfil
 // part of the motion).
 Motion turnWorld(const Skeleton& skeleton, const MotionClip& clip, const glm::quat& turn);
 
+// The motion moved rigidly in the world: the root's rotation becomes turn * rotation and its
+// translation turn * translation + position at every frame (the root gets a translation track
+// if it has none); the mover tracks, world translations, turn with it; hinge tracks are kept.
+// The skeleton is unchanged. What places an action learned in the character's frame at the
+// scene file's start in the room.
+MotionClip placeClip(const Skeleton& skeleton, const MotionClip& clip, const glm::quat& turn, const glm::vec3& position);
+
 // Our +Y-up world as a Z-up one (3ds Max's and Blender's): (x, y, z) -> (x, -z, y), the MAXScript
 // writer's and Blender's glTF importer's mapping; a rotation of +90 degrees about +X. +Y up
 // becomes +Z up and a character facing +Z faces -Y (Max's and Blender's front view).

@@ -123,9 +123,17 @@ Scene makeDoorScene(const DoorSceneOptions& o) {
   s.objects.push_back({"knob", boxFromBounds({knobX - k, o.knob_height - k, knobFace - o.knob_size},
                                              {knobX + k, o.knob_height + k, knobFace}), 0});
 
+  if (!(std::isfinite(o.start_position.x) && std::isfinite(o.start_position.y) && std::isfinite(o.start_position.z)) ||
+      std::fabs(o.start_position.x) > 1000.0f || std::fabs(o.start_position.y) > 1000.0f || std::fabs(o.start_position.z) > 1000.0f) {
+    throw std::invalid_argument("door scene start position: expected finite coordinates within 1000 metres");
+  }
+  if (!(o.start_heading_degrees >= -360.0f && o.start_heading_degrees <= 360.0f)) {
+    throw std::invalid_argument("door scene start heading_degrees: expected -360 to 360, got " + number(o.start_heading_degrees));
+  }
   if (o.obstacles.size() > 100000) throw std::invalid_argument("door scene obstacles: expected at most 100000, got " + std::to_string(o.obstacles.size()));
   std::unordered_set<std::string> names;
   for (const SceneObject& obj : s.objects) names.insert(obj.name);
+  const Placement place = startPlacement(o).inverse();  // obstacles: from the room into the character's frame
   for (const SceneBox& b : o.obstacles) {
     const std::string what = "door scene obstacle '" + b.name + "'";
     if (b.name.empty()) throw std::invalid_argument("door scene obstacles: expected a name for each, got an empty one");
@@ -146,7 +154,56 @@ Scene makeDoorScene(const DoorSceneOptions& o) {
         }
       }
     }
-    s.objects.push_back({b.name, x, -1});
+    s.objects.push_back({b.name, place.box(x), -1});
+  }
+  return s;
+}
+
+glm::vec3 Placement::direction(const glm::vec3& d) const {
+  const float c = std::cos(heading_radians), sn = std::sin(heading_radians);
+  return {c * d.x + sn * d.z, d.y, -sn * d.x + c * d.z};
+}
+glm::quat Placement::rotation() const { return glm::angleAxis(heading_radians, glm::vec3(0.0f, 1.0f, 0.0f)); }
+glm::vec3 Placement::point(const glm::vec3& p) const { return direction(p) + position; }
+Obb Placement::box(const Obb& b) const {
+  if (identity()) return b;
+  Obb o = b;
+  o.center = point(b.center);
+  for (int i = 0; i < 3; ++i) o.axes[i] = direction(b.axes[i]);
+  return o;
+}
+Placement Placement::inverse() const {
+  Placement inv;
+  inv.heading_radians = -heading_radians;
+  inv.position = -inv.direction(position);
+  return inv;
+}
+
+Placement startPlacement(const DoorSceneOptions& o) {
+  Placement p;
+  p.position = o.start_position;
+  p.heading_radians = o.start_heading_degrees * 3.14159265358979323846f / 180.0f;
+  return p;
+}
+
+DoorSceneOptions inCharacterFrame(const DoorSceneOptions& o) {
+  const Placement toCharacter = startPlacement(o).inverse();
+  if (toCharacter.identity()) return o;
+  DoorSceneOptions c = o;
+  for (SceneBox& b : c.obstacles) b.box = toCharacter.box(b.box);
+  if (c.goal) c.goal = toCharacter.box(*c.goal);
+  c.start_position = glm::vec3(0.0f);
+  c.start_heading_degrees = 0.0f;
+  return c;
+}
+
+Scene placed(const Scene& scene, const Placement& p) {
+  if (p.identity()) return scene;
+  Scene s = scene;
+  for (SceneObject& o : s.objects) o.box = p.box(o.box);
+  for (SceneHinge& h : s.hinges) {
+    h.pivot = p.point(h.pivot);
+    h.axis = p.direction(h.axis);
   }
   return s;
 }

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 
 #include "kine/obb.h"
@@ -81,15 +82,42 @@ struct DoorSceneOptions {
   // Where the door task ends: the character's root on the floor inside this box, beyond the
   // wall; none: just through the doorway (the body past the wall's far face).
   std::optional<Obb> goal;
+  // Where the character starts in the room and which way it faces: obstacles and the goal are
+  // then in the room's frame, and the door stands across the character's way, wall_distance
+  // ahead of the start. The heading turns the character about +Y from facing +Z (90: facing
+  // +X). Default: the room's frame is the character's.
+  glm::vec3 start_position{0.0f};
+  float start_heading_degrees = 0.0f;
 };
+
+// The character's starting frame placed in the room: a turn about +Y by the heading, then the
+// start position. identity() when the scene gives no start.
+struct Placement {
+  glm::vec3 position{0.0f};
+  float heading_radians = 0.0f;
+  bool identity() const { return heading_radians == 0.0f && position == glm::vec3(0.0f); }
+  glm::quat rotation() const;                     // the turn about +Y
+  glm::vec3 point(const glm::vec3& p) const;      // character frame -> room
+  glm::vec3 direction(const glm::vec3& d) const;  // character frame -> room, no translation
+  Obb box(const Obb& b) const;
+  Placement inverse() const;                      // room -> character frame
+};
+Placement startPlacement(const DoorSceneOptions& options);
+// The options in the character's frame: obstacles and goal moved out of the room's frame, the
+// start at the origin. The same options when there is no start.
+DoorSceneOptions inCharacterFrame(const DoorSceneOptions& options);
+// A scene (in the character's frame) moved into the room: every box, hinge pivot and axis.
+Scene placed(const Scene& scene, const Placement& placement);
 
 // Throws std::invalid_argument naming the option when a size is outside its range (metres:
 // wall_distance 0.05-10, wall_thickness 0.02-2, wall_width 0.5-50, wall_height 0.5-20,
 // door_width 0.3-5, door_height 0.5-5, door_thickness 0.005-0.5 and at most the wall's,
 // door_clearance 0-0.1, knob_size 0.01-0.3), the knob is off the panel, the door does not fit
-// the wall, or max_open_degrees is outside (0, 180]; or an obstacle without a name, with a
+// the wall, or max_open_degrees is outside (0, 180]; a start position that is not finite or
+// beyond 1000 m, a heading outside [-360, 360]; or an obstacle without a name, with a
 // name another object has, with a centre or sizes that are not finite, half extents outside
 // (0, 100] metres or axes that are not orthonormal (at most 100,000 obstacles).
+// The scene is built in the character's frame (inCharacterFrame).
 Scene makeDoorScene(const DoorSceneOptions& options = {});
 
 }  // namespace kine

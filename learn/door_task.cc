@@ -34,7 +34,7 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
   // doorway, through, beyond). Ahead of the start by default are as many as passing the wall
   // takes, and one more (at least 3: the paper's room); the positions behind stay.
   // With a goal region, its near side.
-  const std::optional<Obb>& goal = sceneOptions.goal;
+  const std::optional<Obb> goal = inCharacterFrame(sceneOptions).goal;  // in the character's frame
   float goalNear = 0.0f;
   if (goal) {
     float reach = 0.0f;

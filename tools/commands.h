@@ -107,11 +107,21 @@ std::string describeRoles(const Skeleton& skeleton, const RoleMap& roles);
 namespace kine::formats {
 struct LoadedAction;
 }
+namespace kine {
+class MotionClip;
+struct Scene;
+}
 
 namespace kine::cli {
 
-// Bakes a loaded action and writes it in `format` (bvh ...) to `out`; returns a one-line
-// summary of the bake. Throws std::invalid_argument for a bad format or options.
+// A baked action in its scene file's room (the start's position and heading): the clip's root
+// moved rigidly, and the scene; as they are when the scene gives no start. kine export and
+// kine convert write the room's frame; render, view, retarget and crowd work in the character's.
+MotionClip inRoom(const formats::LoadedAction& action, const MotionClip& clip);
+Scene roomScene(const formats::LoadedAction& action);
+
+// Bakes a loaded action and writes it in `format` (bvh ...) to `out` (in the room's frame);
+// returns a one-line summary of the bake. Throws std::invalid_argument for a bad format or options.
 std::string exportAction(const formats::LoadedAction& action, const std::string& format, const std::string& out, float fps,
                          const std::string& names, const std::string& units, const std::string& order);
 

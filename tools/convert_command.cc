@@ -153,13 +153,16 @@ std::string convertOne(const std::string& in, const std::string& out, const std:
   }
   const NameProfile names = parseNameProfile(a.names);
   if (names == NameProfile::kCharacterStudio) requireBodyRoles(skeleton, roles);
+  // An action whose scene file places its start in the room: written in the room's frame.
+  if (src.action) clip = inRoom(*src.action, clip);
+  const Scene room = src.action ? roomScene(*src.action) : Scene{};
   if (format == "bvh" && resolvedUp(a.up, format) == "z") {
     // Last: the edits above take +Y as up (the ground plane, the sagittal plane).
     Motion turned = turnWorld(skeleton, clip, yUpToZUp());
     skeleton = std::move(turned.skeleton);
     clip = std::move(turned.clip);
   }
-  const Scene* scene = src.action && !moved ? &src.action->task->world().scene() : nullptr;
+  const Scene* scene = src.action && !moved ? &room : nullptr;
 
   if (format == "bvh") {
     formats::BvhWriteOptions o;

@@ -15,6 +15,7 @@
 #include "kine/retarget.h"
 #include "kine/roles.h"
 #include "formats/maxscript.h"
+#include "kine/clip_edit.h"
 #include "learn/bake.h"
 #include "tools/commands.h"
 #include "tools/output_path.h"
@@ -53,13 +54,21 @@ void refuseNonAction(const std::string& path) {
 }
 }  // namespace
 
+MotionClip inRoom(const formats::LoadedAction& a, const MotionClip& clip) {
+  const Placement start = startPlacement(a.scene);
+  return start.identity() ? clip : placeClip(a.task->skeleton(), clip, start.rotation(), start.position);
+}
+
+Scene roomScene(const formats::LoadedAction& a) { return placed(a.task->world().scene(), startPlacement(a.scene)); }
+
 std::string exportAction(const formats::LoadedAction& a, const std::string& format, const std::string& out, float fps,
                          const std::string& names, const std::string& units, const std::string& order) {
   learn::BakeOptions bake;
   bake.fps = fps;
   learn::BakeReport report;
-  const MotionClip clip = learn::bakeRecorded(*a.task, a.recorded, bake, &report);
   const Skeleton& skeleton = a.task->skeleton();
+  const MotionClip clip = inRoom(a, learn::bakeRecorded(*a.task, a.recorded, bake, &report));
+  const Scene room = roomScene(a);
   if (format == "bvh") {
     formats::BvhWriteOptions o;
     o.names = formats::parseBvhNames(names);
@@ -71,13 +80,13 @@ std::string exportAction(const formats::LoadedAction& a, const std::string& form
     formats::GltfWriteOptions o;
     o.binary = format == "glb";
     o.generator = std::string("kine ") + KINE_VERSION;
-    formats::writeGltf(skeleton, clip, &a.task->world().scene(), out, o);
+    formats::writeGltf(skeleton, clip, &room, out, o);
   } else if (format == "ms") {
     formats::MaxScriptOptions o;
     o.mode = formats::MaxScriptMode::kBiped;
     o.biped = a.character;
     o.title = std::string("kine ") + learn::controlName(a.task_options.control) + " " + learn::taskKindName(a.task->kind()) + " action";
-    formats::writeFileAtomically(out, formats::writeMaxScript(skeleton, clip, &a.task->world().scene(), o));
+    formats::writeFileAtomically(out, formats::writeMaxScript(skeleton, clip, &room, o));
   } else {
     throw std::invalid_argument("--format: expected bvh, gltf, glb or ms, got '" + format + "'");
   }

@@ -158,9 +158,9 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
                   target ? formats::RenderRole::kTarget : formats::RenderRole::kScenery, rf.triangles, i);
       }
       const float degrees = hinge >= 0 ? glm::degrees(angles[hinge]) : 0.0f;
-      if (a.scene.goal) {
-        // The goal region's outline on the floor.
-        const Obb& g = *a.scene.goal;
+      if (const std::optional<Obb> goal = inCharacterFrame(a.scene).goal) {
+        // The goal region's outline on the floor (drawn, as everything here, in the character's frame).
+        const Obb& g = *goal;
         formats::RenderMark region;
         const float sx[5] = {-1, 1, 1, -1, -1}, sz[5] = {-1, -1, 1, 1, -1};
         for (int k = 0; k < 5; ++k) {

@@ -1,5 +1,6 @@
 // `kine scene inspect FILE [--json]`: what a scene file builds: the door, its wall and knob,
 // and every obstacle as the boxes that collide, with how tightly a mesh's boxes fit it.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -42,11 +43,14 @@ Runner addSceneCommand(CLI::App& app) {
   inspect->add_flag("--json", a->json, "Print JSON");
   return [a] {
     const formats::SceneFile file = formats::readSceneFile(a->file);
-    const Scene scene = makeDoorScene(file.options);
+    // In the room's frame: where the file puts the start, the door stands wall_distance ahead of it.
+    const Placement start = startPlacement(file.options);
+    const Scene scene = placed(makeDoorScene(file.options), start);
     if (a->json) {
       nlohmann::ordered_json j;
       j["file"] = a->file;
       j["version"] = file.version;
+      j["start"] = {{"position", vec(file.options.start_position)}, {"heading_degrees", file.options.start_heading_degrees}};
       nlohmann::ordered_json objects = nlohmann::ordered_json::array();
       for (const SceneObject& o : scene.objects) {
         objects.push_back({{"name", o.name},
@@ -82,6 +86,13 @@ Runner addSceneCommand(CLI::App& app) {
               << text("%.2f m high", d.wall_height) << "\n";
     std::cout << "  door " << text("%.2f x %.2f m", d.door_width, d.door_height) << ", hinged on the " << (d.hinge_on_left ? "left" : "right")
               << text(", opens up to %.0f degrees away; knob %.2f m high", d.max_open_degrees, d.knob_height) << "\n";
+    if (!start.identity()) {
+      glm::vec3 facing = start.direction(glm::vec3(0, 0, 1));
+      for (int k = 0; k < 3; ++k) facing[k] = std::fabs(facing[k]) < 5e-4f ? 0.0f : facing[k];  // no "-0.000"
+      std::cout << "  start " << text("at (%.3f, %.3f, %.3f)", d.start_position.x, d.start_position.y, d.start_position.z)
+                << text(", heading %.1f degrees", d.start_heading_degrees, 0, 0) << text(" (facing %.3f, %.3f, %.3f)", facing.x, facing.y, facing.z)
+                << "; positions below are the room's\n";
+    }
     std::cout << "  " << scene.objects.size() << " objects:\n";
     for (const SceneObject& o : scene.objects) {
       std::cout << "    " << o.name << ": " << text("at (%.3f, %.3f, %.3f)", o.box.center.x, o.box.center.y, o.box.center.z) << ", "

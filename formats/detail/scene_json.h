@@ -15,5 +15,8 @@ namespace kine::formats::detail {
 void readObstacles(const JsonNode& list, const std::string& folder, bool meshes, SceneFile& out, OptionFields& options);
 // A goal region {"box", "position", "rotation_degrees"}.
 Obb readGoal(const JsonNode& node, OptionFields& options);
+// Where the character starts in the room, {"position": [x, y, z], "heading_degrees": h}, into
+// the options' start_position and start_heading_degrees.
+void readStart(const JsonNode& node, DoorSceneOptions& scene, OptionFields& options);
 
 }  // namespace kine::formats::detail

@@ -228,8 +228,14 @@ TEST(SceneFile, RoundTripsThroughItsJson) {
     changed.obstacles.push_back({"tilted " + std::to_string(changed.obstacles.size()), Obb{{3, 1, 2}, glm::mat3_cast(q), {0.5f, 1.0f, 1.5f}}});
   }
   changed.goal = Obb{{0.2f, 0.0f, 2.1f}, glm::mat3_cast(glm::angleAxis(glm::radians(30.0f), glm::vec3(0, 1, 0))), {0.5f, 0.05f, 0.4f}};
+  changed.start_position = glm::vec3(2.5f, 0.1f, -4.0f);
+  changed.start_heading_degrees = -135.0f;
   const std::string path = write("roundtrip-scene.json", sceneToJson(changed).dump(2));
   const SceneFile back = readSceneFile(path);
+  for (int k = 0; k < 3; ++k) EXPECT_FLOAT_EQ(back.options.start_position[k], changed.start_position[k]);
+  EXPECT_FLOAT_EQ(back.options.start_heading_degrees, -135.0f);
+  // Without a start, none is written.
+  EXPECT_FALSE(sceneToJson(f.options).contains("start"));
   ASSERT_TRUE(back.options.goal.has_value());
   for (int k = 0; k < 3; ++k) {
     EXPECT_NEAR(back.options.goal->center[k], changed.goal->center[k], 2e-6f);
@@ -273,6 +279,14 @@ TEST(SceneFile, MalformedSceneFiles) {
       {"goal key", R"({"format": "kine-scene", "version": 1, "goal": {"box": [1, 1, 1], @"radius": 2}})",
        "expected one of box, position, rotation_degrees, found \"radius\""},
       {"goal box", R"({"format": "kine-scene", "version": 1, "goal": @{"position": [0, 0, 2]}})", "expected a goal region with a \"box\", found none"},
+      {"start key", R"({"format": "kine-scene", "version": 1, "start": {"position": [1, 0, 2], @"heading": 90}})",
+       "expected one of heading_degrees, position, found \"heading\""},
+      {"start heading", R"({"format": "kine-scene", "version": 1, "start": {"heading_degrees": @400}})",
+       "expected a number of degrees from -360 to 360 for \"start.heading_degrees\", found 400"},
+      {"start far away", R"({"format": "kine-scene", "version": 1, "start": {"position": [@5000, 0, 0]}})",
+       "expected a number of metres from -1000 to 1000 for \"start.position[0]\", found 5000"},
+      {"start not an object", R"({"format": "kine-scene", "version": 1, "start": @[1, 0, 2]})",
+       "expected the start: {\"position\": [x, y, z], \"heading_degrees\": h} for \"start\", found [1,0,2]"},
       {"door too wide", R"({"format": "kine-scene", "version": 1, "door": @{"door_width": 4.5}})",
        "door scene: expected the doorway (4.520000 x 2.010000 m) to fit inside the wall"},
   };

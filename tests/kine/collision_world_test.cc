@@ -4,6 +4,7 @@
 #include <random>
 #include <set>
 
+#include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>
 
 #include "kine/biped.h"
@@ -53,6 +54,48 @@ TEST(DoorScene, OpeningSwingsThePanelAndKnobAwayFromTheCharacter) {
   const Obb probe{{0, 1.0f, h.pivot.z - 0.02f}, glm::mat3(1.0f), {0.01f, 0.5f, 0.01f}};
   EXPECT_TRUE(overlaps(probe, worldBox(scene, door, closed)));
   EXPECT_FALSE(overlaps(probe, d1));
+}
+
+TEST(DoorScene, AStartInTheRoomPlacesTheCharactersFrameAndObstaclesComeBackIntoIt) {
+  // Heading 90: the character faces +X; its left (+X in its frame) is the room's -Z.
+  DoorSceneOptions o;
+  o.start_position = glm::vec3(3.0f, 0.0f, -2.0f);
+  o.start_heading_degrees = 90.0f;
+  const Placement p = startPlacement(o);
+  const glm::vec3 ahead = p.direction(glm::vec3(0, 0, 1)), left = p.direction(glm::vec3(1, 0, 0));
+  EXPECT_NEAR(ahead.x, 1.0f, 1e-6f);
+  EXPECT_NEAR(ahead.z, 0.0f, 1e-6f);
+  EXPECT_NEAR(left.z, -1.0f, 1e-6f);
+  const glm::vec3 q = p.point(glm::vec3(0.5f, 1.0f, 2.0f));  // 2 m ahead, 0.5 m to the left
+  EXPECT_NEAR(q.x, 5.0f, 1e-6f);
+  EXPECT_NEAR(q.y, 1.0f, 1e-6f);
+  EXPECT_NEAR(q.z, -2.5f, 1e-6f);
+  const glm::vec3 back = p.inverse().point(q);
+  EXPECT_NEAR(glm::distance(back, glm::vec3(0.5f, 1.0f, 2.0f)), 0.0f, 1e-6f);
+  // The same crate given in the room (with the start) and in the character's frame (without):
+  // the same scene, which placed() puts back in the room.
+  const Obb local{{-0.9f, 0.25f, 0.2f}, glm::mat3(glm::angleAxis(glm::radians(30.0f), glm::vec3(0, 1, 0))), {0.2f, 0.25f, 0.2f}};
+  DoorSceneOptions plain;
+  plain.obstacles.push_back({"crate", local});
+  o.obstacles.push_back({"crate", p.box(local)});
+  const Scene a = makeDoorScene(plain), b = makeDoorScene(o);
+  ASSERT_EQ(a.objects.size(), b.objects.size());
+  for (std::size_t i = 0; i < a.objects.size(); ++i) {
+    EXPECT_NEAR(glm::distance(a.objects[i].box.center, b.objects[i].box.center), 0.0f, 1e-5f) << a.objects[i].name;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(glm::dot(a.objects[i].box.axes[k], b.objects[i].box.axes[k]), 1.0f, 1e-5f);
+  }
+  const Scene room = placed(b, p);
+  const int crate = room.findObject("crate"), knob = room.findObject("knob");
+  EXPECT_NEAR(glm::distance(room.objects[crate].box.center, p.box(local).center), 0.0f, 1e-5f);
+  EXPECT_NEAR(glm::distance(room.objects[knob].box.center, p.point(a.objects[knob].box.center)), 0.0f, 1e-6f);
+  EXPECT_NEAR(glm::distance(room.hinges[0].pivot, p.point(a.hinges[0].pivot)), 0.0f, 1e-6f);
+  // inCharacterFrame moves the goal too, and leaves a scene without a start as it is.
+  o.goal = p.box(Obb{{0.0f, 0.0f, 1.9f}, glm::mat3(1.0f), {0.5f, 0.05f, 0.3f}});
+  EXPECT_NEAR(glm::distance(inCharacterFrame(o).goal->center, glm::vec3(0.0f, 0.0f, 1.9f)), 0.0f, 1e-5f);
+  EXPECT_TRUE(startPlacement(inCharacterFrame(o)).identity());
+  EXPECT_EQ(inCharacterFrame(plain).obstacles[0].box.center, local.center);
+  o.start_heading_degrees = 400.0f;
+  EXPECT_THROW(makeDoorScene(o), std::invalid_argument);
 }
 
 TEST(DoorScene, BadOptionsAreRejected) {

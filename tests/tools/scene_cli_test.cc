@@ -2,6 +2,7 @@
 // action file, exported and drawn), a doorway blocked by a crate is said to be unsolvable at
 // once, a start inside a pillar is the scene file's mistake, and kine scene inspect reports
 // the boxes a mesh became.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <cstring>
@@ -193,6 +194,61 @@ TEST(SceneCli, AGoalRegionEndsTheWalkInsideItAndOneBeforeTheWallIsRefused) {
   const auto behind = runKine("learn --scene " + kScenes + "goal_behind.json --out " + work() + "/behind");
   EXPECT_EQ(behind.status, 2);
   EXPECT_NE(behind.err.find("goal_behind.json: door scene goal: expected the region beyond the wall"), std::string::npos) << behind.err;
+}
+
+// A start in the room: the scene file gives the obstacles and the goal in the room's frame and
+// where the character stands there. Learning sees the same room as the one written in the
+// character's frame (the same actions); the exports stand in the room: every joint at every
+// frame is the character-frame export moved by the start (read back with kine inspect --world).
+TEST(SceneCli, AStartInTheRoomLearnsTheSameActionAndExportsItWhereTheRoomHasIt) {
+  const std::string dir = work() + "/room";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/local.json") << R"({"format": "kine-scene", "version": 1,
+    "obstacles": [{"name": "crate", "box": [0.4, 0.5, 0.4], "position": [-0.9, 0.25, 0.2], "rotation_degrees": [0, 30, 0]}],
+    "goal": {"box": [1.0, 0.1, 0.6], "position": [0, 0, 1.9]}})";
+  // Heading 90 (facing +X) at (3, 0, -2): a character-frame point (x, y, z) is at (3 + z, y, -2 - x).
+  std::ofstream(dir + "/room.json") << R"({"format": "kine-scene", "version": 1,
+    "start": {"position": [3, 0, -2], "heading_degrees": 90},
+    "obstacles": [{"name": "crate", "box": [0.4, 0.5, 0.4], "position": [3.2, 0.25, -1.1], "rotation_degrees": [0, 120, 0]}],
+    "goal": {"box": [1.0, 0.1, 0.6], "position": [4.9, 0, -2], "rotation_degrees": [0, 90, 0]}})";
+  const auto inspect = runKine("scene inspect " + dir + "/room.json");
+  ASSERT_EQ(inspect.status, 0) << inspect.err;
+  EXPECT_NE(inspect.out.find("start at (3.000, 0.000, -2.000), heading 90.0 degrees (facing 1.000, 0.000, 0.000)"), std::string::npos)
+      << inspect.out;
+  EXPECT_NE(inspect.out.find("knob: at (3.520, 1.000, -1.620)"), std::string::npos) << inspect.out;  // the room's
+  for (const char* name : {"local", "room"}) {
+    const auto r = runKine(std::string("learn --seed 2 --scene ") + dir + "/" + name + ".json --out " + dir + "/" + name);
+    ASSERT_EQ(r.status, 0) << r.err;
+    ASSERT_EQ(runKine(std::string("export ") + dir + "/" + name + "/action.json -o " + dir + "/" + name + ".glb").status, 0);
+    ASSERT_EQ(runKine(std::string("export ") + dir + "/" + name + "/action.json -o " + dir + "/" + name + ".bvh").status, 0);
+  }
+  const nlohmann::json local = nlohmann::json::parse(kine_test::slurpFile(dir + "/local/action.json"));
+  const nlohmann::json room = nlohmann::json::parse(kine_test::slurpFile(dir + "/room/action.json"));
+  ASSERT_EQ(local["actions"].size(), room["actions"].size());
+  for (std::size_t k = 0; k < local["actions"].size(); ++k) EXPECT_EQ(local["actions"][k]["name"], room["actions"][k]["name"]) << k;
+  EXPECT_EQ(room["scene"]["start"]["heading_degrees"], 90.0);
+  EXPECT_FALSE(local["scene"].contains("start"));
+  EXPECT_EQ(runKine("inspect --verify " + dir + "/room/action.json").status, 0);
+  for (const char* ext : {".glb", ".bvh"}) {
+    const auto a = runKine("inspect --world --json " + dir + "/local" + ext);
+    const auto b = runKine("inspect --world --json " + dir + "/room" + ext);
+    ASSERT_EQ(a.status, 0) << a.err;
+    ASSERT_EQ(b.status, 0) << b.err;
+    const nlohmann::json wa = nlohmann::json::parse(a.out), wb = nlohmann::json::parse(b.out);
+    const double unit = std::string(ext) == ".bvh" ? 100.0 : 1.0;  // the BVH's centimetres
+    ASSERT_EQ(wa["frames"].size(), wb["frames"].size());
+    double worst = 0.0;
+    for (std::size_t f = 0; f < wa["frames"].size(); ++f) {
+      for (std::size_t j = 0; j < wa["frames"][f].size(); ++j) {
+        const auto& p = wa["frames"][f][j];
+        const auto& q = wb["frames"][f][j];
+        const double x = p[0].get<double>() / unit, y = p[1].get<double>() / unit, z = p[2].get<double>() / unit;
+        const double want[3] = {3.0 + z, y, -2.0 - x};
+        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::fabs(q[c].get<double>() / unit - want[c]));
+      }
+    }
+    EXPECT_LT(worst, 1e-4) << ext;
+  }
 }
 
 }  // namespace
