@@ -114,6 +114,7 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
   if (!sc.obstacles.empty()) j["scene"]["obstacles"] = sceneToJson(sc)["obstacles"];
   if (sc.goal) j["scene"]["goal"] = sceneToJson(sc)["goal"];
   if (!startPlacement(sc).identity()) j["scene"]["start"] = sceneToJson(sc)["start"];
+  if (!sc.walls.empty()) j["scene"]["walls"] = sceneToJson(sc)["walls"];
   j["task"] = {{"door_model", learn::doorModelName(to.door)},
                {"step_degrees", round6(to.step_degrees)},
                {"walk_step_cm", round4(to.walk_step_m * 100.0)},
@@ -523,6 +524,7 @@ LoadedAction readAction(const detail::JsonDocument& document) {
   }
   if (const std::optional<JsonNode> goal = sc.find("goal")) a.scene.goal = detail::readGoal(*goal, options);
   if (const std::optional<JsonNode> start = sc.find("start")) detail::readStart(*start, a.scene, options);
+  if (const std::optional<JsonNode> walls = sc.find("walls")) detail::readWalls(*walls, a.scene, options);
   options.add("door scene", sc);
 
   const JsonNode t = j["task"];

@@ -201,6 +201,39 @@ Obb detail::readGoal(const JsonNode& node, detail::OptionFields& options) {
   return Obb{position, rotationXyz(rotation), 0.5f * size};
 }
 
+void detail::readWalls(const JsonNode& list, DoorSceneOptions& scene, detail::OptionFields& options) {
+  list.expectArray("a list of walls");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const JsonNode node = list[i];
+    node.expectObject("a wall: {\"name\", \"distance\", \"thickness\", \"width\", \"height\", \"doorway\"}");
+    SceneWall w;
+    std::optional<JsonNode> doorway;
+    const std::map<std::string, Setter> fields = {{"name", text(w.name)},           {"distance", number(w.distance)},
+                                                  {"thickness", number(w.thickness)}, {"width", number(w.width)},
+                                                  {"height", number(w.height)},       {"doorway", [&](const JsonNode& v) { doorway = v; }}};
+    readObject(node, "a wall", fields, options);
+    if (!node.has("name")) node.failPlain("a wall with a \"name\"", "none");
+    if (!doorway) node.failPlain("a wall with a \"doorway\" ({\"width\", \"height\", \"offset\"}, or false for a solid wall)", "none");
+    const std::string option = "door scene wall '" + w.name + "'";
+    for (const char* key : {"distance", "thickness", "width", "height"}) {
+      if (const std::optional<JsonNode> v = node.find(key)) options.add(option + " " + key, *v);
+    }
+    if (doorway->json().is_boolean() && !doorway->boolean()) {
+      w.doorway = false;
+    } else {
+      if (!doorway->json().is_object()) doorway->fail("a doorway {\"width\", \"height\", \"offset\"}, or false for a solid wall", doorway->describe());
+      const std::map<std::string, Setter> door = {
+          {"width", number(w.doorway_width)}, {"height", number(w.doorway_height)}, {"offset", number(w.doorway_offset)}};
+      readObject(*doorway, "a doorway", door, options);
+      for (const char* key : {"width", "height", "offset"}) {
+        if (const std::optional<JsonNode> v = doorway->find(key)) options.add(option + " doorway_" + key, *v);
+      }
+    }
+    options.add(option, node);
+    scene.walls.push_back(w);
+  }
+}
+
 void detail::readStart(const JsonNode& node, DoorSceneOptions& scene, detail::OptionFields& options) {
   node.expectObject("the start: {\"position\": [x, y, z], \"heading_degrees\": h}");
   const std::map<std::string, Setter> fields = {
@@ -324,7 +357,8 @@ SceneFile readSceneFile(const std::string& path) {
            }},
           {"obstacles", [&](const JsonNode& v) { detail::readObstacles(v, folder, true, out, options); }},
           {"goal", [&](const JsonNode& v) { o.goal = detail::readGoal(v, options); }},
-          {"start", [&](const JsonNode& v) { detail::readStart(v, o, options); }}};
+          {"start", [&](const JsonNode& v) { detail::readStart(v, o, options); }},
+          {"walls", [&](const JsonNode& v) { detail::readWalls(v, o, options); }}};
       if (!root.has("door")) options.add("door scene", root);
       readObject(root, "a kine scene", fields, options);
       if (!root.has("version")) root.failPlain("a \"version\" (1)", "none");
@@ -374,6 +408,20 @@ nlohmann::ordered_json sceneToJson(const DoorSceneOptions& o) {
   }
   j["obstacles"] = obstacles;
   if (o.goal) j["goal"] = boxJson(*o.goal);
+  if (!o.walls.empty()) {
+    nlohmann::ordered_json walls = nlohmann::ordered_json::array();
+    for (const SceneWall& w : o.walls) {
+      nlohmann::ordered_json e = {{"name", w.name},         {"distance", r6(w.distance)}, {"thickness", r6(w.thickness)},
+                                  {"width", r6(w.width)},   {"height", r6(w.height)}};
+      if (w.doorway) {
+        e["doorway"] = {{"width", r6(w.doorway_width)}, {"height", r6(w.doorway_height)}, {"offset", r6(w.doorway_offset)}};
+      } else {
+        e["doorway"] = false;
+      }
+      walls.push_back(e);
+    }
+    j["walls"] = walls;
+  }
   // Written only for a start other than the origin facing +Z, so files without one stay as they were.
   if (!startPlacement(o).identity()) {
     j["start"] = {{"position", {r6(o.start_position.x), r6(o.start_position.y), r6(o.start_position.z)}},

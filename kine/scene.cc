@@ -133,6 +133,44 @@ Scene makeDoorScene(const DoorSceneOptions& o) {
   if (o.obstacles.size() > 100000) throw std::invalid_argument("door scene obstacles: expected at most 100000, got " + std::to_string(o.obstacles.size()));
   std::unordered_set<std::string> names;
   for (const SceneObject& obj : s.objects) names.insert(obj.name);
+  if (o.walls.size() > 64) throw std::invalid_argument("door scene walls: expected at most 64, got " + std::to_string(o.walls.size()));
+  for (const SceneWall& w : o.walls) {
+    const std::string what = "door scene wall '" + w.name + "'";
+    if (w.name.empty()) throw std::invalid_argument("door scene walls: expected a name for each, got an empty one");
+    auto range = [&](const char* key, float v, float lo, float hi) {
+      if (!(v >= lo && v <= hi)) throw std::invalid_argument(what + " " + key + ": expected " + number(lo) + " to " + number(hi) + " metres, got " + number(v));
+    };
+    range("distance", w.distance, 0.05f, 30.0f);
+    range("thickness", w.thickness, 0.02f, 2.0f);
+    range("width", w.width, 0.5f, 50.0f);
+    range("height", w.height, 0.5f, 20.0f);
+    const float near = w.distance, far = w.distance + w.thickness;
+    if (near < zFar && far > zNear) {
+      throw std::invalid_argument(what + ": expected it clear of the door's wall (z " + number(zNear) + " to " + number(zFar) + "), found it from z " +
+                                  number(near) + " to " + number(far));
+    }
+    const float half = 0.5f * w.width;
+    std::vector<std::pair<std::string, Obb>> boxes;
+    if (!w.doorway) {
+      boxes.push_back({w.name, boxFromBounds({-half, 0, near}, {half, w.height, far})});
+    } else {
+      range("doorway_width", w.doorway_width, 0.3f, 5.0f);
+      range("doorway_height", w.doorway_height, 0.5f, 20.0f);
+      range("doorway_offset", w.doorway_offset, -25.0f, 25.0f);
+      const float lo = w.doorway_offset - 0.5f * w.doorway_width, hi = w.doorway_offset + 0.5f * w.doorway_width;
+      if (!(lo > -half && hi < half && w.doorway_height < w.height)) {
+        throw std::invalid_argument(what + ": expected the doorway (" + number(w.doorway_width) + " x " + number(w.doorway_height) + " m, " +
+                                    number(w.doorway_offset) + " m to the left) inside the wall (" + number(w.width) + " x " + number(w.height) + " m)");
+      }
+      boxes.push_back({w.name + " left", boxFromBounds({hi, 0, near}, {half, w.height, far})});
+      boxes.push_back({w.name + " right", boxFromBounds({-half, 0, near}, {lo, w.height, far})});
+      boxes.push_back({w.name + " lintel", boxFromBounds({lo, w.doorway_height, near}, {hi, w.height, far})});
+    }
+    for (auto& [name, box] : boxes) {
+      if (!names.insert(name).second) throw std::invalid_argument(what + ": expected names no other object has, found a second '" + name + "'");
+      s.objects.push_back({name, box, -1});
+    }
+  }
   const Placement place = startPlacement(o).inverse();  // obstacles: from the room into the character's frame
   for (const SceneBox& b : o.obstacles) {
     const std::string what = "door scene obstacle '" + b.name + "'";

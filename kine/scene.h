@@ -64,6 +64,20 @@ struct SceneBox {
   Obb box;
 };
 
+// A wall across the character's way beyond (or before) the door's, with a doorway that has
+// no door, or none (a solid wall): rooms behind rooms. Metres, in the character's frame.
+struct SceneWall {
+  std::string name;             // its boxes: "NAME left", "NAME right", "NAME lintel"; or "NAME" when solid
+  float distance = 2.0f;        // from the start to the wall's near face, 0.05-30
+  float thickness = 0.15f;      // 0.02-2
+  float width = 4.0f;           // 0.5-50, centred on the character's way
+  float height = 2.5f;          // 0.5-20
+  bool doorway = true;          // false: a solid wall
+  float doorway_width = 1.0f;   // 0.3-5, inside the wall
+  float doorway_height = 2.1f;  // 0.5-20, below the wall's height
+  float doorway_offset = 0.0f;  // the doorway's centre to the character's left (+X) of its way
+};
+
 struct DoorSceneOptions {
   float wall_distance = 0.44f;  // the start is within reach of the knob for a 1.75 m Biped
   float wall_thickness = 0.15f;
@@ -78,7 +92,8 @@ struct DoorSceneOptions {
   float knob_size = 0.06f;        // the knob is a cube of this side standing out of the panel
   bool hinge_on_left = true;      // on the character's left (+X), so the knob is on its right
   float max_open_degrees = 100.0f;
-  std::vector<SceneBox> obstacles;  // added after the door's objects, in order
+  std::vector<SceneWall> walls;     // added after the door's objects, in order, then the obstacles
+  std::vector<SceneBox> obstacles;  // added after the door's objects and the walls, in order
   // Where the door task ends: the character's root on the floor inside this box, beyond the
   // wall; none: just through the doorway (the body past the wall's far face).
   std::optional<Obb> goal;
@@ -114,7 +129,8 @@ Scene placed(const Scene& scene, const Placement& placement);
 // door_width 0.3-5, door_height 0.5-5, door_thickness 0.005-0.5 and at most the wall's,
 // door_clearance 0-0.1, knob_size 0.01-0.3), the knob is off the panel, the door does not fit
 // the wall, or max_open_degrees is outside (0, 180]; a start position that is not finite or
-// beyond 1000 m, a heading outside [-360, 360]; or an obstacle without a name, with a
+// beyond 1000 m, a heading outside [-360, 360]; a wall out of its ranges (SceneWall), whose
+// doorway does not fit it, or that overlaps the door's wall; or an obstacle without a name, with a
 // name another object has, with a centre or sizes that are not finite, half extents outside
 // (0, 100] metres or axes that are not orthonormal (at most 100,000 obstacles).
 // The scene is built in the character's frame (inCharacterFrame).

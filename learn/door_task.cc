@@ -30,6 +30,10 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
   // of the body behind the centre.
   const Obb wall = world_.scene().objects[world_.scene().findObject("wall left")].box;
   wall_far_z_ = wall.center.z + wall.half_extents.z;
+  // Without a goal region, the goal is through the last doorway: past the far face of the
+  // farthest wall ahead (the door's, or one of the scene's walls).
+  float passZ = wall_far_z_;
+  for (const SceneWall& w : sceneOptions.walls) passZ = std::max(passZ, w.distance + w.thickness);
   // The route: positions behind the start, the start, and walk_ahead positions ahead (the
   // doorway, through, beyond). Ahead of the start by default are as many as passing the wall
   // takes, and one more (at least 3: the paper's room); the positions behind stay.
@@ -46,7 +50,7 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
     }
   }
   if (o.walk_ahead == 0) {
-    const float pass = (wall_far_z_ + back_margin_ - root_start_.z) / o.walk_step_m;
+    const float pass = (passZ + back_margin_ - root_start_.z) / o.walk_step_m;
     int steps = std::max(0, static_cast<int>(std::floor(pass + 1e-4f)) + 1);
     // With a goal region: as far as the first position inside it (its near side, rounded up).
     if (goal) steps = std::max(steps, static_cast<int>(std::ceil((goalNear - root_start_.z) / o.walk_step_m - 1e-4f)));
@@ -67,7 +71,7 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
   goal_walk_ = -1;
   for (int i = start_walk_; i < W && goal_walk_ < 0; ++i) {
     const glm::vec3 root = root_start_ + glm::vec3(0.0f, 0.0f, static_cast<float>(space_.dimension(walkDimension()).value(i)));
-    if (root.z - back_margin_ <= wall_far_z_) continue;
+    if (root.z - back_margin_ <= (goal ? wall_far_z_ : passZ)) continue;
     // In the goal region: the root's point on the floor, at the region's height.
     if (goal && !contains(*goal, glm::vec3(root.x, goal->center.y, root.z), 1e-4f)) continue;
     goal_walk_ = i;

@@ -15,6 +15,9 @@ namespace kine::formats::detail {
 void readObstacles(const JsonNode& list, const std::string& folder, bool meshes, SceneFile& out, OptionFields& options);
 // A goal region {"box", "position", "rotation_degrees"}.
 Obb readGoal(const JsonNode& node, OptionFields& options);
+// Walls with doorways (or solid), appended to scene.walls:
+// [{"name", "distance", "thickness", "width", "height", "doorway": {"width", "height", "offset"} or false}].
+void readWalls(const JsonNode& list, DoorSceneOptions& scene, OptionFields& options);
 // Where the character starts in the room, {"position": [x, y, z], "heading_degrees": h}, into
 // the options' start_position and start_heading_degrees.
 void readStart(const JsonNode& node, DoorSceneOptions& scene, OptionFields& options);

@@ -228,12 +228,28 @@ TEST(SceneFile, RoundTripsThroughItsJson) {
     changed.obstacles.push_back({"tilted " + std::to_string(changed.obstacles.size()), Obb{{3, 1, 2}, glm::mat3_cast(q), {0.5f, 1.0f, 1.5f}}});
   }
   changed.goal = Obb{{0.2f, 0.0f, 2.1f}, glm::mat3_cast(glm::angleAxis(glm::radians(30.0f), glm::vec3(0, 1, 0))), {0.5f, 0.05f, 0.4f}};
+  SceneWall hall;
+  hall.name = "hall";
+  hall.distance = 2.5f;
+  hall.doorway_offset = -0.25f;
+  SceneWall solid;
+  solid.name = "back";
+  solid.distance = 5.0f;
+  solid.doorway = false;
+  changed.walls = {hall, solid};
   changed.start_position = glm::vec3(2.5f, 0.1f, -4.0f);
   changed.start_heading_degrees = -135.0f;
   const std::string path = write("roundtrip-scene.json", sceneToJson(changed).dump(2));
   const SceneFile back = readSceneFile(path);
   for (int k = 0; k < 3; ++k) EXPECT_FLOAT_EQ(back.options.start_position[k], changed.start_position[k]);
   EXPECT_FLOAT_EQ(back.options.start_heading_degrees, -135.0f);
+  ASSERT_EQ(back.options.walls.size(), 2u);
+  EXPECT_EQ(back.options.walls[0].name, "hall");
+  EXPECT_FLOAT_EQ(back.options.walls[0].distance, 2.5f);
+  EXPECT_FLOAT_EQ(back.options.walls[0].doorway_offset, -0.25f);
+  EXPECT_FLOAT_EQ(back.options.walls[0].doorway_width, hall.doorway_width);
+  EXPECT_TRUE(back.options.walls[0].doorway);
+  EXPECT_FALSE(back.options.walls[1].doorway);
   // Without a start, none is written.
   EXPECT_FALSE(sceneToJson(f.options).contains("start"));
   ASSERT_TRUE(back.options.goal.has_value());
@@ -287,6 +303,18 @@ TEST(SceneFile, MalformedSceneFiles) {
        "expected a number of metres from -1000 to 1000 for \"start.position[0]\", found 5000"},
       {"start not an object", R"({"format": "kine-scene", "version": 1, "start": @[1, 0, 2]})",
        "expected the start: {\"position\": [x, y, z], \"heading_degrees\": h} for \"start\", found [1,0,2]"},
+      {"wall key", R"({"format": "kine-scene", "version": 1, "walls": [{"name": "w", "distance": 2, @"colour": 1, "doorway": false}]})",
+       "expected one of distance, doorway, height, name, thickness, width, found \"colour\""},
+      {"wall without a doorway", R"({"format": "kine-scene", "version": 1, "walls": [@{"name": "w", "distance": 2}]})",
+       "expected a wall with a \"doorway\" ({\"width\", \"height\", \"offset\"}, or false for a solid wall), found none"},
+      {"doorway as text", R"({"format": "kine-scene", "version": 1, "walls": [{"name": "w", "doorway": @"yes"}]})",
+       "expected a doorway {\"width\", \"height\", \"offset\"}, or false for a solid wall for \"walls[0].doorway\", found \"yes\""},
+      {"doorway key", R"({"format": "kine-scene", "version": 1, "walls": [{"name": "w", "doorway": {@"depth": 1}}]})",
+       "expected one of height, offset, width, found \"depth\""},
+      {"doorway off the wall", R"({"format": "kine-scene", "version": 1, "walls": [@{"name": "w", "doorway": {"offset": 3}}]})",
+       "door scene wall 'w': expected the doorway (1 x 2.1 m, 3 m to the left) inside the wall (4 x 2.5 m)"},
+      {"wall in the door's", R"({"format": "kine-scene", "version": 1, "walls": [@{"name": "w", "distance": 0.5, "doorway": false}]})",
+       "door scene wall 'w': expected it clear of the door's wall (z 0.44 to 0.59), found it from z 0.5 to 0.65"},
       {"door too wide", R"({"format": "kine-scene", "version": 1, "door": @{"door_width": 4.5}})",
        "door scene: expected the doorway (4.520000 x 2.010000 m) to fit inside the wall"},
   };

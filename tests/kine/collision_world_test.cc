@@ -9,6 +9,7 @@
 
 #include "kine/biped.h"
 #include "kine/ik.h"
+#include "kine/obb.h"
 
 namespace kine {
 namespace {
@@ -96,6 +97,56 @@ TEST(DoorScene, AStartInTheRoomPlacesTheCharactersFrameAndObstaclesComeBackIntoI
   EXPECT_EQ(inCharacterFrame(plain).obstacles[0].box.center, local.center);
   o.start_heading_degrees = 400.0f;
   EXPECT_THROW(makeDoorScene(o), std::invalid_argument);
+}
+
+TEST(DoorScene, WallsBeyondTheDoorHaveTheirDoorwayWhereTheyAreTold) {
+  DoorSceneOptions o;
+  SceneWall hall;
+  hall.name = "hall";
+  hall.distance = 1.9f;
+  hall.thickness = 0.2f;
+  hall.doorway_width = 1.0f;
+  hall.doorway_height = 2.1f;
+  hall.doorway_offset = 0.3f;
+  SceneWall back;
+  back.name = "back";
+  back.distance = 4.0f;
+  back.doorway = false;
+  o.walls = {hall, back};
+  const Scene s = makeDoorScene(o);
+  const int left = s.findObject("hall left"), right = s.findObject("hall right"), lintel = s.findObject("hall lintel"), solid = s.findObject("back");
+  ASSERT_GE(left, 0);
+  ASSERT_GE(right, 0);
+  ASSERT_GE(lintel, 0);
+  ASSERT_GE(solid, 0);
+  EXPECT_LT(left, s.findObject("back"));  // in order, after the door's objects
+  EXPECT_GT(left, s.findObject("knob"));
+  // The gap: from x = -0.2 to 0.8, up to 2.1 m; the wall from z = 1.9 to 2.1.
+  const Obb& l = s.objects[left].box;
+  const Obb& r = s.objects[right].box;
+  EXPECT_NEAR(l.center.x - l.half_extents.x, 0.8f, 1e-6f);
+  EXPECT_NEAR(r.center.x + r.half_extents.x, -0.2f, 1e-6f);
+  EXPECT_NEAR(s.objects[lintel].box.center.y - s.objects[lintel].box.half_extents.y, 2.1f, 1e-6f);
+  EXPECT_NEAR(l.center.z - l.half_extents.z, 1.9f, 1e-6f);
+  EXPECT_NEAR(l.center.z + l.half_extents.z, 2.1f, 1e-6f);
+  // A point in the doorway is in no box; one beside it is in the wall.
+  for (const SceneObject& obj : s.objects) EXPECT_FALSE(contains(obj.box, glm::vec3(0.3f, 1.0f, 2.0f), 0.0f)) << obj.name;
+  EXPECT_TRUE(contains(l, glm::vec3(0.9f, 1.0f, 2.0f), 0.0f));
+  EXPECT_TRUE(contains(s.objects[solid].box, glm::vec3(0.0f, 1.0f, 4.1f), 0.0f));
+
+  DoorSceneOptions bad = o;
+  bad.walls[0].distance = 0.5f;  // inside the door's wall (0.44 to 0.59)
+  EXPECT_THROW(makeDoorScene(bad), std::invalid_argument);
+  bad = o;
+  bad.walls[0].doorway_offset = 1.8f;  // off the wall's edge
+  EXPECT_THROW(makeDoorScene(bad), std::invalid_argument);
+  bad = o;
+  bad.walls[1].name = "hall";
+  bad.walls[1].doorway = true;  // "hall left" twice
+  EXPECT_THROW(makeDoorScene(bad), std::invalid_argument);
+  bad = o;
+  bad.walls[0].thickness = 0.0f;
+  EXPECT_THROW(makeDoorScene(bad), std::invalid_argument);
 }
 
 TEST(DoorScene, BadOptionsAreRejected) {

@@ -251,4 +251,34 @@ TEST(SceneCli, AStartInTheRoomLearnsTheSameActionAndExportsItWhereTheRoomHasIt) 
   }
 }
 
+// Rooms behind rooms: a second wall beyond the door, with a doorway of its own. The walk ends
+// through the last doorway (the route grows to it); a second wall whose doorway is off the
+// character's way makes the scene unsolvable, said at once.
+TEST(SceneCli, ASecondWallsDoorwayIsWalkedThroughAndOneOffTheWayIsUnsolvable) {
+  const std::string dir = work() + "/walls";
+  std::filesystem::create_directories(dir);
+  const auto r = runKine("learn --scene " + kExamples + "two_rooms.json --out " + dir + "/two");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json a = nlohmann::json::parse(kine_test::slurpFile(dir + "/two/action.json"));
+  ASSERT_EQ(a["scene"]["walls"].size(), 1u);
+  const double far = a["scene"]["walls"][0]["distance"].get<double>() + a["scene"]["walls"][0]["thickness"].get<double>();
+  const double end = a["actions"].back()["root"][2].get<double>();
+  EXPECT_GT(end, far) << "the walk ends before the hall wall's far face";
+  // Not one step more than passing it takes: the walk before the last ends before the far face.
+  double before = 0.0;
+  for (std::size_t k = 0; k + 1 < a["actions"].size(); ++k) before = std::max(before, a["actions"][k]["root"][2].get<double>());
+  EXPECT_LT(before, end);
+  EXPECT_EQ(runKine("inspect --verify " + dir + "/two/action.json").status, 0);
+  const auto glb = runKine("export " + dir + "/two/action.json -o " + dir + "/two.glb");
+  EXPECT_EQ(glb.status, 0) << glb.err;
+  EXPECT_NE(kine_test::slurpFile(dir + "/two.glb").find("hall wall lintel"), std::string::npos);
+
+  std::ofstream(dir + "/off.json") << R"({"format": "kine-scene", "version": 1,
+    "walls": [{"name": "hall wall", "distance": 1.9, "doorway": {"width": 0.8, "height": 2.1, "offset": 1.4}}]})";
+  const auto off = runKine("learn --scene " + dir + "/off.json --out " + dir + "/off");
+  EXPECT_EQ(off.status, 1) << off.err;
+  EXPECT_NE(off.err.find("unsolvable"), std::string::npos) << off.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/off/action.json"));
+}
+
 }  // namespace
