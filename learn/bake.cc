@@ -266,7 +266,10 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
           if (u > 0.5f) targets[second] = feetStart[second] + glm::vec3(0, 0, d * ease(h));
           targets[swing].y += o.step_height_m * std::sin(kPi * h);
           const glm::vec3 plant = targets[stance];
-          emit(f, a1, root, targets, door, palmMayTouch || seg.reaches_object, stance, &plant);
+          // A step may bring the palm to the knob (the door opens at its end) or the hand to the
+          // object: the hand may meet it on the way, as on an arm move.
+          emit(f, a1, root, targets, door, palmMayTouch || seg.opens_door || seg.reaches_object, stance, &plant);
+          if (seg.opens_door && k == seg.frames) rep.touch_frame = f;
           break;
         }
       }

@@ -3,6 +3,7 @@
 #include "learn/bake.h"
 #include "learn/door_task.h"
 
+#include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>
 
 #include "kine/biped.h"
@@ -34,6 +35,35 @@ TEST(Bake, EveryControlsSolutionIsCollisionFreeAtEveryFrame) {
     EXPECT_LE(b.report.max_foot_slide_m, 0.01f) << controlName(c);
     EXPECT_EQ(b.clip.jointCount(), b.task.skeleton().jointCount());
   }
+}
+
+// The door may open at the end of a step (the palm, held out, walks onto the knob): the hand
+// may meet the knob and the panel during that step, as on the arm move that reaches it, and
+// the touch is at its end. (A room with a hall wall beyond the door and a crate, where seed 1
+// learns such a step.)
+TEST(Bake, ADoorOpenedByAStepIsCollisionFreeWithItsTouchAtTheStepsEnd) {
+  DoorSceneOptions scene;
+  SceneWall hall;
+  hall.name = "hall";
+  hall.distance = 1.9f;
+  hall.doorway_offset = 0.1f;
+  scene.walls.push_back(hall);
+  scene.obstacles.push_back({"crate", Obb{{-0.9f, 0.25f, 0.2f}, glm::mat3(glm::angleAxis(glm::radians(30.0f), glm::vec3(0, 1, 0))), {0.2f, 0.25f, 0.2f}}});
+  const DoorTask task(makeBiped(), DoorTaskOptions{}, scene);
+  const TrainingResult r = train(task, TrainingOptions{});
+  ASSERT_TRUE(r.solved);
+  int opening = -1;
+  for (std::size_t k = 0; k < r.solution.actions.size(); ++k) {
+    if (r.solution.event[k + 1] && !r.solution.event[k]) opening = r.solution.actions[k];
+  }
+  ASSERT_GE(opening, 0);
+  ASSERT_EQ(task.action(opening).dimension, task.walkDimension()) << "the door opens on '" << task.action(opening).name << "', not on a step";
+  BakeReport report;
+  const MotionClip clip = bakeSolution(task, r.solution, {}, &report);
+  EXPECT_EQ(report.first_collision_frame, -1) << report.first_collision;
+  EXPECT_GT(report.touch_frame, 0);
+  EXPECT_GT(report.door_open_frame, report.touch_frame);
+  EXPECT_EQ(clip.frameCount(), report.frames);
 }
 
 TEST(Bake, TimingFollowsTheOptions) {

@@ -15,4 +15,16 @@ for control in fk ik fk6; do
     if ! node "$validator/validate.mjs" "$file"; then status=1; fi
   done
 done
+# A scene placed in a room (a start with a heading) with a second wall: the room's frame.
+cat > "$work/room.json" <<'JSON'
+{"format": "kine-scene", "version": 1, "start": {"position": [3, 0, -2], "heading_degrees": 90},
+ "walls": [{"name": "hall", "distance": 1.9, "doorway": {"width": 1.0, "height": 2.1, "offset": 0.1}}],
+ "obstacles": [{"name": "crate", "box": [0.4, 0.5, 0.4], "position": [3.2, 0.25, -1.1], "rotation_degrees": [0, 120, 0]}]}
+JSON
+"$kine" learn --scene "$work/room.json" --out "$work/room" > /dev/null
+for format in gltf glb; do
+  file="$work/room/room.$format"
+  "$kine" export "$work/room/action.json" --format "$format" -o "$file" > /dev/null
+  if ! node "$validator/validate.mjs" "$file"; then status=1; fi
+done
 exit $status
