@@ -365,7 +365,7 @@ std::vector<learn::JointAngles> jointsOf(const Skeleton& s, const JsonNode& join
 
 glm::vec3 pointOf(const JsonNode& node) {
   node.expectArray("[x, y, z] in metres", 3);
-  return {node[0].real(), node[1].real(), node[2].real()};
+  return {node[0].real(-1000, 1000, "metres"), node[1].real(-1000, 1000, "metres"), node[2].real(-1000, 1000, "metres")};
 }
 
 // Version 2 records each pose exactly: it is read as it stands, nothing re-simulated (that is
@@ -433,7 +433,15 @@ void readRecorded(const JsonNode& j, const learn::Task& task, LoadedAction& a) {
       nameNode.fail("one of the " + std::string(learn::controlName(a.task_options.control)) + " actions (" + names + ")", nameNode.describe());
     }
     r.actions.push_back(index);
-    r.poses.push_back(poseOf(action, r.poses.back().event, false, "in action " + std::to_string(k + 1) + ", '" + name + "'"));
+    const std::string context = "in action " + std::to_string(k + 1) + ", '" + name + "'";
+    const bool before = r.poses.back().event;
+    r.poses.push_back(poseOf(action, before, false, context));
+    // The hand closes on the grasp action and on no other (the bake closes it there).
+    const bool grasp = task.action(index).dimension == task.eventDimension();
+    if (grab && (r.poses.back().event && !before) != grasp) {
+      action["hand"].failPlain(std::string(grasp ? "\"closes\" on the grasp action" : "the hand to close only on the grasp action") + " (" + context + ")",
+                               action["hand"].describe());
+    }
   }
   r.reaches_goal = j["reaches_goal"].boolean();
 }
@@ -445,7 +453,7 @@ LoadedAction readAction(const detail::JsonDocument& document) {
   if (format.string() != "kine-action") format.fail("\"kine-action\"", format.describe());
   const JsonNode version = j["version"];
   const std::string thisVersion = "version " + std::to_string(kActionFormatVersion);
-  if (!version.json().is_number_integer()) version.fail(thisVersion, version.describe());
+  if (!version.json().is_number_integer()) version.fail("version 1 or " + std::to_string(kActionFormatVersion), version.describe());
   if (version.json().is_number_unsigned() && version.json().get<std::uint64_t>() > static_cast<std::uint64_t>(kActionFormatVersion)) {
     version.fail(thisVersion + " (the file is from a newer kine: this one reads up to " + thisVersion + ")", version.describe());
   }

@@ -203,6 +203,7 @@ Obb detail::readGoal(const JsonNode& node, detail::OptionFields& options) {
 
 void detail::readWalls(const JsonNode& list, DoorSceneOptions& scene, detail::OptionFields& options) {
   list.expectArray("a list of walls");
+  options.add("door scene walls", list);  // "door scene walls: expected at most 64"
   for (std::size_t i = 0; i < list.size(); ++i) {
     const JsonNode node = list[i];
     node.expectObject("a wall: {\"name\", \"distance\", \"thickness\", \"width\", \"height\", \"doorway\"}");
@@ -213,6 +214,7 @@ void detail::readWalls(const JsonNode& list, DoorSceneOptions& scene, detail::Op
                                                   {"height", number(w.height)},       {"doorway", [&](const JsonNode& v) { doorway = v; }}};
     readObject(node, "a wall", fields, options);
     if (!node.has("name")) node.failPlain("a wall with a \"name\"", "none");
+    if (w.name.empty() || w.name.find(':') != std::string::npos) node["name"].fail("a name for the wall, without ':'", node["name"].describe());
     if (!doorway) node.failPlain("a wall with a \"doorway\" ({\"width\", \"height\", \"offset\"}, or false for a solid wall)", "none");
     const std::string option = "door scene wall '" + w.name + "'";
     for (const char* key : {"distance", "thickness", "width", "height"}) {

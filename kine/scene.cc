@@ -125,10 +125,10 @@ Scene makeDoorScene(const DoorSceneOptions& o) {
 
   if (!(std::isfinite(o.start_position.x) && std::isfinite(o.start_position.y) && std::isfinite(o.start_position.z)) ||
       std::fabs(o.start_position.x) > 1000.0f || std::fabs(o.start_position.y) > 1000.0f || std::fabs(o.start_position.z) > 1000.0f) {
-    throw std::invalid_argument("door scene start position: expected finite coordinates within 1000 metres");
+    throw std::invalid_argument("door scene start: expected a position of finite coordinates within 1000 metres");
   }
   if (!(o.start_heading_degrees >= -360.0f && o.start_heading_degrees <= 360.0f)) {
-    throw std::invalid_argument("door scene start heading_degrees: expected -360 to 360, got " + number(o.start_heading_degrees));
+    throw std::invalid_argument("door scene start: expected heading_degrees from -360 to 360, got " + number(o.start_heading_degrees));
   }
   if (o.obstacles.size() > 100000) throw std::invalid_argument("door scene obstacles: expected at most 100000, got " + std::to_string(o.obstacles.size()));
   std::unordered_set<std::string> names;
@@ -220,7 +220,9 @@ Placement Placement::inverse() const {
 Placement startPlacement(const DoorSceneOptions& o) {
   Placement p;
   p.position = o.start_position;
-  p.heading_radians = o.start_heading_degrees * 3.14159265358979323846f / 180.0f;
+  // A whole turn is none: 360 and -360 are 0.
+  const float heading = std::remainder(o.start_heading_degrees, 360.0f);
+  p.heading_radians = heading == 0.0f ? 0.0f : heading * 3.14159265358979323846f / 180.0f;
   return p;
 }
 

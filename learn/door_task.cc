@@ -81,7 +81,8 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
                                            metres(o.walk_step_m) + ") to pass through the region, found no position inside it"
                                      : "door task: the route ends before the character is through the door");
   }
-  checkStartClear(rules_[static_cast<int>(DoorPhase::kClosed)], "door scene", std::max(knob_, door_) + 1);
+  // The obstacles come last, after the door's objects and the walls.
+  checkStartClear(rules_[static_cast<int>(DoorPhase::kClosed)], "door scene", static_cast<int>(world_.scene().objects.size() - sceneOptions.obstacles.size()));
 }
 
 void DoorTask::buildContactRules() {

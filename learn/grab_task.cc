@@ -17,7 +17,8 @@ Scene grabScene(const DoorSceneOptions& options, const TaskOptions& task) {
   }
   Scene scene = makeDoorScene(options);
   const int object = scene.findObject(objectName);
-  const int firstUser = scene.findObject("knob") + 1;
+  // The obstacles come last, after the door's objects and the walls.
+  const int firstUser = static_cast<int>(scene.objects.size() - options.obstacles.size());
   if (object < 0 || object < firstUser) {
     std::string names;
     for (std::size_t o = firstUser; o < scene.objects.size(); ++o) names += (names.empty() ? "" : ", ") + scene.objects[o].name;
@@ -112,7 +113,7 @@ GrabTask::GrabTask(const Skeleton& skeleton, const TaskOptions& options, const D
   }
   const int W = o.walk_positions;
   buildSpace(W, W - 1 - o.walk_ahead, "holding", "grasp");
-  checkStartClear(rules_[static_cast<int>(GrabPhase::kReaching)], "scene", world_.scene().findObject("knob") + 1);
+  checkStartClear(rules_[static_cast<int>(GrabPhase::kReaching)], "scene", static_cast<int>(world_.scene().objects.size() - sceneOptions.obstacles.size()));
 }
 
 glm::vec3 GrabTask::objectRest() const { return world_.scene().objects[object_].box.center; }

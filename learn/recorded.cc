@@ -136,10 +136,34 @@ Verification verifyRecorded(const Task& task, const RecordedAction& r, double de
         }
       }
     }
+    // Any other recorded joint is one the task does not move: it must be at rest (zero).
+    for (const JointAngles& rec : recorded.joints) {
+      bool moved = false;
+      for (const JointAngles& sim : simulated.joints) moved = moved || sim.joint == rec.joint;
+      if (moved) continue;
+      for (int d = 0; d < rec.count; ++d) {
+        const double got = rec.radians[d] * 180.0 / kPi;
+        if (std::fabs(got) > degrees) {
+          return s.name(rec.joint) + " " + s.dofs(rec.joint)[d].name + " is " + number(got) + " degrees; the task does not move it (0)";
+        }
+      }
+    }
     return {};
   };
-  // The fixed joints hold what the task holds them at.
+  // The fixed joints hold what the task holds them at; any other recorded there is at rest.
   const RecordedAction expected = recordSolution(task, Solution{{}, {task.startState()}, {0}, false});
+  for (const JointAngles& got : r.fixed) {
+    bool held = false;
+    for (const JointAngles& want : expected.fixed) held = held || want.joint == got.joint;
+    for (int d = 0; d < got.count && !held; ++d) {
+      const double g = got.radians[d] * 180.0 / kPi;
+      if (std::fabs(g) > degrees) {
+        return fail(0, "in the fixed joints: " + s.name(got.joint) + " " + s.dofs(got.joint)[d].name + " is " + number(g) +
+                           " degrees; the task does not move it (0)");
+      }
+    }
+  }
+  // The fixed joints hold what the task holds them at.
   for (const JointAngles& want : expected.fixed) {
     const JointAngles* got = nullptr;
     for (const JointAngles& j : r.fixed) {

@@ -159,6 +159,8 @@ TEST(ActionJson, FkAnglesAreWrittenAsTheyAreAndIkAnglesWithTheDecimalsTheyNeed) 
   EXPECT_TRUE(longer);
 }
 
+std::string first(const Learned& l) { return l.task.action(l.result.solution.actions[0]).name; }
+
 TEST(ActionJson, AnEditedPoseIsReadAsWrittenAndVerifyingSaysWhereItDiffers) {
   const Learned l;
   const LoadedAction unedited = readActionJson(writeFile("verify-unedited.json", l.json().dump(2)));
@@ -196,6 +198,14 @@ TEST(ActionJson, AnEditedPoseIsReadAsWrittenAndVerifyingSaysWhereItDiffers) {
   EXPECT_NE(learn::verifyRecorded(*f.task, f.recorded).why.find("in the fixed joints: Bip01 L UpperArm abduction is 0 degrees; the task holds it at -90"),
             std::string::npos)
       << learn::verifyRecorded(*f.task, f.recorded).why;
+  // A joint the task does not move, turned: read (and baked), and verifying says so.
+  nlohmann::ordered_json head = l.json();
+  head["start"]["joints"]["Bip01 Head"] = {{"flexion", 0}, {"lateral_bend", 0}, {"twist", 0}};
+  for (auto& a : head["actions"]) a["joints"]["Bip01 Head"] = {{"flexion", 0}, {"lateral_bend", 0}, {"twist", 30}};
+  const LoadedAction hd = readActionJson(writeFile("verify-head.json", head.dump(2)));
+  EXPECT_NE(learn::verifyRecorded(*hd.task, hd.recorded).why.find("after action 1 '" + first(l) + "': Bip01 Head twist is 30 degrees; the task does not move it (0)"),
+            std::string::npos)
+      << learn::verifyRecorded(*hd.task, hd.recorded).why;
   nlohmann::ordered_json shorter = l.json();
   shorter["actions"].erase(shorter["actions"].size() - 1);
   const LoadedAction sh = readActionJson(writeFile("verify-short.json", shorter.dump(2)));
@@ -258,7 +268,7 @@ TEST(ActionJson, MalformedFilesAreRefusedAtTheirField) {
       {"version past 32 bits", mark("/version"), "4294967297", {"newer kine", "for \"version\", found 4294967297"}},
       {"version from the future", mark("/version"), "3", {"newer kine", "found 3"}},
       {"version zero", mark("/version"), "0", {"expected version 1 or 2 for \"version\", found 0"}},
-      {"version as text", mark("/version"), "\"1\"", {"expected version 2 for \"version\", found \"1\""}},
+      {"version as text", mark("/version"), "\"1\"", {"expected version 1 or 2 for \"version\", found \"1\""}},
       {"format", mark("/format"), "\"kine-motion\"", {"expected \"kine-action\" for \"format\", found \"kine-motion\""}},
       {"spine links past 32 bits", mark("/character/spine_links"), "4294967298",
        {"expected a whole number from -2147483648 to 2147483647 for \"character.spine_links\", found 4294967298"}},
@@ -326,6 +336,8 @@ TEST(ActionJson, MalformedFilesAreRefusedAtTheirField) {
        {"expected \"open\" once it has happened"}},
       {"a step without the hand", [](nlohmann::ordered_json& j) { j["actions"][0]["joints"].erase("Bip01 R Hand"); }, "",
        {"expected the joints the start records (Bip01 R Forearm, Bip01 R Hand, Bip01 R UpperArm) " + a1}},
+      {"root past 1000 m", mark("/actions/0/root/2"), "5000",
+       {"expected a number of metres from -1000 to 1000 for \"actions[0].root[2]\", found 5000"}},
       {"no reaches_goal", [](nlohmann::ordered_json& j) { j.erase("reaches_goal"); }, "", {"expected a \"reaches_goal\" field"}},
       {"no start", [](nlohmann::ordered_json& j) { j.erase("start"); }, "", {"expected a \"start\" field"}},
       {"missing knob", [](nlohmann::ordered_json& j) { j["scene"].erase("knob"); }, "", {"expected a \"knob\" field in \"scene\", found none"}},

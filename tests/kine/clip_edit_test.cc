@@ -39,6 +39,31 @@ double worstDifference(const std::vector<glm::vec3>& a, const std::vector<glm::v
   return worst;
 }
 
+// Placing a clip in a room moves every joint rigidly: each world position p becomes
+// turn * p + position, at every frame; a mover track turns with it.
+TEST(PlaceClip, EveryJointMovesRigidlyAndMoversTurn) {
+  const Skeleton s = makeBiped();
+  const MotionClip c = randomWalk(s, 20, 30.0);
+  RawClip withMover = c.raw();
+  withMover.mover_count = 1;
+  withMover.mover_offsets.assign(static_cast<std::size_t>(withMover.frames), glm::vec3(0.0f));
+  for (int f = 0; f < withMover.frames; ++f) withMover.mover(f, 0) = glm::vec3(0.1f * f, 0.2f, 0.0f);
+  const MotionClip m = buildClip(s, std::move(withMover));
+  const glm::quat turn = glm::angleAxis(glm::radians(90.0f), glm::vec3(0, 1, 0));
+  const glm::vec3 at(3.0f, 0.5f, -2.0f);
+  const MotionClip placed = placeClip(s, m, turn, at);
+  const std::vector<glm::vec3> a = worldPositions(s, m), b = worldPositions(s, placed);
+  ASSERT_EQ(a.size(), b.size());
+  std::vector<glm::vec3> want(a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) want[k] = glm::vec3(3.0f + a[k].z, 0.5f + a[k].y, -2.0f - a[k].x);  // analytic: 90 degrees about +Y
+  EXPECT_LT(worstDifference(b, want), 1e-5);
+  for (int f = 0; f < placed.frameCount(); ++f) {
+    EXPECT_NEAR(placed.mover(f, 0).x, 0.0f, 1e-6f);
+    EXPECT_NEAR(placed.mover(f, 0).z, -0.1f * f, 1e-5f);
+    EXPECT_NEAR(placed.mover(f, 0).y, 0.2f, 1e-6f);
+  }
+}
+
 TEST(ResampleClip, From120To30MatchesTheSourceAtSharedInstants) {
   const Skeleton s = makeBiped();
   const MotionClip source = randomWalk(s, 121, 120.0);

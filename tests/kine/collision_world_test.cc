@@ -97,6 +97,12 @@ TEST(DoorScene, AStartInTheRoomPlacesTheCharactersFrameAndObstaclesComeBackIntoI
   EXPECT_EQ(inCharacterFrame(plain).obstacles[0].box.center, local.center);
   o.start_heading_degrees = 400.0f;
   EXPECT_THROW(makeDoorScene(o), std::invalid_argument);
+  // A whole turn is no turn.
+  DoorSceneOptions turned;
+  turned.start_heading_degrees = 360.0f;
+  EXPECT_TRUE(startPlacement(turned).identity());
+  turned.start_heading_degrees = -360.0f;
+  EXPECT_TRUE(startPlacement(turned).identity());
 }
 
 TEST(DoorScene, WallsBeyondTheDoorHaveTheirDoorwayWhereTheyAreTold) {

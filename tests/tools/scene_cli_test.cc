@@ -146,6 +146,14 @@ TEST(SceneCli, TheGrabTaskTakesTheCupOffTheTableAndItsExportsCarryIt) {
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find("edited.json: does not verify: after action " + std::to_string(edited["actions"].size())), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("the cup is at [5, 5, 5]; the task simulates ["), std::string::npos) << bad.err;
+  // A hand that closes on an action other than the grasp is a malformed file (exit 2).
+  nlohmann::json elsewhere = action;
+  ASSERT_NE(elsewhere["actions"][0]["name"], "grasp");
+  elsewhere["actions"][0]["hand"] = "closes";
+  std::ofstream(out + "/elsewhere.json") << elsewhere.dump(2);
+  const auto notGrasp = runKine("export " + out + "/elsewhere.json -o " + out + "/elsewhere.glb");
+  EXPECT_EQ(notGrasp.status, 2);
+  EXPECT_NE(notGrasp.err.find("expected the hand to close only on the grasp action (in action 1"), std::string::npos) << notGrasp.err;
   // A hand that closes where the simulation has it open is a malformed file (exit 2).
   nlohmann::json early = action;
   early["actions"][0]["hand"] = "holding";
@@ -229,6 +237,27 @@ TEST(SceneCli, AStartInTheRoomLearnsTheSameActionAndExportsItWhereTheRoomHasIt) 
   EXPECT_EQ(room["scene"]["start"]["heading_degrees"], 90.0);
   EXPECT_FALSE(local["scene"].contains("start"));
   EXPECT_EQ(runKine("inspect --verify " + dir + "/room/action.json").status, 0);
+  // kine convert writes the room's frame as kine export does: every joint both write where the
+  // export has it (convert adds end joints of its own).
+  ASSERT_EQ(runKine("convert " + dir + "/room/action.json -o " + dir + "/room-converted.bvh").status, 0);
+  {
+    const nlohmann::json e = nlohmann::json::parse(runKine("inspect --world --json " + dir + "/room.bvh").out);
+    const nlohmann::json c = nlohmann::json::parse(runKine("inspect --world --json " + dir + "/room-converted.bvh").out);
+    ASSERT_EQ(e["frames"].size(), c["frames"].size());
+    int compared = 0;
+    double worst = 0.0;
+    for (std::size_t j = 0; j < e["joints"].size(); ++j) {
+      for (std::size_t k = 0; k < c["joints"].size(); ++k) {
+        if (c["joints"][k] != e["joints"][j]) continue;
+        ++compared;
+        for (std::size_t f = 0; f < e["frames"].size(); ++f) {
+          for (int x = 0; x < 3; ++x) worst = std::max(worst, std::fabs(e["frames"][f][j][x].get<double>() - c["frames"][f][k][x].get<double>()));
+        }
+      }
+    }
+    EXPECT_GT(compared, 20);
+    EXPECT_LT(worst, 0.01) << "centimetres";
+  }
   for (const char* ext : {".glb", ".bvh"}) {
     const auto a = runKine("inspect --world --json " + dir + "/local" + ext);
     const auto b = runKine("inspect --world --json " + dir + "/room" + ext);
@@ -264,10 +293,12 @@ TEST(SceneCli, ASecondWallsDoorwayIsWalkedThroughAndOneOffTheWayIsUnsolvable) {
   const double far = a["scene"]["walls"][0]["distance"].get<double>() + a["scene"]["walls"][0]["thickness"].get<double>();
   const double end = a["actions"].back()["root"][2].get<double>();
   EXPECT_GT(end, far) << "the walk ends before the hall wall's far face";
-  // Not one step more than passing it takes: the walk before the last ends before the far face.
+  // Not one step more than passing it takes: before the last step the root was less than one
+  // step (35 cm) past the far face; the body behind it had not passed.
   double before = 0.0;
   for (std::size_t k = 0; k + 1 < a["actions"].size(); ++k) before = std::max(before, a["actions"][k]["root"][2].get<double>());
-  EXPECT_LT(before, end);
+  EXPECT_LT(before, far + 0.35);
+  EXPECT_NEAR(end - before, 0.35, 1e-4);
   EXPECT_EQ(runKine("inspect --verify " + dir + "/two/action.json").status, 0);
   const auto glb = runKine("export " + dir + "/two/action.json -o " + dir + "/two.glb");
   EXPECT_EQ(glb.status, 0) << glb.err;
