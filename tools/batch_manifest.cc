@@ -99,7 +99,7 @@ BatchCharacter readCharacter(const JsonDocument& document, const JsonNode& node,
 
 BatchAction readAction(const JsonNode& node, const std::string& folder) {
   node.expectObject("an action: {\"task\": \"door\", \"control\": \"fk\", \"scene\": \"room.json\"}");
-  checkKeys(node, {"name", "task", "control", "scene", "epochs", "door"});
+  checkKeys(node, {"name", "task", "control", "scene", "epochs", "door", "arms"});
   BatchAction a;
   a.entry = node.json();
   const JsonNode task = node["task"];
@@ -124,7 +124,16 @@ BatchAction readAction(const JsonNode& node, const std::string& folder) {
   }
   if (const auto scene = node.find("scene")) a.scene = readPath(*scene, folder, "a scene file (kine-scene JSON)");
   if (const auto epochs = node.find("epochs")) a.epochs = static_cast<int>(epochs->integer(1, learn::kMaxEpochs));
-  a.name = node.has("name") ? readName(node["name"]) : std::string(taskName(a.task)) + "-" + learn::controlName(a.control);
+  if (const auto arms = node.find("arms")) {
+    const std::string v = arms->string();
+    if (v != "knob" && v != "both") arms->fail("\"knob\" or \"both\"", arms->describe());
+    a.both_arms = v == "both";
+    if (a.both_arms && (a.task != BatchTask::kDoor || a.control == learn::Control::kIk)) {
+      arms->failPlain("\"both\" only for the door task with fk or fk6 control", arms->describe());
+    }
+  }
+  a.name = node.has("name") ? readName(node["name"])
+                            : std::string(taskName(a.task)) + "-" + learn::controlName(a.control) + (a.both_arms ? "-both" : "");
   return a;
 }
 

@@ -44,6 +44,7 @@ struct BatchAction {
   learn::DoorModel door = learn::DoorModel::kExternal;
   std::string scene;  // the scene file, resolved; empty: the default scene
   int epochs = 20000;
+  bool both_arms = false;  // "arms": "both" (the door task with fk or fk6), as kine learn --arm both
 };
 
 struct BatchJob {

@@ -135,6 +135,7 @@ Outcome runJob(const std::string& dir, const BatchPlan& plan, const BatchJob& jo
     learn.task.kind = a.task == BatchTask::kGrab ? learn::TaskKind::kGrab : learn::TaskKind::kDoor;
     learn.task.control = a.control;
     learn.task.door = a.door;
+    learn.task.both_arms = a.both_arms;
     learn.training.seed = job.seed;
     learn.training.max_epochs = a.epochs;
     learn.variants = 1;

@@ -149,6 +149,29 @@ TEST(BatchCli, RunWritesEveryJobsOutputsAndARerunSkipsThem) {
   EXPECT_NE(text.out.find("4 solved, 0 failed (4 done before with the same inputs, skipped)"), std::string::npos) << text.out;
 }
 
+// "arms": "both" runs the two-arm door task, as kine learn --arm both: each job's action file
+// drives both arms; the default action name says so.
+TEST(BatchCli, BothArmsRunTheTwoArmDoorTask) {
+  const std::string dir = work("arms");
+  fs::create_directories(dir);
+  std::ofstream(dir + "/arms.json") << R"({"characters": [{"name": "mid", "biped": {"height": 1.75}}],
+    "actions": [{"task": "door", "control": "fk", "arms": "both"}], "variants": 2, "seed": 4})";
+  ASSERT_EQ(runKine("batch plan " + dir + "/arms.json -o " + dir + "/plan").status, 0);
+  const auto r = runKine("batch run " + dir + "/plan --json");
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  const nlohmann::json s = nlohmann::json::parse(r.out);
+  EXPECT_EQ(s["solved"], 2);
+  for (const auto& job : s["results"]) {
+    const std::string out = dir + "/plan/" + job["out"].get<std::string>();
+    EXPECT_NE(out.find("/door-fk-both/"), std::string::npos) << out;
+    const nlohmann::json action = readJson(out + "/action.json");
+    EXPECT_EQ(action["character"]["arm"], "both");
+    EXPECT_EQ(action["stats"]["actions_per_state"], 14);
+    EXPECT_TRUE(action["actions"][0]["joints"].contains("Bip01 L UpperArm"));
+    EXPECT_TRUE(action["actions"][0]["joints"].contains("Bip01 R UpperArm"));
+  }
+}
+
 TEST(BatchCli, AProgressLineOnlyOnATerminal) {
   const std::string dir = work("progress");
   ASSERT_EQ(runKine("batch plan " + kData + "small.json -o " + dir).status, 0);
@@ -282,6 +305,10 @@ TEST(BatchCli, BadManifestsAreRefusedNamingTheFileAndKeyAndNothingIsWritten) {
       {"bad_control", R"({"characters": [{"name": "a", "biped": {}}], "actions": [{"task": "door", "control": "fk7"}]})",
        "expected fk, ik or fk6 for \"actions[0].control\""},
       {"no_task", R"({"characters": [{"name": "a", "biped": {}}], "actions": [{"control": "fk"}]})", "\"task\""},
+      {"bad_arms", R"({"characters": [{"name": "a", "biped": {}}], "actions": [{"task": "door", "arms": "left"}]})",
+       "expected \"knob\" or \"both\" for \"actions[0].arms\", found \"left\""},
+      {"both_arms_ik", R"({"characters": [{"name": "a", "biped": {}}], "actions": [{"task": "door", "control": "ik", "arms": "both"}]})",
+       "expected \"both\" only for the door task with fk or fk6 control"},
       {"duplicate_names", R"({"characters": [{"name": "a", "biped": {}}, {"name": "a", "biped": {}}], "actions": [{"task": "door"}]})",
        "a name no other character has"},
       {"duplicate_actions", R"({"characters": [{"name": "a", "biped": {}}], "actions": [{"task": "door"}, {"task": "door"}]})",
