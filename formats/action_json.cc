@@ -281,6 +281,17 @@ void checkRoot(const JsonNode& root, const glm::vec3& simulated, const std::stri
   }
 }
 
+// The index of the action an action entry names, one of the task's (else the entry's error).
+int actionNamed(const learn::Task& task, const JsonNode& nameNode) {
+  const std::string name = nameNode.string();
+  for (int m = 0; m < task.actionCount(); ++m) {
+    if (task.action(m).name == name) return m;
+  }
+  std::string names;
+  for (int k = 0; k < task.actionCount(); ++k) names += (k ? ", " : "") + task.action(k).name;
+  nameNode.fail("one of the " + std::string(learn::controlName(task.options().control)) + " actions (" + names + ")", nameNode.describe());
+}
+
 // Version 1 recorded its angles rounded to 1e-4 degrees: the actions are re-simulated by name
 // and each recorded pose checked against the simulation, and the poses baked are the
 // simulation's (so a version-1 file exports as it always did).
@@ -304,18 +315,12 @@ void readVersion1(const JsonNode& j, const learn::Task& task, LoadedAction& a) {
   solution.event.push_back(0);
   const JsonNode actions = j["actions"];
   actions.expectArray("an array of actions");
-  std::string names;
-  for (int k = 0; k < task.actionCount(); ++k) names += (k ? ", " : "") + task.action(k).name;
   for (std::size_t k = 0; k < actions.size(); ++k) {
     const JsonNode action = actions[k];
     action.expectObject("an object {\"name\", \"root\", \"joints\", ...}");
     const JsonNode nameNode = action["name"];
     const std::string name = nameNode.string();
-    int index = -1;
-    for (int m = 0; m < task.actionCount(); ++m) {
-      if (task.action(m).name == name) index = m;
-    }
-    if (index < 0) nameNode.fail("one of the " + std::string(learn::controlName(to.control)) + " actions (" + names + ")", nameNode.describe());
+    const int index = actionNamed(task, nameNode);
     const std::string context = "action " + std::to_string(k + 1) + ", '" + name + "'";
     const learn::StepResult step = learn::step(task, data, state, index);
     const bool last = k + 1 == actions.size();
@@ -424,20 +429,12 @@ void readRecorded(const JsonNode& j, const learn::Task& task, LoadedAction& a) {
   r.poses.push_back(poseOf(j["start"], false, true, "at the start"));
   const JsonNode actions = j["actions"];
   actions.expectArray("an array of actions");
-  std::string names;
-  for (int k = 0; k < task.actionCount(); ++k) names += (k ? ", " : "") + task.action(k).name;
   for (std::size_t k = 0; k < actions.size(); ++k) {
     const JsonNode action = actions[k];
     action.expectObject("an object {\"name\", \"root\", \"joints\", ...}");
     const JsonNode nameNode = action["name"];
     const std::string name = nameNode.string();
-    int index = -1;
-    for (int m = 0; m < task.actionCount(); ++m) {
-      if (task.action(m).name == name) index = m;
-    }
-    if (index < 0) {
-      nameNode.fail("one of the " + std::string(learn::controlName(a.task_options.control)) + " actions (" + names + ")", nameNode.describe());
-    }
+    const int index = actionNamed(task, nameNode);
     r.actions.push_back(index);
     const std::string context = "in action " + std::to_string(k + 1) + ", '" + name + "'";
     const bool before = r.poses.back().event;
