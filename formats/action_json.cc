@@ -117,6 +117,7 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
                 {"open_degrees", round6(to.open_degrees)}};
   // Written only where they differ from the defaults, so files without them stay as they were.
   if (sc.max_open_degrees != DoorSceneOptions{}.max_open_degrees) j["scene"]["max_open_degrees"] = round6(sc.max_open_degrees);
+  if (sc.swing_toward) j["scene"]["swing"] = "toward";
   if (!sc.obstacles.empty()) j["scene"]["obstacles"] = sceneToJson(sc)["obstacles"];
   if (sc.goal) j["scene"]["goal"] = sceneToJson(sc)["goal"];
   if (!startPlacement(sc).identity()) j["scene"]["start"] = sceneToJson(sc)["start"];
@@ -181,7 +182,13 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
     nlohmann::ordered_json a;
     a["step"] = static_cast<int>(k) + 1;
     a["name"] = task.action(sol.actions[k]).name;
-    if (door) a["door"] = happened ? "opens" : (sol.event[k + 1] ? "open" : "closed");
+    if (door && door->pulled()) {
+      // Pulled open: "opens" (unlatched and taken hold of), "held", "swings open" (let go of), "open".
+      const int was = door->doorLevel(sol.states[k]), is = door->doorLevel(state);
+      a["door"] = is == 0 ? "closed" : is == 1 ? (was == 0 ? "opens" : "held") : was < 2 ? "swings open" : "open";
+    } else if (door) {
+      a["door"] = happened ? "opens" : (sol.event[k + 1] ? "open" : "closed");
+    }
     if (grab) {
       a["hand"] = happened ? "closes" : (sol.event[k + 1] ? "holding" : "open");
       a["object"] = objectAt(state, sol.event[k + 1] != 0);
@@ -392,9 +399,23 @@ void readRecorded(const JsonNode& j, const learn::Task& task, LoadedAction& a) {
   const char* before = grab ? "open" : "closed";
   const char* happens = grab ? "closes" : "opens";
   const char* after = grab ? "holding" : "open";
+  const auto* doorTask = dynamic_cast<const learn::DoorTask*>(&task);
+  const bool pulled = doorTask && doorTask->pulled();
+  int level = 0;  // a pulled door's: 0 closed, 1 held, 2 open
   auto eventOf = [&](const JsonNode& step, bool previous, bool start, const std::string& context) {
     const JsonNode node = step[field];
     const std::string v = node.string();
+    if (pulled && !start) {
+      // "opens" and "swings open" where the door's state changes, "closed", "held", "open" where it stays.
+      const char* expected = level == 0 ? "\"closed\", \"opens\" or \"swings open\"" : level == 1 ? "\"held\" or \"swings open\"" : "\"open\"";
+      const int next = v == "closed" ? 0 : v == "opens" || v == "held" ? 1 : v == "swings open" || v == "open" ? 2 : -1;
+      const bool changes = v == "opens" || v == "swings open";
+      if (next < 0 || next < level || (next != level) != changes || (v == "opens" && level != 0)) {
+        node.failPlain(std::string(expected) + " (" + context + ", the door pulled open)", node.describe());
+      }
+      level = next;
+      return level > 0;
+    }
     if (start) {
       if (v != before) node.failPlain("\"" + std::string(before) + "\" (" + context + ")", node.describe());
       return false;
@@ -420,6 +441,7 @@ void readRecorded(const JsonNode& j, const learn::Task& task, LoadedAction& a) {
       joints.failPlain("the joints the start records (" + names + ") (" + context + ")", joints.describe());
     }
     p.event = eventOf(step, previous, start, context);
+    p.held = pulled && level == 1;
     if (grab) {
       p.has_object = true;
       p.object = pointOf(step["object"]);
@@ -527,6 +549,11 @@ LoadedAction readAction(const detail::JsonDocument& document) {
   if (const std::optional<JsonNode> open = sc.find("max_open_degrees")) {
     a.scene.max_open_degrees = open->real();
     options.add("door scene max_open_degrees", *open);
+  }
+  if (const std::optional<JsonNode> swing = sc.find("swing")) {
+    const std::string way = swing->string();
+    if (way != "away" && way != "toward") swing->fail("\"away\" or \"toward\"", swing->describe());
+    a.scene.swing_toward = way == "toward";
   }
   if (const std::optional<JsonNode> obstacles = sc.find("obstacles")) {
     SceneFile copy;

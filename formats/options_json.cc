@@ -141,6 +141,11 @@ std::map<std::string, Setter> doorFields(DoorSceneOptions& o, bool versioned) {
       if (side != "left" && side != "right") v.fail("\"left\" or \"right\" (the character's side of the hinge)", v.describe());
       o.hinge_on_left = side == "left";
     };
+    fields["swing"] = [&o](const JsonNode& v) {
+      const std::string way = v.string();
+      if (way != "away" && way != "toward") v.fail("\"away\" or \"toward\" (which way the door swings from the character)", v.describe());
+      o.swing_toward = way == "toward";
+    };
   } else {
     fields["type"] = [](const JsonNode& v) {
       if (v.string() != "door") v.fail("\"door\"", v.describe());
@@ -386,6 +391,7 @@ nlohmann::ordered_json sceneToJson(const DoorSceneOptions& o) {
                {"door_thickness", r6(o.door_thickness)}, {"door_clearance", r6(o.door_clearance)}, {"knob_height", r6(o.knob_height)},
                {"knob_inset", r6(o.knob_inset)},         {"knob_size", r6(o.knob_size)},           {"hinge", o.hinge_on_left ? "left" : "right"},
                {"max_open_degrees", r6(o.max_open_degrees)}};
+  if (o.swing_toward) j["door"]["swing"] = "toward";
   // The box's axes as X, Y, Z rotations (R = Rz Ry Rx), in double: Y from the first column,
   // Z from it too (any Z at the gimbal, where Y is +-90 degrees), then X from what is left
   // once Y and Z are undone, so that the three always compose back to R.

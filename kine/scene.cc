@@ -108,17 +108,20 @@ Scene makeDoorScene(const DoorSceneOptions& o) {
   const float halfDoor = 0.5f * o.door_width;
   SceneHinge hinge;
   hinge.name = "door hinge";
-  hinge.pivot = glm::vec3(hingeSign * halfDoor, 0.0f, zFar);
-  // Turning about +Y moves a point at -X (relative to the pivot) toward +Z: opening away.
-  hinge.axis = glm::vec3(0.0f, hingeSign, 0.0f);
+  // A door pulled open (swing_toward) sits flush with the near face instead.
+  const float panelFar = o.swing_toward ? zNear + o.door_thickness : zFar;
+  hinge.pivot = glm::vec3(hingeSign * halfDoor, 0.0f, o.swing_toward ? zNear : zFar);
+  // Turning about +Y moves a point at -X (relative to the pivot) toward +Z: opening away;
+  // about -Y, toward the character.
+  hinge.axis = glm::vec3(0.0f, o.swing_toward ? -hingeSign : hingeSign, 0.0f);
   hinge.min_radians = 0.0f;
   hinge.max_radians = o.max_open_degrees * 3.14159265358979323846f / 180.0f;
   s.hinges.push_back(hinge);
   const float panelBottom = o.door_clearance;
-  s.objects.push_back({"door", boxFromBounds({-halfDoor, panelBottom, zFar - o.door_thickness},
-                                             {halfDoor, panelBottom + o.door_height, zFar}), 0});
+  s.objects.push_back({"door", boxFromBounds({-halfDoor, panelBottom, panelFar - o.door_thickness},
+                                             {halfDoor, panelBottom + o.door_height, panelFar}), 0});
   const float knobX = -hingeSign * (halfDoor - o.knob_inset);
-  const float knobFace = zFar - o.door_thickness;
+  const float knobFace = panelFar - o.door_thickness;
   const float k = 0.5f * o.knob_size;
   s.objects.push_back({"knob", boxFromBounds({knobX - k, o.knob_height - k, knobFace - o.knob_size},
                                              {knobX + k, o.knob_height + k, knobFace}), 0});

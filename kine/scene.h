@@ -53,7 +53,9 @@ Obb worldBox(const Scene& scene, int object, std::span<const float> hinge_angles
 
 // The paper's scene. The character stands at the origin facing +Z; the wall's near face is
 // the plane z = wall_distance. The door panel sits in the doorway flush with the wall's far
-// face and hinges on its far edge, so positive angles swing it away from the character (+Z).
+// face and hinges on its far edge, so positive angles swing it away from the character (+Z);
+// with swing_toward, it sits flush with the near face, hinges on its near edge, and positive
+// angles swing it toward the character (-Z).
 // The knob is on the character's side of the panel, its centre knob_height above the floor
 // and knob_inset from the panel's free edge. Objects: "wall left", "wall right", "lintel",
 // "door", "knob"; hinge: "door hinge" (0 closed, up to max_open_degrees).
@@ -92,6 +94,9 @@ struct DoorSceneOptions {
   float knob_size = 0.06f;        // the knob is a cube of this side standing out of the panel
   bool hinge_on_left = true;      // on the character's left (+X), so the knob is on its right
   float max_open_degrees = 100.0f;
+  // false: the door swings away from the character (pushed open); true: toward it (pulled
+  // open): the panel sits flush with the wall's near face and hinges on its near edge.
+  bool swing_toward = false;
   std::vector<SceneWall> walls;     // added after the door's objects, in order, then the obstacles
   std::vector<SceneBox> obstacles;  // added after the door's objects and the walls, in order
   // Where the door task ends: the character's root on the floor inside this box, beyond the

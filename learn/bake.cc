@@ -16,7 +16,9 @@ constexpr float kPi = 3.14159265358979323846f;
 
 float ease(float u) { return u * u * (3.0f - 2.0f * u); }  // smoothstep: zero velocity at both ends
 
-enum class SegmentKind { kHold, kArm, kWalk, kDoor, kGrasp };
+// kLetGo, kArmBack: a pulled door let go of: the arm drops from the knob to hang while the door
+// swings open (kDoor), then takes the pose the state records.
+enum class SegmentKind { kHold, kArm, kWalk, kDoor, kGrasp, kLetGo, kArmBack };
 
 struct Segment {
   SegmentKind kind = SegmentKind::kHold;
@@ -70,6 +72,7 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
   validate(o);
   checkShape(task, rec);
   const DoorTask* doorTask = dynamic_cast<const DoorTask*>(&task);
+  const bool pulled = doorTask && doorTask->pulled();
   const GrabTask* grabTask = dynamic_cast<const GrabTask*>(&task);
   const StateSpace& space = task.space();
   const std::vector<RecordedPose>& poses = rec.poses;
@@ -101,7 +104,16 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
     }
     seg.opens_door = doorTask && poses[k + 1].event && !poses[k].event;
     segments.push_back(seg);
-    if (seg.opens_door) segments.push_back({SegmentKind::kDoor, seg.to, seg.to, framesFor(o.door_swing_seconds, o.fps), false});
+    if (pulled) {
+      // A pulled door swings open when the hand lets go of it (it has held it up to here).
+      if (poses[k + 1].event && !poses[k + 1].held && (poses[k].held || !poses[k].event)) {
+        segments.push_back({SegmentKind::kLetGo, seg.to, seg.to, framesFor(o.joint_step_seconds, o.fps), false});
+        segments.push_back({SegmentKind::kDoor, seg.to, seg.to, framesFor(o.door_swing_seconds, o.fps), false});
+        segments.push_back({SegmentKind::kArmBack, seg.to, seg.to, framesFor(o.joint_step_seconds, o.fps), false});
+      }
+    } else if (seg.opens_door) {
+      segments.push_back({SegmentKind::kDoor, seg.to, seg.to, framesFor(o.door_swing_seconds, o.fps), false});
+    }
   }
   if (holdFrames > 0) segments.push_back({SegmentKind::kHold, last, last, holdFrames, false});
   int frames = 1;
@@ -151,6 +163,19 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
   bool holding = false;
   glm::vec3 carryFrom(0.0f);  // the object's offset when the hand closed on it
 
+  // A pulled door: how far the arm holds the knob (0 not, 1 fully; between, blending in or out),
+  // the door's angle where the hand holds it (-1: where the hand has pulled it, from the pose),
+  // and the last angle it was held at.
+  float hold = 0.0f, holdAngle = -1.0f, heldAngle = 0.0f;
+  glm::vec3 grip(0.0f);  // where the wrist took hold of the knob, from its centre (door closed)
+  Pose holding_pose(skel);
+  // The holding arm's boxes (upper arm, forearm, hand, fingers): they go with the knob.
+  std::vector<unsigned char> armBox(task.world().bodyBoxes().size(), 0);
+  for (std::size_t b = 0; b < armBox.size(); ++b) {
+    for (int j = task.world().bodyBoxes()[b].joint; j >= 0; j = skel.parent(j)) {
+      if (j == task.arm().upper) armBox[b] = 1;
+    }
+  }
   auto emit = [&](int f, const Joints& joints, glm::vec3 root, const glm::vec3* footTargets, float doorAngle, bool palmMayTouch,
                   int plantedFoot, const glm::vec3* plant) {
     // The recorded (interpolated) joints and root.
@@ -168,6 +193,37 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
         pose.local_rotations[legs[side].end] = glm::inverse(pose.world[parent].rotation) * skel.restRotation(legs[side].end);
         forwardKinematics(skel, pose);
       }
+    }
+    if (pulled && hold > 0.0f) {
+      // The hand on the knob (two-bone IK), the door where it holds it; blended with the
+      // recorded arm while the hand takes hold or lets go.
+      float angle = holdAngle;
+      if (angle < 0.0f) {
+        holding_pose = pose;
+        doorTask->holdDoor(holding_pose, angle);  // the angle the hand has pulled the door to
+        // Between two states the door comes only as far as the body lets it (a foot still
+        // planted where the door swings): the largest angle toward that clears it, by bisection.
+        updateBodyBoxes(task.world(), pose, cs);
+        auto clear = [&](float a) {
+          const float angles[1] = {a};
+          for (int object : {doorTask->door(), doorTask->knob()}) {
+            const Obb box = worldBox(task.world().scene(), object, std::span<const float>(angles, 1));
+            for (std::size_t b = 0; b < cs.body.size(); ++b) {
+              if (!armBox[b] && overlaps(box, cs.body[b])) return false;
+            }
+          }
+          return true;
+        };
+        if (angle > heldAngle && !clear(angle)) {
+          float lo = heldAngle, hi = angle;
+          for (int i = 0; i < 12; ++i) (clear(0.5f * (lo + hi)) ? lo : hi) = 0.5f * (lo + hi);
+          angle = lo;
+        }
+      }
+      doorTask->holdDoorAt(pose, angle, hold, &grip);
+      heldAngle = angle;
+      doorAngle = angle;
+      palmMayTouch = true;
     }
     for (int j = 0; j < skel.jointCount(); ++j) clip.rotation(f, j) = pose.local_rotations[j];
     clip.translation(f, 0) = pose.local_translations[0];
@@ -198,7 +254,8 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
       cs.hinge_angles[0] = doorAngle;
       updateSceneBoxes(task.world(), cs);
       updateBodyBoxes(task.world(), pose, cs);
-      const ContactReport r = queryContacts(task.world(), cs, doorTask->contactRules(palmMayTouch ? DoorPhase::kSwinging : DoorPhase::kOpen));
+      const DoorPhase phase = pulled && hold > 0.0f ? DoorPhase::kHeld : palmMayTouch ? DoorPhase::kSwinging : DoorPhase::kOpen;
+      const ContactReport r = queryContacts(task.world(), cs, doorTask->contactRules(phase));
       if (r.collision) {
         rep.first_collision_frame = f;
         rep.first_collision = describe(task.world(), r.first);
@@ -209,16 +266,59 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
   emit(0, poses.front().joints, poses.front().root, nullptr, 0.0f, false, -1, nullptr);
   int f = 1;
   Joints between;
+  float doorFrom = 0.0f;
+  // The joints with the acting arm hanging (a pulled door let go of).
+  float hangUpper[3], hangMiddle, hangHand[3];
+  task.armAngles(-1, hangUpper, hangMiddle, hangHand);
+  Joints hanging;
+  auto hangingOf = [&](const Joints& joints) {
+    hanging = joints;
+    for (JointAngles& j : hanging) {
+      const float* from = j.joint == task.arm().upper    ? hangUpper
+                          : j.joint == task.arm().middle ? &hangMiddle
+                          : j.joint == task.arm().end    ? hangHand
+                                                         : nullptr;
+      if (from) std::copy(from, from + j.count, j.radians);
+    }
+    return hanging;
+  };
   for (const Segment& seg : segments) {
     const Joints& a0 = poses[seg.from].joints;
     const Joints& a1 = poses[seg.to].joints;
+    // A pulled door: the hand takes hold on the move that reaches the knob and holds it while
+    // the door is held (it lets go in the kLetGo segment after).
+    const bool holdsAtEnd = pulled && (poses[seg.to].held || (seg.kind != SegmentKind::kLetGo && seg.kind != SegmentKind::kDoor &&
+                                                             seg.kind != SegmentKind::kArmBack && seg.from != seg.to &&
+                                                             poses[seg.to].event && !poses[seg.from].held && !poses[seg.from].event));
+    const bool heldBefore = pulled && poses[seg.from].held && seg.from != seg.to;
     const glm::vec3 r0 = poses[seg.from].root, r1 = poses[seg.to].root;
     const float d = r1.z - r0.z;
     const glm::vec3 feetStart[2] = {feet[0], feet[1]};
     for (int k = 1; k <= seg.frames; ++k, ++f) {
       const float u = static_cast<float>(k) / static_cast<float>(seg.frames);
       const bool palmMayTouch = doorOpen ? door < openAngle : false;
+      if (pulled && seg.kind != SegmentKind::kLetGo) {
+        // The hand holds the knob where the touch left it, from the touch until it lets go.
+        hold = heldBefore || (holdsAtEnd && seg.kind == SegmentKind::kHold) ? 1.0f : 0.0f;
+        holdAngle = -1.0f;
+      }
       switch (seg.kind) {
+        case SegmentKind::kLetGo:
+          // The hand lets go of the knob where it held it and drops; the door waits.
+          hold = 1.0f - ease(u);
+          holdAngle = heldAngle;
+          mix(a1, hangingOf(a1), ease(u), between);
+          emit(f, between, r1, nullptr, heldAngle, true, -1, nullptr);
+          if (k == seg.frames) {
+            hold = 0.0f;
+            door = heldAngle;
+          }
+          break;
+        case SegmentKind::kArmBack:
+          // The door open, the arm takes the pose the state records.
+          mix(hangingOf(a1), a1, ease(u), between);
+          emit(f, between, r1, nullptr, door, false, -1, nullptr);
+          break;
         case SegmentKind::kHold:
           emit(f, a1, r1, nullptr, door, palmMayTouch, -1, nullptr);
           break;
@@ -228,7 +328,10 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
           // closes on.
           mix(a0, a1, ease(u), between);
           emit(f, between, r1, nullptr, door, palmMayTouch || seg.opens_door || seg.reaches_object, -1, nullptr);
-          if (seg.opens_door && k == seg.frames) rep.touch_frame = f;
+          if (seg.opens_door && k == seg.frames) {
+            rep.touch_frame = f;
+            grip = pose.world[task.arm().end].translation - doorTask->knobPosition();  // a pulled door is held from here
+          }
           break;
         }
         case SegmentKind::kGrasp: {
@@ -248,6 +351,15 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
           break;
         }
         case SegmentKind::kDoor: {
+          if (pulled) {
+            // Let go of, the door swings on from where it was held, past the arm hanging.
+            if (k == 1) doorFrom = door;
+            door = doorFrom + (openAngle - doorFrom) * ease(u);
+            doorOpen = true;
+            emit(f, hangingOf(a1), r1, nullptr, door, true, -1, nullptr);
+            if (k == seg.frames) rep.door_open_frame = f;
+            break;
+          }
           door = openAngle * ease(u);
           doorOpen = true;
           emit(f, a1, r1, nullptr, door, true, -1, nullptr);
@@ -269,7 +381,10 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
           // A step may bring the palm to the knob (the door opens at its end) or the hand to the
           // object: the hand may meet it on the way, as on an arm move.
           emit(f, a1, root, targets, door, palmMayTouch || seg.opens_door || seg.reaches_object, stance, &plant);
-          if (seg.opens_door && k == seg.frames) rep.touch_frame = f;
+          if (seg.opens_door && k == seg.frames) {
+            rep.touch_frame = f;
+            grip = pose.world[task.arm().end].translation - doorTask->knobPosition();  // a pulled door is held from here
+          }
           break;
         }
       }

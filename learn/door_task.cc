@@ -6,6 +6,10 @@
 #include <optional>
 #include <stdexcept>
 
+#include <glm/gtc/quaternion.hpp>
+
+#include "kine/ik.h"
+
 namespace kine::learn {
 
 namespace {
@@ -24,6 +28,9 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
   const DoorTaskOptions& o = options_;
   knob_ = world_.scene().findObject("knob");
   door_ = world_.scene().findObject("door");
+  pulled_ = sceneOptions.swing_toward;
+  // Holding the knob, the wrist stands in front of it, the hand reaching it.
+  grip_ = glm::vec3(0.0f, 0.0f, -(0.5f * sceneOptions.knob_size + 0.05f));
   buildContactRules();
 
   // What passing the wall means: the character's centre past the wall's far face by the depth
@@ -66,7 +73,8 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
                                 std::to_string(o.walk_ahead));
   }
   const int W = o.walk_positions;
-  buildSpace(W, W - 1 - o.walk_ahead, o.door == DoorModel::kMarkov ? "door" : "", "");
+  if (pulled_) options_.door = DoorModel::kMarkov;  // closed, held, open: in the state
+  buildSpace(W, W - 1 - o.walk_ahead, o.door == DoorModel::kMarkov ? "door" : "", "", pulled_ ? 3 : 2);
 
   goal_walk_ = -1;
   for (int i = start_walk_; i < W && goal_walk_ < 0; ++i) {
@@ -103,6 +111,15 @@ void DoorTask::buildContactRules() {
   // Swinging: the palm goes with the knob and the panel.
   rules_[static_cast<int>(DoorPhase::kSwinging)].objects[knob_].bodies = palm_box_;
   rules_[static_cast<int>(DoorPhase::kSwinging)].objects[door_].bodies = palm_box_;
+  // Held (a pulled door): the hand on the knob, the forearm along it may rest on the knob and the panel.
+  std::vector<unsigned char> forearm = palm_box_;
+  for (std::size_t b = 0; b < forearm.size(); ++b) {
+    for (int j = world_.bodyBoxes()[b].joint; j >= 0; j = skeleton_.parent(j)) {
+      if (j == arm_.middle) forearm[b] = 1;
+    }
+  }
+  rules_[static_cast<int>(DoorPhase::kHeld)].objects[knob_].bodies = forearm;
+  rules_[static_cast<int>(DoorPhase::kHeld)].objects[door_].bodies = forearm;
   for (const ContactRules& r : rules_) validate(world_, r);
   knob_bit_ = std::uint64_t{1} << sensorBit(rules_[static_cast<int>(DoorPhase::kClosed)], knob_);
 }
@@ -116,9 +133,71 @@ void DoorTask::prepare(TaskData& data) const {
   updateSceneBoxes(world_, data.after);
 }
 
+int DoorTask::doorLevel(StateIndex state) const {
+  return doorDimension() >= 0 ? space_.coordinate(state, doorDimension()) : 0;
+}
+
+bool DoorTask::holdDoor(Pose& pose, float& radians) const {
+  const SceneHinge& h = world_.scene().hinges[0];
+  const glm::vec3 knob0 = knobPosition() - h.pivot;
+  // The angle about the hinge from the closed knob to the hand, in the plane of the swing.
+  glm::vec3 v0 = knob0 - h.axis * glm::dot(knob0, h.axis);
+  const glm::vec3 hand = pose.world[arm_.end].translation - h.pivot;
+  glm::vec3 v = hand - h.axis * glm::dot(hand, h.axis);
+  float angle = std::atan2(glm::dot(h.axis, glm::cross(v0, v)), glm::dot(v0, v));
+  radians = std::clamp(angle, 0.0f, doorOpenRadians());
+  return holdDoorAt(pose, radians);
+}
+
+bool DoorTask::holdDoorAt(Pose& pose, float radians, float reach, const glm::vec3* wristGrip) const {
+  const SceneHinge& h = world_.scene().hinges[0];
+  const glm::vec3 knob0 = knobPosition() - h.pivot;
+  const glm::quat turn = glm::angleAxis(radians, h.axis);
+  const glm::vec3 grip = h.pivot + turn * (knob0 + (wristGrip ? *wristGrip : grip_));
+  const glm::vec3 target = reach >= 1.0f ? grip : pose.world[arm_.end].translation + (grip - pose.world[arm_.end].translation) * reach;
+  // The elbow keeps its side: the pole is where it points in `pose` (out and down if straight).
+  const glm::vec3 shoulder = pose.world[arm_.upper].translation, elbow = pose.world[arm_.middle].translation;
+  const glm::vec3 line = pose.world[arm_.end].translation - shoulder;
+  glm::vec3 pole = (elbow - shoulder) - line * (glm::dot(elbow - shoulder, line) / std::max(glm::dot(line, line), 1e-12f));
+  if (glm::dot(pole, pole) < 1e-6f) pole = glm::vec3(options_.arm == Side::kLeft ? 1.0f : -1.0f, -1.0f, 0.0f);
+  const IkResult r = solveTwoBoneIk(skeleton_, pose, arm_, target, pole);
+  return r.residual <= options_.grasp_margin_m;
+}
+
+bool DoorTask::swingClear(Pose& pose, CollisionState& cs, const glm::vec3& root, float radians) const {
+  poseFor(-1, pose);
+  pose.local_translations[0] = root;
+  forwardKinematics(skeleton_, pose);
+  updateBodyBoxes(world_, pose, cs);
+  const float open = doorOpenRadians();
+  const int samples = std::max(1, static_cast<int>(std::ceil((open - radians) / (5.0f * kPi / 180.0f))));
+  float angles[1] = {0.0f};
+  for (int k = 1; k <= samples; ++k) {
+    angles[0] = radians + (open - radians) * static_cast<float>(k) / static_cast<float>(samples);
+    for (int object : {door_, knob_}) {
+      const Obb box = worldBox(world_.scene(), object, std::span<const float>(angles, 1));
+      for (std::size_t b = 0; b < cs.body.size(); ++b) {
+        if (overlaps(box, cs.body[b])) return false;
+      }
+    }
+  }
+  return true;
+}
+
 Outcome DoorTask::evaluate(TaskData& data, StateIndex state, bool doorOpen) const {
   if (space_.forbidden(state)) return Outcome::kForbidden;
   if (!poseFor(state, data.pose)) return Outcome::kForbidden;
+  if (pulled_ && doorLevel(state) == 1) {
+    // Held: the arm on the knob, the door where the hand has pulled it.
+    float angle = 0.0f;
+    if (!holdDoor(data.pose, angle)) return Outcome::kForbidden;
+    CollisionState& cs = data.moving;
+    cs.hinge_angles[0] = angle;
+    updateSceneBoxes(world_, cs);
+    updateBodyBoxes(world_, data.pose, cs);
+    if (queryContacts(world_, cs, contactRules(DoorPhase::kHeld)).collision) return Outcome::kCollision;
+    return swingClear(data.pose, cs, rootPosition(state), angle) ? Outcome::kRelease : Outcome::kFree;
+  }
   CollisionState& cs = doorOpen ? data.after : data.before;
   updateBodyBoxes(world_, data.pose, cs);
   // The door's rules (contactRules): closed, the knob is a target for the palm, which may rest
@@ -134,6 +213,8 @@ Outcome DoorTask::evaluate(TaskData& data, StateIndex state, bool doorOpen) cons
 Outcome DoorTask::evaluateSweep(TaskData& data, StateIndex lower, bool doorOpen) const {
   const int walk = walkDimension();
   if (space_.coordinate(lower, walk) + 1 >= space_.dimension(walk).count || space_.forbidden(lower)) return Outcome::kFree;
+  // Held, the door goes with the hand: both ends of the step are checked as states.
+  if (pulled_ && doorLevel(lower) == 1) return Outcome::kFree;
   if (!poseFor(lower, data.pose)) return Outcome::kFree;
   const float step = static_cast<float>(space_.dimension(walk).step);
   const int pieces = std::max(2, static_cast<int>(std::ceil(step / 0.05f)));  // every 5 cm

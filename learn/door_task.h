@@ -1,11 +1,21 @@
 // The paper's task: open the closed door and walk through it. The palm touching the knob
 // while the door is closed unlatches it (the event); it swings away; passing the wall with the
 // door open is the goal. The body control, the state space and the transitions are Task's.
+//
+// A door that swings toward the character (the scene's swing_toward) is pulled open. Its
+// state is a dimension of three values: closed, held, open (the door model is always markov).
+// The palm touching the knob unlatches the door and takes hold of it. While held, the door
+// stands at the angle that brings the knob nearest the hand (stepping back pulls it), and the
+// arm holds the knob by two-bone IK: a held state is forbidden where the knob is out of reach,
+// and collides where the body (the holding hand excepted) meets the door or anything else. Once
+// the rest of the swing, from that angle to open_degrees, is clear of the body, the hand lets
+// go and the door swings open: the character has to step back, pulling, before it can pass.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
+#include "kine/fk.h"
 #include "kine/scene.h"
 #include "learn/task.h"
 
@@ -16,8 +26,9 @@ using DoorTaskOptions = TaskOptions;
 // Which contact rules hold: the door closed (the knob a sensor for the palm, which may rest
 // on the panel while it senses the knob), the closed door during a walking step (the knob
 // ignored, the palm may rest on the panel), the door swinging after the touch (the palm may
-// stay on the knob and the panel) and the door open (everything an obstacle).
-enum class DoorPhase { kClosed, kClosedSweep, kSwinging, kOpen };
+// stay on the knob and the panel), the door open (everything an obstacle), and a pulled door
+// held (the hand holds the knob: the hand and the forearm may rest on the knob and the panel).
+enum class DoorPhase { kClosed, kClosedSweep, kSwinging, kOpen, kHeld };
 
 // The task's options checked against the scene's (open_degrees within max_open_degrees).
 void validate(const DoorTaskOptions& options, const DoorSceneOptions& scene);
@@ -41,6 +52,23 @@ class DoorTask final : public Task {
   // World position of the knob with the door closed.
   glm::vec3 knobPosition() const;
   float doorOpenRadians() const;
+  // The door swings toward the character and is pulled open (three door states).
+  bool pulled() const { return pulled_; }
+  // The door's state in `state`: 0 closed, then (pulled) 1 held and 2 open, or 1 open.
+  int doorLevel(StateIndex state) const;
+  // Held (pulled doors): `pose` (FK up to date) with the acting arm moved by two-bone IK to hold
+  // the knob, and the door's angle, the one that brings the knob nearest the hand of `pose`
+  // (0 to open_degrees). Returns false when the knob there is out of the arm's reach. No
+  // allocation.
+  bool holdDoor(Pose& pose, float& radians) const;
+  // The same with the door at `radians`: the arm moved to hold its knob there; with `reach` below
+  // 1, the wrist only that part of the way from where `pose` has it (taking hold, letting go).
+  // `grip`: where the wrist holds the knob, from the knob's centre with the door closed (default:
+  // a fixed grip in front of it); the bake takes the one the touch ended in.
+  bool holdDoorAt(Pose& pose, float radians, float reach = 1.0f, const glm::vec3* grip = nullptr) const;
+  // Held: whether the door can swing from `radians` to open_degrees without meeting the body
+  // standing at `root` with the arm let go, hanging (`pose` and `cs` are scratch).
+  bool swingClear(Pose& pose, CollisionState& cs, const glm::vec3& root, float radians) const;
   // The contact rules of a phase (kine/contact.h), and the sensor bit of the knob in them.
   const ContactRules& contactRules(DoorPhase phase) const { return rules_[static_cast<int>(phase)]; }
   std::uint64_t knobSensed() const { return knob_bit_; }
@@ -50,9 +78,11 @@ class DoorTask final : public Task {
 
   int knob_ = -1;
   int door_ = -1;
-  ContactRules rules_[4];
+  ContactRules rules_[5];
   std::uint64_t knob_bit_ = 0;
   float wall_far_z_ = 0.0f;
+  bool pulled_ = false;
+  glm::vec3 grip_{0.0f};  // pulled: the hand joint's place relative to the knob's centre, closed
 };
 
 }  // namespace kine::learn

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "learn/door_task.h"
 #include "learn/grab_task.h"
 
 namespace kine::learn {
@@ -43,6 +44,7 @@ RecordedPose poseOf(const Task& task, TaskData* data, StateIndex state, bool eve
   p.root = task.rootPosition(state);
   p.joints = armJoints(task, state);
   p.event = event;
+  if (const auto* door = dynamic_cast<const DoorTask*>(&task)) p.held = door->pulled() && door->doorLevel(state) == 1;
   if (const auto* grab = dynamic_cast<const GrabTask*>(&task)) {
     p.has_object = true;
     p.object = grab->objectAt(*data, state, event);
@@ -117,6 +119,10 @@ Verification verifyRecorded(const Task& task, const RecordedAction& r, double de
     if (recorded.event != simulated.event) {
       return std::string("the event (") + task.eventName() + ") is recorded as " + (recorded.event ? "happened" : "not happened") +
              "; the task simulates " + (simulated.event ? "happened" : "not happened");
+    }
+    if (recorded.held != simulated.held) {
+      return std::string("the door is recorded as ") + (recorded.held ? "held" : "not held") + "; the task simulates it " +
+             (simulated.held ? "held" : "not held");
     }
     if (glm::length(recorded.root - simulated.root) > metres) {
       return "the root is at " + point(recorded.root) + "; the task simulates " + point(simulated.root);

@@ -28,6 +28,8 @@ struct RecordedPose {
   glm::vec3 root{0.0f};
   std::vector<JointAngles> joints;  // the same joints, in the same order, at every pose
   bool event = false;               // the task's event has happened (the door open, the object held)
+  bool held = false;                // a pulled door (swinging toward the character) is unlatched and
+                                    // held, the door following the hand; event is then true too
   bool has_object = false;          // grab: where the object's centre is
   glm::vec3 object{0.0f};
 };

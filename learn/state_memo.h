@@ -14,7 +14,8 @@
 namespace kine::learn {
 
 // What a state looks like to the task, memoised per (state, event).
-enum class Outcome : std::uint8_t { kUnknown = 0, kFree, kCollision, kTouch, kGoal, kForbidden };
+// kRelease: a pulled door's held state in which the hand lets go and the door swings open.
+enum class Outcome : std::uint8_t { kUnknown = 0, kFree, kCollision, kTouch, kGoal, kForbidden, kRelease };
 
 // Dense up to this many indices (64 MB), sparse above.
 inline constexpr StateIndex kDenseMemoMaxIndices = StateIndex{1} << 26;

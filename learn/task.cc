@@ -148,7 +148,7 @@ Task::Task(const Skeleton& skeleton, const TaskOptions& options, Scene scene, fl
   }
 }
 
-void Task::buildSpace(int W, int startWalk, const std::string& eventDimension, const std::string& eventAction) {
+void Task::buildSpace(int W, int startWalk, const std::string& eventDimension, const std::string& eventAction, int eventValues) {
   const TaskOptions& o = options_;
   start_walk_ = startWalk;
   std::vector<Dimension> dims;
@@ -213,7 +213,7 @@ void Task::buildSpace(int W, int startWalk, const std::string& eventDimension, c
     Dimension event;
     event.name = eventDimension;
     event.kind = DimensionKind::kEvent;
-    event.count = 2;
+    event.count = eventValues;
     event.first = 0;
     event.step = 1;
     event_dim_ = static_cast<int>(dims.size());
@@ -385,11 +385,13 @@ TaskData::TaskData(const Task& task)
     : pose(task.skeleton()),
       before(task.world()),
       after(task.world()),
+      moving(task.world()),
       memo(task.stateCount() * 2),
       sweep_memo(task.stateCount() * 2),
       coords(task.space().dimensionCount(), 0) {
   before.body_body = false;
   after.body_body = false;
+  moving.body_body = false;
   task.prepare(*this);
 }
 
@@ -424,8 +426,9 @@ bool sweepCollides(const Task& task, TaskData& data, StateIndex lower, bool even
 
 StateIndex reset(const Task& task, TaskData& data, StateIndex state) {
   data.event = false;
-  if (task.eventDimension() >= 0 && task.space().coordinate(state, task.eventDimension()) == 1) {
-    state = task.space().moved(state, task.eventDimension(), -1);
+  if (task.eventDimension() >= 0) {
+    const int level = task.space().coordinate(state, task.eventDimension());
+    if (level > 0) state = task.space().moved(state, task.eventDimension(), -level);
   }
   return state;
 }
@@ -449,7 +452,7 @@ StepResult step(const Task& task, TaskData& data, StateIndex state, int action) 
     return illegal(Outcome::kForbidden);
   }
   r.next = space.moved(state, a.dimension, a.delta);
-  bool event = task.eventDimension() >= 0 ? space.coordinate(r.next, task.eventDimension()) == 1 : data.event;
+  bool event = task.eventDimension() >= 0 ? space.coordinate(r.next, task.eventDimension()) >= 1 : data.event;
   if (a.dimension == task.eventDimension() && a.delta > 0) {
     // The event action (closing the hand): only where the state touches its target.
     if (memoised(task, data, state, false) != Outcome::kTouch) return illegal(Outcome::kForbidden);
@@ -469,6 +472,11 @@ StepResult step(const Task& task, TaskData& data, StateIndex state, int action) 
       data.event = true;
       r.event = true;
       if (task.eventDimension() >= 0) r.next = space.moved(r.next, task.eventDimension(), +1);
+      r.outcome = memoised(task, data, r.next, true);
+    }
+    if (r.outcome == Outcome::kRelease) {
+      // A pulled door the hand lets go of once the rest of its swing is clear: it swings open.
+      r.next = space.moved(r.next, task.eventDimension(), +1);
       r.outcome = memoised(task, data, r.next, true);
     }
   }

@@ -166,7 +166,10 @@ class Task {
   // which the start is `start_walk`, then the event bit if `event_dimension` is not empty,
   // with one action `event_action` on it unless that is empty; the actions; the IK grid; the
   // start state.
-  void buildSpace(int walk_positions, int start_walk, const std::string& event_dimension, const std::string& event_action);
+  // The event dimension has `event_values` values (2: before and after; 3: a pulled door's
+  // closed, held, open), stepped through one at a time by the transitions.
+  void buildSpace(int walk_positions, int start_walk, const std::string& event_dimension, const std::string& event_action,
+                  int event_values = 2);
   // Throws std::invalid_argument naming the object when the start state collides under `rules`.
   void checkStartClear(const ContactRules& rules, const std::string& what, int first_user_object) const;
 
@@ -205,6 +208,7 @@ struct TaskData {
   bool event = false;  // the event outside the state (the door, external); mirrors the bit otherwise
   Pose pose;
   CollisionState before, after;  // the scene before and after the event
+  CollisionState moving;         // the scene with the door between (a pulled door, held)
   // Indexed event * states + state: dense up to kDenseMemoMaxIndices (fk, ik, fk6), sparse
   // above (two arms), so memory follows the states visited, not the nominal count.
   StateMemo memo;        // what each (state, event) is

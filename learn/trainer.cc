@@ -280,6 +280,10 @@ bool validateSolution(const Task& task, const std::vector<int>& actions, std::st
         if (task.eventDimension() >= 0) s = space.moved(s, task.eventDimension(), +1);
         o = evaluateState(task, data, s, true);
       }
+      if (o == Outcome::kRelease) {  // a pulled door let go of: it swings open
+        s = space.moved(s, task.eventDimension(), +1);
+        o = evaluateState(task, data, s, true);
+      }
     }
     if (o == Outcome::kForbidden) return say("action " + std::to_string(k) + " (" + a.name + ") enters a forbidden state");
     if (o == Outcome::kCollision) return say("action " + std::to_string(k) + " (" + a.name + ") collides");
