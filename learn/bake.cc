@@ -167,7 +167,9 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
   // the door's angle where the hand holds it (-1: where the hand has pulled it, from the pose),
   // and the last angle it was held at.
   float hold = 0.0f, holdAngle = -1.0f, heldAngle = 0.0f;
-  glm::vec3 grip(0.0f);  // where the wrist took hold of the knob, from its centre (door closed)
+  // Where the wrist holds the knob, from its centre with the door closed: where the touch left
+  // it, moving over the first held move to the task's grip (where the learned states hold it).
+  glm::vec3 grip(0.0f), touchGrip(0.0f);
   Pose holding_pose(skel);
   // The holding arm's boxes (upper arm, forearm, hand, fingers): they go with the knob.
   std::vector<unsigned char> armBox(task.world().bodyBoxes().size(), 0);
@@ -298,13 +300,16 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
       const float u = static_cast<float>(k) / static_cast<float>(seg.frames);
       const bool palmMayTouch = doorOpen ? door < openAngle : false;
       if (pulled && seg.kind != SegmentKind::kLetGo) {
-        // The hand holds the knob where the touch left it, from the touch until it lets go.
+        // The hand holds the knob from the touch until it lets go.
         hold = heldBefore || (holdsAtEnd && seg.kind == SegmentKind::kHold) ? 1.0f : 0.0f;
+        const bool takesHold = heldBefore && (seg.from == 0 || !poses[seg.from - 1].held);
+        grip = takesHold ? touchGrip + (doorTask->grip() - touchGrip) * ease(u) : heldBefore ? doorTask->grip() : touchGrip;
         holdAngle = -1.0f;
       }
       switch (seg.kind) {
         case SegmentKind::kLetGo:
           // The hand lets go of the knob where it held it and drops; the door waits.
+          if (k == 1) rep.release_frame = f - 1;
           hold = 1.0f - ease(u);
           holdAngle = heldAngle;
           mix(a1, hangingOf(a1), ease(u), between);
@@ -330,7 +335,7 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
           emit(f, between, r1, nullptr, door, palmMayTouch || seg.opens_door || seg.reaches_object, -1, nullptr);
           if (seg.opens_door && k == seg.frames) {
             rep.touch_frame = f;
-            grip = pose.world[task.arm().end].translation - doorTask->knobPosition();  // a pulled door is held from here
+            touchGrip = pose.world[task.arm().end].translation - doorTask->knobPosition();  // a pulled door is held from here
           }
           break;
         }
@@ -367,15 +372,20 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
           break;
         }
         case SegmentKind::kWalk: {
-          // Two half steps: the lead foot swings while the other stands, then they swap.
-          glm::vec3 root = r0 + glm::vec3(0, 0, d * ease(u));
+          // Two half steps: the lead foot swings while the other stands, then they swap. Pulling a
+          // door back (held), the feet step back first and the body follows, pulling: the door
+          // comes on as the feet clear its way.
+          const bool pulling = pulled && hold > 0.0f && d < 0.0f;
+          const float uf = pulling ? std::min(1.0f, u / 0.8f) : u;              // the feet over the first 80%
+          const float ur = pulling ? std::max(0.0f, (u - 0.15f) / 0.85f) : u;  // the body from 15% on
+          glm::vec3 root = r0 + glm::vec3(0, 0, d * ease(ur));
           root.y -= o.pelvis_drop_m * std::sin(kPi * u);
           glm::vec3 targets[2] = {feetStart[0], feetStart[1]};
           const int first = leadFoot, second = 1 - leadFoot;
-          const int swing = u <= 0.5f ? first : second, stance = 1 - swing;
-          const float h = u <= 0.5f ? 2.0f * u : 2.0f * u - 1.0f;
-          targets[first] = feetStart[first] + glm::vec3(0, 0, d * ease(u <= 0.5f ? h : 1.0f));
-          if (u > 0.5f) targets[second] = feetStart[second] + glm::vec3(0, 0, d * ease(h));
+          const int swing = uf <= 0.5f ? first : second, stance = 1 - swing;
+          const float h = uf <= 0.5f ? 2.0f * uf : 2.0f * uf - 1.0f;
+          targets[first] = feetStart[first] + glm::vec3(0, 0, d * ease(uf <= 0.5f ? h : 1.0f));
+          if (uf > 0.5f) targets[second] = feetStart[second] + glm::vec3(0, 0, d * ease(h));
           targets[swing].y += o.step_height_m * std::sin(kPi * h);
           const glm::vec3 plant = targets[stance];
           // A step may bring the palm to the knob (the door opens at its end) or the hand to the
@@ -383,7 +393,7 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
           emit(f, a1, root, targets, door, palmMayTouch || seg.opens_door || seg.reaches_object, stance, &plant);
           if (seg.opens_door && k == seg.frames) {
             rep.touch_frame = f;
-            grip = pose.world[task.arm().end].translation - doorTask->knobPosition();  // a pulled door is held from here
+            touchGrip = pose.world[task.arm().end].translation - doorTask->knobPosition();  // a pulled door is held from here
           }
           break;
         }

@@ -1,7 +1,8 @@
 // Baking a learned solution into a motion clip: every low-level action becomes a smooth,
 // eased transition; a walk action becomes a procedural step cycle with the stance foot
 // planted by two-bone leg IK; after the palm reaches the knob the door swings open while the
-// character waits; the grasp closes the fingers on the object, which then goes with the hand. The other arm hangs relaxed throughout (or moves as its state says, both arms driven). The bake reports foot slide and
+// character waits (a pulled door: the hand holds the knob by IK while the door follows it, then
+// lets go, and the door swings open past the hanging arm); the grasp closes the fingers on the object, which then goes with the hand. The other arm hangs relaxed throughout (or moves as its state says, both arms driven). The bake reports foot slide and
 // checks every frame for collisions with the scene.
 #pragma once
 
@@ -32,6 +33,7 @@ struct BakeReport {
   float duration_seconds = 0.0f;
   int touch_frame = -1;             // the palm reaches the knob; grab: the hand has closed on the object
   int door_open_frame = -1;         // the door has finished swinging
+  int release_frame = -1;           // a pulled door: the last frame the hand holds it (it lets go after)
   float max_foot_slide_m = 0.0f;    // largest drift of a planted foot within one stance
   int first_collision_frame = -1;   // -1: every frame is collision-free
   std::string first_collision;      // "Bip01 R Forearm / door"

@@ -66,6 +66,8 @@ class DoorTask final : public Task {
   // `grip`: where the wrist holds the knob, from the knob's centre with the door closed (default:
   // a fixed grip in front of it); the bake takes the one the touch ended in.
   bool holdDoorAt(Pose& pose, float radians, float reach = 1.0f, const glm::vec3* grip = nullptr) const;
+  // The fixed grip: the wrist's place from the knob's centre, the door closed.
+  const glm::vec3& grip() const { return grip_; }
   // Held: whether the door can swing from `radians` to open_degrees without meeting the body
   // standing at `root` with the arm let go, hanging (`pose` and `cs` are scratch).
   bool swingClear(Pose& pose, CollisionState& cs, const glm::vec3& root, float radians) const;

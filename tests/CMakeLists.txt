@@ -21,6 +21,7 @@ add_executable(learn_tests
   learn/bake_test.cc
   learn/door_task_test.cc
   learn/door_task_two_arms_test.cc
+  learn/pulled_door_test.cc
   learn/grab_task_test.cc
   learn/q_table_test.cc
   learn/state_memo_test.cc

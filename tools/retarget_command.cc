@@ -12,9 +12,11 @@
 #include "formats/gltf.h"
 #include "formats/gltf_character.h"
 #include "formats/input_error.h"
+#include "learn/door_task.h"
 #include "kine/biped.h"
 #include "kine/retarget.h"
 #include "learn/bake.h"
+#include "learn/door_task.h"
 #include "tools/commands.h"
 #include "tools/output_path.h"
 #include "tools/rig_file.h"
@@ -72,7 +74,11 @@ ContactOptions knobContacts(const formats::LoadedAction& action, const MotionCli
   const Skeleton& s = action.task->skeleton();
   Pose pose(s);
   poseAtFrame(s, baked, bake.touch_frame, pose);
-  contacts.hands.push_back({action.task_options.arm, bake.touch_frame, bake.door_open_frame >= 0 ? bake.door_open_frame : bake.touch_frame,
+  // A pulled door's knob moves with the hand that holds it: the contact is the touch alone.
+  const auto* door = dynamic_cast<const learn::DoorTask*>(action.task.get());
+  const bool pulled = door && door->pulled();
+  contacts.hands.push_back({action.task_options.arm, bake.touch_frame,
+                            bake.door_open_frame >= 0 && !pulled ? bake.door_open_frame : bake.touch_frame,
                             pose.world[action.task->arm().end].translation});
   return contacts;
 }

@@ -85,7 +85,7 @@ Runner addSceneCommand(CLI::App& app) {
     std::cout << "  wall " << text("%.2f m ahead, %.2f m thick, %.2f m wide", d.wall_distance, d.wall_thickness, d.wall_width) << ", "
               << text("%.2f m high", d.wall_height) << "\n";
     std::cout << "  door " << text("%.2f x %.2f m", d.door_width, d.door_height) << ", hinged on the " << (d.hinge_on_left ? "left" : "right")
-              << text(", opens up to %.0f degrees away; knob %.2f m high", d.max_open_degrees, d.knob_height) << "\n";
+              << text(", opens up to %.0f degrees ", d.max_open_degrees) << (d.swing_toward ? "toward the character (pulled)" : "away") << text("; knob %.2f m high", d.knob_height) << "\n";
     if (!start.identity()) {
       glm::vec3 facing = start.direction(glm::vec3(0, 0, 1));
       for (int k = 0; k < 3; ++k) facing[k] = std::fabs(facing[k]) < 5e-4f ? 0.0f : facing[k];  // no "-0.000"
