@@ -13,6 +13,7 @@
 #include "formats/atomic_file.h"
 #include "formats/curve.h"
 #include "formats/input_error.h"
+#include "learn/door_task.h"
 #include "tools/commands.h"
 #include "tools/output_path.h"
 
@@ -36,7 +37,15 @@ std::string actionList(const learn::Task& task, const learn::Solution& sol) {
   for (std::size_t k = 0; k < sol.actions.size(); ++k) {
     if (!out.empty()) out += ", ";
     out += task.action(sol.actions[k]).name;
-    if (sol.event[k + 1] && !sol.event[k]) out += " (" + task.eventName() + ")";
+    const auto* door = dynamic_cast<const learn::DoorTask*>(&task);
+    if (door && door->pulled()) {
+      // Pulled open: the touch takes hold of the door, a later move lets go of it.
+      const int was = door->doorLevel(sol.states[k]), is = door->doorLevel(sol.states[k + 1]);
+      if (was == 0 && is == 1) out += " (takes hold of the door)";
+      if (was < 2 && is == 2) out += was == 0 ? " (door opens, let go of)" : " (lets go, the door swings open)";
+    } else if (sol.event[k + 1] && !sol.event[k]) {
+      out += " (" + task.eventName() + ")";
+    }
   }
   return out;
 }

@@ -27,4 +27,11 @@ for format in gltf glb; do
   "$kine" export "$work/room/action.json" --format "$format" -o "$file" > /dev/null
   if ! node "$validator/validate.mjs" "$file"; then status=1; fi
 done
+# A door that swings toward the character, pulled open (its hinge track turns the other way).
+"$kine" learn --scene "$(dirname "$0")/../../scenes/pull.json" --out "$work/pull" > /dev/null
+for format in gltf glb; do
+  file="$work/pull/pull.$format"
+  "$kine" export "$work/pull/action.json" --format "$format" -o "$file" > /dev/null
+  if ! node "$validator/validate.mjs" "$file"; then status=1; fi
+done
 exit $status

@@ -2,6 +2,7 @@
 // action file, exported and drawn), a doorway blocked by a crate is said to be unsolvable at
 // once, a start inside a pillar is the scene file's mistake, and kine scene inspect reports
 // the boxes a mesh became.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -310,6 +311,63 @@ TEST(SceneCli, ASecondWallsDoorwayIsWalkedThroughAndOneOffTheWayIsUnsolvable) {
   EXPECT_EQ(off.status, 1) << off.err;
   EXPECT_NE(off.err.find("unsolvable"), std::string::npos) << off.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/off/action.json"));
+}
+
+// A door that swings toward the character: pulled open, the character steps back holding the
+// knob, lets go once clear of the swing, and walks through; the action file says where the
+// door is held, verifies and exports collision-free. A wrong door state in the file, a swing
+// that is neither way, and a knob too low to pull from are said.
+TEST(SceneCli, ADoorThatSwingsTowardTheCharacterIsPulledOpenSteppingBackFirst) {
+  const std::string dir = work() + "/pull";
+  std::filesystem::create_directories(dir);
+  const auto inspect = runKine("scene inspect " + kExamples + "pull.json");
+  ASSERT_EQ(inspect.status, 0) << inspect.err;
+  EXPECT_NE(inspect.out.find("toward the character (pulled)"), std::string::npos) << inspect.out;
+  const auto r = runKine("learn --scene " + kExamples + "pull.json --out " + dir + "/a");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json a = nlohmann::json::parse(kine_test::slurpFile(dir + "/a/action.json"));
+  EXPECT_EQ(a["scene"]["swing"], "toward");
+  EXPECT_EQ(a["task"]["door_model"], "markov");
+  const double start = a["start"]["root"][2].get<double>();
+  std::vector<std::string> states;
+  int released = -1;
+  for (std::size_t k = 0; k < a["actions"].size(); ++k) {
+    states.push_back(a["actions"][k]["door"]);
+    if (states.back() == "swings open") released = static_cast<int>(k);
+  }
+  ASSERT_GE(released, 0);
+  EXPECT_EQ(std::count(states.begin(), states.end(), "opens"), 1);
+  EXPECT_GE(std::count(states.begin(), states.end(), "held"), 1);
+  EXPECT_LT(a["actions"][released]["root"][2].get<double>(), start - 0.3) << "let go before stepping back";
+  EXPECT_EQ(states.back(), "open");
+  EXPECT_EQ(runKine("inspect --verify " + dir + "/a/action.json").status, 0);
+  const auto bvh = runKine("export " + dir + "/a/action.json -o " + dir + "/pull.bvh");
+  ASSERT_EQ(bvh.status, 0) << bvh.err;
+  EXPECT_NE(bvh.out.find("collision-free"), std::string::npos) << bvh.out;
+
+  // "held" where the door is open: refused at its line.
+  std::string text = kine_test::slurpFile(dir + "/a/action.json");
+  const std::size_t at = text.find("\"door\": \"held\"");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, std::strlen("\"door\": \"held\""), "\"door\": \"open\"");
+  std::ofstream(dir + "/edited.json") << text;
+  const auto edited = runKine("export " + dir + "/edited.json -o " + dir + "/edited.bvh");
+  EXPECT_EQ(edited.status, 2) << edited.err;
+  EXPECT_NE(edited.err.find("edited.json:"), std::string::npos) << edited.err;
+  EXPECT_NE(edited.err.find("pulled open"), std::string::npos) << edited.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/edited.bvh"));
+
+  std::ofstream(dir + "/sideways.json") << R"({"format": "kine-scene", "version": 1, "door": {"swing": "sideways"}})";
+  const auto sideways = runKine("learn --scene " + dir + "/sideways.json --out " + dir + "/s");
+  EXPECT_EQ(sideways.status, 2);
+  EXPECT_NE(sideways.err.find("sideways.json:1:"), std::string::npos) << sideways.err;
+  EXPECT_NE(sideways.err.find("\"away\" or \"toward\""), std::string::npos) << sideways.err;
+
+  // The paper's knob height, 1.0 m: out of the 1.75 m Biped's reach from where the body clears the swing.
+  std::ofstream(dir + "/low.json") << R"({"format": "kine-scene", "version": 1, "door": {"swing": "toward"}})";
+  const auto low = runKine("learn --scene " + dir + "/low.json --out " + dir + "/low");
+  EXPECT_EQ(low.status, 1) << low.err;
+  EXPECT_NE(low.err.find("unsolvable"), std::string::npos) << low.err;
 }
 
 }  // namespace
