@@ -256,7 +256,8 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
       cs.hinge_angles[0] = doorAngle;
       updateSceneBoxes(task.world(), cs);
       updateBodyBoxes(task.world(), pose, cs);
-      const DoorPhase phase = pulled && hold > 0.0f ? DoorPhase::kHeld : palmMayTouch ? DoorPhase::kSwinging : DoorPhase::kOpen;
+      // A pulled door: the hand reaching for, holding or letting go of the knob, the forearm along it may rest on it.
+      const DoorPhase phase = pulled && (hold > 0.0f || palmMayTouch) ? DoorPhase::kHeld : palmMayTouch ? DoorPhase::kSwinging : DoorPhase::kOpen;
       const ContactReport r = queryContacts(task.world(), cs, doorTask->contactRules(phase));
       if (r.collision) {
         rep.first_collision_frame = f;

@@ -60,7 +60,9 @@ Runner addLearnCommand(CLI::App& app) {
   cmd->add_option("--epochs", a->job.training.max_epochs, "Maximum epochs before giving up, 1 to 10^8")
       ->check(integerIn(1, learn::kMaxEpochs))
       ->capture_default_str();
-  cmd->add_option("--door", a->door, "Door state: external (as in the paper) or markov (a state bit)")->capture_default_str();
+  CLI::Option* doorOption =
+      cmd->add_option("--door", a->door, "Door state: external (as in the paper) or markov (a state bit; always, for a door that swings toward the character)")
+          ->capture_default_str();
   cmd->add_option("--gamma", a->job.training.gamma, "Discount factor, [0, 1)")
       ->check(numberIn(0, 1, true, false, "a discount factor"))
       ->capture_default_str();
@@ -74,7 +76,7 @@ Runner addLearnCommand(CLI::App& app) {
   cmd->add_option("--table", a->table, "Q table storage: dense, sparse (rows only for the states visited) or auto (sparse above 64 MB); all learn the same")
       ->capture_default_str();
   cmd->add_flag("--json", a->job.json, "Print a JSON summary on stdout");
-  return [a]() {
+  return [a, doorOption]() {
     a->job.training.table = learn::parseTableKind(a->table);
     a->job.task.kind = learn::parseTaskKind(a->task);
     a->job.task.control = learn::parseControl(a->control);
@@ -86,6 +88,10 @@ Runner addLearnCommand(CLI::App& app) {
     if (!a->scene_file.empty()) {
       a->job.scene = formats::readSceneJson(a->scene_file);
       a->job.scene_file = a->scene_file;
+    }
+    if (a->job.scene.swing_toward && a->job.task.door == learn::DoorModel::kExternal && doorOption->count() > 0) {
+      std::cerr << "kine learn: note: " << a->scene_file
+                << " has a door that swings toward the character: its state (closed, held, open) is part of the learning state, as --door markov\n";
     }
     return runLearnJob(a->job);
   };
