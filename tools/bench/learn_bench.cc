@@ -2,6 +2,7 @@
 // costs one state evaluation: FK, body boxes, SAT against the scene), and a full `learn` per
 // control with its peak memory.
 #include <random>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -122,5 +123,55 @@ static void BM_LearnTwoArmFk6(benchmark::State& state) {
   state.counters["peak_rss_MB"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
 }
 BENCHMARK(BM_LearnTwoArmFk6)->Arg(1)->Arg(2)->ArgName("seed")->Unit(benchmark::kMillisecond)->Iterations(1);
+
+
+// A door that swings toward the character, pulled open (knob at 1.1 m): a held state's
+// evaluation (IK onto the knob, the door at the hand's angle, the rest of the swing checked
+// every 5 degrees), and a full `learn` for fk and ik.
+namespace {
+const learn::DoorTask& pulledTask(learn::Control c) {
+  static const Skeleton biped = makeBiped();
+  auto make = [](learn::Control control) {
+    learn::DoorTaskOptions o;
+    o.control = control;
+    DoorSceneOptions scene;
+    scene.swing_toward = true;
+    scene.knob_height = 1.1f;
+    return learn::DoorTask(biped, o, scene);
+  };
+  static const learn::DoorTask fk = make(learn::Control::kFk), ik = make(learn::Control::kIk);
+  return c == learn::Control::kFk ? fk : ik;
+}
+}  // namespace
+
+static void BM_EvaluateHeldState(benchmark::State& state) {
+  const learn::DoorTask& t = pulledTask(static_cast<learn::Control>(state.range(0)));
+  learn::TaskData data(t);
+  std::mt19937_64 rng(7);
+  std::vector<learn::StateIndex> held;
+  for (learn::StateIndex s = 0; s < t.stateCount(); ++s) {
+    if (t.doorLevel(s) == 1 && !t.space().forbidden(s)) held.push_back(s);
+  }
+  std::uniform_int_distribution<std::size_t> any(0, held.size() - 1);
+  for (auto _ : state) benchmark::DoNotOptimize(learn::evaluateState(t, data, held[any(rng)], true));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_EvaluateHeldState)->Arg(0)->Arg(1)->ArgName("fk0_ik1");
+
+static void BM_LearnPulledDoor(benchmark::State& state) {
+  const learn::DoorTask& t = pulledTask(static_cast<learn::Control>(state.range(0)));
+  learn::TrainingOptions o;
+  o.seed = 1;
+  int epochs = 0, length = 0;
+  for (auto _ : state) {
+    const learn::TrainingResult r = learn::train(t, o);
+    epochs = r.epochs_to_solution;
+    length = r.solution_length;
+    if (!r.solved) state.SkipWithError("not solved");
+  }
+  state.counters["epochs"] = epochs;
+  state.counters["length"] = length;
+}
+BENCHMARK(BM_LearnPulledDoor)->Arg(0)->Arg(1)->ArgName("fk0_ik1")->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace kine::bench
