@@ -29,6 +29,9 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
   knob_ = world_.scene().findObject("knob");
   door_ = world_.scene().findObject("door");
   pulled_ = sceneOptions.swing_toward;
+  if (pulled_ && o.both_arms) {
+    throw std::invalid_argument("both_arms (--arm both): expected a door that swings away; one that swings toward the character is pulled open with one hand");
+  }
   // Holding the knob, the wrist stands in front of it, the hand reaching it.
   grip_ = glm::vec3(0.0f, 0.0f, -(0.5f * sceneOptions.knob_size + 0.05f));
   buildContactRules();

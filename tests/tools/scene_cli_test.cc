@@ -363,6 +363,11 @@ TEST(SceneCli, ADoorThatSwingsTowardTheCharacterIsPulledOpenSteppingBackFirst) {
   EXPECT_NE(sideways.err.find("sideways.json:1:"), std::string::npos) << sideways.err;
   EXPECT_NE(sideways.err.find("\"away\" or \"toward\""), std::string::npos) << sideways.err;
 
+  // Pulled with one hand: both arms are refused.
+  const auto both = runKine("learn --scene " + kExamples + "pull.json --arm both --out " + dir + "/both");
+  EXPECT_EQ(both.status, 2);
+  EXPECT_NE(both.err.find("pulled open with one hand"), std::string::npos) << both.err;
+
   // The paper's knob height, 1.0 m: out of the 1.75 m Biped's reach from where the body clears the swing.
   std::ofstream(dir + "/low.json") << R"({"format": "kine-scene", "version": 1, "door": {"swing": "toward"}})";
   const auto low = runKine("learn --scene " + dir + "/low.json --out " + dir + "/low");
