@@ -589,6 +589,9 @@ LoadedAction readAction(const detail::JsonDocument& document) {
   } catch (const std::invalid_argument&) {
     doorModel.fail("external or markov", doorModel.describe());
   }
+  if (a.scene.swing_toward && to.door != learn::DoorModel::kMarkov && to.kind == learn::TaskKind::kDoor) {
+    doorModel.fail("markov (a door that swings toward the character is closed, held or open in the state)", doorModel.describe());
+  }
   to.arm = arm == "left" ? Side::kLeft : Side::kRight;
   // Both arms: the one on the knob's side acts first, as kine learn has it.
   to.both_arms = arm == "both";

@@ -107,9 +107,9 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
     if (pulled) {
       // A pulled door swings open when the hand lets go of it (it has held it up to here).
       if (poses[k + 1].event && !poses[k + 1].held && (poses[k].held || !poses[k].event)) {
-        segments.push_back({SegmentKind::kLetGo, seg.to, seg.to, framesFor(o.joint_step_seconds, o.fps), false});
+        segments.push_back({SegmentKind::kLetGo, seg.to, seg.to, framesFor(2.0f * o.joint_step_seconds, o.fps), false});
         segments.push_back({SegmentKind::kDoor, seg.to, seg.to, framesFor(o.door_swing_seconds, o.fps), false});
-        segments.push_back({SegmentKind::kArmBack, seg.to, seg.to, framesFor(o.joint_step_seconds, o.fps), false});
+        segments.push_back({SegmentKind::kArmBack, seg.to, seg.to, framesFor(2.0f * o.joint_step_seconds, o.fps), false});
       }
     } else if (seg.opens_door) {
       segments.push_back({SegmentKind::kDoor, seg.to, seg.to, framesFor(o.door_swing_seconds, o.fps), false});
@@ -170,7 +170,6 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
   // Where the wrist holds the knob, from its centre with the door closed: where the touch left
   // it, moving over the first held move to the task's grip (where the learned states hold it).
   glm::vec3 grip(0.0f), touchGrip(0.0f);
-  Pose holding_pose(skel);
   // The holding arm's boxes (upper arm, forearm, hand, fingers): they go with the knob.
   std::vector<unsigned char> armBox(task.world().bodyBoxes().size(), 0);
   for (std::size_t b = 0; b < armBox.size(); ++b) {
@@ -201,8 +200,7 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
       // recorded arm while the hand takes hold or lets go.
       float angle = holdAngle;
       if (angle < 0.0f) {
-        holding_pose = pose;
-        doorTask->holdDoor(holding_pose, angle);  // the angle the hand has pulled the door to
+        angle = doorTask->heldAngle(pose, &grip);  // the angle the hand has pulled the door to
         // Between two states the door comes only as far as the body lets it (a foot still
         // planted where the door swings): the largest angle toward that clears it, by bisection.
         updateBodyBoxes(task.world(), pose, cs);
@@ -288,12 +286,11 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
   for (const Segment& seg : segments) {
     const Joints& a0 = poses[seg.from].joints;
     const Joints& a1 = poses[seg.to].joints;
-    // A pulled door: the hand takes hold on the move that reaches the knob and holds it while
-    // the door is held (it lets go in the kLetGo segment after).
-    const bool holdsAtEnd = pulled && (poses[seg.to].held || (seg.kind != SegmentKind::kLetGo && seg.kind != SegmentKind::kDoor &&
-                                                             seg.kind != SegmentKind::kArmBack && seg.from != seg.to &&
-                                                             poses[seg.to].event && !poses[seg.from].held && !poses[seg.from].event));
+    // A pulled door: the hand holds the knob over the moves from a held pose (and at the end of
+    // the clip while the last pose is held); it lets go in the kLetGo segment after.
     const bool heldBefore = pulled && poses[seg.from].held && seg.from != seg.to;
+    const bool heldStill = pulled && seg.kind == SegmentKind::kHold && poses[seg.to].held;
+    const bool takesHold = heldBefore && (seg.from == 0 || !poses[seg.from - 1].held);
     const glm::vec3 r0 = poses[seg.from].root, r1 = poses[seg.to].root;
     const float d = r1.z - r0.z;
     const glm::vec3 feetStart[2] = {feet[0], feet[1]};
@@ -301,10 +298,14 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
       const float u = static_cast<float>(k) / static_cast<float>(seg.frames);
       const bool palmMayTouch = doorOpen ? door < openAngle : false;
       if (pulled && seg.kind != SegmentKind::kLetGo) {
-        // The hand holds the knob from the touch until it lets go.
-        hold = heldBefore || (holdsAtEnd && seg.kind == SegmentKind::kHold) ? 1.0f : 0.0f;
-        const bool takesHold = heldBefore && (seg.from == 0 || !poses[seg.from - 1].held);
-        grip = takesHold ? touchGrip + (doorTask->grip() - touchGrip) * ease(u) : heldBefore ? doorTask->grip() : touchGrip;
+        // The hand holds the knob from the touch until it lets go. The wrist holds it where the
+        // touch left it, moving to the task's grip over the first held move.
+        hold = heldBefore || heldStill ? 1.0f : 0.0f;
+        if (takesHold) {
+          grip = touchGrip + (doorTask->grip() - touchGrip) * ease(u);
+        } else if (heldBefore) {
+          grip = doorTask->grip();
+        }
         holdAngle = -1.0f;
       }
       switch (seg.kind) {
@@ -337,6 +338,7 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
           if (seg.opens_door && k == seg.frames) {
             rep.touch_frame = f;
             touchGrip = pose.world[task.arm().end].translation - doorTask->knobPosition();  // a pulled door is held from here
+            grip = touchGrip;
           }
           break;
         }
@@ -362,7 +364,7 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
             if (k == 1) doorFrom = door;
             door = doorFrom + (openAngle - doorFrom) * ease(u);
             doorOpen = true;
-            emit(f, hangingOf(a1), r1, nullptr, door, true, -1, nullptr);
+            emit(f, hangingOf(a1), r1, nullptr, door, false, -1, nullptr);  // every body box an obstacle, as the release checked
             if (k == seg.frames) rep.door_open_frame = f;
             break;
           }
@@ -395,6 +397,7 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
           if (seg.opens_door && k == seg.frames) {
             rep.touch_frame = f;
             touchGrip = pose.world[task.arm().end].translation - doorTask->knobPosition();  // a pulled door is held from here
+            grip = touchGrip;
           }
           break;
         }

@@ -140,15 +140,20 @@ int DoorTask::doorLevel(StateIndex state) const {
   return doorDimension() >= 0 ? space_.coordinate(state, doorDimension()) : 0;
 }
 
-bool DoorTask::holdDoor(Pose& pose, float& radians) const {
+float DoorTask::heldAngle(const Pose& pose, const glm::vec3* wristGrip) const {
   const SceneHinge& h = world_.scene().hinges[0];
-  const glm::vec3 knob0 = knobPosition() - h.pivot;
-  // The angle about the hinge from the closed knob to the hand, in the plane of the swing.
-  glm::vec3 v0 = knob0 - h.axis * glm::dot(knob0, h.axis);
-  const glm::vec3 hand = pose.world[arm_.end].translation - h.pivot;
-  glm::vec3 v = hand - h.axis * glm::dot(hand, h.axis);
-  float angle = std::atan2(glm::dot(h.axis, glm::cross(v0, v)), glm::dot(v0, v));
-  radians = std::clamp(angle, 0.0f, doorOpenRadians());
+  // The angle about the hinge from where the wrist holds the knob of the closed door to the
+  // wrist, in the plane of the swing: holding the knob at an angle gives that angle back.
+  const glm::vec3 held0 = knobPosition() + (wristGrip ? *wristGrip : grip_) - h.pivot;
+  const glm::vec3 v0 = held0 - h.axis * glm::dot(held0, h.axis);
+  const glm::vec3 wrist = pose.world[arm_.end].translation - h.pivot;
+  const glm::vec3 v = wrist - h.axis * glm::dot(wrist, h.axis);
+  const float angle = std::atan2(glm::dot(h.axis, glm::cross(v0, v)), glm::dot(v0, v));
+  return std::clamp(angle, 0.0f, doorOpenRadians());
+}
+
+bool DoorTask::holdDoor(Pose& pose, float& radians) const {
+  radians = heldAngle(pose);
   return holdDoorAt(pose, radians);
 }
 
@@ -191,7 +196,9 @@ Outcome DoorTask::evaluate(TaskData& data, StateIndex state, bool doorOpen) cons
   if (space_.forbidden(state)) return Outcome::kForbidden;
   if (!poseFor(state, data.pose)) return Outcome::kForbidden;
   if (pulled_ && doorLevel(state) == 1) {
-    // Held: the arm on the knob, the door where the hand has pulled it.
+    // Held: the arm on the knob, the door where the hand has pulled it. The body holding it
+    // stays on this side of the door's plane (so a step cannot slip it through the door).
+    if (rootPosition(state).z >= world_.scene().hinges[0].pivot.z) return Outcome::kForbidden;
     float angle = 0.0f;
     if (!holdDoor(data.pose, angle)) return Outcome::kForbidden;
     CollisionState& cs = data.moving;

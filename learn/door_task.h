@@ -61,6 +61,10 @@ class DoorTask final : public Task {
   // (0 to open_degrees). Returns false when the knob there is out of the arm's reach. No
   // allocation.
   bool holdDoor(Pose& pose, float& radians) const;
+  // The door's angle held by the wrist of `pose` (FK up to date): its angle about the hinge
+  // from where the wrist holds the closed door's knob (`grip`, default the fixed grip), 0 to
+  // open_degrees. holdDoorAt(pose, a) then heldAngle(pose) gives a back.
+  float heldAngle(const Pose& pose, const glm::vec3* grip = nullptr) const;
   // The same with the door at `radians`: the arm moved to hold its knob there; with `reach` below
   // 1, the wrist only that part of the way from where `pose` has it (taking hold, letting go).
   // `grip`: where the wrist holds the knob, from the knob's centre with the door closed (default:

@@ -136,11 +136,15 @@ int runLearnJob(const LearnJob& job) {
   }
   if (search.result == learn::SearchResult::kNone) {
     if (job.quiet) return 1;
+    const auto* door = dynamic_cast<const learn::DoorTask*>(&task);
+    const bool pulled = door && door->pulled();
     std::cerr << job.label << ": unsolvable: no sequence of at most 64 of these actions reaches the goal for this body in this scene "
               << "(breadth-first search over its " << task.stateCount() << " states); nothing learned or written. "
-              << (task.kind() == learn::TaskKind::kDoor ? "Try another --control, or a --scene with the knob within reach and the way through the door clear\n"
-                                                         : "Try another --control, or a --scene with the " + task.options().object +
-                                                               " within reach and room above it to lift it\n");
+              << (pulled ? "The door swings toward the character: the hand must hold its knob from where the body is clear of its swing "
+                           "(the paper's Biped pulls open a 0.9 m door with its knob at 1.1 m; docs/scene-file.md says why others fail)\n"
+                  : task.kind() == learn::TaskKind::kDoor ? "Try another --control, or a --scene with the knob within reach and the way through the door clear\n"
+                                                          : "Try another --control, or a --scene with the " + task.options().object +
+                                                                " within reach and room above it to lift it\n");
     return 1;
   }
   prepareOutputFolder(job.out);

@@ -16,7 +16,6 @@
 #include "kine/biped.h"
 #include "kine/retarget.h"
 #include "learn/bake.h"
-#include "learn/door_task.h"
 #include "tools/commands.h"
 #include "tools/output_path.h"
 #include "tools/rig_file.h"

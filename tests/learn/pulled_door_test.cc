@@ -4,6 +4,7 @@
 // hinge turning toward the character, the knob at the hand), the breadth-first search (the
 // way through steps back first) and the bake (the hand stays on the knob while it holds it).
 #include <cmath>
+#include <vector>
 
 #include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>
@@ -59,6 +60,23 @@ TEST(PulledDoor, ThePanelSitsInTheNearFaceAndTurnsTowardTheCharacter) {
   EXPECT_LT(worldBox(r, r.findObject("knob"), std::span<const float>(angles, 1)).center.z, o.wall_distance - 0.8f);
 }
 
+// No held state beyond the door's plane: a step between two held states cannot slip the body
+// through the door (the walking step between them is not swept).
+TEST(PulledDoor, NoHeldStateLiesBeyondTheDoorsPlane) {
+  DoorTaskOptions o = withControl(Control::kFk);
+  o.walk_step_m = 0.6f;  // long steps: positions past the wall
+  const DoorTask task(makeBiped(), o, pulledScene());
+  TaskData data(task);
+  const float plane = task.world().scene().hinges[0].pivot.z;
+  int beyond = 0;
+  for (StateIndex s = 0; s < task.stateCount(); ++s) {
+    if (task.doorLevel(s) != 1 || task.rootPosition(s).z < plane) continue;
+    ++beyond;
+    EXPECT_EQ(task.evaluate(data, s, true), Outcome::kForbidden) << s;
+  }
+  EXPECT_GT(beyond, 0);
+}
+
 TEST(PulledDoor, TheDoorsStateIsClosedHeldOpenInTheState) {
   const DoorTask task(makeBiped(), withControl(Control::kFk), pulledScene());
   ASSERT_TRUE(task.pulled());
@@ -69,18 +87,20 @@ TEST(PulledDoor, TheDoorsStateIsClosedHeldOpenInTheState) {
   EXPECT_EQ(task.actionCount(), 8);  // no door action: the touch takes hold, the body's clearance lets go
 }
 
-// Holding, the door stands at the angle of the hand about the hinge, and the wrist is on the
-// knob there.
+// Holding, the door stands at the wrist's angle about the hinge, from where the wrist holds
+// the closed door's knob; the wrist is then put on the knob there, and reading the angle back
+// from that pose gives the same angle.
 TEST(PulledDoor, HeldTheDoorFollowsTheHandAndTheWristIsOnTheKnob) {
   const DoorTask task(makeBiped(), withControl(Control::kIk), pulledScene());
   const SceneHinge& hinge = task.world().scene().hinges[0];
   TaskData data(task);
-  int checked = 0;
+  int checked = 0, roundTrips = 0;
   for (StateIndex s = 0; s < task.stateCount() && checked < 50; s += 97) {
     if (task.doorLevel(s) != 1 || !task.poseFor(s, data.pose)) continue;
-    const glm::vec3 hand = data.pose.world[task.arm().end].translation;
-    // The hand's angle about the hinge (a turn about -Y from the closed knob), computed here from the plane's coordinates.
-    const glm::vec3 k = task.knobPosition() - hinge.pivot, h = hand - hinge.pivot;
+    const glm::vec3 wrist = data.pose.world[task.arm().end].translation;
+    // The angle in the floor's plane, here from atan2 of x and z: a turn about -Y (the hinge on
+    // the left) from the held point of the closed door to the wrist.
+    const glm::vec3 k = task.knobPosition() + task.grip() - hinge.pivot, h = wrist - hinge.pivot;
     const float sign = hinge.axis.y < 0.0f ? -1.0f : 1.0f;
     float want = sign * (std::atan2(-h.z, h.x) - std::atan2(-k.z, k.x));
     want = std::clamp(want, 0.0f, task.doorOpenRadians());
@@ -88,13 +108,18 @@ TEST(PulledDoor, HeldTheDoorFollowsTheHandAndTheWristIsOnTheKnob) {
     const bool reached = task.holdDoor(data.pose, angle);
     EXPECT_NEAR(angle, want, 1e-4f) << s;
     if (!reached) continue;
+    ++checked;
+    const glm::vec3 target = hinge.pivot + glm::angleAxis(angle, hinge.axis) * k;
+    const glm::vec3 held = data.pose.world[task.arm().end].translation;
     const float a[1] = {angle};
     const glm::vec3 knob = worldBox(task.world().scene(), task.knob(), std::span<const float>(a, 1)).center;
-    const float d = glm::distance(data.pose.world[task.arm().end].translation, knob);
-    EXPECT_LT(d, 0.5f * 0.06f + 0.05f + task.options().grasp_margin_m + 1e-3f) << s;
-    ++checked;
+    EXPECT_LT(glm::distance(held, knob), glm::length(task.grip()) + task.options().grasp_margin_m + 1e-3f) << s;
+    if (glm::distance(held, target) > 1e-3f) continue;  // at the reach's limit the wrist stops short
+    EXPECT_NEAR(task.heldAngle(data.pose), angle, 2e-3f) << s;
+    ++roundTrips;
   }
   EXPECT_GT(checked, 10);
+  EXPECT_GT(roundTrips, 5);
 }
 
 // The way through: take hold, step back (pulling), let go once clear, then walk through.
@@ -185,6 +210,20 @@ TEST(PulledDoor, LearnedAndBakedTheHandHoldsTheKnobUntilItLetsGo) {
       EXPECT_LE(d, task.options().grasp_margin_m + 1e-3f) << "frame " << f;
     }
     EXPECT_LT(worst, task.options().grasp_margin_m);
+    // Nothing jumps: from one frame to the next, the door's turn and the wrist's move change by
+    // little (a jump of 8 cm in one frame changes the move by 8 cm; the eased moves, by about 2).
+    std::vector<glm::vec3> wrist;
+    for (int f = 0; f < clip.frameCount(); ++f) {
+      poseAtFrame(task.skeleton(), clip, f, pose);
+      wrist.push_back(pose.world[task.arm().end].translation);
+    }
+    float turn = 0.0f, move = 0.0f;
+    for (int f = 1; f + 1 < clip.frameCount(); ++f) {
+      turn = std::max(turn, std::fabs(clip.hinge(f + 1, 0) - 2.0f * clip.hinge(f, 0) + clip.hinge(f - 1, 0)));
+      move = std::max(move, glm::length(wrist[f + 1] - 2.0f * wrist[f] + wrist[f - 1]));
+    }
+    EXPECT_LE(turn, 0.08f);  // measured: 0.013 fk, 0.045 ik; the door jumping 0.095 rad open at the first held frame broke it
+    EXPECT_LE(move, 0.03f);  // measured: 0.019 fk, 0.023 ik; the wrist jumping 8 cm broke it
   }
 }
 

@@ -338,14 +338,14 @@ TEST(SceneCli, ADoorThatSwingsTowardTheCharacterIsPulledOpenSteppingBackFirst) {
   ASSERT_GE(released, 0);
   EXPECT_EQ(std::count(states.begin(), states.end(), "opens"), 1);
   EXPECT_GE(std::count(states.begin(), states.end(), "held"), 1);
-  EXPECT_LT(a["actions"][released]["root"][2].get<double>(), start - 0.3) << "let go before stepping back";
+  EXPECT_LT(a["actions"][released]["root"][2].get<double>(), start - 0.3) << "let go only after stepping back";
   EXPECT_EQ(states.back(), "open");
   EXPECT_EQ(runKine("inspect --verify " + dir + "/a/action.json").status, 0);
   const auto bvh = runKine("export " + dir + "/a/action.json -o " + dir + "/pull.bvh");
   ASSERT_EQ(bvh.status, 0) << bvh.err;
   EXPECT_NE(bvh.out.find("collision-free"), std::string::npos) << bvh.out;
 
-  // "held" where the door is open: refused at its line.
+  // "open" where the door is held: refused at its line.
   std::string text = kine_test::slurpFile(dir + "/a/action.json");
   const std::size_t at = text.find("\"door\": \"held\"");
   ASSERT_NE(at, std::string::npos);
@@ -356,6 +356,17 @@ TEST(SceneCli, ADoorThatSwingsTowardTheCharacterIsPulledOpenSteppingBackFirst) {
   EXPECT_NE(edited.err.find("edited.json:"), std::string::npos) << edited.err;
   EXPECT_NE(edited.err.find("pulled open"), std::string::npos) << edited.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/edited.bvh"));
+
+  // A pulled door's file that says its door model is external: the door is always in the state.
+  std::string external = kine_test::slurpFile(dir + "/a/action.json");
+  const std::size_t model = external.find("\"door_model\": \"markov\"");
+  ASSERT_NE(model, std::string::npos);
+  external.replace(model, std::strlen("\"door_model\": \"markov\""), "\"door_model\": \"external\"");
+  std::ofstream(dir + "/external.json") << external;
+  const auto ext = runKine("inspect " + dir + "/external.json");
+  EXPECT_EQ(ext.status, 2) << ext.err;
+  EXPECT_NE(ext.err.find("external.json:"), std::string::npos) << ext.err;
+  EXPECT_NE(ext.err.find("expected markov"), std::string::npos) << ext.err;
 
   std::ofstream(dir + "/sideways.json") << R"({"format": "kine-scene", "version": 1, "door": {"swing": "sideways"}})";
   const auto sideways = runKine("learn --scene " + dir + "/sideways.json --out " + dir + "/s");
