@@ -1,9 +1,11 @@
 // What every task is: states, actions and transitions (reset, step -> {next, reward,
 // terminal}) over one body control, and nothing of learning. Task is the immutable model: the
 // skeleton, the scene as a collision world, the state space of the body control (arm joints
-// or an IK palm grid, a walking route) plus the task's one event bit, the action set, the IK
-// grid. The tasks differ in what a state means (evaluate: a collision, a touch, the goal) and
-// in their one event (the door unlatching on a touch; the hand closing on a cup when asked).
+// or an IK palm grid, a walking route) plus the task's event (one bit; a pulled door's three
+// states, closed, held, open), the action set, the IK grid. The tasks differ in what a state
+// means (evaluate: a collision, a touch, a release, the goal) and in their event (the door
+// unlatching on a touch, a pulled door let go of once its swing is clear; the hand closing on
+// a cup when asked).
 // TaskData is one learner's mutable data (the event, pose, collision states and the memo of
 // what each state is). The trainer, the breadth-first search, validation and baking work on
 // any Task.
