@@ -171,12 +171,7 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
   // it, moving over the first held move to the task's grip (where the learned states hold it).
   glm::vec3 grip(0.0f), touchGrip(0.0f);
   // The holding arm's boxes (upper arm, forearm, hand, fingers): they go with the knob.
-  std::vector<unsigned char> armBox(task.world().bodyBoxes().size(), 0);
-  for (std::size_t b = 0; b < armBox.size(); ++b) {
-    for (int j = task.world().bodyBoxes()[b].joint; j >= 0; j = skel.parent(j)) {
-      if (j == task.arm().upper) armBox[b] = 1;
-    }
-  }
+  const std::vector<unsigned char> armBox = task.boxesBelow(task.arm().upper);
   auto emit = [&](int f, const Joints& joints, glm::vec3 root, const glm::vec3* footTargets, float doorAngle, bool palmMayTouch,
                   int plantedFoot, const glm::vec3* plant) {
     // The recorded (interpolated) joints and root.
@@ -204,16 +199,7 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
         // Between two states the door comes only as far as the body lets it (a foot still
         // planted where the door swings): the largest angle toward that clears it, by bisection.
         updateBodyBoxes(task.world(), pose, cs);
-        auto clear = [&](float a) {
-          const float angles[1] = {a};
-          for (int object : {doorTask->door(), doorTask->knob()}) {
-            const Obb box = worldBox(task.world().scene(), object, std::span<const float>(angles, 1));
-            for (std::size_t b = 0; b < cs.body.size(); ++b) {
-              if (!armBox[b] && overlaps(box, cs.body[b])) return false;
-            }
-          }
-          return true;
-        };
+        auto clear = [&](float a) { return doorTask->doorClearOf(cs, a, &armBox); };
         if (angle > heldAngle && !clear(angle)) {
           float lo = heldAngle, hi = angle;
           for (int i = 0; i < 12; ++i) (clear(0.5f * (lo + hi)) ? lo : hi) = 0.5f * (lo + hi);

@@ -115,12 +115,7 @@ void DoorTask::buildContactRules() {
   rules_[static_cast<int>(DoorPhase::kSwinging)].objects[knob_].bodies = palm_box_;
   rules_[static_cast<int>(DoorPhase::kSwinging)].objects[door_].bodies = palm_box_;
   // Held (a pulled door): the hand on the knob, the forearm along it may rest on the knob and the panel.
-  std::vector<unsigned char> forearm = palm_box_;
-  for (std::size_t b = 0; b < forearm.size(); ++b) {
-    for (int j = world_.bodyBoxes()[b].joint; j >= 0; j = skeleton_.parent(j)) {
-      if (j == arm_.middle) forearm[b] = 1;
-    }
-  }
+  const std::vector<unsigned char> forearm = boxesBelow(arm_.middle);
   rules_[static_cast<int>(DoorPhase::kHeld)].objects[knob_].bodies = forearm;
   rules_[static_cast<int>(DoorPhase::kHeld)].objects[door_].bodies = forearm;
   for (const ContactRules& r : rules_) validate(world_, r);
@@ -179,14 +174,18 @@ bool DoorTask::swingClear(Pose& pose, CollisionState& cs, const glm::vec3& root,
   updateBodyBoxes(world_, pose, cs);
   const float open = doorOpenRadians();
   const int samples = std::max(1, static_cast<int>(std::ceil((open - radians) / (5.0f * kPi / 180.0f))));
-  float angles[1] = {0.0f};
   for (int k = 1; k <= samples; ++k) {
-    angles[0] = radians + (open - radians) * static_cast<float>(k) / static_cast<float>(samples);
-    for (int object : {door_, knob_}) {
-      const Obb box = worldBox(world_.scene(), object, std::span<const float>(angles, 1));
-      for (std::size_t b = 0; b < cs.body.size(); ++b) {
-        if (overlaps(box, cs.body[b])) return false;
-      }
+    if (!doorClearOf(cs, radians + (open - radians) * static_cast<float>(k) / static_cast<float>(samples))) return false;
+  }
+  return true;
+}
+
+bool DoorTask::doorClearOf(const CollisionState& cs, float radians, const std::vector<unsigned char>* except) const {
+  const float angles[1] = {radians};
+  for (int object : {door_, knob_}) {
+    const Obb box = worldBox(world_.scene(), object, std::span<const float>(angles, 1));
+    for (std::size_t b = 0; b < cs.body.size(); ++b) {
+      if (!(except && (*except)[b]) && overlaps(box, cs.body[b])) return false;
     }
   }
   return true;

@@ -75,6 +75,9 @@ class DoorTask final : public Task {
   // Held: whether the door can swing from `radians` to open_degrees without meeting the body
   // standing at `root` with the arm let go, hanging (`pose` and `cs` are scratch).
   bool swingClear(Pose& pose, CollisionState& cs, const glm::vec3& root, float radians) const;
+  // Whether the door and its knob at `radians` meet none of the body boxes of `cs` (up to
+  // date), but those flagged in `except` (one flag per body box; null: none excepted).
+  bool doorClearOf(const CollisionState& cs, float radians, const std::vector<unsigned char>* except = nullptr) const;
   // The contact rules of a phase (kine/contact.h), and the sensor bit of the knob in them.
   const ContactRules& contactRules(DoorPhase phase) const { return rules_[static_cast<int>(phase)]; }
   std::uint64_t knobSensed() const { return knob_bit_; }

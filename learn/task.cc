@@ -128,11 +128,10 @@ Task::Task(const Skeleton& skeleton, const TaskOptions& options, Scene scene, fl
   abduction_other_ = dofIndex(skeleton_, other_upper_arm_, "abduction");
 
   // Palm boxes: the hand and everything below it (both hands when both arms are driven).
-  palm_box_.assign(world_.bodyBoxes().size(), 0);
-  for (std::size_t b = 0; b < world_.bodyBoxes().size(); ++b) {
-    for (int j = world_.bodyBoxes()[b].joint; j >= 0; j = skeleton_.parent(j)) {
-      if (j == arm_.end || (o.both_arms && j == other_arm_.end)) palm_box_[b] = 1;
-    }
+  palm_box_ = boxesBelow(arm_.end);
+  if (o.both_arms) {
+    const std::vector<unsigned char> other = boxesBelow(other_arm_.end);
+    for (std::size_t b = 0; b < palm_box_.size(); ++b) palm_box_[b] |= other[b];
   }
   // Where the character stands, and the depth of its body behind the root.
   const Pose rest(skeleton_);
@@ -146,6 +145,14 @@ Task::Task(const Skeleton& skeleton, const TaskOptions& options, Scene scene, fl
     for (int i = 0; i < 3; ++i) zmin -= std::fabs(b.axes[i].z) * b.half_extents[i];
     back_margin_ = std::max(back_margin_, root_start_.z - zmin);
   }
+}
+
+std::vector<unsigned char> Task::boxesBelow(int joint) const {
+  std::vector<unsigned char> below(world_.bodyBoxes().size(), 0);
+  for (std::size_t b = 0; b < below.size(); ++b) {
+    for (int j = world_.bodyBoxes()[b].joint; j >= 0 && !below[b]; j = skeleton_.parent(j)) below[b] = j == joint;
+  }
+  return below;
 }
 
 void Task::buildSpace(int W, int startWalk, const std::string& eventDimension, const std::string& eventAction, int eventValues) {

@@ -159,6 +159,8 @@ class Task {
   glm::vec3 palmTarget(StateIndex state) const;
   // Body boxes of the acting hand and its fingers (and of the other hand, both_arms).
   bool isPalmBox(int box) const { return palm_box_[box] != 0; }
+  // One flag per body box: 1 for the boxes of `joint` and of every joint below it.
+  std::vector<unsigned char> boxesBelow(int joint) const;
 
  protected:
   // The body control: the skeleton's arm chains, palm boxes, where the character stands.

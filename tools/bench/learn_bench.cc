@@ -56,9 +56,9 @@ static void BM_EvaluateState(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluateState)->Arg(0)->Arg(1)->Arg(2)->ArgName("fk0_ik1_fk6_2");
 
-static void BM_Learn(benchmark::State& state) {
-  const learn::Control c = static_cast<learn::Control>(state.range(0));
-  const learn::DoorTask& t = task(c);
+namespace {
+// Learns `t` with seed 1 in every iteration; epochs and length of the solution as counters.
+void learnLoop(benchmark::State& state, const learn::DoorTask& t) {
   learn::TrainingOptions o;
   o.seed = 1;
   int epochs = 0, length = 0;
@@ -70,6 +70,11 @@ static void BM_Learn(benchmark::State& state) {
   }
   state.counters["epochs"] = epochs;
   state.counters["length"] = length;
+}
+}  // namespace
+
+static void BM_Learn(benchmark::State& state) {
+  learnLoop(state, task(static_cast<learn::Control>(state.range(0))));
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   state.counters["peak_rss_MB"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
@@ -158,20 +163,7 @@ static void BM_EvaluateHeldState(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluateHeldState)->Arg(0)->Arg(1)->ArgName("fk0_ik1");
 
-static void BM_LearnPulledDoor(benchmark::State& state) {
-  const learn::DoorTask& t = pulledTask(static_cast<learn::Control>(state.range(0)));
-  learn::TrainingOptions o;
-  o.seed = 1;
-  int epochs = 0, length = 0;
-  for (auto _ : state) {
-    const learn::TrainingResult r = learn::train(t, o);
-    epochs = r.epochs_to_solution;
-    length = r.solution_length;
-    if (!r.solved) state.SkipWithError("not solved");
-  }
-  state.counters["epochs"] = epochs;
-  state.counters["length"] = length;
-}
+static void BM_LearnPulledDoor(benchmark::State& state) { learnLoop(state, pulledTask(static_cast<learn::Control>(state.range(0)))); }
 BENCHMARK(BM_LearnPulledDoor)->Arg(0)->Arg(1)->ArgName("fk0_ik1")->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace kine::bench
