@@ -5,7 +5,7 @@ MAKEFLAGS += --no-print-directory
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test demo pictures bench sanitize fuzz clean
+.PHONY: all deps configure build test demo pictures bench sanitize fuzz clean fixtures
 
 all: build
 
@@ -74,3 +74,22 @@ fuzz: configure
 
 clean:
 	@rm -rf $(BUILD_DIR) $(BUILD_DIR).configure.log $(SANITIZE_DIR) $(SANITIZE_DIR).configure.log $(FUZZ_DIR) $(FUZZ_DIR).configure.log
+
+# Fixtures of foreign conventions written by the foreign tools themselves (tests/data/foreign/
+# README.md): Blender's own glTF and BVH exporters (Debian's blender, run headless), three.js's
+# GLTFExporter in node, `assimp export`; then checks each against its truth with three.js and
+# Assimp. Installs blender, python3-numpy (Blender's glTF exporter needs it) and assimp-utils
+# when missing. Commit what it rewrites; make test needs none of these tools.
+FIXTURES_DIR ?= tests/data/foreign
+FIXTURES_PACKAGES = blender python3-numpy assimp-utils
+
+fixtures:
+	@missing=""; for p in $(FIXTURES_PACKAGES); do dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; done; \
+	  command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 || missing="$$missing nodejs npm"; \
+	  if [ -n "$$missing" ]; then echo "fixtures: installing$$missing"; export DEBIAN_FRONTEND=noninteractive; apt-get update -q && apt-get install -y -q $$missing; fi
+	@[ -f tools/view/node_modules/three/package.json ] || npm ci --prefix tools/view --no-audit --no-fund --loglevel=error
+	@log=$$(mktemp); blender -b --factory-startup --python-exit-code 1 --python $(FIXTURES_DIR)/make_blender_rigs.py -- $(FIXTURES_DIR) > $$log 2>&1 \
+	  || { cat $$log; rm -f $$log; exit 1; }; grep -E '^(wrote|Blender) ' $$log; rm -f $$log
+	@node $(FIXTURES_DIR)/make_three_rig.mjs $(FIXTURES_DIR)
+	@node $(FIXTURES_DIR)/make_assimp.mjs $(FIXTURES_DIR)
+	@node $(FIXTURES_DIR)/check_fixtures.mjs $(FIXTURES_DIR)
