@@ -25,6 +25,7 @@ add_library(kine_formats
   options_json.cc
   render.cc
   skeleton_json.cc
+  text.cc
 )
 add_library(kine::formats ALIAS kine_formats)
 set_target_properties(kine_formats PROPERTIES EXPORT_NAME formats OUTPUT_NAME kine_formats)

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <ostream>
@@ -40,6 +41,7 @@ class FdStreamBuf final : public std::streambuf {
  public:
   explicit FdStreamBuf(int fd) : fd_(fd) { setp(buffer_, buffer_ + sizeof buffer_); }
   int error() const { return error_; }
+  std::uint64_t written() const { return written_; }
 
  protected:
   int_type overflow(int_type ch) override {
@@ -60,6 +62,7 @@ class FdStreamBuf final : public std::streambuf {
  private:
   bool put(const char* data, std::size_t n) {
     if (error_ == 0) error_ = writeAll(fd_, data, n);
+    if (error_ == 0) written_ += n;
     return error_ == 0;
   }
   bool drain() {
@@ -70,6 +73,7 @@ class FdStreamBuf final : public std::streambuf {
 
   int fd_;
   int error_ = 0;
+  std::uint64_t written_ = 0;
   char buffer_[1 << 16];
 };
 
@@ -77,7 +81,8 @@ using Producer = std::function<void(std::ostream&)>;
 
 // Runs `produce` into `fd`; 0 or the errno of the first failed write. Exceptions from
 // `produce` propagate unless a write had already failed (then the errno is the cause).
-int produceInto(int fd, const Producer& produce) {
+// `written` gets the number of bytes that reached the file.
+int produceInto(int fd, const Producer& produce, std::uint64_t* written = nullptr) {
   FdStreamBuf buf(fd);
   std::ostream out(&buf);
   try {
@@ -86,6 +91,7 @@ int produceInto(int fd, const Producer& produce) {
   } catch (...) {
     if (buf.error() == 0) throw;
   }
+  if (written) *written = buf.written();
   if (buf.error() != 0) return buf.error();
   return out ? 0 : EIO;
 }
@@ -153,17 +159,25 @@ void writeThrough(const std::string& shown, const std::string& target, const Pro
 std::string writeTemp(const std::string& shown, const std::string& target, const Producer& produce) {
   const Temp t = createTemp(shown, target);
   int err = 0;
+  std::uint64_t written = 0;
   try {
-    err = produceInto(t.fd, produce);
+    err = produceInto(t.fd, produce, &written);
   } catch (...) {
     ::close(t.fd);
     ::unlink(t.path.c_str());
     throw;
   }
+  // The file must hold every byte produced: checked on the file itself before it replaces
+  // the target, so a file that is there is complete.
+  struct stat st {};
+  const bool sized = err != 0 || (::fstat(t.fd, &st) == 0 && static_cast<std::uint64_t>(st.st_size) == written);
   const int closeErr = syncAndClose(t.fd);
   if (err == 0) err = closeErr;
-  if (err != 0) {
+  if (err != 0 || !sized) {
     ::unlink(t.path.c_str());
+    if (!sized) {
+      fail(shown, "the file holds " + std::to_string(st.st_size) + " bytes where " + std::to_string(written) + " were written");
+    }
     fail(shown, std::strerror(err));
   }
   return t.path;

@@ -34,6 +34,11 @@ std::string writeBvh(const Skeleton& skeleton, const MotionClip& clip, const Bvh
 // runs to hundreds of megabytes). Throws std::runtime_error if the stream fails.
 void writeBvh(std::ostream& out, const Skeleton& skeleton, const MotionClip& clip, const BvhWriteOptions& options = {});
 BvhNames parseBvhNames(std::string_view name);  // "biped" or "cs"
+// The names a BVH writer puts on its joint lines, one per name given, in order: whitespace,
+// control bytes, '{' and '}' become '_', an empty name "joint", and a name equal to an
+// earlier one once changed gets "_2", "_3", ... (a suffix no other name has), so every file
+// kine writes reads back, joint for joint.
+std::vector<std::string> bvhJointNames(const std::vector<std::string>& names);
 BvhUnits parseBvhUnits(std::string_view name);  // "cm" or "m"
 
 enum class BvhChannel { kXposition, kYposition, kZposition, kXrotation, kYrotation, kZrotation };
@@ -77,7 +82,7 @@ std::string writeBvhLike(const BvhFile& shape, double metres_per_unit, const Ske
 inline constexpr double kPlausibleHeightMin = 1.0, kPlausibleHeightMax = 2.3;
 
 // "m", "cm", "mm", "in" or metres per unit as a number; throws std::invalid_argument.
-double parseRigUnits(std::string_view units);
+double parseRigUnits(std::string_view units, std::string_view option = "--units");  // option: named in the message
 
 struct BvhUnitsGuess {
   double metres_per_unit = 0.01;

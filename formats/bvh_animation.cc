@@ -43,7 +43,7 @@ Skeleton skeletonOf(const BvhFile& f, double metresPerUnit, bool addPositions) {
 
 }  // namespace
 
-double parseRigUnits(std::string_view u) {
+double parseRigUnits(std::string_view u, std::string_view option) {
   if (u == "m") return 1.0;
   if (u == "cm") return 0.01;
   if (u == "mm") return 0.001;
@@ -51,7 +51,7 @@ double parseRigUnits(std::string_view u) {
   double v = 0;
   const auto r = std::from_chars(u.data(), u.data() + u.size(), v);
   if (r.ec == std::errc() && r.ptr == u.data() + u.size() && std::isfinite(v) && v >= 1e-6 && v <= 1e6) return v;
-  throw std::invalid_argument("--units: expected m, cm, mm, in or metres per unit (a number from 1e-6 to 1e6), got '" + std::string(u) + "'");
+  throw std::invalid_argument(std::string(option) + ": expected m, cm, mm, in or metres per unit (a number from 1e-6 to 1e6), got '" + std::string(u) + "'");
 }
 
 BvhUnitsGuess guessBvhUnits(const BvhFile& f) {

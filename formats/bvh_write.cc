@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <set>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -36,12 +37,46 @@ struct OutJoint {
   glm::dvec3 offset{0.0};  // metres, in the parent's rest frame
 };
 
-std::string underscored(std::string s) {
+// A joint name as a BVH line can hold it: every reader splits "JOINT name" on whitespace and
+// counts braces, so whitespace, control bytes, '{' and '}' become '_' (Bip01 L UpperArm is
+// written Bip01_L_UpperArm), and an empty name becomes "joint".
+std::string bvhWord(const std::string& name) {
+  std::string s = name.empty() ? std::string("joint") : name;
   for (char& c : s) {
-    if (c == ' ') c = '_';
+    const auto u = static_cast<unsigned char>(c);
+    if (u <= 0x20 || u == 0x7f || c == '{' || c == '}') c = '_';
   }
   return s;
 }
+
+}  // namespace
+
+std::vector<std::string> bvhJointNames(const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  out.reserve(names.size());
+  std::set<std::string> taken;
+  for (const std::string& n : names) taken.insert(bvhWord(n));
+  std::set<std::string> used;
+  for (const std::string& n : names) {
+    std::string word = bvhWord(n);
+    // Two names that are one after the change (or were one before it): the later ones get
+    // "_2", "_3", ..., a suffix no other name has.
+    if (used.count(word)) {
+      for (int k = 2;; ++k) {
+        const std::string candidate = word + "_" + std::to_string(k);
+        if (!used.count(candidate) && !taken.count(candidate)) {
+          word = candidate;
+          break;
+        }
+      }
+    }
+    used.insert(word);
+    out.push_back(word);
+  }
+  return out;
+}
+
+namespace {
 
 std::vector<int> depthFirst(const Skeleton& s) {
   std::vector<int> order, stack{0};
@@ -70,13 +105,16 @@ std::vector<OutJoint> planJoints(const Skeleton& s, BvhNames names) {
     return glm::dvec3(glm::inverse(p.rotation) * (rest.world[source].translation - p.translation));
   };
   if (names == BvhNames::kBiped) {
+    std::vector<std::string> source;
+    for (int j = 0; j < s.jointCount(); ++j) source.push_back(s.name(j));
+    const std::vector<std::string> words = bvhJointNames(source);
     std::vector<int> index(s.jointCount(), -1);
     for (int j : order) {
       OutJoint o;
       o.source = j;
       o.parent = s.parent(j) < 0 ? -1 : index[s.parent(j)];
       o.end_site = j != 0 && s.children(j).empty();
-      o.name = underscored(s.name(j));
+      o.name = words[j];
       o.offset = j == 0 ? glm::dvec3(0.0) : glm::dvec3(s.restOffset(j));
       index[j] = static_cast<int>(out.size());
       out.push_back(o);
@@ -156,6 +194,8 @@ BvhUnits parseBvhUnits(std::string_view n) {
 std::string writeBvh(const Skeleton& s, const MotionClip& clip, const BvhWriteOptions& o) {
   std::ostringstream text;
   writeBvh(text, s, clip, o);
+  // std::ostringstream swallows std::bad_alloc and stops growing: never a truncated file.
+  if (text.fail()) throw std::runtime_error("BVH: out of memory while writing the motion (" + std::to_string(clip.frameCount()) + " frames)");
   return std::move(text).str();
 }
 
@@ -344,6 +384,9 @@ std::string writeBvhLike(const BvhFile& shape, double mpu, const Skeleton& s, co
     throw std::invalid_argument("BVH: expected the skeleton read from the shape file, and a positive unit");
   }
   std::string out = "HIERARCHY\n";
+  std::vector<std::string> source;
+  for (const BvhJoint& j : shape.joints) source.push_back(j.name);
+  const std::vector<std::string> words = bvhJointNames(source);
   std::vector<int> depth(shape.joints.size(), 0);
   int open = 0;
   auto indent = [&](int d) { out.append(static_cast<std::size_t>(d), '\t'); };
@@ -356,7 +399,7 @@ std::string writeBvhLike(const BvhFile& shape, double mpu, const Skeleton& s, co
       out += "}\n";
     }
     indent(depth[k]);
-    out += j.parent < 0 ? "ROOT " + j.name + "\n" : j.end_site ? "End Site\n" : "JOINT " + j.name + "\n";
+    out += j.parent < 0 ? "ROOT " + words[k] + "\n" : j.end_site ? "End Site\n" : "JOINT " + words[k] + "\n";
     indent(depth[k]);
     out += "{\n";
     open = depth[k] + 1;

@@ -32,6 +32,27 @@ std::vector<std::string> crowdJointNames(const CrowdMember& member) {
   return names;
 }
 
+std::uint64_t estimateCrowdGltfBytes(const std::vector<CrowdMember>& crowd) {
+  const auto frames = static_cast<std::uint64_t>(std::max(0, crowdFrameCount(crowd)));
+  std::uint64_t bytes = frames * 4;  // the shared time accessor
+  for (const CrowdMember& m : crowd) {
+    const auto joints = static_cast<std::uint64_t>(m.skeleton ? m.skeleton->jointCount() : 0);
+    bytes += frames * (joints * 16 + 12);  // a rotation per joint, the root's translation
+    bytes += joints * (64 + 2400);         // inverse bind matrices, a body box (vertices, indices), its node and channels in the JSON
+  }
+  return bytes;
+}
+
+std::uint64_t estimateCrowdMaxScriptBytes(const std::vector<CrowdMember>& crowd) {
+  const auto frames = static_cast<std::uint64_t>(std::max(0, crowdFrameCount(crowd)));
+  std::uint64_t bytes = 0;
+  for (const CrowdMember& m : crowd) {
+    const auto joints = static_cast<std::uint64_t>(m.skeleton ? m.skeleton->jointCount() : 0);
+    bytes += frames * (joints * kMaxScriptKeyBytes + 40) + joints * 400;
+  }
+  return bytes;
+}
+
 void checkCrowd(const std::vector<CrowdMember>& crowd) {
   if (crowd.empty()) throw std::invalid_argument("crowd: expected at least one character, got none");
   std::set<std::string> roots;

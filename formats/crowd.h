@@ -4,6 +4,7 @@
 // (formats/crowd_maxscript.h). Every character keeps its clip's frame rate, which all share.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,14 @@ std::vector<int> crowdKeyFrames(const CrowdMember& member, int frames);
 
 // The member's joint names in the crowd: root_name in place of the skeleton's root name.
 std::vector<std::string> crowdJointNames(const CrowdMember& member);
+
+// What the crowd's files will take, estimated before they are made (an upper bound within a
+// few per cent): the glTF's animation data, float32 keys of every joint at every crowd frame
+// (the writers hold it in memory about three times over), and the MAXScript's text, a line of
+// about kMaxScriptKeyBytes per joint and frame.
+constexpr std::uint64_t kMaxScriptKeyBytes = 160;
+std::uint64_t estimateCrowdGltfBytes(const std::vector<CrowdMember>& crowd);
+std::uint64_t estimateCrowdMaxScriptBytes(const std::vector<CrowdMember>& crowd);
 
 // Throws std::invalid_argument for an empty crowd, a member without skeleton or clip (or one
 // whose clip does not fit it), root names that repeat, a negative offset, or frame times that

@@ -1,10 +1,21 @@
 #include "formats/crowd_maxscript.h"
 
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
 #include "formats/detail/maxscript_character.h"
 
 namespace kine::formats {
 
 std::string writeCrowdMaxScript(const std::vector<CrowdMember>& crowd, const std::string& title) {
+  std::ostringstream text;
+  writeCrowdMaxScript(text, crowd, title);
+  if (text.fail()) throw std::runtime_error("MAXScript: out of memory while writing the crowd");
+  return std::move(text).str();
+}
+
+void writeCrowdMaxScript(std::ostream& sink, const std::vector<CrowdMember>& crowd, const std::string& title) {
   checkCrowd(crowd);
   const int frames = crowdFrameCount(crowd);
   std::string out;
@@ -23,8 +34,10 @@ std::string writeCrowdMaxScript(const std::vector<CrowdMember>& crowd, const std
     out += "-- character " + std::to_string(k + 1) + ": " + c.label + ", from frame " + std::to_string(c.offset_frames) + "\n";
     const detail::MaxCharacter character = detail::appendMaxCharacter(out, *c.skeleton, o, placement);
     detail::appendMaxKeys(out, *c.skeleton, *c.clip, character, placement);
+    sink.write(out.data(), static_cast<std::streamsize>(out.size()));
+    out.clear();
   }
-  return out;
+  sink.write(out.data(), static_cast<std::streamsize>(out.size()));
 }
 
 }  // namespace kine::formats

@@ -4,6 +4,7 @@
 // offset, its last after its action ends. No scene objects: the crowd is the characters.
 #pragma once
 
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -13,5 +14,8 @@ namespace kine::formats {
 
 // Throws std::invalid_argument for a crowd checkCrowd refuses or a skeleton that is not a Biped.
 std::string writeCrowdMaxScript(const std::vector<CrowdMember>& crowd, const std::string& title = "kine crowd");
+// The same text into `out`, one character at a time: memory for one character's keys, however
+// large the crowd.
+void writeCrowdMaxScript(std::ostream& out, const std::vector<CrowdMember>& crowd, const std::string& title = "kine crowd");
 
 }  // namespace kine::formats

@@ -1,7 +1,9 @@
 #include "formats/gltf.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
+#include <new>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -232,21 +234,46 @@ void writeGltf(const Skeleton& s, const MotionClip& clip, const Scene* scene, co
 
 namespace detail {
 
+std::string checkedTinygltfBytes(tinygltf::TinyGLTF& writer, tinygltf::Model& m, bool binary, const std::string& shown_path) {
+  std::ostringstream stream;
+  bool ok = false;
+  try {
+    ok = binary ? writer.WriteGltfSceneToStream(&m, stream, false, true) : writer.WriteGltfSceneToStream(&m, stream, true, false);
+  } catch (const std::bad_alloc&) {
+    throw WriteError("cannot write " + shown_path + ": out of memory while serialising the glTF");
+  }
+  if (!ok) throw WriteError("cannot write " + shown_path + ": tinygltf could not serialise the model");
+  if (stream.fail()) {
+    throw WriteError("cannot write " + shown_path + ": out of memory while serialising the glTF (stopped after " +
+                     std::to_string(stream.tellp() < 0 ? 0 : static_cast<long long>(stream.tellp())) + " bytes)");
+  }
+  std::string bytes = stream.str();
+  if (binary) {
+    // GLB header: magic "glTF", version 2, the total length (little-endian uint32).
+    std::uint32_t length = 0;
+    if (bytes.size() >= 12) {
+      for (int k = 0; k < 4; ++k) length |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[8 + k])) << (8 * k);
+    }
+    if (bytes.size() < 12 || bytes.compare(0, 4, "glTF") != 0 || length != bytes.size()) {
+      throw WriteError("cannot write " + shown_path + ": the GLB came out " + std::to_string(bytes.size()) +
+                       " bytes long where its header says " + std::to_string(length) + " (out of memory?)");
+    }
+  }
+  return bytes;
+}
+
 GltfBytes serialiseModel(tinygltf::Model& m, const std::string& fileName, bool binary) {
   GltfBytes out;
   tinygltf::TinyGLTF writer;
-  std::ostringstream stream;
   if (binary) {
-    if (!writer.WriteGltfSceneToStream(&m, stream, false, true)) throw std::runtime_error("glTF: tinygltf could not serialise the model");
-    out.main = stream.str();
+    out.main = checkedTinygltfBytes(writer, m, true, fileName);
     return out;
   }
   // .gltf: tinygltf embeds buffers in a stream; point the buffer at a .bin beside the file.
   out.bin.assign(m.buffers[0].data.begin(), m.buffers[0].data.end());
   out.bin_name = replaceExtension(baseName(fileName), ".bin");
   m.buffers[0].data.clear();
-  if (!writer.WriteGltfSceneToStream(&m, stream, true, false)) throw std::runtime_error("glTF: tinygltf could not serialise the model");
-  nlohmann::ordered_json j = nlohmann::ordered_json::parse(stream.str());
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(checkedTinygltfBytes(writer, m, false, fileName));
   j["buffers"] = nlohmann::ordered_json::array({{{"byteLength", out.bin.size()}, {"uri", out.bin_name}}});
   out.main = j.dump(2) + "\n";
   return out;

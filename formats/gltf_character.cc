@@ -1,5 +1,6 @@
 #include "formats/gltf_character.h"
 
+#include "formats/detail/gltf_body.h"
 #include "formats/detail/gltf_pack.h"
 #include "formats/detail/gltf_scene.h"
 
@@ -281,14 +282,13 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character, 
 
   tinygltf::TinyGLTF writer;
   writer.SetImageWriter(writeImageAsItWas, nullptr);
-  std::ostringstream stream;
-  if (!writer.WriteGltfSceneToStream(&m, stream, !binary, binary)) throw std::runtime_error("glTF: tinygltf could not serialise the model");
+  const std::string serialised = detail::checkedTinygltfBytes(writer, m, binary, target);
   std::vector<FileContents> files;
   const fs::path inFolder(detail::gltfFolder(character));
   const fs::path outFolder = fs::weakly_canonical(fs::absolute(fs::path(target)).parent_path());
   std::vector<FileContents> beside;
   nlohmann::ordered_json j;
-  if (!binary) j = nlohmann::ordered_json::parse(stream.str());
+  if (!binary) j = nlohmann::ordered_json::parse(serialised);
   // tinygltf writes every buffer of a .gltf stream as a data URI: files go back to being files
   // (buffer 0, a file or a GLB's BIN chunk, as OUT.bin).
   for (std::size_t k = 0; k < m.buffers.size() && !binary; ++k) {
@@ -316,7 +316,7 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character, 
       beside.push_back({(outFolder / rel).string(), detail::readText((inFolder / rel).string())});
     }
   }
-  files.push_back({outPath, binary ? stream.str() : j.dump(2) + "\n"});
+  files.push_back({outPath, binary ? serialised : j.dump(2) + "\n"});
   files.insert(files.end(), beside.begin(), beside.end());
   return files;
 }

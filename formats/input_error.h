@@ -3,12 +3,26 @@
 #pragma once
 
 #include <stdexcept>
+#include <string>
 
 namespace kine::formats {
 
+// A message as what() can carry it whole: a NUL (from a JSON "\u0000", a name in a binary
+// file) would end the C string there, so it is written \u0000.
+inline std::string withoutNul(const std::string& message) {
+  if (message.find('\0') == std::string::npos) return message;
+  std::string out;
+  for (const char c : message) {
+    if (c == '\0') out += "\\u0000";
+    else out += c;
+  }
+  return out;
+}
+
 class InputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& message) : std::runtime_error(withoutNul(message)) {}
+  explicit InputError(const char* message) : std::runtime_error(message) {}
 };
 
 }  // namespace kine::formats

@@ -1,6 +1,7 @@
 #include "formats/mesh_read.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -9,6 +10,8 @@
 #include <mutex>
 #include <sstream>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
@@ -114,6 +117,118 @@ std::string withoutComments(std::string text) {
   return text;
 }
 
+// The lines of `text` as views, with the offset where each starts.
+struct TextLine {
+  std::size_t start = 0;
+  std::string_view text;
+};
+std::vector<TextLine> linesOf(const std::string& text) {
+  std::vector<TextLine> lines;
+  for (std::size_t line = 0; line < text.size();) {
+    std::size_t end = text.find('\n', line);
+    if (end == std::string::npos) end = text.size();
+    lines.push_back({line, std::string_view(text.data() + line, end - line)});
+    line = end + 1;
+  }
+  return lines;
+}
+
+// The whitespace-separated words of a line, each with its offset in the line.
+std::vector<std::pair<std::size_t, std::string_view>> wordsOf(std::string_view l) {
+  std::vector<std::pair<std::size_t, std::string_view>> words;
+  for (std::size_t i = 0; i < l.size();) {
+    while (i < l.size() && (l[i] == ' ' || l[i] == '\t' || l[i] == '\r')) ++i;
+    std::size_t j = i;
+    while (j < l.size() && l[j] != ' ' && l[j] != '\t' && l[j] != '\r') ++j;
+    if (j > i) words.emplace_back(i, l.substr(i, j - i));
+    i = j;
+  }
+  return words;
+}
+
+// A face corner that names no vertex of the file: OpenMesh either binds it to a vertex it
+// added itself while splitting a non-manifold edge (a crate grows metres of boxes) or drops
+// the face. Both change the geometry without a word, so such an index is an error at its
+// place. OBJ: "f 1 2/5 3//7 -1", indices from 1 (negative: back from the last vertex so far);
+// OFF: after the counts, V vertex lines then F face lines "n i1 ... in", indices from 0.
+void rejectBadFaceIndices(const std::string& path, const std::string& text, const std::string& extension) {
+  const std::vector<TextLine> lines = linesOf(text);
+  const auto fail = [&](const TextLine& l, std::size_t at, const std::string& expected, std::string_view found) {
+    throw InputError(path + ":" + detail::position(text, l.start + at) + ": expected " + expected + ", found '" +
+                     detail::printable(std::string(found.substr(0, 40))) + "'");
+  };
+  const auto integer = [](std::string_view w, long long& value) {
+    const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), value);
+    return ec == std::errc() ? static_cast<std::size_t>(end - w.data()) : std::size_t{0};
+  };
+  if (extension == ".obj") {
+    long long total = 0;
+    for (const TextLine& l : lines) {
+      const auto words = wordsOf(l.text);
+      if (!words.empty() && words[0].second == "v") ++total;
+    }
+    long long sofar = 0;
+    for (const TextLine& l : lines) {
+      const auto words = wordsOf(l.text);
+      if (words.empty()) continue;
+      if (words[0].second == "v") ++sofar;
+      if (words[0].second != "f") continue;
+      for (std::size_t k = 1; k < words.size(); ++k) {
+        const std::string_view w = words[k].second;
+        long long index = 0;
+        const std::size_t used = integer(w, index);
+        const bool whole = used > 0 && (used == w.size() || w[used] == '/');
+        const std::string range = "a vertex index from 1 to " + std::to_string(total) + " (or -1 to -" + std::to_string(sofar) + ")";
+        if (!whole || index == 0 || index > total || (index < 0 && -index > sofar)) fail(l, words[k].first, range, w);
+      }
+    }
+    return;
+  }
+  if (extension != ".off") return;
+  // The header: "OFF" (or COFF, NOFF, ...), then the counts on the same line or the next one
+  // that has words; a binary OFF is OpenMesh's to read.
+  std::size_t k = 0;
+  while (k < lines.size() && wordsOf(lines[k].text).empty()) ++k;
+  if (k == lines.size()) return;
+  auto header = wordsOf(lines[k].text);
+  if (header[0].second.find("OFF") == std::string_view::npos) return;
+  for (const auto& w : header) {
+    if (w.second == "BINARY") return;
+  }
+  if (header.size() < 3) {
+    ++k;
+    while (k < lines.size() && wordsOf(lines[k].text).empty()) ++k;
+    if (k == lines.size()) return;
+    header = wordsOf(lines[k].text);
+    header.insert(header.begin(), {0, std::string_view()});
+  }
+  long long vertices = 0, faces = 0;
+  if (header.size() < 3 || !integer(header[1].second, vertices) || !integer(header[2].second, faces)) return;
+  ++k;
+  for (long long v = 0; v < vertices && k < lines.size(); ++k) {
+    if (!wordsOf(lines[k].text).empty()) ++v;
+  }
+  for (long long f = 0; f < faces && k < lines.size(); ++k) {
+    const auto words = wordsOf(lines[k].text);
+    if (words.empty()) continue;
+    ++f;
+    long long corners = 0;
+    if (integer(words[0].second, corners) != words[0].second.size() || corners < 3) {
+      fail(lines[k], words[0].first, "a face's corner count, 3 or more", words[0].second);
+    }
+    if (static_cast<long long>(words.size()) - 1 < corners) {
+      fail(lines[k], words.back().first, std::to_string(corners) + " vertex indices", words.back().second);
+    }
+    for (long long c = 1; c <= corners; ++c) {
+      const std::string_view w = words[static_cast<std::size_t>(c)].second;
+      long long index = 0;
+      if (integer(w, index) != w.size() || index < 0 || index >= vertices) {
+        fail(lines[k], words[static_cast<std::size_t>(c)].first, "a vertex index from 0 to " + std::to_string(vertices - 1), w);
+      }
+    }
+  }
+}
+
 // The element counts an OFF or PLY header claims, each at least one byte in the file: a
 // claim past the file's size is rejected before OpenMesh reserves memory for it.
 void rejectImpossibleCounts(const std::string& path, const std::string& text, const std::string& extension,
@@ -174,6 +289,7 @@ kine::TriangleMesh readMesh(const std::string& path) {
   std::uint64_t vertices_claimed = 0;
   if (extension == ".off" || extension == ".ply") rejectImpossibleCounts(path, text, extension, vertices_claimed);
   if (!options.check(OpenMesh::IO::Options::Binary)) rejectNonFiniteText(path, text, extension);
+  rejectBadFaceIndices(path, text, extension);
 
   silenceOpenMesh();
   Mesh mesh;

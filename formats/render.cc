@@ -12,6 +12,7 @@
 #include <glm/mat4x4.hpp>
 
 #include "formats/detail/xml_text.h"
+#include "formats/text.h"
 
 namespace kine::formats {
 
@@ -686,17 +687,18 @@ std::string picturePng(const Picture& pic) {
         cairo_stroke(cr);
         break;
       case Shape::kText: {
+        const std::string shownText = validUtf8(s.text, true);  // cairo draws nothing after invalid UTF-8
         cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, s.bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
         cairo_set_font_size(cr, s.font_size);
         double x = s.points[0].x;
         if (s.centred) {
           cairo_text_extents_t e;
-          cairo_text_extents(cr, s.text.c_str(), &e);
+          cairo_text_extents(cr, shownText.c_str(), &e);
           x -= e.x_advance / 2;
         }
         cairo_move_to(cr, x, s.points[0].y);
         cairo_set_source_rgb(cr, s.fill.x, s.fill.y, s.fill.z);
-        cairo_show_text(cr, s.text.c_str());
+        cairo_show_text(cr, shownText.c_str());
         break;
       }
     }

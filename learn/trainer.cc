@@ -84,7 +84,9 @@ TrainingResult train(const Task& task, const TrainingOptions& options) {
   long windowSum = 0;
   Solution greedy;
   int stableLength = -1, stableSince = -1;
-  result.curve.reserve(std::min(options.max_epochs, 100000));
+  result.curve.reserve(std::min<std::size_t>(static_cast<std::size_t>(options.max_epochs), kMaxCurvePoints));
+  int curveStride = 1;  // epochs between the curve's points, doubled each time it fills
+  CurvePoint lastPoint;
   for (int epoch = 1; epoch <= options.max_epochs; ++epoch) {
     const double epsilon = options.exploration.at(epoch - 1);
     StateIndex s = reset(task, data, epoch <= randomStarts ? randomStartState(task, data, rng) : task.startState());
@@ -104,8 +106,17 @@ TrainingResult train(const Task& task, const TrainingOptions& options) {
     greedyRollout(task, data, q, options.step_cap, greedy);
     const int greedyLength = greedy.reaches_goal ? static_cast<int>(greedy.actions.size()) : -1;
     const double elapsed = std::chrono::duration<double>(Clock::now() - begin).count();
-    result.curve.push_back({epoch, actions, static_cast<double>(windowSum) / static_cast<double>(windowFill),
-                            greedyLength, elapsed});
+    lastPoint = {epoch, actions, static_cast<double>(windowSum) / static_cast<double>(windowFill), greedyLength, elapsed};
+    if (epoch % curveStride == 0) {
+      if (result.curve.size() == kMaxCurvePoints) {
+        // Thinned in place (no allocation): every other point goes, the stride doubles.
+        curveStride *= 2;
+        const int stride = curveStride;
+        result.curve.erase(std::remove_if(result.curve.begin(), result.curve.end(), [stride](const CurvePoint& p) { return p.epoch % stride != 0; }),
+                           result.curve.end());
+      }
+      if (epoch % curveStride == 0) result.curve.push_back(lastPoint);
+    }
     result.epochs_run = epoch;
     if (greedyLength > 0 && greedyLength == stableLength) {
       if (epoch - stableSince + 1 >= options.stable_epochs) {
@@ -120,6 +131,7 @@ TrainingResult train(const Task& task, const TrainingOptions& options) {
     }
     if (options.progress && epoch % 16 == 0) options.progress({epoch, data.evaluations, greedyLength, elapsed});
   }
+  if (result.epochs_run > 0 && (result.curve.empty() || result.curve.back().epoch != result.epochs_run)) result.curve.push_back(lastPoint);
   if (!result.solved) result.solution = greedy;
   result.solution_length = result.solution.reaches_goal ? static_cast<int>(result.solution.actions.size()) : -1;
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - begin).count();

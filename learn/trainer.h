@@ -49,6 +49,11 @@ void validate(const TrainingOptions& options);
 TrainingOptions resolved(const TrainingOptions& options, Control control);
 TrainingOptions resolved(const TrainingOptions& options, const Task& task);
 
+// The learning curve keeps at most this many points: a long run keeps every 2nd, 4th, ...
+// epoch (the last epoch always), so its memory stays bounded (about 4 MB) however many
+// epochs it runs.
+inline constexpr std::size_t kMaxCurvePoints = 100'000;
+
 struct CurvePoint {
   int epoch = 0;
   int actions = 0;              // low-level actions in this epoch
@@ -72,7 +77,7 @@ struct TrainingResult {
   int epochs_run = 0;
   int solution_length = -1;
   double wall_seconds = 0.0;
-  std::vector<CurvePoint> curve;
+  std::vector<CurvePoint> curve;  // every epoch, or evenly thinned past kMaxCurvePoints; the last epoch's point last
   Solution solution;            // the greedy solution (or the best attempt when unsolved)
   std::uint64_t q_hash = 0;
   std::size_t states_visited = 0;  // distinct (state, door) pairs the task evaluated

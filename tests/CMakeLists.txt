@@ -35,6 +35,7 @@ add_executable(formats_tests
   formats/action_json_test.cc
   formats/atomic_file_test.cc
   formats/bvh_test.cc
+  formats/crowd_test.cc
   formats/curve_test.cc
   formats/gltf_pose_test.cc
   formats/gltf_read_test.cc
@@ -45,6 +46,7 @@ add_executable(formats_tests
   formats/options_json_test.cc
   formats/render_test.cc
   formats/skeleton_json_test.cc
+  formats/text_test.cc
 )
 target_link_libraries(formats_tests PRIVATE kine::formats PkgConfig::CAIRO GTest::gtest_main kine_warnings)
 target_compile_definitions(formats_tests PRIVATE KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -171,7 +171,7 @@ std::string convertOne(const std::string& in, const std::string& out, const std:
     if (a.out_units == "m") {
       o.units = formats::BvhUnits::kMetres;
     } else if (a.out_units != "cm") {
-      Motion scaled = scaleMotion(skeleton, clip, 1.0 / formats::parseRigUnits(a.out_units));
+      Motion scaled = scaleMotion(skeleton, clip, 1.0 / formats::parseRigUnits(a.out_units, "--out-units"));
       skeleton = std::move(scaled.skeleton);
       clip = std::move(scaled.clip);
       o.units = formats::BvhUnits::kMetres;
@@ -272,12 +272,15 @@ int convertMany(const ConvertArgs& a) {
     outputs[k] = (fs::path(a.out) / (fs::path(inputs[k]).stem().string() + "." + a.format)).string();
     const auto [it, fresh] = firstWithName.emplace(outputs[k], k);
     if (!fresh) errors[k] = inputs[k] + ": skipped: its output " + outputs[k] + " is also " + inputs[it->second] + "'s";
-    try {
-      if (errors[k].empty()) checkOutputsAreNotInputs("-o", filesWritten(outputs[k], a.format), {inputs[k]});
-    } catch (const std::exception& e) {
-      errors[k] = inputs[k] + ": " + e.what();
-    }
   }
+  // No output may be any input (a.bvh's a.glb beside the input a.glb): checked against every
+  // input before anything runs, so a refused command has changed nothing.
+  std::vector<std::string> written;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    if (!errors[k].empty()) continue;
+    for (std::string& f : filesWritten(outputs[k], a.format)) written.push_back(std::move(f));
+  }
+  checkOutputsAreNotInputs("-o", written, inputs);
 
   std::vector<std::vector<std::string>> notes(inputs.size());
   std::atomic<std::size_t> next{0}, done{0};
@@ -348,8 +351,8 @@ Runner addConvertCommand(CLI::App& app) {
   cmd->add_option("--format", a->format, "bvh, gltf, glb, ms or fbx; default: the output's extension (required for a folder)");
   addRigOptions(*cmd, a->rig, "", "the input");
   cmd->add_option("--animation", a->rig.animation, "glTF: the animation to read, by name or index (default: the first)");
-  cmd->add_option("--fps", a->fps, "Resample to this many frames per second, (0, 1000] (default: the source's)")
-      ->check(numberIn(0, 1000, false, true, "frames per second"));
+  cmd->add_option("--fps", a->fps, "Resample to this many frames per second, 1 to 1000 (default: the source's)")
+      ->check(numberIn(1, 1000, true, true, "frames per second"));
   cmd->add_option("--from", a->from, "Start of the part kept: seconds (1.5) or a source frame (f45); the output starts at time 0");
   cmd->add_option("--to", a->to, "End of the part kept (included): seconds or a source frame (f90)");
   cmd->add_flag("--in-place", a->in_place, "Remove the root motion on the ground plane (the hips keep their height)");
@@ -366,7 +369,7 @@ Runner addConvertCommand(CLI::App& app) {
     parseNameProfile(a->names);
     if (!a->up.empty()) resolvedUp(a->up, "bvh");
     if (!a->rest_from.empty()) parseTime("--rest-from", a->rest_from, 1.0);
-    if (a->out_units != "cm" && a->out_units != "m") formats::parseRigUnits(a->out_units);
+    if (a->out_units != "cm" && a->out_units != "m") formats::parseRigUnits(a->out_units, "--out-units");
     // Seconds on both sides can be compared before anything is read.
     if (!a->from.empty() && !a->to.empty() && a->from[0] != 'f' && a->to[0] != 'f') {
       const double from = parseTime("--from", a->from, 1.0), to = parseTime("--to", a->to, 1.0);

@@ -4,6 +4,7 @@
 // and/or one MAXScript (docs/batch.md).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -18,6 +19,7 @@
 #include "formats/crowd_gltf.h"
 #include "formats/crowd_maxscript.h"
 #include "formats/detail/input_file.h"
+#include "formats/detail/json_text.h"
 #include "formats/input_error.h"
 #include "learn/bake.h"
 #include "tools/batch_hash.h"
@@ -48,12 +50,7 @@ struct LibraryEntry {
 std::vector<LibraryEntry> readLibrary(const std::string& library, const std::string& onlyAction) {
   const std::string path = library + "/" + kLibraryIndexName;
   const std::string text = formats::detail::readText(path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw formats::InputError(path + ": expected a kine-crowd-library JSON (kine batch merge), found invalid JSON: " + e.what());
-  }
+  const nlohmann::json j = formats::detail::parseJson(text, path);  // positions, duplicate keys
   if (!j.is_object() || j.value("format", "") != "kine-crowd-library") {
     throw formats::InputError(path + ": expected \"format\": \"kine-crowd-library\" (kine batch merge's index), found another file");
   }
@@ -129,6 +126,11 @@ std::string crowdRootName(const std::string& root, int k) {
 
 const std::vector<std::string> kCrowdFormats = {"glb", "gltf", "ms"};
 
+// The largest crowd files written: the glTF is built in memory (about three times its data),
+// and 3ds Max reads a script whole.
+constexpr std::uint64_t kCrowdGltfLimitBytes = std::uint64_t{1} << 30;
+constexpr std::uint64_t kCrowdMaxScriptLimitBytes = std::uint64_t{4} << 30;
+
 }  // namespace
 
 Runner addCrowdCommand(CLI::App& app) {
@@ -138,12 +140,12 @@ Runner addCrowdCommand(CLI::App& app) {
   cmd->add_option("-n,--count", a->count, "Characters to place, 1 to 10000")->required()->check(integerIn(1, 10000));
   cmd->add_option("-o,--out", a->outs, "Output: .glb or .gltf (one glTF scene), .ms (one MAXScript); give -o twice for both")->required();
   cmd->add_option("--layout", a->layout, "grid (rows along -Z) or line (along X)")->check(CLI::IsMember({"grid", "line"}))->capture_default_str();
-  cmd->add_option("--spacing", a->spacing, "Metres between neighbours, (0, 100]")->check(numberIn(0, 100, false, true, "metres"))->capture_default_str();
+  cmd->add_option("--spacing", a->spacing, "Metres between neighbours, 0.1 to 100")->check(numberIn(0.1, 100, true, true, "metres"))->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed of the time offsets")->check(unsigned64())->capture_default_str();
   cmd->add_option("--max-offset", a->max_offset, "Each character starts at a seeded offset from 0 to this many seconds, [0, 60]")
       ->check(numberIn(0, 60, true, true, "seconds"))
       ->capture_default_str();
-  cmd->add_option("--fps", a->fps, "Frames per second of the bake, (0, 1000]")->check(numberIn(0, 1000, false, true, "frames per second"))->capture_default_str();
+  cmd->add_option("--fps", a->fps, "Frames per second of the bake, 1 to 1000")->check(numberIn(1, 1000, true, true, "frames per second"))->capture_default_str();
   cmd->add_option("--action", a->action, "Only the library's entries of this action (default: every entry)");
   return [a]() {
     // Every check and every read before the first byte is written.
@@ -206,10 +208,25 @@ Runner addCrowdCommand(CLI::App& app) {
       crowd.push_back(m);
     }
 
+    // The files' sizes, known before they are made: a crowd too large for memory (or for 3ds
+    // Max) is refused with its figure rather than met by std::bad_alloc halfway through.
+    const auto megabytes = [](std::uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MB"; };
+    const std::string smaller = ": fewer characters (-n), a lower --fps or a smaller --max-offset";
+    for (const auto& [out, format] : outputs) {
+      const bool maxScript = format == "ms";
+      const std::uint64_t estimate = maxScript ? formats::estimateCrowdMaxScriptBytes(crowd) : formats::estimateCrowdGltfBytes(crowd);
+      const std::uint64_t limit = maxScript ? kCrowdMaxScriptLimitBytes : kCrowdGltfLimitBytes;
+      if (estimate > limit) {
+        throw std::invalid_argument("-o " + out + ": expected a crowd of at most " + megabytes(limit) + (maxScript ? " of MAXScript" : " of glTF data") +
+                                    ", got about " + megabytes(estimate) + " (" + std::to_string(n) + " characters, " +
+                                    std::to_string(formats::crowdFrameCount(crowd)) + " frames)" + smaller);
+      }
+    }
     std::vector<formats::FileContents> files;
+    std::string maxScriptOut;
     for (const auto& [out, format] : outputs) {
       if (format == "ms") {
-        files.push_back({out, formats::writeCrowdMaxScript(crowd, "kine crowd of " + std::to_string(n) + " characters")});
+        maxScriptOut = out;  // streamed below, one character at a time
         continue;
       }
       formats::GltfWriteOptions o;
@@ -221,7 +238,12 @@ Runner addCrowdCommand(CLI::App& app) {
       files.push_back({out, bytes.main});
     }
     if (files.size() == 1) formats::writeFileAtomically(files[0].path, files[0].contents);  // a device is written through
-    else formats::writeFilesAtomically(files);
+    else if (!files.empty()) formats::writeFilesAtomically(files);
+    files.clear();
+    if (!maxScriptOut.empty()) {
+      const std::string title = "kine crowd of " + std::to_string(n) + " characters";
+      formats::writeFileAtomically(maxScriptOut, [&](std::ostream& out) { formats::writeCrowdMaxScript(out, crowd, title); });
+    }
 
     const int frames = formats::crowdFrameCount(crowd);
     std::cout << "kine crowd: " << n << " characters (" << used << " different variants of " << entries.size() << " in " << a->library << "), "

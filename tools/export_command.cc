@@ -139,7 +139,7 @@ Runner addExportCommand(CLI::App& app) {
   cmd->add_option("action", a->action, "The action.json that kine learn wrote")->required();
   cmd->add_option("--format", a->format, "bvh, gltf, glb or ms; when not given, the output's extension; when given, the extension must agree");
   cmd->add_option("-o,--out", a->out, "Output file (not the input; a device or FIFO is written through and needs --format)")->required();
-  cmd->add_option("--fps", a->fps, "Frames per second, (0, 1000]")->check(numberIn(0, 1000, false, true, "frames per second"))->capture_default_str();
+  cmd->add_option("--fps", a->fps, "Frames per second, 1 to 1000")->check(numberIn(1, 1000, true, true, "frames per second"))->capture_default_str();
   cmd->add_option("--names", a->names, "BVH joint names: biped (Bip01_L_UpperArm) or cs (Character Studio: Hips, LeftHip, ...)")
       ->capture_default_str();
   cmd->add_option("--units", a->units, "BVH units: cm or m")->capture_default_str();

@@ -2,10 +2,12 @@
 // --world, the world position of every joint at every frame in the file's own axes and units;
 // with --verify (an action.json), its actions re-simulated on the task its options make and
 // every recorded pose compared with the simulation (exit 1 when one differs).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -14,6 +16,7 @@
 #include "formats/gltf.h"
 #include "formats/detail/json_text.h"
 #include "formats/input_error.h"
+#include "formats/text.h"
 #include "kine/roles.h"
 #include "learn/bake.h"
 #include "tools/commands.h"
@@ -38,7 +41,13 @@ double round6(double v) {
 nlohmann::ordered_json worldJson(const Skeleton& s, const MotionClip& clip);
 bool printRequested(const InspectArgs& a, const Skeleton& s, const MotionClip& clip) {
   if (a.roles) {
-    std::cout << a.file << ": roles\n" << describeRoles(s, mapRoles(s));
+    std::cout << formats::terminalText(a.file) << ": roles\n";
+    const std::string roles = describeRoles(s, mapRoles(s));
+    for (std::size_t at = 0; at < roles.size();) {  // each line made safe, the line breaks kept
+      const std::size_t end = std::min(roles.find('\n', at), roles.size());
+      std::cout << formats::terminalText(std::string_view(roles).substr(at, end - at)) << "\n";
+      at = end + 1;
+    }
     return true;
   }
   if (a.world) {
@@ -125,7 +134,7 @@ Runner addInspectCommand(CLI::App& app) {
         std::printf("%s: BVH, %d joints and %d end sites, %d channels a frame, %d frames at %.6g s (%.2f s), root %s\n",
                     a->file.c_str(), static_cast<int>(r.file.joints.size()) - endSites, endSites, r.file.channel_count,
                     r.file.frames, r.file.frame_time, r.file.frames > 0 ? (r.file.frames - 1) * r.file.frame_time : 0.0,
-                    r.file.joints[0].name.c_str());
+                    formats::terminalText(r.file.joints[0].name).c_str());
         std::printf("  %s\n", units.c_str());
         // Where the locomotion is: position channels whose values move, and how far the hips travel.
         const int n = anim.skeleton.jointCount(), last = anim.clip.frameCount() - 1;
@@ -136,7 +145,7 @@ Runner addInspectCommand(CLI::App& app) {
           ++withChannels;
           bool moves = false;
           for (int f = 1; f <= last && !moves; ++f) moves = glm::distance(anim.clip.translation(f, k), anim.clip.translation(0, k)) > 1e-9f;
-          if (moves) moving += (moving.empty() ? "" : ", ") + anim.skeleton.name(k);
+          if (moves) moving += (moving.empty() ? "" : ", ") + formats::terminalText(anim.skeleton.name(k));
         }
         const int hips = mapRoles(anim.skeleton).joint(Role::kHips);
         std::printf("  position channels on %d joint%s; moving: %s\n", withChannels, withChannels == 1 ? "" : "s",
@@ -147,7 +156,7 @@ Runner addInspectCommand(CLI::App& app) {
           const glm::vec3 start = pose.world[hips].translation;
           poseAtFrame(anim.skeleton, anim.clip, last, pose);
           const glm::vec3 d = pose.world[hips].translation - start;
-          std::printf("  hips (%s) travel %.2f m over the ground\n", anim.skeleton.name(hips).c_str(),
+          std::printf("  hips (%s) travel %.2f m over the ground\n", formats::terminalText(anim.skeleton.name(hips)).c_str(),
                       std::sqrt(d.x * d.x + d.z * d.z) * metresPerUnit);
         }
       }
@@ -177,12 +186,12 @@ Runner addInspectCommand(CLI::App& app) {
         std::cout << j.dump(2) << "\n";
       } else {
         std::printf("%s: glTF, skin %d of %d: %d joints (root %s), %s\n", a->file.c_str(), anim.skin, anim.skins, anim.skeleton.jointCount(),
-                    anim.skeleton.name(0).c_str(),
+                    formats::terminalText(anim.skeleton.name(0)).c_str(),
                     anim.animated ? (std::to_string(anim.clip.frameCount()) + " frames at " + std::to_string(anim.clip.frameTime()) + " s").c_str()
                                   : "no animation");
         std::printf("  %zu animation%s%s\n", animations.size(), animations.size() == 1 ? "" : "s", animations.empty() ? "" : ":");
         for (std::size_t k = 0; k < animations.size(); ++k) {
-          std::printf("    %zu '%s': %.2f s, %d channels\n", k, animations[k].name.c_str(), animations[k].duration_s, animations[k].channels);
+          std::printf("    %zu '%s': %.2f s, %d channels\n", k, formats::terminalText(animations[k].name).c_str(), animations[k].duration_s, animations[k].channels);
         }
       }
       return kExitOk;

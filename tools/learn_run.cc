@@ -66,8 +66,17 @@ std::vector<std::string> learnOutputFiles(const LearnJob& job) {
   return files;
 }
 
-void prepareOutputFolder(const std::string& dir) {
+std::vector<std::string> prepareOutputFolder(const std::string& dir) {
   std::error_code ec;
+  std::vector<std::string> made;  // the missing folders, innermost first while looking
+  for (std::filesystem::path p = std::filesystem::path(dir).lexically_normal(); !p.empty() && !std::filesystem::exists(p, ec);
+       p = p.parent_path()) {
+    made.push_back(p.string());
+    if (p == p.parent_path()) break;
+  }
+  std::reverse(made.begin(), made.end());
+  OutputsMade undo;  // a folder made here that cannot be written to goes again
+  undo.folders(made);
   std::filesystem::create_directories(dir, ec);
   if (ec) throw OutputError("cannot write to " + dir + ": " + ec.message());
   const std::string probe = dir + "/.kine-write-test";
@@ -77,6 +86,22 @@ void prepareOutputFolder(const std::string& dir) {
     throw OutputError(e.what());
   }
   std::filesystem::remove(probe, ec);
+  undo.keep();
+  return made;
+}
+
+OutputsMade::~OutputsMade() {
+  if (keep_) return;
+  std::error_code ec;
+  for (const std::string& f : files_) std::filesystem::remove(f, ec);
+  for (auto it = folders_.rbegin(); it != folders_.rend(); ++it) {
+    if (std::filesystem::is_empty(*it, ec) && !ec) std::filesystem::remove(*it, ec);
+  }
+}
+
+void OutputsMade::file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(std::filesystem::symlink_status(path, ec))) files_.push_back(path);
 }
 
 learn::TrainingOptions withProgress(learn::TrainingOptions options, const std::string& label) {
@@ -147,7 +172,8 @@ int runLearnJob(const LearnJob& job) {
                                                                 " within reach and room above it to lift it\n");
     return 1;
   }
-  prepareOutputFolder(job.out);
+  OutputsMade made;
+  made.folders(prepareOutputFolder(job.out));
   const learn::TrainingOptions training =
       job.quiet ? job.training : withProgress(job.training, job.label + " " + learn::controlName(taskOptions.control));
   const std::vector<learn::TrainingResult> results = learn::learnVariants(task, training, job.variants);
@@ -160,9 +186,12 @@ int runLearnJob(const LearnJob& job) {
     seeded.seed = results[v].seed;
     formats::ActionRecord record{&task, &job.character, &job.scene, &seeded, &results[v], static_cast<int>(v) + 1, shortestLength};
     const std::string name = actionFileName(v);
+    made.file(job.out + "/" + name);
     formats::writeFileAtomically(job.out + "/" + name, formats::actionToJson(record).dump(2) + "\n");
     files.push_back(job.out + "/" + name);
   }
+  made.file(job.out + "/curve.csv");
+  made.file(job.out + "/curve.svg");
   formats::writeFileAtomically(job.out + "/curve.csv", formats::curveCsv(main.curve));
   files.push_back(job.out + "/curve.csv");
   std::vector<formats::CurveSeries> series{{std::string(learn::controlName(taskOptions.control)) + ", seed " + std::to_string(main.seed),
@@ -171,6 +200,7 @@ int runLearnJob(const LearnJob& job) {
   formats::writeFileAtomically(job.out + "/curve.svg",
                                formats::curveSvg(series, taskTitle(task) + " (" + std::string(learn::controlName(taskOptions.control)) + " control)"));
   files.push_back(job.out + "/curve.svg");
+  made.keep();  // every file complete: from here on the outputs stay
 
   if (job.quiet) {
     return main.solved ? 0 : 1;

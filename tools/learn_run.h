@@ -39,8 +39,28 @@ int runLearnJob(const LearnJob& job);
 std::vector<std::string> learnOutputFiles(const LearnJob& job);
 
 // Creates the folder if needed and checks that a file can be written there; throws
-// std::runtime_error("cannot write to DIR: reason") otherwise.
-void prepareOutputFolder(const std::string& dir);
+// std::runtime_error("cannot write to DIR: reason") otherwise. Returns the folders it made,
+// outermost first (none when `dir` was there).
+std::vector<std::string> prepareOutputFolder(const std::string& dir);
+
+// What a command made, taken back unless it finishes: files it created (not those it
+// replaced, which hold complete new bytes) and then the folders it made, if empty. A learn
+// that fails on a full disk leaves nothing behind.
+class OutputsMade {
+ public:
+  OutputsMade() = default;
+  OutputsMade(const OutputsMade&) = delete;
+  OutputsMade& operator=(const OutputsMade&) = delete;
+  ~OutputsMade();
+  void folders(std::vector<std::string> made) { folders_ = std::move(made); }
+  // Call before writing `path`: it is removed on failure if it did not exist before.
+  void file(const std::string& path);
+  void keep() { keep_ = true; }
+
+ private:
+  std::vector<std::string> folders_, files_;
+  bool keep_ = false;
+};
 
 // Prints "epoch N, states visited V, best L, T s" on one self-overwriting stderr line when
 // stderr is a terminal; nothing otherwise.

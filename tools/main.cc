@@ -1,11 +1,13 @@
 // kine: learn character actions and write them for mocap tools, engines and 3ds Max.
 #include <algorithm>
 #include <iostream>
+#include <new>
 #include <stdexcept>
 #include <string>
 
 #include "formats/atomic_file.h"
 #include "formats/input_error.h"
+#include "formats/text.h"
 #include "tools/commands.h"
 
 namespace {
@@ -44,7 +46,7 @@ std::string oneLine(const std::string& message) {
   const std::size_t begin = out.find_first_not_of(' ');
   if (begin == std::string::npos) return "";
   const std::size_t end = out.find_last_not_of(' ');
-  return out.substr(begin, end - begin + 1);
+  return kine::formats::terminalText(out.substr(begin, end - begin + 1));  // and bytes that are not UTF-8
 }
 
 int fail(const std::string& where, const std::string& message, int status) {
@@ -112,6 +114,9 @@ int main(int argc, char** argv) {
     return fail(where, e.what(), kine::cli::kExitBadInput);
   } catch (const kine::cli::OutputError& e) {
     return fail(where, e.what(), kine::cli::kExitBadInput);
+  } catch (const std::bad_alloc&) {
+    return fail(where, "ran out of memory: the machine refused more (a smaller job, or more memory, or a higher ulimit -v)",
+                kine::cli::kExitFailed);
   } catch (const std::exception& e) {
     return fail(where, e.what(), kine::cli::kExitFailed);
   }

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
+
+#include <sys/stat.h>
 
 #include "formats/atomic_file.h"
 
@@ -66,14 +69,19 @@ std::string checkOutputFormat(const std::string& option, const std::string& path
 
 void checkOutputsAreNotInputs(const std::string& option, const std::vector<std::string>& outputs,
                               const std::vector<std::string>& inputs) {
+  // Each file stated once: a folder convert checks every output against every input.
+  std::map<std::pair<dev_t, ino_t>, const std::string*> inputFiles;
+  for (const std::string& in : inputs) {
+    struct stat st {};
+    if (!in.empty() && ::stat(in.c_str(), &st) == 0) inputFiles.emplace(std::make_pair(st.st_dev, st.st_ino), &in);
+  }
   for (const std::string& out : outputs) {
-    for (const std::string& in : inputs) {
-      if (out.empty() || in.empty()) continue;
-      std::error_code ec;
-      if (fs::equivalent(out, in, ec) && !ec) {
-        throw std::invalid_argument(option + ": expected an output that is not an input, got '" + out +
-                                    "', the same file as the input '" + in + "'");
-      }
+    struct stat st {};
+    if (out.empty() || ::stat(out.c_str(), &st) != 0) continue;
+    const auto it = inputFiles.find({st.st_dev, st.st_ino});
+    if (it != inputFiles.end()) {
+      throw std::invalid_argument(option + ": expected an output that is not an input, got '" + out +
+                                  "', the same file as the input '" + *it->second + "'");
     }
   }
 }

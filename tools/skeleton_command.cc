@@ -68,15 +68,15 @@ Runner addSkeletonCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("skeleton", "Print the Biped skeleton as a tree, or as JSON");
   auto options = std::make_shared<BipedOptions>();
   auto json = std::make_shared<bool>(false);
-  cmd->add_option("--height", options->height, "Height in metres, (0, 3]")
+  cmd->add_option("--height", options->height, "Height in metres, 0.5 to 3")
       ->check([](const std::string& v) -> std::string {
         try {
           std::size_t used = 0;
           const float h = std::stof(v, &used);
-          if (used == v.size() && h > 0.0f && h <= 3.0f) return "";
+          if (used == v.size() && h >= 0.5f && h <= 3.0f) return "";
         } catch (const std::exception&) {
         }
-        return "expected a height in metres in (0, 3], got " + v;
+        return "expected a height in metres from 0.5 to 3, got " + v;
       })
       ->capture_default_str();
   cmd->add_option("--spine-links", options->spine_links, "Spine links, 1-4")->check(integerIn(1, 4))->capture_default_str();

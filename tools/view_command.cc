@@ -165,8 +165,8 @@ Runner addViewCommand(CLI::App& app) {
   auto a = std::make_shared<ViewRequest>();
   cmd->add_option("file", a->input, "action.json (from kine learn), .glb, .gltf or .bvh")->required();
   cmd->add_option("-o,--out", a->out, "Output folder (made if missing)")->required();
-  cmd->add_option("--fps", a->fps, "For an action.json: frames per second of the bake, (0, 1000] (default 30)")
-      ->check(numberIn(0, 1000, false, true, "frames per second"));
+  cmd->add_option("--fps", a->fps, "For an action.json: frames per second of the bake, 1 to 1000 (default 30)")
+      ->check(numberIn(1, 1000, true, true, "frames per second"));
   cmd->add_option("--units", a->rig.units,
                   "For a .bvh: its units, m, cm, mm, in or metres per unit (default: guessed from a human height, and said)");
   return [a]() {

@@ -17,6 +17,7 @@
 
 namespace tinygltf {
 class Model;
+class TinyGLTF;
 struct Animation;
 }  // namespace tinygltf
 
@@ -51,6 +52,12 @@ void addCharacterChannels(tinygltf::Animation& anim, GltfPacker& pack, int input
 // The model as a .glb (binary) or as .gltf JSON with its buffer in a .bin named after
 // `file_name` (beside it); and the bytes written atomically to `path`, the .bin first, so a
 // reader never meets a new .gltf without its buffer.
+// tinygltf's serialisation of `m` (embedded buffers for .gltf JSON, or a GLB), checked: a stream
+// that failed on the way (out of memory: std::ostringstream swallows std::bad_alloc and stops
+// growing, at a power of two) or a GLB whose bytes are not the length its header gives throws
+// WriteError naming `shown_path`, never returns a truncated file.
+std::string checkedTinygltfBytes(tinygltf::TinyGLTF& writer, tinygltf::Model& m, bool binary, const std::string& shown_path);
+
 GltfBytes serialiseModel(tinygltf::Model& m, const std::string& file_name, bool binary);
 void writeGltfBytes(const GltfBytes& bytes, const std::string& path, bool binary);
 

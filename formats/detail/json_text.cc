@@ -1,5 +1,7 @@
 #include "formats/detail/json_text.h"
 
+#include <map>
+
 #include <cerrno>
 #include <cfloat>
 #include <cmath>
@@ -27,6 +29,8 @@ class DomBuilder final : public nlohmann::json_sax<nlohmann::json> {
  public:
   nlohmann::json root;
   bool too_deep = false;
+  bool duplicate = false;      // a key given twice in one object
+  std::size_t keys_seen = 0;   // keys parsed, the duplicate last
   bool errored = false;
   std::size_t error_position = 0;
   std::string error_token;
@@ -42,6 +46,11 @@ class DomBuilder final : public nlohmann::json_sax<nlohmann::json> {
   bool binary(binary_t& v) override { return add(nlohmann::json::binary(std::move(v))) != nullptr; }
   bool start_object(std::size_t) override { return open(nlohmann::json::object()); }
   bool key(string_t& k) override {
+    ++keys_seen;
+    if (stack_.back()->contains(k)) {  // ambiguous: which of the two did the writer mean?
+      duplicate = true;
+      return false;
+    }
     member_ = &(*stack_.back())[k];
     return true;
   }
@@ -108,6 +117,39 @@ std::size_t tooDeepAt(const std::string& text) {
   return 0;
 }
 
+// The n-th key of the text (1-based, in text order: a string followed by ':') and the offset
+// where the same key was first written in its object; the text is valid JSON up to there.
+struct KeyPlace {
+  std::size_t at = 0, first = 0;
+  std::string key;
+};
+KeyPlace nthKey(const std::string& text, std::size_t n) {
+  std::vector<std::map<std::string, std::size_t>> objects;
+  std::size_t seen = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '{') objects.emplace_back();
+    if (c == '}' && !objects.empty()) objects.pop_back();
+    if (c != '"') continue;
+    const std::size_t start = i;
+    for (++i; i < text.size() && text[i] != '"'; ++i) {
+      if (text[i] == '\\') ++i;
+    }
+    std::size_t after = i + 1;
+    while (after < text.size() && (text[after] == ' ' || text[after] == '\t' || text[after] == '\n' || text[after] == '\r')) ++after;
+    if (after >= text.size() || text[after] != ':' || objects.empty()) continue;
+    std::string key;
+    try {
+      key = nlohmann::json::parse(text.substr(start, i + 1 - start)).get<std::string>();
+    } catch (const nlohmann::json::exception&) {
+      key = text.substr(start + 1, i - start - 1);
+    }
+    const auto [it, fresh] = objects.back().emplace(key, start);
+    if (++seen == n) return {start, it->second, key};
+  }
+  return {};
+}
+
 }  // namespace
 
 nlohmann::json parseJson(const std::string& text, const std::string& path) {
@@ -122,6 +164,11 @@ nlohmann::json parseJson(const std::string& text, const std::string& path) {
   if (dom.too_deep) {
     throw InputError(path + ":" + position(text, tooDeepAt(text)) + ": expected at most " + std::to_string(kMaxJsonDepth) +
                      " nested arrays and objects, found more");
+  }
+  if (dom.duplicate) {
+    const KeyPlace place = nthKey(text, dom.keys_seen);
+    throw InputError(path + ":" + position(text, place.at) + ": expected each key once in an object, found \"" + printable(place.key) +
+                     "\" again (first at " + position(text, place.first) + ")");
   }
   if (dom.errored && dom.error_id == 406) {  // a number past the range of a double (1e400)
     const std::size_t start = dom.error_position >= dom.error_token.size() ? dom.error_position - dom.error_token.size() : 0;

@@ -1,11 +1,15 @@
-// Text inside SVG (XML) elements and attributes: the five characters XML reserves, escaped.
+// Text inside SVG (XML) elements and attributes: valid UTF-8 without the control characters
+// XML forbids (formats/text.h), and the five characters XML reserves escaped.
 #pragma once
 
 #include <string>
 
+#include "formats/text.h"
+
 namespace kine::formats::detail {
 
-inline std::string escapeXml(const std::string& s) {
+inline std::string escapeXml(const std::string& text) {
+  const std::string s = validUtf8(text, true);
   std::string out;
   out.reserve(s.size());
   for (char c : s) {

@@ -285,6 +285,38 @@ TEST(Bvh, LongFilesParseTheSameOnTwoThreads) {
   EXPECT_NE(first.error.find("long.bvh:110:1: expected a number, found 'y100'"), std::string::npos) << first.error;
 }
 
+// Names from a glTF may hold anything: braces, newlines, tabs, nothing, or become equal once
+// sanitised. Every file kine writes reads back, one distinct joint per joint, in order.
+Skeleton hostileNamedChain() {
+  const char* names[] = {"hips", "a{b", "a}b", "arm\nleft", "arm left", "arm_left", "", "joint", "c\td\r", "a_b_2", "tail"};
+  RawSkeleton raw;
+  for (int k = 0; k < static_cast<int>(std::size(names)); ++k) {
+    RawJoint j;
+    j.name = names[k];
+    if (j.name.empty()) j.name = std::string(1, '\0');  // the builder wants a name; a NUL is as bad as none
+    j.parent = k - 1;
+    j.offset = k == 0 ? glm::vec3(0.0f) : glm::vec3(0.0f, 0.1f, 0.0f);
+    j.dofs = {RawDof{"x", {1, 0, 0}, -90, 90}};
+    raw.joints.push_back(j);
+  }
+  return buildSkeleton(raw);
+}
+
+TEST(Bvh, HostileJointNamesAreWrittenSoTheFileReadsBack) {
+  const Skeleton s = hostileNamedChain();
+  const std::string text = writeBvh(s, randomClip(s, 3, 7));
+  const BvhParseResult r = parseBvh(text, "hostile.bvh");
+  ASSERT_TRUE(r.ok) << r.error << "\n" << text.substr(0, 600);
+  std::vector<std::string> names;
+  for (const BvhJoint& j : r.file.joints) {
+    if (!j.end_site) names.push_back(j.name);
+  }
+  ASSERT_EQ(static_cast<int>(names.size()), s.jointCount() - 1);  // the last joint is an End Site
+  const std::vector<std::string> expected = {"hips", "a_b", "a_b_3", "arm_left", "arm_left_2", "arm_left_3", "_", "joint", "c_d_", "a_b_2"};
+  EXPECT_EQ(names, expected);
+  for (const std::string& n : names) EXPECT_EQ(n.find_first_of(" \t\r\n{}"), std::string::npos) << n;
+}
+
 TEST(Bvh, BadOptionsAreRejected) {
   const Skeleton s = makeBiped();
   BvhWriteOptions o;

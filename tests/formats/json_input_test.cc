@@ -141,12 +141,29 @@ TEST(JsonSyntax, ErrorsGiveLineColumnAndWhat) {
       {"NaN is not JSON", "{\"height\": NaN}", "1:12: expected valid JSON, found a syntax error"},
       {"Infinity is not JSON", "[1, -Infinity]", "1:6: expected valid JSON, found a syntax error"},
       {"control character in a string", "[\"a\nb\"]", "1:4: expected valid JSON, found a syntax error"},
+      {"duplicate key", "{\n  \"height\": 1.6,\n  \"height\": 1.9}", "3:3: expected each key once in an object, found \"height\" again (first at 2:3)"},
+      {"duplicate nested", "{\"a\": {\"b\": 1}, \"c\": [{\"b\": 1, \"d\": 2, \"b\": 3}]}",
+       "1:40: expected each key once in an object, found \"b\" again (first at 1:24)"},
+      {"duplicate spelled otherwise", "{\"ab\": 1, \"a\\u0062\": 2}", "1:11: expected each key once in an object, found \"ab\" again (first at 1:2)"},
+      {"duplicate NUL key", "{\"\\u0000\": 1, \"\\u0000\": 2}", "1:15: expected each key once in an object, found \"\\u0000\" again (first at 1:2)"},
   };
   for (const SyntaxCase& c : cases) {
     const std::string message = error([&] { parseJson(c.text, "f.json"); });
     EXPECT_EQ(message.rfind("f.json:" + c.message, 0), 0u) << c.name << ": " << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << c.name << ": " << message;
   }
+}
+
+// The same key in different objects is no duplicate.
+TEST(JsonSyntax, OneKeyInSeveralObjectsIsRead) {
+  const nlohmann::json j = parseJson("{\"b\": 1, \"a\": {\"b\": 2}, \"c\": [{\"b\": 3}, {\"b\": 4}]}", "f.json");
+  EXPECT_EQ(j["c"][1]["b"], 4);
+}
+
+// A NUL in a message (a "\u0000" in a name) no longer ends what() there.
+TEST(InputErrorText, ANulDoesNotCutTheMessage) {
+  const InputError e(std::string("f.json:1:2: unknown key \"a") + '\0' + "b\", expected one of c");
+  EXPECT_EQ(std::string(e.what()), "f.json:1:2: unknown key \"a\\u0000b\", expected one of c");
 }
 
 TEST(JsonSyntax, NestingUpToTheLimitIsRead) {
@@ -160,8 +177,8 @@ TEST(JsonSyntax, NestingUpToTheLimitIsRead) {
 
 const char* kDocument =
     "{\n"
-    "  \"scene\": {\"knob\": [0.4, \"high\", 1e39],\n"
-    "            \"knob\": [0.4, 1, 0.3]},\n"  // duplicate: the last is the one read
+    "  \"scene\": {\"xnob\": [0.4, \"high\", 1e39],\n"
+    "            \"knob\": [0.4, 1, 0.3]},\n"  // two names, one key each
     "  \"count\": 4294967298, \"small\": 1e-45, \"neg\": -3, \"whole\": 3.0,\n"
     "  \"name\": \"0123456789012345678901234567890123456789-and-more\",\n"
     "  \"a\\nb\": true,\n"

@@ -141,7 +141,7 @@ TEST(MeshRead, HostileFixturesAreInputErrorsNamingTheFile) {
       {"hostile_inf.obj", ":3:3: expected a finite number, found 'inf'"},
       {"hostile_overflow.off", ":4:1: expected a finite number, found '1e999'"},
       {"hostile_no_faces.obj", "at least one face"},
-      {"hostile_bad_index.obj", "at least one face"},
+      {"hostile_bad_index.obj", ":4:7: expected a vertex index from 1 to 3 (or -1 to -3), found '99'"},
       {"hostile_truncated_ascii.stl", "expected"},
   };
   for (const Case& c : cases) {
@@ -150,6 +150,39 @@ TEST(MeshRead, HostileFixturesAreInputErrorsNamingTheFile) {
     EXPECT_EQ(message.rfind(path + ":", 0), 0u) << c.file << ": " << message;
     EXPECT_NE(message.find(c.expected), std::string::npos) << c.file << ": " << message;
   }
+}
+
+// A face corner past the vertices is an error at its line and column, whatever OpenMesh would
+// have done with it (bound it to a vertex it added splitting a non-manifold edge, or dropped
+// the face). The crate: a unit cube whose faces meet in a non-manifold way, then one bad index.
+TEST(MeshRead, FaceIndicesPastTheVerticesAreErrorsAtTheirPlace) {
+  const std::string cube = "v -0.5 -0.5 -0.5\nv 0.5 -0.5 -0.5\nv 0.5 0.5 -0.5\nv -0.5 0.5 -0.5\n"
+                           "v -0.5 -0.5 0.5\nv 0.5 -0.5 0.5\nv 0.5 0.5 0.5\nv -0.5 0.5 0.5\n";
+  const std::string faces = "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\nf 1 2 7\nf 2 1 7\n";
+  const struct {
+    const char* name;
+    std::string text;
+    const char* expected;
+  } cases[] = {
+      {"crate_past.obj", cube + faces + "f 1 2 9\n", ":17:7: expected a vertex index from 1 to 8 (or -1 to -8), found '9'"},
+      {"crate_zero.obj", cube + "f 0 1 2\n", ":9:3: expected a vertex index from 1 to 8 (or -1 to -8), found '0'"},
+      {"crate_slash.obj", cube + "f 1/1 2/2 12/3\n", ":9:11: expected a vertex index from 1 to 8 (or -1 to -8), found '12/3'"},
+      {"crate_negative.obj", "v 0 0 0\nv 1 0 0\nf -1 -2 -3\nv 0 1 0\n", ":3:9: expected a vertex index from 1 to 3 (or -1 to -2), found '-3'"},
+      {"crate_word.obj", cube + "f 1 2 x\n", ":9:7: expected a vertex index from 1 to 8 (or -1 to -8), found 'x'"},
+      {"crate_past.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 4\n", ":8:7: expected a vertex index from 0 to 3, found '4'"},
+      {"crate_negative.off", "OFF 4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n\n3 0 -1 2\n", ":7:5: expected a vertex index from 0 to 3, found '-1'"},
+      {"crate_short.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n4 0 1 2\n", ":7:7: expected 4 vertex indices, found '2'"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = writeFile(c.name, c.text).string();
+    const std::string message = messageOf(path);
+    EXPECT_EQ(message.rfind(path + ":", 0), 0u) << c.name << ": " << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.name << ": " << message;
+  }
+  // The same files with every index in range read, the crate's size as written.
+  const TriangleMesh crate = readMesh(writeFile("crate_good.obj", cube + faces).string());
+  for (const glm::vec3& v : crate.vertices) EXPECT_LE(glm::length(v), std::sqrt(0.75f) + 1e-5f);
+  EXPECT_NO_THROW(readMesh(writeFile("crate_good.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n").string()));
 }
 
 TEST(MeshRead, BadPathsAndBinaryStlLies) {

@@ -87,7 +87,7 @@ TEST(OptionsJson, MalformedBipedFiles) {
       {"height too large", "{\"height\": @9}", "expected " + heights + "9"},
       {"height negative", "{\"height\": @-1.75}", "expected " + heights + "-1.75"},
       {"height overflows a double", "{\"height\": @1e400}", "expected a number a double can hold, found 1e400"},
-      {"height duplicated: the last counts", "{\"height\": 1.6, \"height\": @null}", "expected " + heights + "null"},
+      {"height duplicated", "{\"height\": 1.6, @\"height\": null}", "expected each key once in an object, found \"height\" again (first at 1:2)"},
       {"spine links past an int", "{\"spine_links\": @4294967298}",
        "expected a whole number from -2147483648 to 2147483647 for \"spine_links\", found 4294967298"},
       {"spine links out of range", "{\"spine_links\": @5}", "spine_links: expected 1 to 4, got 5"},

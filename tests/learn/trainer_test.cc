@@ -129,6 +129,25 @@ TEST(Training, UnsolvedWithinTheEpochLimitSaysSo) {
   EXPECT_EQ(r.curve.size(), 3u);
 }
 
+// A long run's curve is thinned, not grown without bound: past kMaxCurvePoints it keeps every
+// 2nd, then every 4th epoch, and the last. Counted by hand for 250,001 epochs: epochs 4, 8,
+// ..., 250,000 (62,500 points) and 250,001.
+TEST(Training, ALongRunKeepsABoundedEvenlyThinnedCurve) {
+  const DoorTask task = makeTask(Control::kIk);
+  TrainingOptions o;
+  o.max_epochs = 250'001;
+  o.step_cap = 1;  // never reaches the door: the run goes to its limit
+  o.stable_epochs = kMaxEpochs;
+  const TrainingResult r = train(task, o);
+  ASSERT_FALSE(r.solved);
+  EXPECT_EQ(r.epochs_run, 250'001);
+  ASSERT_EQ(r.curve.size(), 62'501u);
+  EXPECT_LE(r.curve.size(), kMaxCurvePoints);
+  for (std::size_t k = 0; k + 1 < r.curve.size(); ++k) ASSERT_EQ(r.curve[k].epoch, static_cast<int>(4 * (k + 1))) << k;
+  EXPECT_EQ(r.curve.back().epoch, 250'001);
+  EXPECT_EQ(r.curve.back().actions, 1);
+}
+
 TEST(Training, EditDistanceMatchesHandValues) {
   EXPECT_EQ(editDistance({1, 2, 3}, {1, 2, 3}), 0);
   EXPECT_EQ(editDistance({1, 2, 3}, {1, 3}), 1);

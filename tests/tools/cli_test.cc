@@ -82,7 +82,8 @@ struct BadCase {
 TEST(Cli, BadOptionsGiveOneLineAndExitTwo) {
   const BadCase cases[] = {
       {"skeleton --height 0", "--height"},
-      {"skeleton --height 3.5", "(0, 3]"},
+      {"skeleton --height 3.5", "from 0.5 to 3"},
+      {"skeleton --height 0.001", "from 0.5 to 3"},
       {"skeleton --height tall", "tall"},
       {"skeleton --spine-links 7", "--spine-links"},
       {"skeleton --fingers 6", "--fingers"},
@@ -124,8 +125,14 @@ TEST(Cli, BadOptionsGiveOneLineAndExitTwo) {
       {"export /nonexistent.json -o /dev/null", "--format: expected bvh, gltf, glb or ms for the device or FIFO '/dev/null'"},
       {"export /nonexistent.json --format gltf -o /dev/null", "-o: expected a regular file for --format gltf"},
       {"export /nonexistent.json -o /tmp", "-o: expected a file, got the folder '/tmp'"},
-      {"export /nonexistent.json -o x.bvh --fps 0", "--fps: expected frames per second in (0, 1000], got 0"},
-      {"export /nonexistent.json -o x.bvh --fps 1e9", "--fps: expected frames per second in (0, 1000], got 1e9"},
+      {"export /nonexistent.json -o x.bvh --fps 0", "--fps: expected frames per second in [1, 1000], got 0"},
+      {"export /nonexistent.json -o x.bvh --fps 0.0001", "--fps: expected frames per second in [1, 1000], got 0.0001"},
+      {"export /nonexistent.json -o x.bvh --fps 1e9", "--fps: expected frames per second in [1, 1000], got 1e9"},
+      {"crowd /nonexistent -n 2 -o c.glb --fps 0.5", "--fps: expected frames per second in [1, 1000], got 0.5"},
+      {"crowd /nonexistent -n 2 -o c.glb --spacing 0.001", "--spacing: expected metres in [0.1, 100], got 0.001"},
+      {"convert /nonexistent.bvh -o c.glb --fps 0.01", "--fps: expected frames per second in [1, 1000], got 0.01"},
+      {"view /nonexistent.json -o /tmp/kine-view-never --fps 0.01", "--fps: expected frames per second in [1, 1000], got 0.01"},
+      {"convert /nonexistent.bvh -o c.bvh --out-units 1e-300", "--out-units: expected m, cm, mm, in or metres per unit"},
   };
   for (const BadCase& c : cases) {
     const CommandResult r = run(c.args);
@@ -497,6 +504,28 @@ TEST(Cli, AGltfExportThatFillsTheDiskLeavesTheOldFilesAndNothingNew) {
   EXPECT_TRUE(json == "old json") << "the .gltf was replaced (" << json.size() << " bytes)";
   EXPECT_TRUE(bin == "old bin") << "the .bin was replaced (" << bin.size() << " bytes)";
   EXPECT_EQ(left, (std::vector<std::string>{"door.bin", "door.gltf"}));
+}
+
+// A learn that fails on a full disk takes back what it made: the folders it created and the
+// files it began; exit 2 with the reason. The disk: a one-page tmpfs (the write probe fits,
+// action.json does not).
+TEST(Cli, ALearnThatFillsTheDiskLeavesNoFolderBehind) {
+  const std::string dir = testing::TempDir() + "full_learn_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  const RemovedAtEnd cleanup{dir};
+  const std::string disk = dir + "/small";
+  fs::create_directories(disk);
+  if (::mount("tmpfs", disk.c_str(), "tmpfs", 0, "size=4096") != 0) {
+    GTEST_SKIP() << "cannot mount a small tmpfs here (needs root and CAP_SYS_ADMIN): " << std::strerror(errno);
+  }
+  std::ofstream(disk + "/keep.txt") << "the user's";
+  const CommandResult r = run("learn --control fk --seed 1 --out " + disk + "/runs/fk");
+  const std::vector<std::string> left = listing(disk);
+  ::umount2(disk.c_str(), MNT_DETACH);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_EQ(left, (std::vector<std::string>{"keep.txt"})) << "the folders kine learn made are still there";
 }
 
 TEST(Cli, DemoWritesTheActionAndCurve) {

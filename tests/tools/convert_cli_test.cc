@@ -403,4 +403,25 @@ TEST(ConvertCli, AFolderIsConvertedAndABadFileSkippedWithExit1) {
   EXPECT_TRUE(fs::exists(dir + "/glob/walk4.bvh"));
 }
 
+// A folder converted into itself: a.bvh's output a.glb is the input a.glb (and b.gltf's
+// b.bvh the input b.bvh). Refused before any job runs, exit 2, every input byte for byte.
+TEST(ConvertCli, AFolderIntoItselfNeverWritesOverAnInput) {
+  const std::string dir = tempDir("into_itself");
+  fs::copy_file(kData + "walk_120.bvh", dir + "/a.bvh");
+  ASSERT_EQ(runKine("convert " + kData + "walk_120.bvh -o " + dir + "/a.glb").status, 0);
+  fs::copy_file(kData + "walk_30.gltf", dir + "/b.gltf");
+  ASSERT_EQ(runKine("convert " + kData + "walk_30.gltf -o " + dir + "/b.bvh").status, 0);
+  std::map<std::string, std::string> before;
+  for (const auto& e : fs::directory_iterator(dir)) before[e.path().filename().string()] = kine_test::slurpFile(e.path().string());
+  for (const char* format : {"glb", "bvh"}) {
+    const auto r = runKine("convert " + dir + " -o " + dir + " --format " + format);
+    EXPECT_EQ(r.status, 2) << format << ": " << r.err;
+    EXPECT_NE(r.err.find("expected an output that is not an input"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    std::map<std::string, std::string> after;
+    for (const auto& e : fs::directory_iterator(dir)) after[e.path().filename().string()] = kine_test::slurpFile(e.path().string());
+    EXPECT_TRUE(after == before) << format << ": an input changed, or a file was added";
+  }
+}
+
 }  // namespace

@@ -228,6 +228,23 @@ TEST(Crowd, TheSameSeedWritesTheSameBytesAndMorePlacesThanVariantsRepeatThemSaid
   for (const Placed& p : placed) EXPECT_EQ(p.seconds, 0.0);
 }
 
+// Memory bounded inside the documented ranges: a crowd whose files would not fit is refused
+// with its size before anything is written (never std::bad_alloc); tests/formats/crowd_test.cc
+// checks the estimates against the writers' real output.
+TEST(Crowd, ACrowdTooLargeIsRefusedWithItsSizeAndTheEstimateBoundsTheRealFiles) {
+  const std::string dir = learnedLibrary("large", 1);
+  const std::string lib = dir + "/library";
+  const auto ms = runKine("crowd " + lib + " -n 10000 -o " + dir + "/c.ms");
+  EXPECT_EQ(ms.status, 2) << ms.err;
+  EXPECT_NE(ms.err.find("expected a crowd of at most 4096 MB of MAXScript, got about"), std::string::npos) << ms.err;
+  EXPECT_EQ(ms.err.find("bad_alloc"), std::string::npos) << ms.err;
+  EXPECT_FALSE(fs::exists(dir + "/c.ms"));
+  const auto glb = runKine("crowd " + lib + " -n 1000 --fps 1000 --max-offset 60 -o " + dir + "/c.glb");
+  EXPECT_EQ(glb.status, 2) << glb.err;
+  EXPECT_NE(glb.err.find("expected a crowd of at most 1024 MB of glTF data, got about"), std::string::npos) << glb.err;
+  EXPECT_FALSE(fs::exists(dir + "/c.glb"));
+}
+
 TEST(Crowd, BadInputIsExitTwoNamingTheFileOrOptionAndNothingIsWritten) {
   const std::string dir = learnedLibrary("bad", 1);
   const std::string lib = dir + "/library";

@@ -81,6 +81,24 @@ TEST_F(RenderCli, SvgDrawnByLibrsvgLooksLikeOurPng) {
   EXPECT_LT(far / pixels, 0.02);  // measured: 0.5% mean difference; 1% of the pixels, at edges and in text
 }
 
+// The caption carries the input's file name, whose bytes need not be UTF-8 (a Latin-1 "é",
+// an escape byte): the SVG stays well-formed XML that librsvg draws, the PNG's text is drawn.
+TEST_F(RenderCli, ANameThatIsNotUtf8GivesAValidSvgAndPng) {
+  const std::string input = dir_ + "caf\xe9\x1b\xed\xa0\x80.bvh";
+  std::filesystem::copy_file(std::string(KINE_TEST_DATA) + "/world/bandai_like.bvh", input, std::filesystem::copy_options::overwrite_existing);
+  const std::string svg = dir_ + "latin1.svg", png = dir_ + "latin1.png", rsvg = dir_ + "latin1_rsvg.png";
+  for (const std::string& out : {svg, png}) {
+    const kine_test::CommandResult r = runKine("render '" + input + "' -o " + out + " --frames 2 --size 600x300");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << "a raw escape byte reached the terminal";
+  }
+  const std::string text = slurpFile(svg);
+  EXPECT_NE(text.find("caf\xef\xbf\xbd\xef\xbf\xbd\xef\xbf\xbd\xef\xbf\xbd\xef\xbf\xbd.bvh"), std::string::npos)
+      << "each byte that is not UTF-8 (and the control byte) becomes U+FFFD";
+  EXPECT_EQ(std::system(("rsvg-convert -b white -o " + rsvg + " " + svg).c_str()), 0) << "librsvg refused the SVG";
+  EXPECT_EQ(kine_test::decodePng(slurpFile(png)).width, 600);
+}
+
 TEST_F(RenderCli, BvhAndGltfRender) {
   for (const std::string& input : {std::string(KINE_TEST_DATA) + "/world/bandai_like.bvh", std::string(KINE_TEST_DATA) + "/character/textured_character.glb"}) {
     const std::string out = dir_ + "rig.png";
