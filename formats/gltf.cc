@@ -244,8 +244,7 @@ std::string checkedTinygltfBytes(tinygltf::TinyGLTF& writer, tinygltf::Model& m,
   }
   if (!ok) throw WriteError("cannot write " + shown_path + ": tinygltf could not serialise the model");
   if (stream.fail()) {
-    throw WriteError("cannot write " + shown_path + ": out of memory while serialising the glTF (stopped after " +
-                     std::to_string(stream.tellp() < 0 ? 0 : static_cast<long long>(stream.tellp())) + " bytes)");
+    throw WriteError("cannot write " + shown_path + ": out of memory while serialising the glTF (nothing written)");
   }
   std::string bytes = stream.str();
   if (binary) {

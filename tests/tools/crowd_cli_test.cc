@@ -6,12 +6,16 @@
 // the file or option, with nothing written.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
 #include <set>
 #include <string>
+
+#include <sys/wait.h>
 
 #include <assimp/Importer.hpp>
 #include <assimp/scene.h>
@@ -243,6 +247,37 @@ TEST(Crowd, ACrowdTooLargeIsRefusedWithItsSizeAndTheEstimateBoundsTheRealFiles) 
   EXPECT_EQ(glb.status, 2) << glb.err;
   EXPECT_NE(glb.err.find("expected a crowd of at most 1024 MB of glTF data, got about"), std::string::npos) << glb.err;
   EXPECT_FALSE(fs::exists(dir + "/c.glb"));
+}
+
+// Under memory pressure (the issue's `ulimit -v 1100000; kine crowd LIB -n 4000`), a GLB that
+// exists is complete: its header's length is its size. Whether it fits is the machine's
+// affair; a failure is said in words and leaves no file. (AddressSanitizer reserves terabytes
+// of address space, so under it the limit would only measure ASan.)
+TEST(Crowd, UnderMemoryPressureAGlbThatExistsIsComplete) {
+  if (std::getenv("ASAN_OPTIONS") != nullptr) GTEST_SKIP() << "ulimit -v and AddressSanitizer do not mix";
+  const std::string dir = learnedLibrary("pressure", 1);
+  const std::string out = dir + "/c.glb", err = dir + "/err.txt";
+  for (const char* limit : {"1100000", "400000"}) {
+    std::filesystem::remove(out);
+    const std::string command = std::string("ulimit -v ") + limit + "; exec " + KINE_BINARY + " crowd " + dir + "/library -n 4000 -o " + out +
+                                " > /dev/null 2> " + err;
+    const int raw = std::system(("sh -c '" + command + "'").c_str());
+    const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    const std::string said = slurpFile(err);
+    EXPECT_EQ(said.find("bad_alloc"), std::string::npos) << said;
+    if (status != 0) {
+      EXPECT_EQ(status == 1 || status == 2, true) << limit << ": " << status << " " << said;
+      EXPECT_FALSE(fs::exists(out)) << limit << ": a file was left by a failed crowd";
+      EXPECT_NE(said.find("kine crowd: "), std::string::npos) << said;
+      continue;
+    }
+    const std::string glb = slurpFile(out);
+    ASSERT_GE(glb.size(), 12u) << limit;
+    const std::uint32_t length = static_cast<std::uint32_t>(static_cast<unsigned char>(glb[8])) | static_cast<std::uint32_t>(static_cast<unsigned char>(glb[9])) << 8 |
+                                 static_cast<std::uint32_t>(static_cast<unsigned char>(glb[10])) << 16 |
+                                 static_cast<std::uint32_t>(static_cast<unsigned char>(glb[11])) << 24;
+    EXPECT_EQ(length, glb.size()) << limit << ": the GLB's header and its size disagree";
+  }
 }
 
 TEST(Crowd, BadInputIsExitTwoNamingTheFileOrOptionAndNothingIsWritten) {
