@@ -41,8 +41,9 @@ GltfBytes gltfBytes(const Skeleton& skeleton, const MotionClip& clip, const Scen
 // character), as three.js and Blender place it: every ancestor node's transform counts (matrix
 // or TRS, any depth; Blender's armature node with its -90 degree X rotation and 0.01 scale,
 // FBX2glTF's 100x scale), so joint world positions are the file's. Scales are folded into the
-// offsets (the skeleton is rigid). The rest is the skin's bind pose (the inverse bind matrices
-// placed by the skinned mesh node), else the nodes' own pose. The animation is sampled at even
+// offsets (the skeleton is rigid). The rest is the skin's bind pose, each joint's world the
+// inverse of its inverse bind matrix (glTF's skinning: the skinned mesh node's transform is
+// ignored, so the mesh stands in that pose where its vertices say), else the nodes' own pose. The animation is sampled at even
 // times from its keys (LINEAR, STEP and CUBICSPLINE samplers; translation, rotation and scale
 // channels on any node, joint or not); joints whose translation moves get translation tracks.
 // Every index, count, offset and length in the file is checked before use; node graphs with a
@@ -62,6 +63,7 @@ struct GltfAnimation {
   int skin = 0;            // the skin read
   int skins = 0;           // skins in the file
   std::string skin_note;   // why this skin was chosen, when the file has several
+  std::string pose_note;   // the joints' node pose stands apart from the skin's bind pose (what is measured), when it does
   std::vector<int> joint_nodes;  // the node index of each joint (-1 for a synthetic root)
 };
 GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options = {});

@@ -2,6 +2,7 @@
 // three.js and Blender place it (see gltf.h). The file is untrusted: every index, count,
 // offset and length is checked against what it points into before it is used.
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -71,7 +72,9 @@ GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options) 
 
   struct Built {
     Skeleton skeleton;
-    std::vector<int> nodes;  // node of each joint, -1 for a synthetic root
+    std::vector<int> nodes;      // node of each joint, -1 for a synthetic root
+    double node_pose_off = 0.0;  // the largest distance of a joint's node pose from its bind pose
+    double bind_extent = 0.0;    // the largest distance between two joints in the bind pose
   };
   auto buildSkin = [&](int k) {
     const tinygltf::Skin& sk = m.skins[k];
@@ -125,8 +128,15 @@ GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options) 
       const std::vector<int>& kids = m.nodes[node].children;
       for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.push_back(*it);
     }
-    // Rest worlds: the bind pose (inverse bind matrices, placed by the skinned mesh's node, or
-    // by the skeleton's parent node when no mesh uses the skin), else the node pose.
+    // Rest worlds: the pose the skin was bound in, as glTF 2.0 defines skinning and three.js
+    // applies it. A vertex v of a skinned mesh lands at sum_i w_i * jointWorld_i *
+    // inverseBind_i * v (the mesh node's own transform ignored): in the bind pose every
+    // jointWorld_i * inverseBind_i is one transform G, the mesh stands at G * v, and joint i at
+    // G * inverse(inverseBind_i). G is read off the skin's root joint in its node pose: the
+    // identity for Blender, whose inverse bind matrices hold the armature's 0.01 scale and 90
+    // degree turn already (and whose vertices are in world metres), the armature's transform
+    // for a file whose matrices are in the armature's space. Nodes posed away from the bind
+    // (arms down over a T-pose skin) do not move it. Without inverse bind matrices, the node pose.
     std::vector<glm::dmat4> restWorld(order.size(), glm::dmat4(1.0));
     std::vector<float> ibm;
     if (sk.inverseBindMatrices >= 0) {
@@ -136,26 +146,39 @@ GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options) 
                std::to_string(ibm.size() / 16));
       }
     }
-    glm::dmat4 bindPlace(1.0);
-    int meshNode = -1;
-    for (int n = 0; n < nodeCount && meshNode < 0; ++n) {
-      if (m.nodes[n].skin == k && m.nodes[n].mesh >= 0) meshNode = n;
+    const auto inverseBind = [&](int joint, glm::dmat4& bind) {
+      if (joint < 0 || ibm.empty()) return false;
+      const glm::dmat4 inv = glm::dmat4(glm::make_mat4(&ibm[static_cast<std::size_t>(joint) * 16]));
+      const double det = glm::determinant(inv);
+      if (!std::isfinite(det) || std::fabs(det) < 1e-18) return false;
+      bind = glm::inverse(inv);
+      return true;
+    };
+    glm::dmat4 place(1.0);  // G
+    for (int node : order) {
+      glm::dmat4 bind;
+      if (node >= 0 && inverseBind(jointOfNode[node], bind)) {
+        place = staticWorld[node] * glm::inverse(bind);
+        break;
+      }
     }
-    // A skin no mesh uses: its inverse bind matrices are in the world already (as a skinned
-    // mesh's are, whose node's transform glTF ignores); placing them by the armature's node
-    // too applied its transform twice (a 0.01-scaled armature came out 100 times too small).
-    if (meshNode >= 0) bindPlace = staticWorld[meshNode];
+    double nodePoseOff = 0.0, bindExtent = 0.0;  // how far the joints' node pose is from the bind pose
     for (std::size_t i = 0; i < order.size(); ++i) {
       const int node = order[i];
       if (node < 0) continue;
       restWorld[i] = staticWorld[node];
-      const int j = jointOfNode[node];
-      if (j >= 0 && !ibm.empty()) {
-        const glm::dmat4 inv = glm::dmat4(glm::make_mat4(&ibm[static_cast<std::size_t>(j) * 16]));
-        const double det = glm::determinant(inv);
-        if (std::isfinite(det) && std::fabs(det) > 1e-18) restWorld[i] = bindPlace * glm::inverse(inv);
+      glm::dmat4 bind;
+      if (inverseBind(jointOfNode[node], bind)) {
+        restWorld[i] = place * bind;
+        nodePoseOff = std::max(nodePoseOff, glm::distance(glm::dvec3(restWorld[i][3]), glm::dvec3(staticWorld[node][3])));
       }
     }
+    glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (const glm::dmat4& w : restWorld) {
+      lo = glm::min(lo, glm::dvec3(w[3]));
+      hi = glm::max(hi, glm::dvec3(w[3]));
+    }
+    bindExtent = order.empty() ? 0.0 : glm::distance(lo, hi);
     std::vector<int> indexOfNode(nodeCount, -1);
     for (std::size_t i = 0; i < order.size(); ++i) {
       if (order[i] >= 0) indexOfNode[order[i]] = static_cast<int>(i);
@@ -184,7 +207,7 @@ GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options) 
       raw.joints.push_back(jt);
     }
     try {
-      return Built{buildSkeleton(raw), order};
+      return Built{buildSkeleton(raw), order, nodePoseOff, bindExtent};
     } catch (const std::invalid_argument& e) {
       r.fail(std::string("expected a skeleton in skin ") + std::to_string(k) + ", found " + e.what());
     }
@@ -215,6 +238,12 @@ GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options) 
     }
   }
   if (!built) built = buildSkin(chosen);
+  if (built->node_pose_off > 0.01 * built->bind_extent) {
+    char said[200];
+    std::snprintf(said, sizeof said, "the joints' node pose is up to %.3g m from the pose skin %d was bound in (its inverse bind matrices); "
+                                     "the character is measured in its bind pose, as its skinned mesh shows it", built->node_pose_off, chosen);
+    out.pose_note = said;
+  }
   out.skin = chosen;
   out.joint_nodes = built->nodes;
   out.skeleton = std::move(built->skeleton);

@@ -254,6 +254,14 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
   for (int j = 0; j < n; ++j) lowestT = std::min(lowestT, trgRest.world[j].translation.y);
   const float floorT = lowestT >= -0.01f * legT ? lowestT : floorS * scale;
   const glm::vec3 restHipsS = srcRest.world[hipsS].translation, restHipsT = trgRest.world[hipsT].translation;
+  // Heights scale so that standing maps to standing: the hips above the lowest joint in each
+  // rig's rest shape (legs straight down; where the rest stands does not matter), so that the
+  // target stands at its own hip height, feet on the floor, however its feet and pelvis differ
+  // from the source's. The leg ratio alone left a Mixamo character 5 cm in the floor.
+  float lowestRestS = srcRest.world[0].translation.y;
+  for (int j = 0; j < src.jointCount(); ++j) lowestRestS = std::min(lowestRestS, srcRest.world[j].translation.y);
+  const float standS = restHipsS.y - lowestRestS, standT = restHipsT.y - lowestT;
+  const float heightScale = standS > 1e-6f && standT > 1e-6f ? standT / standS : scale;
   const int carrier = options.motion_joint >= 0 && options.motion_joint < n ? options.motion_joint : rootMotionJoint(trg, trgRoles, nullptr);
 
   RawClip out = makeRestClip(trg, clip.frameCount(), clip.frameTime(), clip.hingeCount(), clip.moverCount());
@@ -266,7 +274,7 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
   for (int f = 0; f < clip.frameCount(); ++f) {
     poseAtFrame(src, clip, f, srcPose);
     const glm::vec3 hipsNow = srcPose.world[hipsS].translation;
-    const glm::vec3 goal(restHipsT.x + (hipsNow.x - restHipsS.x) * scale, floorT + (hipsNow.y - floorS) * scale,
+    const glm::vec3 goal(restHipsT.x + (hipsNow.x - restHipsS.x) * scale, floorT + (hipsNow.y - floorS) * heightScale,
                          restHipsT.z + (hipsNow.z - restHipsS.z) * scale);
     // Parent before child: each joint's world rotation is set, then its local follows.
     setRestPose(trg, trgPose);
