@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <map>
 #include <stdexcept>
+
+#include "kine/fk.h"
 
 namespace kine {
 
@@ -50,6 +53,19 @@ std::pair<std::string, Side> normalise(const std::string& name) {
   }
   while (!s.empty() && separator(s.front())) s.erase(s.begin());
   Side side = Side::kCenter;
+  // Family prefixes: Rigify's deform bones (DEF-upper_arm.L), VRM/VRoid (J_Bip_L_UpperArm,
+  // J_Bip_C_Hips: C is the centre) and the b_ family (b_l_arm).
+  {
+    const std::string l = lower(s);
+    for (const char* prefix : {"def-", "def_", "j_bip_", "b_"}) {
+      const std::size_t n = std::char_traits<char>::length(prefix);
+      if (l.size() > n && l.compare(0, n, prefix) == 0) {
+        s = s.substr(n);
+        break;
+      }
+    }
+    if (l.rfind("j_bip_c_", 0) == 0) s = s.substr(2);  // centre: no side
+  }
   auto take = [&](std::size_t n, Side sd) {
     side = sd;
     s = s.substr(n);
@@ -63,7 +79,9 @@ std::pair<std::string, Side> normalise(const std::string& name) {
              (l.rfind("lhumerus", 0) == 0 || l.rfind("rhumerus", 0) == 0 || l.rfind("lradius", 0) == 0 || l.rfind("rradius", 0) == 0 ||
               l.rfind("lfemur", 0) == 0 || l.rfind("rfemur", 0) == 0 || l.rfind("ltibia", 0) == 0 || l.rfind("rtibia", 0) == 0 ||
               l.rfind("lclavicle", 0) == 0 || l.rfind("rclavicle", 0) == 0 || l.rfind("lhand", 0) == 0 || l.rfind("rhand", 0) == 0 ||
-              l.rfind("lfoot", 0) == 0 || l.rfind("rfoot", 0) == 0 || l.rfind("ltoes", 0) == 0 || l.rfind("rtoes", 0) == 0)))) {
+              l.rfind("lfoot", 0) == 0 || l.rfind("rfoot", 0) == 0 || l.rfind("ltoes", 0) == 0 || l.rfind("rtoes", 0) == 0 ||
+              // Daz Genesis: lCollar, lShldrBend, lForearmBend, lThighBend, lShin, lToe, lMetatarsals
+              std::isupper(static_cast<unsigned char>(s[1])))))) {
     take(1, std::tolower(static_cast<unsigned char>(s[0])) == 'l' ? Side::kLeft : Side::kRight);
   }
   // Suffix sides: upperarm.L, UpperArm_R, thigh_l.
@@ -81,25 +99,36 @@ std::pair<std::string, Side> normalise(const std::string& name) {
   return {out, side};
 }
 
-// Role of a normalised name; `csFamily`: LeftShoulder is the upper arm (there is a collar).
-std::optional<Role> roleOf(const std::string& n, Side side, bool csFamily) {
+// Role of a normalised name; `csFamily`: LeftShoulder is the upper arm (there is a collar);
+// `rigify`: Rigify's spine chain, spine (the hips), spine.001 to .003, .004 and .005 (the
+// neck), .006 (the head).
+std::optional<Role> roleOf(const std::string& n, Side side, bool csFamily, bool rigify) {
   auto starts = [&](const char* p) { return n.rfind(p, 0) == 0; };
   auto digitsAfter = [&](std::size_t k) { return n.find_first_not_of("0123456789", k) == std::string::npos; };
   if (side == Side::kCenter) {
+    if (rigify && starts("spine") && digitsAfter(5)) {
+      const int link = n.size() > 5 ? std::stoi(n.substr(5, 4)) : 0;
+      if (link == 0) return Role::kHips;
+      if (link <= 3) return Role::kSpine;
+      if (link <= 5) return Role::kNeck;
+      if (link == 6) return Role::kHead;
+      return std::nullopt;
+    }
     if (n == "hips" || n == "pelvis" || n == "hip") return Role::kHips;
     if ((starts("spine") && digitsAfter(5)) || (starts("chest") && digitsAfter(5)) || n == "lowerback" || n == "upperback" ||
-        n == "torso" || n == "abdomen" || n == "thorax")
+        n == "torso" || n == "abdomen" || n == "thorax" || n == "upperchest" || n == "abdomenlower" || n == "abdomenupper" ||
+        n == "chestlower" || n == "chestupper")
       return Role::kSpine;
-    if ((starts("neck") && digitsAfter(4)) || n == "lowerneck" || n == "upperneck") return Role::kNeck;
+    if ((starts("neck") && digitsAfter(4)) || n == "lowerneck" || n == "upperneck" || n == "necklower" || n == "neckupper") return Role::kNeck;
     if (n == "head") return Role::kHead;
     return std::nullopt;
   }
   if (n == "clavicle" || n == "collar") return Role::kClavicle;
   if (n == "shoulder") return csFamily ? Role::kUpperArm : Role::kClavicle;
-  if (n == "upperarm" || n == "arm" || n == "humerus") return Role::kUpperArm;
-  if (n == "forearm" || n == "elbow" || n == "lowerarm" || n == "radius") return Role::kForearm;
+  if (n == "upperarm" || n == "arm" || n == "humerus" || n == "shldr" || n == "shldrbend") return Role::kUpperArm;
+  if (n == "forearm" || n == "elbow" || n == "lowerarm" || n == "radius" || n == "forearmbend") return Role::kForearm;
   if (n == "hand" || n == "wrist") return Role::kHand;
-  if (n == "thigh" || n == "upleg" || n == "upperleg" || n == "hip" || n == "femur") return Role::kThigh;
+  if (n == "thigh" || n == "upleg" || n == "upperleg" || n == "hip" || n == "femur" || n == "thighbend") return Role::kThigh;
   if (n == "calf" || n == "leg" || n == "lowerleg" || n == "knee" || n == "shin" || n == "tibia") return Role::kCalf;
   if (n == "foot" || n == "ankle") return Role::kFoot;
   if (n == "toe" || n == "toe0" || n == "toebase" || n == "toes" || n == "ball") return Role::kToe;
@@ -194,6 +223,133 @@ void inferByStructure(const Skeleton& s, RoleMap& m) {
   }
 }
 
+// When the names say nothing (three.js's UUIDs, "joint17"): the body from the rest pose's
+// shape, +Y up, facing +Z (the character's left on +X), as glTF and our BVH readers give it.
+// The feet are the two lowest leaves, one each side; the hips the joint where their chains
+// meet; the hands the two leaves farthest out on each side above the hips; the chest where
+// their chains meet, the spine the links from the hips to it; the head on the highest leaf's
+// chain above the chest (the leaf itself when the chain has at most two links, else its
+// parent: a head-top end). Down each leg the foot is the lowest joint reached by a steep
+// segment (a toe leaf lies flat ahead), the calf and thigh above it; along each arm the hand
+// is the first joint that branches into several fingers (else the leaf), the forearm and
+// upper arm above it, and a joint between the chest and the upper arm the clavicle.
+void inferByShape(const Skeleton& s, RoleMap& m) {
+  const int n = s.jointCount();
+  if (n < 10) return;
+  const Pose rest(s);
+  const auto at = [&](int j) { return rest.world[j].translation; };
+  const auto pathUp = [&](int from, int to) {  // from (inclusive) up to `to` (exclusive), or empty if `to` is no ancestor
+    std::vector<int> path;
+    for (int j = from; j >= 0 && j != to; j = s.parent(j)) path.push_back(j);
+    if (to >= 0 && (path.empty() || s.parent(path.back()) != to)) return std::vector<int>{};
+    std::reverse(path.begin(), path.end());
+    return path;
+  };
+  const auto commonAncestor = [&](int a, int b) {
+    for (int p = a; p >= 0; p = s.parent(p)) {
+      for (int q = b; q >= 0; q = s.parent(q)) {
+        if (p == q) return p;
+      }
+    }
+    return -1;
+  };
+  std::vector<int> leaves;
+  float lo = at(0).y, hi = at(0).y;
+  for (int j = 0; j < n; ++j) {
+    if (s.children(j).empty()) leaves.push_back(j);
+    lo = std::min(lo, at(j).y);
+    hi = std::max(hi, at(j).y);
+  }
+  const float size = hi - lo;
+  if (!(size > 0) || leaves.size() < 5) return;
+  // Feet: the lowest leaf, then the lowest on the other side of the root.
+  std::vector<int> byHeight = leaves;
+  std::stable_sort(byHeight.begin(), byHeight.end(), [&](int a, int b) { return at(a).y < at(b).y; });
+  const int foot1 = byHeight[0];
+  int foot2 = -1;
+  for (std::size_t k = 1; k < byHeight.size() && foot2 < 0; ++k) {
+    const int c = byHeight[k];
+    if ((at(c).x - at(0).x) * (at(foot1).x - at(0).x) < 0 && at(c).y < lo + 0.25f * size) foot2 = c;
+  }
+  if (foot2 < 0) return;
+  const int hips = commonAncestor(foot1, foot2);
+  if (hips < 0 || at(hips).y < lo + 0.3f * size) return;
+  const int leftLeg = at(foot1).x > at(foot2).x ? foot1 : foot2, rightLeg = leftLeg == foot1 ? foot2 : foot1;
+  // Hands: above the hips, outside the legs' chains, farthest out on each side.
+  std::vector<bool> inLeg(n, false);
+  for (int leaf : {foot1, foot2}) {
+    for (int j : pathUp(leaf, hips)) inLeg[j] = true;
+  }
+  int leftHand = -1, rightHand = -1;
+  for (int c : leaves) {
+    if (inLeg[c] || at(c).y < at(hips).y) continue;
+    bool under = false;
+    for (int p = c; p >= 0 && !under; p = s.parent(p)) under = p == hips;
+    if (!under && hips != 0) continue;
+    const float dx = at(c).x - at(hips).x;
+    if (dx > 0 && (leftHand < 0 || dx > at(leftHand).x - at(hips).x)) leftHand = c;
+    if (dx < 0 && (rightHand < 0 || dx < at(rightHand).x - at(hips).x)) rightHand = c;
+  }
+  if (leftHand < 0 || rightHand < 0) return;
+  const int chest = commonAncestor(leftHand, rightHand);
+  const std::vector<int> spine = pathUp(chest, hips);
+  if (chest < 0 || chest == hips || spine.empty()) return;
+  // Head: the highest leaf under the chest outside the arms.
+  const std::vector<int> leftArm = pathUp(leftHand, chest), rightArm = pathUp(rightHand, chest);
+  std::vector<bool> inArm(n, false);
+  for (const auto* arm : {&leftArm, &rightArm}) {
+    for (int j : *arm) inArm[j] = true;
+  }
+  int top = -1;
+  for (int c : leaves) {
+    if (inArm[c] || inLeg[c] || pathUp(c, chest).empty()) continue;
+    if (top < 0 || at(c).y > at(top).y) top = c;
+  }
+  const std::vector<int> neckAndHead = top >= 0 ? pathUp(top, chest) : std::vector<int>{};
+
+  auto give = [&](int j, RoleKey k) {
+    if (j < 0 || m.role_of_joint[j] || m.joint(k) >= 0) return;
+    m.role_of_joint[j] = k;
+    m.by_structure[j] = true;
+    m.by_shape[j] = true;
+  };
+  give(hips, {Role::kHips});
+  for (std::size_t k = 0; k < spine.size(); ++k) give(spine[k], {Role::kSpine, Side::kCenter, static_cast<int>(k)});
+  if (!neckAndHead.empty()) {
+    const std::size_t head = neckAndHead.size() <= 2 ? neckAndHead.size() - 1 : neckAndHead.size() - 2;
+    for (std::size_t k = 0; k < head; ++k) give(neckAndHead[k], {Role::kNeck, Side::kCenter, static_cast<int>(k)});
+    give(neckAndHead[head], {Role::kHead});
+  }
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    const std::vector<int> leg = pathUp(side == Side::kLeft ? leftLeg : rightLeg, hips);
+    int foot = -1;
+    for (std::size_t k = 0; k < leg.size(); ++k) {
+      const glm::vec3 d = at(leg[k]) - at(s.parent(leg[k]));
+      if (std::fabs(d.y) >= std::hypot(d.x, d.z)) foot = static_cast<int>(k);
+    }
+    if (foot >= 2) {
+      give(leg[foot], {Role::kFoot, side});
+      give(leg[foot - 1], {Role::kCalf, side});
+      give(leg[foot - 2], {Role::kThigh, side});
+      if (foot + 1 < static_cast<int>(leg.size())) give(leg[foot + 1], {Role::kToe, side});
+    }
+    const std::vector<int>& arm = side == Side::kLeft ? leftArm : rightArm;
+    int hand = static_cast<int>(arm.size()) - 1;
+    for (std::size_t k = 0; k < arm.size(); ++k) {
+      if (s.children(arm[k]).size() >= 2) {
+        hand = static_cast<int>(k);
+        break;
+      }
+    }
+    if (hand >= 2) {
+      give(arm[hand], {Role::kHand, side});
+      give(arm[hand - 1], {Role::kForearm, side});
+      give(arm[hand - 2], {Role::kUpperArm, side});
+      if (hand >= 3) give(arm[hand - 3], {Role::kClavicle, side});
+    }
+  }
+}
+
 }  // namespace
 
 std::string roleName(const RoleKey& k) {
@@ -255,8 +411,11 @@ RoleMap mapRoles(const Skeleton& s, const std::vector<std::pair<std::string, std
   RoleMap m;
   m.role_of_joint.assign(s.jointCount(), std::nullopt);
   // Character Studio's vocabulary has collars; then its LeftShoulder is the upper arm.
-  bool csFamily = false;
-  for (int j = 0; j < s.jointCount(); ++j) csFamily = csFamily || normalise(s.name(j)).first == "collar";
+  bool csFamily = false, rigify = false;
+  for (int j = 0; j < s.jointCount(); ++j) {
+    csFamily = csFamily || normalise(s.name(j)).first == "collar";
+    rigify = rigify || lower(s.name(j)).rfind("def-spine", 0) == 0;
+  }
 
   std::vector<std::optional<Role>> found(s.jointCount());
   std::vector<Side> sides(s.jointCount(), Side::kCenter);
@@ -276,7 +435,7 @@ RoleMap mapRoles(const Skeleton& s, const std::vector<std::pair<std::string, std
   for (int j = 0; j < s.jointCount(); ++j) {
     if (overridden[j]) continue;
     const auto [n, side] = normalise(s.name(j));
-    found[j] = roleOf(n, side, csFamily);
+    found[j] = roleOf(n, side, csFamily, rigify);
     sides[j] = side;
   }
   // One joint per role (the shallowest); chains numbered from the hips up.
@@ -296,7 +455,19 @@ RoleMap mapRoles(const Skeleton& s, const std::vector<std::pair<std::string, std
     }
   }
   m.by_structure.assign(s.jointCount(), false);
+  m.by_shape.assign(s.jointCount(), false);
   inferByStructure(s, m);
+  // Names that gave no limb at all: the shape gives the body.
+  bool limbByName = false;
+  for (int j = 0; j < s.jointCount(); ++j) limbByName = limbByName || (m.role_of_joint[j] && m.role_of_joint[j]->side != Side::kCenter);
+  if (!limbByName) {
+    RoleMap shaped;
+    shaped.role_of_joint.assign(s.jointCount(), std::nullopt);
+    shaped.by_structure.assign(s.jointCount(), false);
+    shaped.by_shape.assign(s.jointCount(), false);
+    inferByShape(s, shaped);
+    if (shaped.joint(Role::kHips) >= 0 && shaped.joint(Role::kHand, Side::kLeft) >= 0 && shaped.joint(Role::kFoot, Side::kRight) >= 0) m = shaped;
+  }
   for (int j = 0; j < s.jointCount(); ++j) {
     if (!m.role_of_joint[j]) m.left_over.push_back(j);
   }

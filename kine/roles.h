@@ -2,7 +2,11 @@
 // forearm, hand, thigh, calf, foot, toe; left or right), recognised from the names of the
 // common rig families: 3ds Max Biped (Bip01 L UpperArm, Bip001_L_Thigh), Character Studio /
 // Biovision BVH (Hips, LeftHip, LeftCollar, LeftShoulder, LeftElbow), CMU mocap (LHipJoint,
-// LeftUpLeg, LeftArm, LeftForeArm, lhumerus), Mixamo (mixamorig:LeftArm) and plain English.
+// LeftUpLeg, LeftArm, LeftForeArm, lhumerus), Mixamo (mixamorig:LeftArm), Blender/Rigify
+// (upper_arm.L, DEF-upper_arm.L, DEF-spine.006 the head), Unreal's mannequin (pelvis, thigh_l,
+// upperarm_l, lowerarm_l), VRM/VRoid (J_Bip_L_UpperArm, J_Bip_C_Hips), Daz Genesis (lShldrBend,
+// lForearmBend, lThighBend, lShin, abdomenLower), the b_ family (b_l_arm, b_l_wrist, b_l_upleg)
+// and plain English.
 // Retargeting maps joints by role, never by name.
 #pragma once
 
@@ -33,6 +37,7 @@ RoleKey parseRole(const std::string& name);
 struct RoleMap {
   std::vector<std::optional<RoleKey>> role_of_joint;  // one per joint
   std::vector<bool> by_structure;                     // per joint: its role came from the chain's shape
+  std::vector<bool> by_shape;                         // per joint: from the rest pose's shape, no name saying anything
   std::vector<int> left_over;                         // joints with no role
   // The joint with this role, or -1.
   int joint(const RoleKey& key) const;
@@ -49,6 +54,10 @@ struct RoleMap {
 // child that parents the fingers is the hand; the calf's, the foot; the foot's, the toe; the
 // last neck or spine link's, the head); a missing thigh is a found calf's parent, missing hips
 // the joint where both thighs meet. Such roles are marked by_structure.
+// When no name gives a limb (UUIDs, "joint17"), the rest pose's shape gives the whole body
+// (+Y up, facing +Z): the feet are the two lowest leaves, the hands the two leaves farthest out
+// on each side, the hips and chest where their chains meet, the head on the highest leaf's
+// chain (roles.cc says how each link is told). Those roles are marked by_structure and by_shape.
 RoleMap mapRoles(const Skeleton& skeleton, const std::vector<std::pair<std::string, std::string>>& overrides = {});
 
 // The roles a body action needs: hips, a spine, both arms (upper arm, forearm, hand) and both

@@ -167,6 +167,7 @@ Runner addInspectCommand(CLI::App& app) {
       go.skin = a->rig.skin;
       const formats::GltfAnimation anim = formats::readGltf(a->file, go);
       if (!anim.skin_note.empty()) std::cerr << a->file << ": " << anim.skin_note << "\n";
+      if (!anim.pose_note.empty()) std::cerr << a->file << ": " << anim.pose_note << "\n";
       if (printRequested(*a, anim.skeleton, anim.clip)) return kExitOk;
       const std::vector<formats::GltfAnimationInfo> animations = formats::listGltfAnimations(a->file);
       if (a->json) {

@@ -87,7 +87,7 @@ std::string describeRoles(const Skeleton& s, const RoleMap& roles) {
   std::string out;
   for (int j = 0; j < s.jointCount(); ++j) {
     if (!roles.role_of_joint[j]) continue;
-    out += "  " + s.name(j) + " -> " + roleName(*roles.role_of_joint[j]) + (roles.by_structure[j] ? " (by structure)" : " (by name)") + "\n";
+    out += "  " + s.name(j) + " -> " + roleName(*roles.role_of_joint[j]) + (roles.by_shape[j] ? " (by the rig's shape: no name says it)" : roles.by_structure[j] ? " (by structure)" : " (by name)") + "\n";
   }
   out += "  left over:";
   for (std::size_t k = 0; k < roles.left_over.size(); ++k) out += (k ? ", " : " ") + s.name(roles.left_over[k]);

@@ -49,6 +49,7 @@ Rig loadRig(const std::string& path, bool wantMotion, const RigOptions& options)
     if (wantMotion && !a.animated) throw formats::InputError(path + ": expected an animation to retarget, found none");
     Rig rig{std::move(a.skeleton), std::move(a.clip), std::nullopt, 1.0, a.animated, std::move(a.joint_nodes), {}};
     if (!a.skin_note.empty()) rig.notes.push_back(a.skin_note);
+    if (!a.pose_note.empty()) rig.notes.push_back(a.pose_note);
     return rig;
   }
   throw std::invalid_argument("expected a .bvh, .gltf or .glb file, got '" + path + "'");
