@@ -16,6 +16,11 @@ namespace kine {
 namespace anthropometry {
 inline constexpr float kShoulderHeight = 0.818f;
 inline constexpr float kChinHeight = 0.870f;
+// Not Drillis and Contini's: where rigs put the head joint, the skull's pivot on the spine
+// (atlanto-occipital, a little below the ears), about 0.90 H; Mixamo's, Rigify's and three.js
+// rigs' Head joints stand at 0.89 to 0.91 of the height. A head joint measures a rig with
+// nothing above it.
+inline constexpr float kHeadJointHeight = 0.90f;
 inline constexpr float kHipHeight = 0.530f;
 inline constexpr float kKneeHeight = 0.285f;
 inline constexpr float kAnkleHeight = 0.039f;

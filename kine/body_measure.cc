@@ -101,14 +101,14 @@ BodyMeasure measureBody(const Skeleton& s, const RoleMap& roles) {
     }
     m.ground = ground;
     m.height = top - ground;
-    // A head joint with nothing above it is the chin's level, not the top of the head.
-    if (head >= 0 && at(head).y >= top - 1e-6f * m.height) m.height = (top - ground) / anthropometry::kChinHeight;
+    // A head joint with nothing above it is the skull's pivot, not the top of the head.
+    if (head >= 0 && at(head).y >= top - 1e-6f * m.height) m.height = (top - ground) / anthropometry::kHeadJointHeight;
     return m;
   }
   // Not standing: widths along the bones between the sides (the rest may fold them together).
   m.shoulder_width = pathLength(s, armL, armR);
   m.hip_width = pathLength(s, joint(Role::kThigh, Side::kLeft), joint(Role::kThigh, Side::kRight));
-  m.height = m.hips_to_head > 0 ? (m.thigh + m.shin + m.hips_to_head) / (anthropometry::kChinHeight - anthropometry::kAnkleHeight)
+  m.height = m.hips_to_head > 0 ? (m.thigh + m.shin + m.hips_to_head) / (anthropometry::kHeadJointHeight - anthropometry::kAnkleHeight)
                                 : (m.thigh + m.shin) / (anthropometry::kHipHeight - anthropometry::kAnkleHeight);
   return m;
 }

@@ -19,9 +19,9 @@ struct BodyMeasure {
   // The rest stands upright: both legs point down (-Y) and the trunk up, within 18 degrees.
   bool upright = false;
   float ground = 0;  // upright: the lowest joint's height at rest
-  // Upright: the rest pose's height, lowest joint to highest (to the head joint / 0.870 when
+  // Upright: the rest pose's height, lowest joint to highest (to the head joint / 0.90, the skull's pivot, when
   // nothing is above the head joint). Otherwise the standing height the
-  // bones imply: ankle (0.039 H) + shin + thigh + hips to head reaching the chin (0.870 H); or,
+  // bones imply: ankle (0.039 H) + shin + thigh + hips to the head joint (0.90 H); or,
   // without a head, from the legs alone ((thigh + shin) / (0.530 - 0.039)).
   float height = 0;
 };

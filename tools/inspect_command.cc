@@ -219,6 +219,8 @@ Runner addInspectCommand(CLI::App& app) {
         j["frame_time"] = clip.frameTime();
         j["duration_seconds"] = report.duration_seconds;
         j["collision_free"] = report.first_collision_frame < 0;
+        j["touch_frame"] = report.touch_frame;
+        j["door_open_frame"] = report.door_open_frame;
         j["max_foot_slide_m"] = report.max_foot_slide_m;
         if (a->verify) {
           j["verified"] = verified.ok;

@@ -126,7 +126,7 @@ TEST(WorldBvh, BonesAlongXMeasureByTheirLengths) {
   const BipedOptions o = bipedLike(s, mapRoles(s));
   EXPECT_NEAR(o.proportions.upper_arm * o.height, 0.29f, 1e-5f);
   EXPECT_NEAR((o.proportions.hip_height - o.proportions.knee_height) * o.height, 0.44f, 1e-5f);
-  EXPECT_NEAR(o.height, (0.44f + 0.41f + 0.58f) / (0.870f - 0.039f), 1e-4f);  // hips to head 12 + 20 + 16 + 10
+  EXPECT_NEAR(o.height, (0.44f + 0.41f + 0.58f) / (anthropometry::kHeadJointHeight - anthropometry::kAnkleHeight), 1e-4f);  // hips to head 12 + 20 + 16 + 10
 }
 
 TEST(WorldBvh, MetresAndInchesAreGuessedAndSaid) {
@@ -213,8 +213,8 @@ TEST(WorldGltf, Fbx2GltfScaledRobotWithoutAHandJoint) {
   EXPECT_EQ(s.name(roles.joint(Role::kHand, Side::kLeft)), "Palm1.L");  // the palm that parents the finger
   EXPECT_TRUE(roles.by_structure[roles.joint(Role::kHand, Side::kLeft)]);
   EXPECT_FALSE(roles.by_structure[roles.joint(Role::kForearm, Side::kLeft)]);
-  // The head joint tops the rig: it stands at the chin's level, 0.870 of the height.
-  EXPECT_NEAR(measureBody(s, roles).height, truth["head_above_feet_m"].get<float>() / 0.870f, 1e-4f);
+  // The head joint tops the rig: it stands at the skull's pivot, 0.90 of the height.
+  EXPECT_NEAR(measureBody(s, roles).height, truth["head_above_feet_m"].get<float>() / anthropometry::kHeadJointHeight, 1e-4f);
 }
 
 TEST(WorldRetarget, TheActionOntoALocomotionBelowTheRootRigMovesItsHips) {

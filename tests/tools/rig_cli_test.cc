@@ -102,7 +102,7 @@ TEST(RigCli, LearningOnARigThatIsNotAHumanHeightScalesItAndSaysSo) {
   const std::string dir = testing::TempDir() + "robot_learn";
   const auto r = runKine("learn --character " + kWorld + "robot_no_hand.gltf --out " + dir);
   EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("a 3.45 m tall rig is not a human height (1.0 to 2.3 m): learning on it scaled to 1.75 m"), std::string::npos)
+  EXPECT_NE(r.err.find("a 3.33 m tall rig is not a human height (1.0 to 2.3 m): learning on it scaled to 1.75 m"), std::string::npos)
       << r.err;
   EXPECT_NEAR(nlohmann::json::parse(slurpFile(dir + "/action.json"))["character"]["height"].get<double>(), 1.75, 1e-6);
   // Bones along X: measured along the bones, not as heights at rest.

@@ -1,0 +1,217 @@
+// The user's own character, as the foreign tools write it (tests/data/foreign: Blender's glTF
+// and BVH exporters, three.js's GLTFExporter, assimp export), through kine as a user runs it,
+// and the results read by three.js in node (tests/data/foreign/measure_three.mjs: GLTFLoader,
+// the skinned mesh through SkinnedMesh.applyBoneTransform), never by kine's own reader:
+// - learn --character solves (fk, ik and fk6), on the character's own proportions;
+// - retarget of that action back onto the character with --contacts exits 0, the hand joint
+//   within 2 cm of the learned hand over the touch, feet planted;
+// - the character three.js draws keeps its height (joints and skinned mesh) within 1%, and
+//   stands on the floor;
+// - a mocap walk (Blender's BVH) retargeted onto it keeps its size;
+// - glTF -> BVH -> glTF keeps the height within 0.5%.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/tools/cli_run.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using kine_test::CommandResult;
+using kine_test::runKine;
+using kine_test::slurpFile;
+
+const std::string kForeign = std::string(KINE_TEST_DATA) + "/foreign/";
+
+std::string work(const std::string& name) {
+  const std::string d = testing::TempDir() + "kine_foreign_" + std::to_string(::getpid()) + "/" + name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// three.js's reading of a file (measure_three.mjs's JSON), or null with a failure.
+nlohmann::json threeReads(const std::string& file, const std::string& args = "") {
+  const std::string command = std::string(KINE_NODE) + " " + kForeign + "measure_three.mjs " + file + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  std::size_t n;
+  while (pipe && (n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
+  const int status = pipe ? pclose(pipe) : -1;
+  if (status != 0) {
+    ADD_FAILURE() << "three.js could not read " << file << ": " << out.substr(0, 2000);
+    return nullptr;
+  }
+  return nlohmann::json::parse(out);
+}
+
+nlohmann::json truthOf(const std::string& fixture) { return nlohmann::json::parse(slurpFile(kForeign + fixture + ".truth.json")); }
+
+double distance(const nlohmann::json& a, const nlohmann::json& b) {
+  return std::sqrt(std::pow(a[0].get<double>() - b[0].get<double>(), 2) + std::pow(a[1].get<double>() - b[1].get<double>(), 2) +
+                   std::pow(a[2].get<double>() - b[2].get<double>(), 2));
+}
+
+const nlohmann::json* jointNamed(const nlohmann::json& joints, const std::string& name) {
+  for (const nlohmann::json& j : joints) {
+    if (j["name"] == name) return &j;
+  }
+  return nullptr;
+}
+
+struct Fixture {
+  const char* file;
+  const char* left_hand;  // the hand joints' names in the file
+  const char* right_hand;
+};
+
+const Fixture kHumanoids[] = {
+    {"mixamo_blender", "mixamorig:LeftHand", "mixamorig:RightHand"},
+    {"mixamo_blender_0012", "mixamorig:LeftHand", "mixamorig:RightHand"},
+    {"rigify_blender", "DEF-hand.L", "DEF-hand.R"},
+    {"b_family_blender", "b_l_wrist", "b_r_wrist"},
+    {"three_uuid", "5193f0ce-d5ef-4d3c-adc3-7eacd31c568c", "0562be33-ebac-4a44-ab3f-5762e2094264"},
+    {"assimp_export", "mixamorig:LeftHand", "mixamorig:RightHand"},
+};
+
+class ForeignCharacter : public testing::TestWithParam<Fixture> {};
+
+TEST_P(ForeignCharacter, LearnsRetargetsWithContactsAndKeepsItsHeightAsThreeJsDrawsIt) {
+  const Fixture& fx = GetParam();
+  const std::string dir = work(fx.file), rig = kForeign + fx.file + ".glb";
+  const nlohmann::json truth = truthOf(fx.file);
+  const double meshHeight = truth["rest"]["mesh_height"].get<double>();
+  for (const char* control : {"fk", "ik", "fk6"}) {
+    const std::string out = dir + "/" + control;
+    const CommandResult learn = runKine(std::string("learn --control ") + control + " --character " + rig + " --out " + out + " --json");
+    ASSERT_EQ(learn.status, 0) << control << ": " << learn.err;
+    const nlohmann::json summary = nlohmann::json::parse(learn.out);
+    EXPECT_TRUE(summary["solved"].get<bool>()) << control;
+    // Learned on the character's own size: the Biped it learns on is as tall as the joints
+    // (lowest to highest) three.js puts at rest.
+    const nlohmann::json action = nlohmann::json::parse(slurpFile(out + "/action.json"));
+    const double learnedHeight = action["character"]["height"].get<double>();
+    EXPECT_NEAR(learnedHeight, meshHeight, 0.04 * meshHeight) << control << ": learned on a " << learnedHeight << " m Biped";
+  }
+
+  // The fk action back onto the character, with the hand and feet kept.
+  const std::string glb = dir + "/retargeted.glb";
+  const CommandResult r = runKine("retarget " + dir + "/fk/action.json --to " + rig + " -o " + glb + " --contacts");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const nlohmann::json rest = threeReads(glb);
+  ASSERT_FALSE(rest.is_null());
+  EXPECT_NEAR(rest["rest"]["mesh"]["height"].get<double>(), meshHeight, 0.01 * meshHeight) << "the character kept whole";
+
+  // The action as three.js plays it, at every 5th frame, against the learned hand (kine's own
+  // world positions of the source, which is kine's file: the Biped's palm holds the knob).
+  const nlohmann::json source = nlohmann::json::parse(runKine("inspect --world --json " + dir + "/fk/action.json").out);
+  const nlohmann::json action = nlohmann::json::parse(slurpFile(dir + "/fk/action.json"));
+  const bool right = action["character"]["arm"] == "right";
+  int sourceHand = -1;
+  for (std::size_t k = 0; k < source["joints"].size(); ++k) {
+    if (source["joints"][k] == (right ? "Bip01 R Hand" : "Bip01 L Hand")) sourceHand = static_cast<int>(k);
+  }
+  ASSERT_GE(sourceHand, 0);
+  const int frames = static_cast<int>(source["frames"].size());
+  std::string times;
+  std::vector<int> sampled;
+  for (int f = 0; f < frames; f += 5) {
+    times += (times.empty() ? "" : ",") + std::to_string(f / 30.0);
+    sampled.push_back(f);
+  }
+  const nlohmann::json played = threeReads(glb, "--animation 'open door' --times " + times);
+  ASSERT_FALSE(played.is_null());
+  ASSERT_EQ(played["samples"].size(), sampled.size());
+  // The touch: from the frame the palm reaches the knob to the one the door has opened, as
+  // kine's bake reports them.
+  const nlohmann::json baked = nlohmann::json::parse(runKine("inspect --json " + dir + "/fk/action.json").out);
+  const int touchFrame = baked["touch_frame"].get<int>(), openFrame = baked["door_open_frame"].get<int>();
+  ASSERT_GE(touchFrame, 0);
+  int touching = 0;
+  for (std::size_t k = 0; k < sampled.size(); ++k) {
+    const nlohmann::json& sample = played["samples"][k];
+    const nlohmann::json& mesh = sample["mesh"];
+    // Standing on the floor, as tall as it is (a reach raises the hand above the head only
+    // for a short character: the joints' top is compared, the head's end or the head).
+    EXPECT_GT(mesh["min"][1].get<double>(), -0.015) << fx.file << " t=" << sample["time"] << ": the feet sink into the floor";
+    EXPECT_LT(mesh["min"][1].get<double>(), 0.03) << fx.file << " t=" << sample["time"] << ": the feet float";
+    if (k == 0) {
+      EXPECT_NEAR(mesh["height"].get<double>(), meshHeight, 0.01 * meshHeight) << "standing at the start";
+    }
+    const nlohmann::json& learnedHand = source["frames"][sampled[k]][sourceHand];
+    if (sampled[k] < touchFrame || sampled[k] > openFrame) continue;
+    const nlohmann::json* hand = jointNamed(sample["joints"], right ? fx.right_hand : fx.left_hand);
+    ASSERT_NE(hand, nullptr);
+    EXPECT_LT(distance((*hand)["position"], learnedHand), 0.02) << fx.file << " t=" << sample["time"];
+    ++touching;
+  }
+  EXPECT_GT(touching, 0) << "no sampled frame of the touch";
+}
+
+// Blender's walk (a mocap-style BVH: root OFFSET and absolute position channels) onto the
+// character: its size kept, its hips as low in the walk as the source's are, relative to each
+// standing height, and the feet planted where the source's are.
+TEST_P(ForeignCharacter, AMocapWalkKeepsTheCharactersSize) {
+  const Fixture& fx = GetParam();
+  const std::string dir = work(std::string(fx.file) + "_walk"), rig = kForeign + fx.file + ".glb";
+  const nlohmann::json truth = truthOf(fx.file), walk = truthOf("walk_blender");
+  const std::string glb = dir + "/walk.glb";
+  const CommandResult r = runKine("retarget " + kForeign + "walk_blender.bvh --to " + rig + " -o " + glb + " --contacts");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const nlohmann::json played = threeReads(glb, "--animation walk_blender --times 0,0.5,1,1.5,2");
+  ASSERT_FALSE(played.is_null());
+  EXPECT_NEAR(played["rest"]["mesh"]["height"].get<double>(), truth["rest"]["mesh_height"].get<double>(),
+              0.01 * truth["rest"]["mesh_height"].get<double>());
+  const double sink = walk["walk"]["hips_first_yup"][1].get<double>() / walk["rest"]["hip_height"].get<double>();
+  const nlohmann::json* hips = jointNamed(played["samples"][0]["joints"], truth["rest"]["joints"]["hips"]["name"].get<std::string>());
+  ASSERT_NE(hips, nullptr);
+  const double restHips = truth["rest"]["hip_height"].get<double>();
+  EXPECT_NEAR((*hips)["position"][1].get<double>() / restHips, sink, 0.02) << "the hips in the walk, relative to standing";
+  for (const nlohmann::json& sample : played["samples"]) {
+    EXPECT_GT(sample["mesh"]["min"][1].get<double>(), -0.015) << fx.file << " t=" << sample["time"];
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Foreign, ForeignCharacter, testing::ValuesIn(kHumanoids),
+                         [](const testing::TestParamInfo<Fixture>& info) { return std::string(info.param.file); });
+
+// glTF -> BVH -> glTF: every joint three.js saw at the start is where it was, within 0.5% of
+// the height (the BVH adds an end below each leaf, which the comparison leaves aside).
+TEST(ForeignConvert, GltfToBvhToGltfKeepsEveryJointAndTheHeight) {
+  const std::string dir = work("roundtrip");
+  for (const char* fixture : {"mixamo_blender", "rigify_blender", "three_uuid"}) {
+    const std::string rig = kForeign + std::string(fixture) + ".glb";
+    const std::string bvh = dir + "/" + fixture + ".bvh", back = dir + "/" + fixture + ".glb";
+    ASSERT_EQ(runKine("convert " + rig + " -o " + bvh).status, 0) << fixture;
+    ASSERT_EQ(runKine("convert " + bvh + " -o " + back).status, 0) << fixture;
+    const nlohmann::json before = threeReads(rig), after = threeReads(back);
+    ASSERT_FALSE(before.is_null() || after.is_null());
+    const double height = before["rest"]["joints_bounds"]["height"].get<double>();
+    int compared = 0;
+    for (const nlohmann::json& j : before["rest"]["joints"]) {
+      const std::string name = j["name"].get<std::string>();
+      const nlohmann::json* same = jointNamed(after["rest"]["joints"], name);
+      if (!same && name.size() > 4 && name.compare(name.size() - 4, 4, "_End") == 0) {
+        // A leaf named as an end is a BVH End Site, which has no name: read back as its
+        // parent's end, at its place.
+        for (const nlohmann::json& k : after["rest"]["joints"]) {
+          if (distance(k["position"], j["position"]) < 0.005 * height) same = &k;
+        }
+      }
+      ASSERT_NE(same, nullptr) << fixture << ": " << name << " lost";
+      EXPECT_LT(distance((*same)["position"], j["position"]), 0.005 * height) << fixture << ": " << name;
+      ++compared;
+    }
+    EXPECT_GE(compared, 18) << fixture;
+  }
+}
+
+}  // namespace
