@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <filesystem>
-#include <set>
+#include <map>
 
 #include "formats/bvh.h"
 #include "formats/detail/json_text.h"
@@ -137,14 +137,33 @@ BatchAction readAction(const JsonNode& node, const std::string& folder) {
   return a;
 }
 
+// Names are folder names, and file systems that ignore case (macOS's and Windows' by default)
+// would make one folder of "Tall" and "tall": two names are the same when they are equal
+// after ASCII lower-casing (names are ASCII, readName says so).
+std::string folded(const std::string& name) {
+  std::string out = name;
+  for (char& c : out) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  return out;
+}
+
 template <class T>
 void checkUnique(const std::vector<T>& items, const JsonNode& list, const char* what) {
-  std::set<std::string> seen;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (seen.insert(items[i].name).second) continue;
+  std::map<std::string, std::size_t> seen;  // folded name -> the first entry with it
+  const auto nameNode = [&](std::size_t i) {
     const JsonNode item = list[i];
-    const JsonNode at = item.has("name") ? item["name"] : item;
-    at.fail(std::string("a name no other ") + what + " has (give each a different \"name\")", "\"" + items[i].name + "\" again");
+    return item.has("name") ? item["name"] : item;
+  };
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const auto [it, fresh] = seen.emplace(folded(items[i].name), i);
+    if (fresh) continue;
+    const std::size_t first = it->second;
+    const JsonNode at = nameNode(i), before = nameNode(first);
+    if (items[first].name == items[i].name) {
+      at.fail(std::string("a name no other ") + what + " has (give each a different \"name\")",
+              "\"" + items[i].name + "\" again (" + before.name() + " at " + before.where() + ")");
+    }
+    at.fail(std::string("a name no other ") + what + " has, case aside (their folders would be one on a file system that ignores case)",
+            "\"" + items[i].name + "\" and \"" + items[first].name + "\" (" + before.name() + " at " + before.where() + ")");
   }
 }
 

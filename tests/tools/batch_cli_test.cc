@@ -388,6 +388,44 @@ TEST(BatchCli, SlurmWritesAnArrayScriptRunningOneJobPerTask) {
   EXPECT_EQ(kine_test::shell("bash -n " + dir + "/batch.sbatch").status, 0);
 }
 
+// Names become folders, and a file system that ignores case (macOS's, Windows') makes one
+// folder of "Tall" and "tall": such names are refused at plan time, both named, with positions.
+TEST(BatchCli, NamesEqualButForCaseAreRefused) {
+  const std::string dir = work("case");
+  struct Case {
+    const char* name;
+    const char* text;
+    std::vector<std::string> expected;
+  };
+  const Case cases[] = {
+      {"characters", "{\"characters\": [{\"name\": \"tall\", \"biped\": {}},\n {\"name\": \"Tall\", \"biped\": {}}], \"actions\": [{\"task\": \"door\"}]}",
+       {"case_characters.json:2:11: expected a name no other character has, case aside", "found \"Tall\" and \"tall\"",
+        "characters[0].name at " + dir + "/case_characters.json:1:26"}},
+      {"actions", "{\"characters\": [{\"name\": \"a\", \"biped\": {}}], \"actions\": [{\"task\": \"door\"},\n {\"task\": \"door\", \"name\": \"Door-FK\"}]}",
+       {"case_actions.json:2:27: expected a name no other action has, case aside", "found \"Door-FK\" and \"door-fk\"",
+        "actions[0] at " + dir + "/case_actions.json:1:"}},
+  };
+  for (const Case& c : cases) {
+    const std::string manifest = dir + "/case_" + c.name + ".json";
+    writeText(manifest, c.text);
+    const auto r = runKine("batch plan " + manifest + " -o " + dir + "/out_" + c.name);
+    EXPECT_EQ(r.status, 2) << c.name << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("kine batch: " + dir + "/", 0), 0u) << r.err;
+    for (const std::string& e : c.expected) EXPECT_NE(r.err.find(e), std::string::npos) << c.name << ": " << e << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/out_" + c.name)) << c.name;
+  }
+  // jobs.json is read by the same reader: one edited to such names is refused too.
+  ASSERT_EQ(runKine("batch plan " + kData + "small.json -o " + dir + "/plan").status, 0);
+  nlohmann::json plan = readJson(dir + "/plan/jobs.json");
+  plan["characters"][1]["name"] = "SHORT";
+  writeText(dir + "/plan/jobs.json", plan.dump(2));
+  const auto edited = runKine("batch run " + dir + "/plan");
+  EXPECT_EQ(edited.status, 2) << edited.err;
+  EXPECT_NE(edited.err.find("found \"SHORT\" and \"short\""), std::string::npos) << edited.err;
+  EXPECT_FALSE(fs::exists(dir + "/plan/jobs"));
+}
+
 // The real thing: a single-node Slurm started here, the array submitted with sbatch, waited
 // for, and every output checked.
 TEST(BatchSlurm, AJobArrayOnARealSlurmClusterRunsEveryJob) {
