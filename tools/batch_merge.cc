@@ -17,7 +17,7 @@ namespace kine::cli {
 
 int mergeBatch(const std::string& dir, const std::string& library) {
   const BatchPlan plan = readJobsFile(dir);
-  const std::vector<BatchJobState> states = batchJobStates(dir, plan);
+  std::vector<BatchJobState> states = batchJobStates(dir, plan);
   nlohmann::ordered_json index;
   index["format"] = "kine-crowd-library";
   index["version"] = 1;
@@ -31,20 +31,33 @@ int mergeBatch(const std::string& dir, const std::string& library) {
   std::vector<formats::FileContents> files;
   std::vector<std::string> notDone;
   for (const BatchJob& job : plan.jobs) {
-    const BatchJobState& st = states[job.index];
+    BatchJobState& st = states[job.index];
     const std::string name = jobName(plan, job);
+    // The copy, and the bytes it records, are of the action.json the marker vouches for: read
+    // once, and checked against the marker's hash again (whatever changed it since the check).
+    const std::string source = dir + "/" + job.out + "/action.json";
+    std::string bytes;
+    if (st.kind == BatchJobState::kDone) {
+      try {
+        bytes = formats::detail::readText(source);
+      } catch (const std::exception&) {
+        bytes.clear();
+      }
+      if (sha256Hex(bytes) != st.action_sha256) {
+        st.kind = BatchJobState::kPending;
+        st.outputs_problem = job.out + "/action.json has changed since the job ran (its SHA-256 is not the one its marker records)";
+      }
+    }
     if (st.kind != BatchJobState::kDone) {
       const std::string state = st.kind == BatchJobState::kFailed ? "failed" : "pending";
       nlohmann::ordered_json e = {{"job", job.index}, {"name", name}, {"state", state}};
       if (st.kind == BatchJobState::kFailed) e["result"] = st.result;
+      if (!st.outputs_problem.empty()) e["outputs_problem"] = st.outputs_problem;
       leftOut.push_back(e);
       notDone.push_back("job " + std::to_string(job.index) + " " + name + ": " +
-                        (st.kind == BatchJobState::kFailed ? st.result : st.inputs_changed ? "pending (inputs changed since it ran)" : "pending"));
+                        (st.kind == BatchJobState::kFailed ? st.result : "pending" + pendingReason(st)));
       continue;
     }
-    // The copy, and the bytes it records, are of the action.json the marker vouches for.
-    const std::string source = dir + "/" + job.out + "/action.json";
-    const std::string bytes = formats::detail::readText(source);
     const BatchCharacter& c = plan.characters[job.character];
     const BatchAction& a = plan.actions[job.action];
     const std::string file = c.name + "/" + a.name + "/v" + std::to_string(job.variant) + ".json";

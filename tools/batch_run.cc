@@ -30,6 +30,7 @@ namespace kine::cli {
 namespace {
 
 constexpr const char* kMarkerName = "done.json";
+constexpr int kMarkerVersion = 2;  // 2: "outputs" (each file's size and SHA-256); 1 had none
 const std::vector<std::string> kOutputNames = {"action.json", "curve.csv", "curve.svg"};
 
 // Hashes of input files, each file read once per command.
@@ -68,9 +69,17 @@ class InputHasher {
   std::map<std::string, std::string> files_, scenes_;
 };
 
+// One file a job wrote, as its marker records it.
+struct OutputRecord {
+  std::string file;  // in the job's folder
+  std::uint64_t bytes = 0;
+  std::string sha256;
+};
+
 struct Marker {
   std::string hash, result;
   nlohmann::json solution_length;  // a number, or null when not solved
+  std::optional<std::vector<OutputRecord>> outputs;  // none in a marker of an older kine
 };
 
 // A marker that cannot be read is no marker: its job runs again.
@@ -80,10 +89,57 @@ std::optional<Marker> readMarker(const std::string& path) {
   try {
     const nlohmann::json j = nlohmann::json::parse(formats::detail::readText(path));
     if (j.value("format", "") != "kine-batch-done") return std::nullopt;
-    return Marker{j.at("inputs_hash").get<std::string>(), j.at("result").get<std::string>(), j.value("solution_length", nlohmann::json())};
+    Marker m{j.at("inputs_hash").get<std::string>(), j.at("result").get<std::string>(), j.value("solution_length", nlohmann::json()), std::nullopt};
+    if (j.contains("outputs")) {
+      std::vector<OutputRecord> outputs;
+      for (const nlohmann::json& o : j.at("outputs")) {
+        OutputRecord r{o.at("file").get<std::string>(), o.at("bytes").get<std::uint64_t>(), o.at("sha256").get<std::string>()};
+        // A name in the job's folder, nothing else: the marker is a file a user can edit.
+        if (r.file.empty() || r.file.find('/') != std::string::npos || r.file[0] == '.') return std::nullopt;
+        outputs.push_back(std::move(r));
+      }
+      m.outputs = std::move(outputs);
+    }
+    return m;
   } catch (const std::exception&) {
     return std::nullopt;
   }
+}
+
+OutputRecord recordOutput(const std::string& folder, const std::string& name) {
+  const std::string bytes = formats::detail::readText(folder + "/" + name);
+  return OutputRecord{name, bytes.size(), sha256Hex(bytes)};
+}
+
+// Empty when every output the marker records is in the folder with its size and hash; else
+// which file and why ("jobs/a/door-fk/v1/action.json is 812 bytes, its marker says 4521").
+std::string outputsProblem(const std::string& dir, const std::string& out, const Marker& marker) {
+  const std::string shown = out + "/";
+  if (!marker.outputs) return "its marker " + shown + kMarkerName + " records no output sizes and hashes (an older kine wrote it)";
+  if (marker.result != "unsolvable") {  // a job that learned wrote all three
+    for (const std::string& name : kOutputNames) {
+      const bool recorded = std::any_of(marker.outputs->begin(), marker.outputs->end(), [&](const OutputRecord& r) { return r.file == name; });
+      if (!recorded) return "its marker " + shown + kMarkerName + " records no size and hash for " + name;
+    }
+  }
+  for (const OutputRecord& r : *marker.outputs) {
+    const std::string path = dir + "/" + out + "/" + r.file;
+    std::error_code ec;
+    const auto status = std::filesystem::symlink_status(path, ec);
+    if (ec || !std::filesystem::exists(status)) return shown + r.file + " is missing";
+    if (!std::filesystem::is_regular_file(status)) return shown + r.file + " is not a regular file";
+    std::string bytes;
+    try {
+      bytes = formats::detail::readText(path);
+    } catch (const std::exception&) {
+      return shown + r.file + " cannot be read";
+    }
+    if (bytes.size() != r.bytes) {
+      return shown + r.file + " is " + std::to_string(bytes.size()) + " bytes, its marker says " + std::to_string(r.bytes);
+    }
+    if (sha256Hex(bytes) != r.sha256) return shown + r.file + " has changed since the job ran (its SHA-256 is not the one its marker records)";
+  }
+  return "";
 }
 
 std::string jobFolder(const std::string& dir, const BatchJob& job) { return dir + "/" + job.out; }
@@ -117,6 +173,23 @@ struct JobInputs {
   BipedOptions character;
   DoorSceneOptions scene;
 };
+
+// A job's marker that makes it finished as things are now (done or failed): its inputs' hash
+// current, and every output it records there with its size and hash.
+std::optional<Marker> finishedMarker(const std::string& dir, const BatchJob& job, const std::string& hash, std::string* problem) {
+  std::optional<Marker> marker = readMarker(jobFolder(dir, job) + "/" + kMarkerName);
+  if (!marker || marker->hash != hash) return std::nullopt;
+  std::string why = outputsProblem(dir, job.out, *marker);
+  if (why.empty()) return marker;
+  if (problem) *problem = std::move(why);
+  return std::nullopt;
+}
+
+void note(const std::string& line) {
+  static std::mutex m;
+  std::lock_guard<std::mutex> lock(m);
+  std::cerr << line << "\n" << std::flush;
+}
 
 Outcome runJob(const std::string& dir, const BatchPlan& plan, const BatchJob& job, const std::string& hash, const JobInputs& inputs) {
   Outcome o;
@@ -152,14 +225,22 @@ Outcome runJob(const std::string& dir, const BatchPlan& plan, const BatchJob& jo
     }
     nlohmann::ordered_json marker;
     marker["format"] = "kine-batch-done";
-    marker["version"] = kBatchFormatVersion;
+    marker["version"] = kMarkerVersion;
     marker["job"] = job.index;
     marker["name"] = jobName(plan, job);
     marker["seed"] = job.seed;
     marker["inputs_hash"] = hash;
     marker["result"] = o.result;
     marker["solution_length"] = o.solution_length;
-    marker["files"] = o.result == "unsolvable" ? nlohmann::ordered_json::array() : nlohmann::ordered_json(kOutputNames);
+    // What is on disk now, read back: status and merge take the job as done only while every
+    // one of these files is there with this size and hash.
+    marker["outputs"] = nlohmann::ordered_json::array();
+    if (o.result != "unsolvable") {
+      for (const std::string& name : kOutputNames) {
+        const OutputRecord r = recordOutput(folder, name);
+        marker["outputs"].push_back({{"file", r.file}, {"bytes", r.bytes}, {"sha256", r.sha256}});
+      }
+    }
     formats::writeFileAtomically(folder + "/" + kMarkerName, marker.dump(2) + "\n");
   } catch (const std::exception& e) {
     o.result = "error";
@@ -235,8 +316,10 @@ int runBatch(const std::string& dir, const BatchRunOptions& options) {
   for (const std::size_t k : selected) {
     const BatchJob& job = plan.jobs[k];
     hashes[k] = hasher.job(plan, job);
-    const std::optional<Marker> marker = readMarker(jobFolder(dir, job) + "/" + kMarkerName);
-    if (marker && marker->hash == hashes[k]) {
+    std::string problem;
+    const std::optional<Marker> marker = finishedMarker(dir, job, hashes[k], &problem);
+    if (!problem.empty()) note("kine batch run: job " + std::to_string(k) + " " + jobName(plan, job) + " runs again: " + problem);
+    if (marker) {
       Outcome o;
       o.job = k;
       o.result = marker->result;
@@ -392,9 +475,16 @@ std::vector<BatchJobState> batchJobStates(const std::string& dir, const BatchPla
     st.inputs_hash = hasher.job(plan, job);
     const std::optional<Marker> marker = readMarker(jobFolder(dir, job) + "/" + kMarkerName);
     const bool current = marker && marker->hash == st.inputs_hash;
+    if (current) st.outputs_problem = outputsProblem(dir, job.out, *marker);
+    const bool finished = current && st.outputs_problem.empty();
     if (marker) st.result = marker->result;
     if (marker && marker->solution_length.is_number_integer()) st.solution_length = marker->solution_length.get<int>();
-    st.kind = current && marker->result == "solved" ? BatchJobState::kDone : current ? BatchJobState::kFailed : BatchJobState::kPending;
+    if (finished) {
+      for (const OutputRecord& r : *marker->outputs) {
+        if (r.file == "action.json") st.action_sha256 = r.sha256;
+      }
+    }
+    st.kind = finished && marker->result == "solved" ? BatchJobState::kDone : finished ? BatchJobState::kFailed : BatchJobState::kPending;
     st.inputs_changed = marker.has_value() && !current;
     states.push_back(st);
   }
@@ -403,11 +493,16 @@ std::vector<BatchJobState> batchJobStates(const std::string& dir, const BatchPla
 
 const char* batchMarkerName() { return kMarkerName; }
 
+std::string pendingReason(const BatchJobState& state) {
+  if (!state.outputs_problem.empty()) return " (" + state.outputs_problem + ")";
+  return state.inputs_changed ? " (inputs changed since it ran)" : "";
+}
+
 int printBatchStatus(const std::string& dir, bool json) {
   const BatchPlan plan = readJobsFile(dir);
   const std::vector<BatchJobState> states = batchJobStates(dir, plan);
   std::vector<std::string> done, failed, pending;
-  std::size_t stale = 0;
+  std::size_t stale = 0, damaged = 0;
   nlohmann::ordered_json failedList = nlohmann::ordered_json::array(), pendingList = nlohmann::ordered_json::array();
   for (const BatchJob& job : plan.jobs) {
     const BatchJobState& st = states[job.index];
@@ -419,8 +514,12 @@ int printBatchStatus(const std::string& dir, bool json) {
       failedList.push_back({{"index", job.index}, {"name", jobName(plan, job)}, {"result", st.result}});
     } else {
       stale += st.inputs_changed;
-      pending.push_back(name + (st.inputs_changed ? " (inputs changed since it ran)" : ""));
-      pendingList.push_back({{"index", job.index}, {"name", jobName(plan, job)}, {"inputs_changed", st.inputs_changed}});
+      damaged += !st.outputs_problem.empty();
+      pending.push_back(name + pendingReason(st));
+      nlohmann::ordered_json p = {{"index", job.index}, {"name", jobName(plan, job)}, {"inputs_changed", st.inputs_changed},
+                                  {"outputs_changed", !st.outputs_problem.empty()}};
+      if (!st.outputs_problem.empty()) p["outputs_problem"] = st.outputs_problem;
+      pendingList.push_back(p);
     }
   }
   if (json) {
@@ -435,7 +534,12 @@ int printBatchStatus(const std::string& dir, bool json) {
   } else {
     std::cout << dir << ": " << plan.jobs.size() << " jobs: " << done.size() << " done, " << failed.size() << " failed, " << pending.size()
               << " pending";
-    if (stale > 0) std::cout << " (" << stale << " of them with inputs changed since they ran)";
+    if (stale > 0 || damaged > 0) {
+      std::cout << " (";
+      if (stale > 0) std::cout << stale << " of them with inputs changed since they ran" << (damaged > 0 ? ", " : "");
+      if (damaged > 0) std::cout << damaged << (stale > 0 ? "" : " of them") << " with outputs that are not what their job wrote";
+      std::cout << ")";
+    }
     std::cout << "\n";
     for (const std::string& f : failed) std::cout << "  failed: " << f << "\n";
     const std::size_t shown = std::min<std::size_t>(pending.size(), 10);

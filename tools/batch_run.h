@@ -1,6 +1,7 @@
 // Running a planned batch (DIR/jobs.json): each job is one `kine learn` of one variant, run on a
 // pool of worker threads; a finished job leaves DIR/<out>/done.json holding the hash of its
-// inputs, and a later run skips it while that hash still matches. Also what `kine batch status`
+// inputs and the size and hash of each file it wrote, and a later run skips it while those
+// still match. Also what `kine batch status`
 // and `kine batch slurm` need: the hash, the markers, the sbatch script.
 #pragma once
 
@@ -26,16 +27,21 @@ struct BatchRunOptions {
 int runBatch(const std::string& dir, const BatchRunOptions& options);
 
 // Where each job of a plan stands, as `status` counts and `merge` takes them: done (its marker
-// holds the hash of its inputs as they are now and says solved), failed (current, says
-// otherwise), pending (no marker, or inputs changed since it ran).
+// holds the hash of its inputs as they are now, every output it records is there with the
+// size and SHA-256 it records, and it says solved), failed (the same, but it says otherwise),
+// pending (no marker, inputs changed since it ran, or an output that is not what it wrote).
 struct BatchJobState {
   enum Kind { kDone, kFailed, kPending } kind = kPending;
   std::string result;             // the marker's result (solved, not solved, unsolvable); empty without one
   std::string inputs_hash;        // the hash of the job's inputs now
   int solution_length = -1;       // from the marker; -1 when it has none
   bool inputs_changed = false;    // pending with a marker of other inputs
+  std::string outputs_problem;    // pending with a current marker: which output, and what is wrong with it
+  std::string action_sha256;      // done or failed: the SHA-256 of action.json its marker records
 };
 std::vector<BatchJobState> batchJobStates(const std::string& dir, const BatchPlan& plan);
+// Why a pending job is pending, as " (...)" for a message; empty when it never ran.
+std::string pendingReason(const BatchJobState& state);
 
 // The name of a job's marker in its folder ("done.json") and the files a job writes there.
 const char* batchMarkerName();

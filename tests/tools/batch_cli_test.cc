@@ -50,6 +50,27 @@ std::map<std::string, std::string> outputs(const std::string& dir, const std::ve
   return files;
 }
 
+// Every job's marker, by job folder, without the record of curve.csv (whose time column
+// differs between runs); each other record checked against the file it names.
+std::map<std::string, nlohmann::json> markersBesideTheirTimes(const std::string& dir) {
+  std::map<std::string, nlohmann::json> markers;
+  const nlohmann::json plan = readJson(dir + "/jobs.json");
+  for (const auto& job : plan["jobs"]) {
+    const std::string out = job["out"].get<std::string>();
+    nlohmann::json marker = readJson(dir + "/" + out + "/done.json");
+    nlohmann::json kept = nlohmann::json::array();
+    for (const auto& o : marker["outputs"]) {
+      const std::string bytes = slurpFile(dir + "/" + out + "/" + o["file"].get<std::string>());
+      EXPECT_EQ(o["bytes"], bytes.size()) << out << "/" << o["file"];
+      EXPECT_EQ(o["sha256"], kine::cli::sha256Hex(bytes)) << out << "/" << o["file"];
+      if (o["file"] != "curve.csv") kept.push_back(o);
+    }
+    marker["outputs"] = kept;
+    markers[out] = marker;
+  }
+  return markers;
+}
+
 TEST(BatchHash, Sha256MatchesTheStandardsTestVectors) {
   // FIPS 180-4 / NIST examples, an independent truth for the hash done markers hold.
   EXPECT_EQ(kine::cli::sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
@@ -203,9 +224,12 @@ TEST(BatchCli, ResultsDoNotDependOnWorkersShardsOrOrder) {
   ASSERT_EQ(runKine("batch run " + swapped).status, 0);
   const auto a = outputs(one, {"action.json", "curve.csv"});
   EXPECT_EQ(outputs(two, {"action.json", "curve.csv"}).size(), a.size());
-  // action.json holds no time, so it is byte-identical; the curve's time column is not compared.
-  EXPECT_EQ(outputs(two, {"action.json", "done.json"}), outputs(one, {"action.json", "done.json"}));
-  EXPECT_EQ(outputs(sharded, {"action.json", "done.json"}), outputs(one, {"action.json", "done.json"}));
+  // action.json holds no time, so it is byte-identical; the curve's time column is not compared,
+  // nor the size and hash of curve.csv in the markers (they record what is on disk).
+  EXPECT_EQ(outputs(two, {"action.json", "curve.svg"}), outputs(one, {"action.json", "curve.svg"}));
+  EXPECT_EQ(outputs(sharded, {"action.json", "curve.svg"}), outputs(one, {"action.json", "curve.svg"}));
+  EXPECT_EQ(markersBesideTheirTimes(two), markersBesideTheirTimes(one));
+  EXPECT_EQ(markersBesideTheirTimes(sharded), markersBesideTheirTimes(one));
   // The other order numbers the jobs differently: the same files under the same names, markers apart.
   EXPECT_EQ(outputs(swapped, {"action.json"}), outputs(one, {"action.json"}));
 }
@@ -386,6 +410,93 @@ TEST(BatchCli, SlurmWritesAnArrayScriptRunningOneJobPerTask) {
   EXPECT_TRUE(fs::is_directory(dir + "/slurm"));
   // bash accepts it.
   EXPECT_EQ(kine_test::shell("bash -n " + dir + "/batch.sbatch").status, 0);
+}
+
+// A marker vouches for the files its job wrote, not only for the inputs: a truncated, changed or
+// missing output makes the job pending again (status says which file and why), merge leaves it
+// out (exit 1, or 2 when nothing else is done) and run runs it again.
+TEST(BatchCli, AnOutputThatIsNotWhatItsJobWroteMakesTheJobPending) {
+  const std::string dir = work("outputs");
+  ASSERT_EQ(runKine("batch plan " + kData + "small.json -o " + dir).status, 0);
+  ASSERT_EQ(runKine("batch run " + dir + " -j 2").status, 0);
+  const std::string job0 = dir + "/jobs/short/door-fk/v1", job1 = dir + "/jobs/short/door-fk/v2";
+  // The marker records each file's size and SHA-256 as it is on disk.
+  const nlohmann::json marker = readJson(job0 + "/done.json");
+  EXPECT_EQ(marker["version"], 2);
+  ASSERT_EQ(marker["outputs"].size(), 3u);
+  for (const auto& o : marker["outputs"]) {
+    const std::string bytes = slurpFile(job0 + "/" + o["file"].get<std::string>());
+    EXPECT_EQ(o["bytes"], bytes.size()) << o;
+    EXPECT_EQ(o["sha256"], kine::cli::sha256Hex(bytes)) << o;
+  }
+  const std::string action = slurpFile(job0 + "/action.json");
+  const std::string svg1 = slurpFile(job1 + "/curve.svg");
+
+  // Job 0: action.json cut in half, as a full disk or a kill during a copy leaves it.
+  writeText(job0 + "/action.json", action.substr(0, action.size() / 2));
+  // Job 1: one byte of its curve.svg changed, the size kept.
+  std::string changed = svg1;
+  changed[changed.size() / 2] = changed[changed.size() / 2] == 'x' ? 'y' : 'x';
+  writeText(job1 + "/curve.svg", changed);
+  // Job 2: its curve.csv gone. Job 3: a marker of an older kine, without the outputs' record.
+  const std::string job2 = dir + "/jobs/rig/door-fk/v1", job3 = dir + "/jobs/rig/door-fk/v2";
+  fs::remove(job2 + "/curve.csv");
+  nlohmann::json old = readJson(job3 + "/done.json");
+  old.erase("outputs");
+  old["version"] = 1;
+  writeText(job3 + "/done.json", old.dump(2));
+
+  const auto st = runKine("batch status " + dir + " --json");
+  ASSERT_EQ(st.status, 0) << st.err;
+  const nlohmann::json status = nlohmann::json::parse(st.out);
+  EXPECT_EQ(status["done"], 0);
+  EXPECT_EQ(status["pending"], 4);
+  ASSERT_EQ(status["pending_jobs"].size(), 4u);
+  const std::string why[] = {
+      "jobs/short/door-fk/v1/action.json is " + std::to_string(action.size() / 2) + " bytes, its marker says " + std::to_string(action.size()),
+      "jobs/short/door-fk/v2/curve.svg has changed since the job ran",
+      "jobs/rig/door-fk/v1/curve.csv is missing",
+      "jobs/rig/door-fk/v2/done.json records no output sizes and hashes",
+  };
+  for (std::size_t k = 0; k < 4; ++k) {
+    const nlohmann::json& p = status["pending_jobs"][k];
+    EXPECT_TRUE(p["outputs_changed"].get<bool>()) << p;
+    EXPECT_FALSE(p["inputs_changed"].get<bool>()) << p;
+    EXPECT_NE(p["outputs_problem"].get<std::string>().find(why[k]), std::string::npos) << p;
+  }
+  const auto text = runKine("batch status " + dir);
+  EXPECT_NE(text.out.find("pending: job 0 short/door-fk/v1 (" + why[0]), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("4 of them with outputs that are not what their job wrote"), std::string::npos) << text.out;
+
+  // Nothing done: merge writes nothing and exits 2.
+  const auto none = runKine("batch merge " + dir + " -o " + dir + "/library");
+  EXPECT_EQ(none.status, 2) << none.err;
+  EXPECT_FALSE(fs::exists(dir + "/library"));
+
+  // Run again: the four run again (said on stderr, with the reason), and are done after.
+  const auto rerun = runKine("batch run " + dir + " --index 0 --json");
+  ASSERT_EQ(rerun.status, 0) << rerun.err;
+  EXPECT_EQ(nlohmann::json::parse(rerun.out)["ran"], 1);
+  EXPECT_NE(rerun.err.find("kine batch run: job 0 short/door-fk/v1 runs again: " + why[0]), std::string::npos) << rerun.err;
+  EXPECT_EQ(slurpFile(job0 + "/action.json"), action);  // learning is deterministic
+
+  // One done, three not: merge takes the one, leaves the others out naming why, exit 1.
+  const auto partial = runKine("batch merge " + dir + " -o " + dir + "/library");
+  EXPECT_EQ(partial.status, 1) << partial.err;
+  EXPECT_NE(partial.err.find("left out job 1 short/door-fk/v2: pending (" + why[1]), std::string::npos) << partial.err;
+  const nlohmann::json index = readJson(dir + "/library/library.json");
+  ASSERT_EQ(index["entries"].size(), 1u);
+  EXPECT_EQ(slurpFile(dir + "/library/" + index["entries"][0]["file"].get<std::string>()), action);
+  ASSERT_EQ(index["left_out"].size(), 3u);
+  EXPECT_NE(index["left_out"][0]["outputs_problem"].get<std::string>().find(why[1]), std::string::npos) << index["left_out"];
+  EXPECT_FALSE(fs::exists(dir + "/library/short/door-fk/v2.json"));
+
+  const auto all = runKine("batch run " + dir + " --json");
+  ASSERT_EQ(all.status, 0) << all.err;
+  EXPECT_EQ(nlohmann::json::parse(all.out)["ran"], 3);
+  EXPECT_EQ(slurpFile(job1 + "/curve.svg"), svg1);
+  EXPECT_EQ(nlohmann::json::parse(runKine("batch status " + dir + " --json").out)["done"], 4);
+  EXPECT_EQ(runKine("batch merge " + dir + " -o " + dir + "/library").status, 0);
 }
 
 // Names become folders, and a file system that ignores case (macOS's, Windows') makes one
