@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "formats/atomic_file.h"
+#include "tools/batch_lock.h"
 #include "tools/batch_manifest.h"
 #include "tools/batch_merge.h"
 #include "tools/batch_run.h"
@@ -85,6 +86,8 @@ Runner addBatchCommand(CLI::App& app) {
       std::error_code ec;
       std::filesystem::create_directories(a->dir, ec);
       if (ec) throw OutputError("cannot write to " + a->dir + ": " + ec.message());
+      const BatchLock lock = BatchLock::take(batchLockPath(a->dir), BatchLock::Mode::kExclusive,
+                                             "a kine batch command is using " + a->dir + "; jobs.json was not written (plan when it has ended)");
       formats::writeFileAtomically(jobs, planToJson(p).dump(2) + "\n");
       std::cout << "kine batch plan: " << plural(p.jobs.size(), "job") << " (" << plural(p.characters.size(), "character") << " x "
                 << plural(p.actions.size(), "action") << " x " << plural(static_cast<std::size_t>(p.variants), "variant") << ") in " << jobs

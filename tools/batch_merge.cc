@@ -9,6 +9,7 @@
 #include "formats/detail/input_file.h"
 #include "formats/input_error.h"
 #include "tools/batch_hash.h"
+#include "tools/batch_lock.h"
 #include "tools/batch_manifest.h"
 #include "tools/batch_run.h"
 #include "tools/commands.h"
@@ -16,6 +17,13 @@
 namespace kine::cli {
 
 int mergeBatch(const std::string& dir, const std::string& library) {
+  // No run may change the jobs' files while they are checked and copied.
+  std::error_code folderError;
+  BatchLock lock;
+  if (std::filesystem::is_directory(dir, folderError)) {
+    lock = BatchLock::take(batchLockPath(dir), BatchLock::Mode::kExclusive,
+                           "a kine batch run is using " + dir + "; nothing was merged (merge when it has ended)", /*read_only_ok=*/true);
+  }
   const BatchPlan plan = readJobsFile(dir);
   std::vector<BatchJobState> states = batchJobStates(dir, plan);
   nlohmann::ordered_json index;

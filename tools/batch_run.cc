@@ -21,6 +21,7 @@
 #include "formats/input_error.h"
 #include "formats/options_json.h"
 #include "tools/batch_hash.h"
+#include "tools/batch_lock.h"
 #include "tools/batch_memory.h"
 #include "tools/commands.h"
 #include "tools/learn_run.h"
@@ -199,7 +200,23 @@ Outcome runJob(const std::string& dir, const BatchPlan& plan, const BatchJob& jo
   const std::string folder = jobFolder(dir, job);
   const auto start = std::chrono::steady_clock::now();
   startHeapPeak();
+  BatchLock jobLock;
   try {
+    // Runs that share the folder (shards, array tasks) may still both select one job: the
+    // second waits for the first and takes its result.
+    std::error_code ec;
+    std::filesystem::create_directories(folder, ec);
+    if (ec) throw OutputError("cannot write to " + folder + ": " + ec.message());
+    jobLock = BatchLock::wait(jobLockPath(folder), BatchLock::Mode::kExclusive, [&](const std::string& holder) {
+      note("kine batch run: job " + std::to_string(job.index) + " " + jobName(plan, job) + " is being run by " + holder + " (" +
+           jobLockPath(folder) + "); waiting for it");
+    });
+    if (const std::optional<Marker> marker = finishedMarker(dir, job, hash, nullptr)) {
+      o.result = marker->result;
+      o.solution_length = marker->solution_length;
+      o.skipped = true;
+      return o;
+    }
     clearJobFolder(folder);
     LearnJob learn;
     learn.character = inputs.character;
@@ -217,7 +234,6 @@ Outcome runJob(const std::string& dir, const BatchPlan& plan, const BatchJob& jo
     learn.label = "kine batch";
     learn.quiet = true;
     const int status = runLearnJob(learn);
-    std::error_code ec;
     const std::string action = folder + "/action.json";
     o.result = status == 0 ? "solved" : std::filesystem::exists(action, ec) ? "not solved" : "unsolvable";
     if (status == 0) {
@@ -273,6 +289,7 @@ std::string describe(const BatchPlan& plan, const Outcome& o) {
   }
   if (o.result == "unsolvable") s += " (no sequence of actions reaches the goal for this body in this scene; nothing written)";
   if (!o.message.empty()) s += ": " + o.message;
+  if (o.skipped) s += " (run meanwhile by another kine batch run)";
   return s;
 }
 
@@ -301,6 +318,19 @@ int availableCpus() {
 }
 
 int runBatch(const std::string& dir, const BatchRunOptions& options) {
+  // A run of every job has the folder to itself; shards and single jobs (which promise to be
+  // apart, and are guarded job by job all the same) share it with one another. The lock comes
+  // before jobs.json is read, so that no plan rewrites it under the run (a folder that is not
+  // there has no lock to take: reading its jobs.json says so).
+  const bool whole = !options.index && options.shards == 1;
+  std::error_code ec;
+  BatchLock folderLock;
+  if (std::filesystem::is_directory(dir, ec)) {
+    folderLock = BatchLock::take(batchLockPath(dir), whole ? BatchLock::Mode::kExclusive : BatchLock::Mode::kShared,
+                                 "another kine batch command is using " + dir +
+                                     "; nothing was run (wait for it to end; runs of one folder at once each take a --shard I/N" +
+                                     std::string(whole ? ")" : " of one N, or an --index of their own)"));
+  }
   const BatchPlan plan = readJobsFile(dir);
   const std::vector<std::size_t> selected = selectJobs(plan, options);
   const auto start = std::chrono::steady_clock::now();
@@ -456,8 +486,11 @@ int runBatch(const std::string& dir, const BatchRunOptions& options) {
       char rate[160];
       std::snprintf(rate, sizeof rate, "  ran %zu on %d worker%s in %s (%.0f jobs per minute)", todo.size(), workers, workers == 1 ? "" : "s",
                     seconds(wall).c_str(), perMinute);
-      out << rate << "\n  memory: heap peak per job " << megabytes(heaps[heaps.size() / 2]) << " median, " << megabytes(heaps.back())
-          << " max; process peak resident " << megabytes(rss) << "\n";
+      out << rate << "\n";
+      if (!heaps.empty()) {
+        out << "  memory: heap peak per job " << megabytes(heaps[heaps.size() / 2]) << " median, " << megabytes(heaps.back())
+            << " max; process peak resident " << megabytes(rss) << "\n";
+      }
     }
     for (const Outcome& o : outcomes) {
       if (o.result != "solved") out << "  failed: " << describe(plan, o) << "\n";

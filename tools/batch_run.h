@@ -22,8 +22,10 @@ struct BatchRunOptions {
 };
 
 // Returns the exit status: 0 every selected job solved, 1 one failed (listed at the end).
-// Throws formats::InputError for a bad DIR/jobs.json and std::invalid_argument for a bad option
-// (an --index past the last job), before any job runs.
+// Throws, before any job runs: BatchBusyError when another command holds the folder's lock
+// (tools/batch_lock.h: a run of every job holds it alone, --shard and --index runs share it),
+// formats::InputError for a bad DIR/jobs.json, std::invalid_argument for a bad option (an
+// --index past the last job).
 int runBatch(const std::string& dir, const BatchRunOptions& options);
 
 // Where each job of a plan stands, as `status` counts and `merge` takes them: done (its marker

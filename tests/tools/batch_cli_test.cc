@@ -2,10 +2,17 @@
 // again (skipped while the inputs are unchanged, rerun when they change), failures listed,
 // bad manifests refused with the file and key named, and the whole batch run by a real
 // single-node Slurm cluster as a job array.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -535,6 +542,154 @@ TEST(BatchCli, NamesEqualButForCaseAreRefused) {
   EXPECT_EQ(edited.status, 2) << edited.err;
   EXPECT_NE(edited.err.find("found \"SHORT\" and \"short\""), std::string::npos) << edited.err;
   EXPECT_FALSE(fs::exists(dir + "/plan/jobs"));
+}
+
+// Another kine started in the background: its pid, and its exit status once it ends.
+struct Background {
+  pid_t pid = -1;
+  std::string out, err;
+};
+
+Background startKine(const std::string& args, const std::string& stem) {
+  Background b{-1, stem + ".out", stem + ".err"};
+  const std::string command = "exec " + std::string(KINE_BINARY) + " " + args + " >" + b.out + " 2>" + b.err;
+  b.pid = ::fork();
+  if (b.pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return b;
+}
+
+int waitFor(const Background& b) {
+  int raw = 0;
+  if (::waitpid(b.pid, &raw, 0) != b.pid) return -2;
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : WIFSIGNALED(raw) ? 128 + WTERMSIG(raw) : -1;
+}
+
+// Polls until `ready` (a safety deadline of minutes, not a timing: nothing is measured).
+bool eventually(const std::function<bool()>& ready) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (std::chrono::steady_clock::now() < end) {
+    if (ready()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+bool running(pid_t pid) {
+  int raw = 0;
+  return ::waitpid(pid, &raw, WNOHANG) == 0;
+}
+
+// A batch of many jobs, so that a run of it stays busy until the test kills it.
+std::string longBatch(const std::string& dir) {
+  writeText(dir + "/many.json", R"({"characters": [{"name": "a", "biped": {}}], "actions": [{"task": "door"}], "variants": 1000})");
+  EXPECT_EQ(runKine("batch plan " + dir + "/many.json -o " + dir + "/b").status, 0);
+  return dir + "/b";
+}
+
+// Waits until the run `b` holds the folder's lock (its pid written there).
+void waitForTheLock(const std::string& batch, const Background& b) {
+  ASSERT_TRUE(eventually([&] { return slurpFile(batch + "/batch.lock") == std::to_string(b.pid) + "\n" || !running(b.pid); }))
+      << slurpFile(b.err);
+  ASSERT_TRUE(running(b.pid)) << "the first run ended early: " << slurpFile(b.out) << slurpFile(b.err);
+}
+
+TEST(BatchConcurrency, ASecondRunOrAMergeOfABusyFolderIsRefusedNamingTheLockAndItsHolder) {
+  const std::string dir = work("busy");
+  const std::string batch = longBatch(dir);
+  const std::string jobs = slurpFile(batch + "/jobs.json");
+  const Background first = startKine("batch run " + batch + " -j 1", dir + "/first");
+  waitForTheLock(batch, first);
+  const std::string held = "kine batch: " + batch + "/batch.lock: held by pid " + std::to_string(first.pid) + ": ";
+  for (const std::string& second : {"batch run " + batch, "batch run " + batch + " --index 999", "batch run " + batch + " --shard 1/2"}) {
+    const auto r = runKine(second);
+    EXPECT_EQ(r.status, 1) << second << ": " << r.err;
+    EXPECT_EQ(r.err.rfind(held + "another kine batch command is using " + batch + "; nothing was run", 0), 0u) << second << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.out, "") << second;
+  }
+  const auto merge = runKine("batch merge " + batch + " -o " + dir + "/library");
+  EXPECT_EQ(merge.status, 1) << merge.err;
+  EXPECT_EQ(merge.err.rfind(held + "a kine batch run is using " + batch + "; nothing was merged", 0), 0u) << merge.err;
+  EXPECT_FALSE(fs::exists(dir + "/library"));
+  const auto plan = runKine("batch plan " + dir + "/many.json -o " + batch);
+  EXPECT_EQ(plan.status, 1) << plan.err;
+  EXPECT_EQ(plan.err.rfind(held, 0), 0u) << plan.err;
+  EXPECT_EQ(slurpFile(batch + "/jobs.json"), jobs);
+  // Status only reads: it answers while the run goes on.
+  EXPECT_EQ(runKine("batch status " + batch + " --json").status, 0);
+
+  // Killed, the holder leaves its pid in the file, and that locks nothing.
+  ASSERT_EQ(::kill(first.pid, SIGKILL), 0);
+  EXPECT_EQ(waitFor(first), 128 + SIGKILL);
+  EXPECT_EQ(slurpFile(batch + "/batch.lock"), std::to_string(first.pid) + "\n");
+  const auto after = runKine("batch run " + batch + " --index 0 --json");
+  EXPECT_EQ(after.status, 0) << after.err;
+  const auto merged = runKine("batch merge " + batch + " -o " + dir + "/library");
+  EXPECT_EQ(merged.status, 1) << merged.err;  // one job done, the rest pending
+  EXPECT_TRUE(fs::exists(dir + "/library/library.json"));
+}
+
+// Shards and single jobs (Slurm's array tasks) run side by side; a merge waits for them all.
+TEST(BatchConcurrency, ShardsRunSideBySideAndAMergeIsRefusedWhileAnyRuns) {
+  const std::string dir = work("shards");
+  const std::string batch = longBatch(dir);
+  const Background shard = startKine("batch run " + batch + " --shard 0/2 -j 1", dir + "/shard");
+  waitForTheLock(batch, shard);
+  const auto odd = runKine("batch run " + batch + " --index 1 --json");
+  ASSERT_EQ(odd.status, 0) << odd.err;
+  EXPECT_EQ(nlohmann::json::parse(odd.out)["ran"], 1);
+  // The lock's text now names the run that ended last; the message names the one that holds it.
+  const auto merge = runKine("batch merge " + batch + " -o " + dir + "/library");
+  EXPECT_EQ(merge.status, 1) << merge.err;
+  EXPECT_NE(merge.err.find("batch.lock: held by pid " + std::to_string(shard.pid) + ": "), std::string::npos) << merge.err;
+  EXPECT_FALSE(fs::exists(dir + "/library"));
+  const auto whole = runKine("batch run " + batch);
+  EXPECT_EQ(whole.status, 1) << whole.err;
+  ASSERT_EQ(::kill(shard.pid, SIGKILL), 0);
+  waitFor(shard);
+}
+
+// Two runs that both take one job: the second waits for the first's job lock, and then takes
+// the first's result rather than running the job again. Here the test holds the job's lock.
+TEST(BatchConcurrency, ARunWaitsForAJobAnotherRunHoldsAndTakesItsResult) {
+  const std::string dir = work("job_lock");
+  ASSERT_EQ(runKine("batch plan " + kData + "small.json -o " + dir + "/b").status, 0);
+  const std::string job = dir + "/b/jobs/short/door-fk/v1";
+  fs::create_directories(job);
+  const int fd = ::open((job + "/job.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  const Background waiting = startKine("batch run " + dir + "/b --index 0 --json", dir + "/waiting");
+  const std::string said = "kine batch run: job 0 short/door-fk/v1 is being run by pid " + std::to_string(::getpid()) + " (" + job +
+                           "/job.lock); waiting for it\n";
+  ASSERT_TRUE(eventually([&] { return slurpFile(waiting.err).find(said) != std::string::npos || !running(waiting.pid); }))
+      << slurpFile(waiting.err);
+  ASSERT_TRUE(running(waiting.pid)) << slurpFile(waiting.err);
+  EXPECT_FALSE(fs::exists(job + "/done.json"));  // it waits, and has not started the job
+  ::close(fd);  // the "other run" ends without finishing the job
+  EXPECT_EQ(waitFor(waiting), 0) << slurpFile(waiting.err);
+  EXPECT_EQ(nlohmann::json::parse(slurpFile(waiting.out))["ran"], 1);
+  EXPECT_TRUE(fs::exists(job + "/done.json"));
+
+  // Held again, by a run that finishes the job meanwhile: the waiting run takes its result.
+  const std::string marker = slurpFile(job + "/done.json");
+  const int again = ::open((job + "/job.lock").c_str(), O_RDWR | O_CLOEXEC);
+  ASSERT_GE(again, 0);
+  ASSERT_EQ(::flock(again, LOCK_EX), 0);
+  fs::rename(job + "/done.json", dir + "/done.json.aside");  // "running": not done
+  const Background second = startKine("batch run " + dir + "/b --index 0 --json", dir + "/second");
+  ASSERT_TRUE(eventually([&] { return slurpFile(second.err).find(said) != std::string::npos || !running(second.pid); }))
+      << slurpFile(second.err);
+  fs::rename(dir + "/done.json.aside", job + "/done.json");  // "finished"
+  ::close(again);
+  EXPECT_EQ(waitFor(second), 0) << slurpFile(second.err);
+  const nlohmann::json s = nlohmann::json::parse(slurpFile(second.out));
+  EXPECT_EQ(s["skipped"], 1);
+  EXPECT_EQ(s["solved"], 1);
+  EXPECT_EQ(slurpFile(job + "/done.json"), marker);
 }
 
 // The real thing: a single-node Slurm started here, the array submitted with sbatch, waited
