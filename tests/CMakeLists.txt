@@ -172,6 +172,17 @@ if(KINE_BUILD_TOOLS)
 endif()
 
 if(KINE_BUILD_TOOLS)
+  # kine view of hostile .gltf files: links, files outside the folder, images that are not images.
+  add_executable(view_cli_tests tools/view_cli_test.cc)
+  target_include_directories(view_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(view_cli_tests SYSTEM PRIVATE ${KINE_STB_INCLUDE_DIR})
+  target_link_libraries(view_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main kine_warnings)
+  target_compile_definitions(view_cli_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_dependencies(view_cli_tests kine_cli)
+  gtest_discover_tests(view_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+endif()
+
+if(KINE_BUILD_TOOLS)
   # kine batch merge and kine crowd: the library's index, the crowd read back by Assimp against
   # each variant exported alone, the Khronos validator, and bad input.
   add_executable(crowd_cli_tests tools/crowd_cli_test.cc ${PROJECT_SOURCE_DIR}/tools/batch_hash.cc)

@@ -69,7 +69,11 @@ view::PageInput actionPage(const std::string& path, float fps, view::Curve& curv
   }
   const std::string curvePath = (fs::path(path).parent_path() / "curve.csv").string();
   std::error_code ec;
-  if (fs::exists(curvePath, ec)) {
+  const fs::file_status curveStatus = fs::symlink_status(curvePath, ec);
+  if (!ec && fs::is_symlink(curveStatus)) {
+    // The rule of a .gltf's files: no other file's bytes reach the page through a link.
+    std::cerr << "kine view: " << curvePath << ": expected the curve.csv kine learn wrote, found a symbolic link; the page shows no learning curve\n";
+  } else if (!ec && fs::exists(curveStatus)) {
     try {
       curve = view::parseCurveCsv(formats::detail::readText(curvePath));
       page.curve = &curve;

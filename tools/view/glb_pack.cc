@@ -1,20 +1,18 @@
 #include "tools/view/glb_pack.h"
 
-#include <cctype>
 #include <cstdint>
-#include <filesystem>
 #include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "formats/detail/gltf_image.h"
 #include "formats/detail/input_file.h"
 #include "formats/input_error.h"
 
 namespace kine::cli::view {
 
 namespace {
-namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr std::uint32_t kGlbMagic = 0x46546C67, kJsonChunk = 0x4E4F534A, kBinChunk = 0x004E4942;
@@ -60,39 +58,6 @@ std::string dataUriBytes(const std::string& path, const std::string& uri) {
   return out;
 }
 
-std::string percentDecoded(const std::string& s) {
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
-        std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
-      out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-      i += 2;
-    } else {
-      out += s[i];
-    }
-  }
-  return out;
-}
-
-// A file the glTF names: relative, inside the glTF's folder.
-std::string externalBytes(const std::string& path, const std::string& uri) {
-  const fs::path rel = fs::path(percentDecoded(uri)).lexically_normal();
-  if (uri.find("://") != std::string::npos || rel.is_absolute() || rel.empty() || *rel.begin() == "..") {
-    throw formats::InputError(path + ": expected a URI inside the file's folder, found '" + formats::detail::printable(uri) + "'");
-  }
-  const fs::path folder = fs::path(path).parent_path();
-  return formats::detail::readText((folder / rel).string());
-}
-
-std::string mimeTypeOf(const std::string& uri) {
-  std::string ext = fs::path(uri).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".jpg" || ext == ".jpeg") return "image/jpeg";
-  if (ext == ".webp") return "image/webp";
-  if (ext == ".ktx2") return "image/ktx2";
-  return "image/png";
-}
-
 void padTo(std::string& s, std::size_t multiple, char fill) {
   while (s.size() % multiple != 0) s += fill;
 }
@@ -108,10 +73,12 @@ std::string packDocument(const std::string& path, json& doc) {
   std::string bin;
   std::vector<std::size_t> starts;
   if (doc.contains("buffers")) {
+    std::size_t index = 0;
     for (const json& buffer : doc.at("buffers")) {
       const std::string uri = buffer.value("uri", std::string());
       if (uri.empty()) throw formats::InputError(path + ": expected every buffer of a .gltf to have a uri, found one without");
-      std::string bytes = isDataUri(uri) ? dataUriBytes(path, uri) : externalBytes(path, uri);
+      const std::string what = "buffer " + std::to_string(index++) + "'s URI";
+      std::string bytes = isDataUri(uri) ? dataUriBytes(path, uri) : formats::detail::readGltfExternalFile(path, uri, what);
       const auto length = buffer.value("byteLength", std::uint64_t{0});
       if (bytes.size() < length) {
         throw formats::InputError(path + ": expected " + std::to_string(length) + " bytes in buffer '" + formats::detail::printable(uri.substr(0, 60)) +
@@ -132,10 +99,20 @@ std::string packDocument(const std::string& path, json& doc) {
     }
   }
   if (doc.contains("images")) {
+    std::size_t index = 0;
     for (json& image : doc.at("images")) {
       const std::string uri = image.value("uri", std::string());
+      const std::string what = "image " + std::to_string(index++) + "'s URI";
       if (uri.empty() || isDataUri(uri)) continue;
-      const std::string bytes = externalBytes(path, uri);
+      // The rule of buffers, and the bytes must be the image they claim to be: a PNG or JPEG
+      // that decodes, whose type (not the name's extension) the page is told.
+      const std::string bytes = formats::detail::readGltfExternalFile(path, uri, what);
+      const std::string type = formats::detail::decodableImageType(bytes);
+      if (type.empty()) {
+        throw formats::InputError(path + ": expected " + what + " '" + formats::detail::printable(uri.substr(0, 200)) +
+                                  "' to name a PNG or JPEG image that decodes, found a file of " + std::to_string(bytes.size()) +
+                                  " bytes that is not one");
+      }
       padTo(bin, 8, '\0');
       json view = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes.size()}};
       bin += bytes;
@@ -143,7 +120,7 @@ std::string packDocument(const std::string& path, json& doc) {
       doc["bufferViews"].push_back(view);
       image.erase("uri");
       image["bufferView"] = doc["bufferViews"].size() - 1;
-      if (!image.contains("mimeType")) image["mimeType"] = mimeTypeOf(uri);
+      image["mimeType"] = type;
     }
   }
   if (bin.empty()) {
@@ -175,7 +152,7 @@ std::string packGltfAsGlb(const std::string& path) {
     json doc = json::parse(formats::detail::readText(path));
     return packDocument(path, doc);
   } catch (const json::exception& e) {
-    throw formats::InputError(path + ": expected glTF JSON, found an error: " + e.what());
+    throw formats::InputError(path + ": expected glTF JSON, found an error: " + formats::detail::printable(e.what()));
   }
 }
 
