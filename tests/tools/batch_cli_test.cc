@@ -2,10 +2,17 @@
 // again (skipped while the inputs are unchanged, rerun when they change), failures listed,
 // bad manifests refused with the file and key named, and the whole batch run by a real
 // single-node Slurm cluster as a job array.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -48,6 +55,27 @@ std::map<std::string, std::string> outputs(const std::string& dir, const std::ve
     for (const std::string& name : names) files[job["out"].get<std::string>() + "/" + name] = slurpFile(dir + "/" + job["out"].get<std::string>() + "/" + name);
   }
   return files;
+}
+
+// Every job's marker, by job folder, without the record of curve.csv (whose time column
+// differs between runs); each other record checked against the file it names.
+std::map<std::string, nlohmann::json> markersBesideTheirTimes(const std::string& dir) {
+  std::map<std::string, nlohmann::json> markers;
+  const nlohmann::json plan = readJson(dir + "/jobs.json");
+  for (const auto& job : plan["jobs"]) {
+    const std::string out = job["out"].get<std::string>();
+    nlohmann::json marker = readJson(dir + "/" + out + "/done.json");
+    nlohmann::json kept = nlohmann::json::array();
+    for (const auto& o : marker["outputs"]) {
+      const std::string bytes = slurpFile(dir + "/" + out + "/" + o["file"].get<std::string>());
+      EXPECT_EQ(o["bytes"], bytes.size()) << out << "/" << o["file"];
+      EXPECT_EQ(o["sha256"], kine::cli::sha256Hex(bytes)) << out << "/" << o["file"];
+      if (o["file"] != "curve.csv") kept.push_back(o);
+    }
+    marker["outputs"] = kept;
+    markers[out] = marker;
+  }
+  return markers;
 }
 
 TEST(BatchHash, Sha256MatchesTheStandardsTestVectors) {
@@ -203,9 +231,12 @@ TEST(BatchCli, ResultsDoNotDependOnWorkersShardsOrOrder) {
   ASSERT_EQ(runKine("batch run " + swapped).status, 0);
   const auto a = outputs(one, {"action.json", "curve.csv"});
   EXPECT_EQ(outputs(two, {"action.json", "curve.csv"}).size(), a.size());
-  // action.json holds no time, so it is byte-identical; the curve's time column is not compared.
-  EXPECT_EQ(outputs(two, {"action.json", "done.json"}), outputs(one, {"action.json", "done.json"}));
-  EXPECT_EQ(outputs(sharded, {"action.json", "done.json"}), outputs(one, {"action.json", "done.json"}));
+  // action.json holds no time, so it is byte-identical; the curve's time column is not compared,
+  // nor the size and hash of curve.csv in the markers (they record what is on disk).
+  EXPECT_EQ(outputs(two, {"action.json", "curve.svg"}), outputs(one, {"action.json", "curve.svg"}));
+  EXPECT_EQ(outputs(sharded, {"action.json", "curve.svg"}), outputs(one, {"action.json", "curve.svg"}));
+  EXPECT_EQ(markersBesideTheirTimes(two), markersBesideTheirTimes(one));
+  EXPECT_EQ(markersBesideTheirTimes(sharded), markersBesideTheirTimes(one));
   // The other order numbers the jobs differently: the same files under the same names, markers apart.
   EXPECT_EQ(outputs(swapped, {"action.json"}), outputs(one, {"action.json"}));
 }
@@ -386,6 +417,279 @@ TEST(BatchCli, SlurmWritesAnArrayScriptRunningOneJobPerTask) {
   EXPECT_TRUE(fs::is_directory(dir + "/slurm"));
   // bash accepts it.
   EXPECT_EQ(kine_test::shell("bash -n " + dir + "/batch.sbatch").status, 0);
+}
+
+// A marker vouches for the files its job wrote, not only for the inputs: a truncated, changed or
+// missing output makes the job pending again (status says which file and why), merge leaves it
+// out (exit 1, or 2 when nothing else is done) and run runs it again.
+TEST(BatchCli, AnOutputThatIsNotWhatItsJobWroteMakesTheJobPending) {
+  const std::string dir = work("outputs");
+  ASSERT_EQ(runKine("batch plan " + kData + "small.json -o " + dir).status, 0);
+  ASSERT_EQ(runKine("batch run " + dir + " -j 2").status, 0);
+  const std::string job0 = dir + "/jobs/short/door-fk/v1", job1 = dir + "/jobs/short/door-fk/v2";
+  // The marker records each file's size and SHA-256 as it is on disk.
+  const nlohmann::json marker = readJson(job0 + "/done.json");
+  EXPECT_EQ(marker["version"], 2);
+  ASSERT_EQ(marker["outputs"].size(), 3u);
+  for (const auto& o : marker["outputs"]) {
+    const std::string bytes = slurpFile(job0 + "/" + o["file"].get<std::string>());
+    EXPECT_EQ(o["bytes"], bytes.size()) << o;
+    EXPECT_EQ(o["sha256"], kine::cli::sha256Hex(bytes)) << o;
+  }
+  const std::string action = slurpFile(job0 + "/action.json");
+  const std::string svg1 = slurpFile(job1 + "/curve.svg");
+
+  // Job 0: action.json cut in half, as a full disk or a kill during a copy leaves it.
+  writeText(job0 + "/action.json", action.substr(0, action.size() / 2));
+  // Job 1: one byte of its curve.svg changed, the size kept.
+  std::string changed = svg1;
+  changed[changed.size() / 2] = changed[changed.size() / 2] == 'x' ? 'y' : 'x';
+  writeText(job1 + "/curve.svg", changed);
+  // Job 2: its curve.csv gone. Job 3: a marker of an older kine, without the outputs' record.
+  const std::string job2 = dir + "/jobs/rig/door-fk/v1", job3 = dir + "/jobs/rig/door-fk/v2";
+  fs::remove(job2 + "/curve.csv");
+  nlohmann::json old = readJson(job3 + "/done.json");
+  old.erase("outputs");
+  old["version"] = 1;
+  writeText(job3 + "/done.json", old.dump(2));
+
+  const auto st = runKine("batch status " + dir + " --json");
+  ASSERT_EQ(st.status, 0) << st.err;
+  const nlohmann::json status = nlohmann::json::parse(st.out);
+  EXPECT_EQ(status["done"], 0);
+  EXPECT_EQ(status["pending"], 4);
+  ASSERT_EQ(status["pending_jobs"].size(), 4u);
+  const std::string why[] = {
+      "jobs/short/door-fk/v1/action.json is " + std::to_string(action.size() / 2) + " bytes, its marker says " + std::to_string(action.size()),
+      "jobs/short/door-fk/v2/curve.svg has changed since the job ran",
+      "jobs/rig/door-fk/v1/curve.csv is missing",
+      "jobs/rig/door-fk/v2/done.json records no output sizes and hashes",
+  };
+  for (std::size_t k = 0; k < 4; ++k) {
+    const nlohmann::json& p = status["pending_jobs"][k];
+    EXPECT_TRUE(p["outputs_changed"].get<bool>()) << p;
+    EXPECT_FALSE(p["inputs_changed"].get<bool>()) << p;
+    EXPECT_NE(p["outputs_problem"].get<std::string>().find(why[k]), std::string::npos) << p;
+  }
+  const auto text = runKine("batch status " + dir);
+  EXPECT_NE(text.out.find("pending: job 0 short/door-fk/v1 (" + why[0]), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("4 of them with outputs that are not what their job wrote"), std::string::npos) << text.out;
+
+  // Nothing done: merge writes nothing and exits 2.
+  const auto none = runKine("batch merge " + dir + " -o " + dir + "/library");
+  EXPECT_EQ(none.status, 2) << none.err;
+  EXPECT_FALSE(fs::exists(dir + "/library"));
+
+  // Run again: the four run again (said on stderr, with the reason), and are done after.
+  const auto rerun = runKine("batch run " + dir + " --index 0 --json");
+  ASSERT_EQ(rerun.status, 0) << rerun.err;
+  EXPECT_EQ(nlohmann::json::parse(rerun.out)["ran"], 1);
+  EXPECT_NE(rerun.err.find("kine batch run: job 0 short/door-fk/v1 runs again: " + why[0]), std::string::npos) << rerun.err;
+  EXPECT_EQ(slurpFile(job0 + "/action.json"), action);  // learning is deterministic
+
+  // One done, three not: merge takes the one, leaves the others out naming why, exit 1.
+  const auto partial = runKine("batch merge " + dir + " -o " + dir + "/library");
+  EXPECT_EQ(partial.status, 1) << partial.err;
+  EXPECT_NE(partial.err.find("left out job 1 short/door-fk/v2: pending (" + why[1]), std::string::npos) << partial.err;
+  const nlohmann::json index = readJson(dir + "/library/library.json");
+  ASSERT_EQ(index["entries"].size(), 1u);
+  EXPECT_EQ(slurpFile(dir + "/library/" + index["entries"][0]["file"].get<std::string>()), action);
+  ASSERT_EQ(index["left_out"].size(), 3u);
+  EXPECT_NE(index["left_out"][0]["outputs_problem"].get<std::string>().find(why[1]), std::string::npos) << index["left_out"];
+  EXPECT_FALSE(fs::exists(dir + "/library/short/door-fk/v2.json"));
+
+  const auto all = runKine("batch run " + dir + " --json");
+  ASSERT_EQ(all.status, 0) << all.err;
+  EXPECT_EQ(nlohmann::json::parse(all.out)["ran"], 3);
+  EXPECT_EQ(slurpFile(job1 + "/curve.svg"), svg1);
+  EXPECT_EQ(nlohmann::json::parse(runKine("batch status " + dir + " --json").out)["done"], 4);
+  EXPECT_EQ(runKine("batch merge " + dir + " -o " + dir + "/library").status, 0);
+}
+
+// Names become folders, and a file system that ignores case (macOS's, Windows') makes one
+// folder of "Tall" and "tall": such names are refused at plan time, both named, with positions.
+TEST(BatchCli, NamesEqualButForCaseAreRefused) {
+  const std::string dir = work("case");
+  struct Case {
+    const char* name;
+    const char* text;
+    std::vector<std::string> expected;
+  };
+  const Case cases[] = {
+      {"characters", "{\"characters\": [{\"name\": \"tall\", \"biped\": {}},\n {\"name\": \"Tall\", \"biped\": {}}], \"actions\": [{\"task\": \"door\"}]}",
+       {"case_characters.json:2:11: expected a name no other character has, case aside", "found \"Tall\" and \"tall\"",
+        "characters[0].name at " + dir + "/case_characters.json:1:26"}},
+      {"actions", "{\"characters\": [{\"name\": \"a\", \"biped\": {}}], \"actions\": [{\"task\": \"door\"},\n {\"task\": \"door\", \"name\": \"Door-FK\"}]}",
+       {"case_actions.json:2:27: expected a name no other action has, case aside", "found \"Door-FK\" and \"door-fk\"",
+        "actions[0] at " + dir + "/case_actions.json:1:"}},
+  };
+  for (const Case& c : cases) {
+    const std::string manifest = dir + "/case_" + c.name + ".json";
+    writeText(manifest, c.text);
+    const auto r = runKine("batch plan " + manifest + " -o " + dir + "/out_" + c.name);
+    EXPECT_EQ(r.status, 2) << c.name << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("kine batch: " + dir + "/", 0), 0u) << r.err;
+    for (const std::string& e : c.expected) EXPECT_NE(r.err.find(e), std::string::npos) << c.name << ": " << e << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/out_" + c.name)) << c.name;
+  }
+  // jobs.json is read by the same reader: one edited to such names is refused too.
+  ASSERT_EQ(runKine("batch plan " + kData + "small.json -o " + dir + "/plan").status, 0);
+  nlohmann::json plan = readJson(dir + "/plan/jobs.json");
+  plan["characters"][1]["name"] = "SHORT";
+  writeText(dir + "/plan/jobs.json", plan.dump(2));
+  const auto edited = runKine("batch run " + dir + "/plan");
+  EXPECT_EQ(edited.status, 2) << edited.err;
+  EXPECT_NE(edited.err.find("found \"SHORT\" and \"short\""), std::string::npos) << edited.err;
+  EXPECT_FALSE(fs::exists(dir + "/plan/jobs"));
+}
+
+// Another kine started in the background: its pid, and its exit status once it ends.
+struct Background {
+  pid_t pid = -1;
+  std::string out, err;
+};
+
+Background startKine(const std::string& args, const std::string& stem) {
+  Background b{-1, stem + ".out", stem + ".err"};
+  const std::string command = "exec " + std::string(KINE_BINARY) + " " + args + " >" + b.out + " 2>" + b.err;
+  b.pid = ::fork();
+  if (b.pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return b;
+}
+
+int waitFor(const Background& b) {
+  int raw = 0;
+  if (::waitpid(b.pid, &raw, 0) != b.pid) return -2;
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : WIFSIGNALED(raw) ? 128 + WTERMSIG(raw) : -1;
+}
+
+// Polls until `ready` (a safety deadline of minutes, not a timing: nothing is measured).
+bool eventually(const std::function<bool()>& ready) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (std::chrono::steady_clock::now() < end) {
+    if (ready()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+bool running(pid_t pid) {
+  int raw = 0;
+  return ::waitpid(pid, &raw, WNOHANG) == 0;
+}
+
+// A batch of many jobs, so that a run of it stays busy until the test kills it.
+std::string longBatch(const std::string& dir) {
+  writeText(dir + "/many.json", R"({"characters": [{"name": "a", "biped": {}}], "actions": [{"task": "door"}], "variants": 1000})");
+  EXPECT_EQ(runKine("batch plan " + dir + "/many.json -o " + dir + "/b").status, 0);
+  return dir + "/b";
+}
+
+// Waits until the run `b` holds the folder's lock (its pid written there).
+void waitForTheLock(const std::string& batch, const Background& b) {
+  ASSERT_TRUE(eventually([&] { return slurpFile(batch + "/batch.lock") == std::to_string(b.pid) + "\n" || !running(b.pid); }))
+      << slurpFile(b.err);
+  ASSERT_TRUE(running(b.pid)) << "the first run ended early: " << slurpFile(b.out) << slurpFile(b.err);
+}
+
+TEST(BatchConcurrency, ASecondRunOrAMergeOfABusyFolderIsRefusedNamingTheLockAndItsHolder) {
+  const std::string dir = work("busy");
+  const std::string batch = longBatch(dir);
+  const std::string jobs = slurpFile(batch + "/jobs.json");
+  const Background first = startKine("batch run " + batch + " -j 1", dir + "/first");
+  waitForTheLock(batch, first);
+  const std::string held = "kine batch: " + batch + "/batch.lock: held by pid " + std::to_string(first.pid) + ": ";
+  for (const std::string& second : {"batch run " + batch, "batch run " + batch + " --index 999", "batch run " + batch + " --shard 1/2"}) {
+    const auto r = runKine(second);
+    EXPECT_EQ(r.status, 1) << second << ": " << r.err;
+    EXPECT_EQ(r.err.rfind(held + "another kine batch command is using " + batch + "; nothing was run", 0), 0u) << second << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.out, "") << second;
+  }
+  const auto merge = runKine("batch merge " + batch + " -o " + dir + "/library");
+  EXPECT_EQ(merge.status, 1) << merge.err;
+  EXPECT_EQ(merge.err.rfind(held + "a kine batch run is using " + batch + "; nothing was merged", 0), 0u) << merge.err;
+  EXPECT_FALSE(fs::exists(dir + "/library"));
+  const auto plan = runKine("batch plan " + dir + "/many.json -o " + batch);
+  EXPECT_EQ(plan.status, 1) << plan.err;
+  EXPECT_EQ(plan.err.rfind(held, 0), 0u) << plan.err;
+  EXPECT_EQ(slurpFile(batch + "/jobs.json"), jobs);
+  // Status only reads: it answers while the run goes on.
+  EXPECT_EQ(runKine("batch status " + batch + " --json").status, 0);
+
+  // Killed, the holder leaves its pid in the file, and that locks nothing.
+  ASSERT_EQ(::kill(first.pid, SIGKILL), 0);
+  EXPECT_EQ(waitFor(first), 128 + SIGKILL);
+  EXPECT_EQ(slurpFile(batch + "/batch.lock"), std::to_string(first.pid) + "\n");
+  const auto after = runKine("batch run " + batch + " --index 0 --json");
+  EXPECT_EQ(after.status, 0) << after.err;
+  const auto merged = runKine("batch merge " + batch + " -o " + dir + "/library");
+  EXPECT_EQ(merged.status, 1) << merged.err;  // one job done, the rest pending
+  EXPECT_TRUE(fs::exists(dir + "/library/library.json"));
+}
+
+// Shards and single jobs (Slurm's array tasks) run side by side; a merge waits for them all.
+TEST(BatchConcurrency, ShardsRunSideBySideAndAMergeIsRefusedWhileAnyRuns) {
+  const std::string dir = work("shards");
+  const std::string batch = longBatch(dir);
+  const Background shard = startKine("batch run " + batch + " --shard 0/2 -j 1", dir + "/shard");
+  waitForTheLock(batch, shard);
+  const auto odd = runKine("batch run " + batch + " --index 1 --json");
+  ASSERT_EQ(odd.status, 0) << odd.err;
+  EXPECT_EQ(nlohmann::json::parse(odd.out)["ran"], 1);
+  // The lock's text now names the run that ended last; the message names the one that holds it.
+  const auto merge = runKine("batch merge " + batch + " -o " + dir + "/library");
+  EXPECT_EQ(merge.status, 1) << merge.err;
+  EXPECT_NE(merge.err.find("batch.lock: held by pid " + std::to_string(shard.pid) + ": "), std::string::npos) << merge.err;
+  EXPECT_FALSE(fs::exists(dir + "/library"));
+  const auto whole = runKine("batch run " + batch);
+  EXPECT_EQ(whole.status, 1) << whole.err;
+  ASSERT_EQ(::kill(shard.pid, SIGKILL), 0);
+  waitFor(shard);
+}
+
+// Two runs that both take one job: the second waits for the first's job lock, and then takes
+// the first's result rather than running the job again. Here the test holds the job's lock.
+TEST(BatchConcurrency, ARunWaitsForAJobAnotherRunHoldsAndTakesItsResult) {
+  const std::string dir = work("job_lock");
+  ASSERT_EQ(runKine("batch plan " + kData + "small.json -o " + dir + "/b").status, 0);
+  const std::string job = dir + "/b/jobs/short/door-fk/v1";
+  fs::create_directories(job);
+  const int fd = ::open((job + "/job.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  const Background waiting = startKine("batch run " + dir + "/b --index 0 --json", dir + "/waiting");
+  const std::string said = "kine batch run: job 0 short/door-fk/v1 is being run by pid " + std::to_string(::getpid()) + " (" + job +
+                           "/job.lock); waiting for it\n";
+  ASSERT_TRUE(eventually([&] { return slurpFile(waiting.err).find(said) != std::string::npos || !running(waiting.pid); }))
+      << slurpFile(waiting.err);
+  ASSERT_TRUE(running(waiting.pid)) << slurpFile(waiting.err);
+  EXPECT_FALSE(fs::exists(job + "/done.json"));  // it waits, and has not started the job
+  ::close(fd);  // the "other run" ends without finishing the job
+  EXPECT_EQ(waitFor(waiting), 0) << slurpFile(waiting.err);
+  EXPECT_EQ(nlohmann::json::parse(slurpFile(waiting.out))["ran"], 1);
+  EXPECT_TRUE(fs::exists(job + "/done.json"));
+
+  // Held again, by a run that finishes the job meanwhile: the waiting run takes its result.
+  const std::string marker = slurpFile(job + "/done.json");
+  const int again = ::open((job + "/job.lock").c_str(), O_RDWR | O_CLOEXEC);
+  ASSERT_GE(again, 0);
+  ASSERT_EQ(::flock(again, LOCK_EX), 0);
+  fs::rename(job + "/done.json", dir + "/done.json.aside");  // "running": not done
+  const Background second = startKine("batch run " + dir + "/b --index 0 --json", dir + "/second");
+  ASSERT_TRUE(eventually([&] { return slurpFile(second.err).find(said) != std::string::npos || !running(second.pid); }))
+      << slurpFile(second.err);
+  fs::rename(dir + "/done.json.aside", job + "/done.json");  // "finished"
+  ::close(again);
+  EXPECT_EQ(waitFor(second), 0) << slurpFile(second.err);
+  const nlohmann::json s = nlohmann::json::parse(slurpFile(second.out));
+  EXPECT_EQ(s["skipped"], 1);
+  EXPECT_EQ(s["solved"], 1);
+  EXPECT_EQ(slurpFile(job + "/done.json"), marker);
 }
 
 // The real thing: a single-node Slurm started here, the array submitted with sbatch, waited
