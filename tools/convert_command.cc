@@ -231,15 +231,18 @@ std::vector<std::string> batchInputs(const std::string& in) {
     return e == ".bvh" || e == ".gltf" || e == ".glb" || e == ".json";
   };
   std::error_code ec;
+  // Regular files only, links not followed: a link in a folder of mocap may point anywhere
+  // (~/.ssh/...), and a reader's error quotes the bytes it found. A file meant is named itself.
+  const auto regular = [&](const std::string& p) { return fs::is_regular_file(fs::symlink_status(p, ec)); };
   if (fs::is_directory(in, ec)) {
     for (const fs::directory_entry& e : fs::directory_iterator(in, ec)) {
-      if (e.is_regular_file(ec) && readable(e.path().string())) files.push_back(e.path().string());
+      if (regular(e.path().string()) && readable(e.path().string())) files.push_back(e.path().string());
     }
   } else {
     glob_t g{};
     if (::glob(in.c_str(), 0, nullptr, &g) == 0) {
       for (std::size_t k = 0; k < g.gl_pathc; ++k) {
-        if (fs::is_regular_file(g.gl_pathv[k], ec) && readable(g.gl_pathv[k])) files.emplace_back(g.gl_pathv[k]);
+        if (regular(g.gl_pathv[k]) && readable(g.gl_pathv[k])) files.emplace_back(g.gl_pathv[k]);
       }
     }
     globfree(&g);

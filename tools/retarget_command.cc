@@ -1,6 +1,8 @@
 // `kine retarget SOURCE --to TARGET -o OUT.bvh|.glb|.gltf [--map FILE]`: move a learned action (or a
 // BVH or glTF motion) onto another skeleton, mapping joints by role. A glTF target is the
 // user's character: the output is that file whole with the motion as one more animation.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -14,6 +16,7 @@
 #include "formats/input_error.h"
 #include "learn/door_task.h"
 #include "kine/biped.h"
+#include "kine/fk.h"
 #include "kine/retarget.h"
 #include "learn/bake.h"
 #include "tools/commands.h"
@@ -43,9 +46,32 @@ std::vector<std::pair<std::string, std::string>> readMapping(const std::string& 
 
 struct RetargetArgs {
   std::string source, target, out, map = "auto", name, replace;
-  bool contacts = false, json = false, with_scene = false;
+  bool contacts = false, json = false, with_scene = false, force = false;
   RigOptions target_rig, source_rig;
 };
+
+// The largest standing height over a clip (highest joint above the lowest, each frame), over
+// the same of the rest pose: how tall the motion shows the rig against how tall it is.
+float heightInMotion(const Skeleton& s, const MotionClip& clip) {
+  const Pose rest(s);
+  float lo = rest.world[0].translation.y, hi = lo;
+  for (const Transform& t : rest.world) {
+    lo = std::min(lo, t.translation.y);
+    hi = std::max(hi, t.translation.y);
+  }
+  const std::vector<glm::vec3> w = worldPositions(s, clip);
+  const int n = s.jointCount();
+  float most = 0.0f;
+  for (int f = 0; f < clip.frameCount(); ++f) {
+    float a = w[static_cast<std::size_t>(f) * n].y, b = a;
+    for (int j = 0; j < n; ++j) {
+      a = std::min(a, w[static_cast<std::size_t>(f) * n + j].y);
+      b = std::max(b, w[static_cast<std::size_t>(f) * n + j].y);
+    }
+    most = std::max(most, b - a);
+  }
+  return hi - lo > 1e-9f ? most / (hi - lo) : 0.0f;
+}
 
 // What --contacts promises: a hand within 2 cm of its point, a stance foot sliding at most 1 cm.
 constexpr float kHandPromiseM = 0.02f, kFootPromiseM = 0.01f;
@@ -107,6 +133,9 @@ Runner addRetargetCommand(CLI::App& app) {
   cmd->add_flag("--with-scene", a->with_scene,
                 "glTF target and an action.json source: add the door scene (wall, door, knob, its swing) where the action had it");
   cmd->add_flag("--json", a->json, "Print the report as JSON: mapped joints, root scale, contacts in the target's world, errors");
+  cmd->add_flag("--force", a->force,
+                "Write the output even when it is nonsense: a character more than 5% off its own height, or a root scale outside 0.2 to 5 "
+                "(still exit 1)");
   addRigOptions(*cmd, a->target_rig, "", "the target");
   addRigOptions(*cmd, a->source_rig, "source-", "a BVH or glTF source");
   cmd->add_option("--animation", a->source_rig.animation, "glTF source: the animation to retarget, by name or index (default: the first)");
@@ -178,6 +207,28 @@ Runner addRetargetCommand(CLI::App& app) {
       out = retargetClip(source, sourceRoles, motion, target.skeleton, targetRoles, options, &report);
     } catch (const std::invalid_argument& e) {
       throw formats::InputError(std::string(e.what()));
+    }
+    // Refuse rather than write nonsense: the motion must show the target as tall, against its
+    // own rest, as it shows the source against the source's (a 1.5 cm character from a scale
+    // applied twice is caught here), and two human rigs differ by less than 5 times.
+    std::vector<std::string> nonsense;
+    const float shownSource = heightInMotion(source, motion), shownTarget = heightInMotion(target.skeleton, out);
+    if (shownSource > 0 && std::fabs(shownTarget / shownSource - 1.0f) > 0.05f) {
+      char buf[300];
+      std::snprintf(buf, sizeof buf, "the output shows the target at %.1f%% of its own height where the source shows itself at %.1f%% of its own "
+                                     "(more than 5%% apart)", 100.0 * shownTarget, 100.0 * shownSource);
+      nonsense.push_back(buf);
+    }
+    if (!(report.root_scale >= 0.2f && report.root_scale <= 5.0f)) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "a root scale of %.4g between the source's and the target's legs (expected 0.2 to 5 between two human rigs)",
+                    report.root_scale);
+      nonsense.push_back(buf);
+    }
+    if (!nonsense.empty() && !a->force) {
+      for (const std::string& n : nonsense) std::cerr << "kine retarget: " << n << "\n";
+      std::cerr << "kine retarget: nothing written (--force writes it anyway)\n";
+      return kExitFailed;
     }
     try {
       if (gltfTarget) {
@@ -253,7 +304,8 @@ Runner addRetargetCommand(CLI::App& app) {
       }
     }
     for (const std::string& m : misses) std::cerr << "kine retarget: " << m << "\n";
-    return misses.empty() ? kExitOk : kExitFailed;
+    for (const std::string& n : nonsense) std::cerr << "kine retarget: " << n << " (written: --force)\n";
+    return misses.empty() && nonsense.empty() ? kExitOk : kExitFailed;
   };
 }
 

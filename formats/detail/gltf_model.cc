@@ -80,7 +80,11 @@ std::string oneLine(std::string s) {
     out += c;
   }
   while (!out.empty() && out.back() == ' ') out.pop_back();
-  return out;
+  // tinygltf quotes what it read: a short, escaped excerpt is enough to say where, and never
+  // more of a file than that.
+  constexpr std::size_t kMostQuoted = 200;
+  if (out.size() > kMostQuoted) out = out.substr(0, kMostQuoted) + "...";
+  return printable(out);
 }
 
 // Images decoded by tinygltf (data URIs, buffer views): keep the encoded bytes as they are.

@@ -178,7 +178,9 @@ nlohmann::json parseJson(const std::string& text, const std::string& path) {
   // "[json.exception.parse_error.101] parse error at line 3, column 14: syntax error ..."
   const std::string& what = dom.error_what;
   const std::size_t cut = what.find(": ", what.find("parse error"));
-  const std::string reason = cut == std::string::npos ? what : what.substr(cut + 2);
+  std::string reason = cut == std::string::npos ? what : what.substr(cut + 2);
+  // nlohmann quotes all it read of the last token ("last read: '...'"): at most a short excerpt.
+  if (reason.size() > 160) reason = reason.substr(0, 160) + "...";
   throw InputError(path + ":" + position(text, dom.error_position == 0 ? 0 : dom.error_position - 1) +
                    ": expected valid JSON, found a syntax error (" + printable(reason) + ")");
 }

@@ -403,6 +403,24 @@ TEST(ConvertCli, AFolderIsConvertedAndABadFileSkippedWithExit1) {
   EXPECT_TRUE(fs::exists(dir + "/glob/walk4.bvh"));
 }
 
+// A link in a folder of inputs is not followed (it may point at a secret, and a reader's error
+// quotes what it found): only the folder's own regular files are converted.
+TEST(ConvertCli, AFolderConvertNeverFollowsALinkOutOfIt) {
+  const std::string dir = tempDir("links");
+  fs::create_directories(dir + "/in");
+  fs::copy_file(kData + "walk_120.bvh", dir + "/in/walk.bvh");
+  { std::ofstream(dir + "/secret.txt") << "SECRETLINE-abcdefghijklmnop\n"; }
+  fs::create_symlink(dir + "/secret.txt", dir + "/in/a.bvh");
+  const auto r = runKine("convert " + dir + "/in -o " + dir + "/out --format glb");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("SECRET"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("wrote 1 of 1 files"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir + "/out/a.glb"));
+  const auto g = runKine("convert '" + dir + "/in/*.bvh' -o " + dir + "/glob --format bvh");
+  EXPECT_EQ(g.err.find("SECRET"), std::string::npos) << g.err;
+  EXPECT_FALSE(fs::exists(dir + "/glob/a.bvh"));
+}
+
 // A folder converted into itself: a.bvh's output a.glb is the input a.glb (and b.gltf's
 // b.bvh the input b.bvh). Refused before any job runs, exit 2, every input byte for byte.
 TEST(ConvertCli, AFolderIntoItselfNeverWritesOverAnInput) {

@@ -112,6 +112,24 @@ TEST(RigCli, LearningOnARigThatIsNotAHumanHeightScalesItAndSaysSo) {
   EXPECT_NEAR(c["proportions"]["upper_arm"].get<double>() * c["height"].get<double>(), 0.29, 1e-4);
 }
 
+// Nonsense is refused, not written: a centimetre rig read as metres (--units m) is a 180 m
+// target, a root scale of about 100 between two human rigs: exit 1 with the figure, no file;
+// --force writes it, still exit 1.
+TEST(RigCli, ANonsenseScaleIsRefusedWithItsFigureUnlessForced) {
+  const std::string out = testing::TempDir() + "nonsense_" + std::to_string(::getpid()) + ".bvh";
+  std::filesystem::remove(out);
+  const auto r = runKine("retarget " + learnedAction() + " --to " + std::string(KINE_TEST_DATA) + "/cmu_like.bvh --units m -o " + out);
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("a root scale of"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("expected 0.2 to 5 between two human rigs"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nothing written (--force writes it anyway)"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const auto f = runKine("retarget " + learnedAction() + " --to " + std::string(KINE_TEST_DATA) + "/cmu_like.bvh --units m -o " + out + " --force");
+  EXPECT_EQ(f.status, 1) << f.err;
+  EXPECT_NE(f.err.find("(written: --force)"), std::string::npos) << f.err;
+  EXPECT_TRUE(std::filesystem::exists(out));
+}
+
 TEST(RigCli, WithSceneNeedsAnActionAndAGltfTarget) {
   const std::string out = testing::TempDir() + "with_scene.glb";
   const auto r = runKine("retarget " + kWorld + "bandai_like.bvh --to " + std::string(KINE_TEST_DATA) + "/character/textured_character.glb --with-scene -o " + out);
