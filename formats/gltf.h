@@ -64,6 +64,8 @@ struct GltfAnimation {
   int skins = 0;           // skins in the file
   std::string skin_note;   // why this skin was chosen, when the file has several
   std::string pose_note;   // the joints' node pose stands apart from the skin's bind pose (what is measured), when it does
+  double start_time = 0.0; // the animation's first key (s): the clip's frame 0 is that time
+  std::string time_note;   // said when start_time is not 0 (Blender's exporter starts at frame 1, 1/24 s)
   std::vector<int> joint_nodes;  // the node index of each joint (-1 for a synthetic root)
 };
 GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options = {});

@@ -292,6 +292,12 @@ GltfAnimation readGltf(const std::string& path, const GltfReadOptions& options) 
     }
   }
 
+  out.start_time = t0;
+  if (t0 > 1e-6) {
+    char said[160];
+    std::snprintf(said, sizeof said, "the animation's first key is at %.4g s: its frame 0 is that time (times shift by %.4g s)", t0, t0);
+    out.time_note = said;
+  }
   RawClip clip;
   clip.frame_time = static_cast<float>(frameTime);
   clip.frames = frames;

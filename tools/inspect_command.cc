@@ -9,6 +9,7 @@
 #include <memory>
 #include <string_view>
 
+#include <glm/common.hpp>
 #include <nlohmann/json.hpp>
 
 #include "formats/action_json.h"
@@ -17,6 +18,8 @@
 #include "formats/detail/json_text.h"
 #include "formats/input_error.h"
 #include "formats/text.h"
+#include "kine/body_measure.h"
+#include "kine/fk.h"
 #include "kine/roles.h"
 #include "learn/bake.h"
 #include "tools/commands.h"
@@ -34,6 +37,44 @@ struct InspectArgs {
 double round6(double v) {
   const double r = std::round(v * 1e6) / 1e6;
   return r == 0.0 ? 0.0 : r;
+}
+
+// How tall the rig stands, for every format: measured by role in the rest pose (kine/body_measure)
+// when the body roles are there, else the rest pose's largest extent; metres, and the file's units.
+struct RigHeight {
+  double metres = 0.0;
+  bool by_roles = false;
+};
+RigHeight rigHeight(const Skeleton& s, double metresPerUnit) {
+  RigHeight h;
+  const RoleMap roles = mapRoles(s);
+  try {
+    requireBodyRoles(s, roles);
+    h.metres = measureBody(s, roles).height * metresPerUnit;
+    h.by_roles = true;
+  } catch (const std::invalid_argument&) {
+    h.metres = rigSize(s) * metresPerUnit;
+  }
+  return h;
+}
+// A BVH's up axis, from its rest pose: a rig that stands along Z (legs down -Z) is Z-up, as
+// Blender's exporter writes an armature built in Blender.
+std::string bvhUp(const Skeleton& s) {
+  const Pose rest(s);
+  glm::vec3 lo = rest.world[0].translation, hi = lo;
+  for (const Transform& t : rest.world) {
+    lo = glm::min(lo, t.translation);
+    hi = glm::max(hi, t.translation);
+  }
+  const glm::vec3 extent = hi - lo;
+  return extent.z > 1.5f * extent.y ? "+Z" : "+Y";
+}
+std::string heightLine(const RigHeight& h, const std::string& units, const std::string& up) {
+  char buf[240];
+  std::snprintf(buf, sizeof buf, "  height %.3f m (%s), %s%s%s up%s\n", h.metres,
+                h.by_roles ? "measured by joint role in the rest pose" : "the rest pose's extent: no body roles", units.c_str(), units.empty() ? "" : ", ", up.c_str(),
+                up == "+Z" ? " (the rest stands along Z, where kine's readers take +Y up)" : "");
+  return buf;
 }
 
 // --world --json (only together): world positions per frame; --roles: the role map.
@@ -124,6 +165,8 @@ Runner addInspectCommand(CLI::App& app) {
         j["frame_time"] = r.file.frame_time;
         j["metres_per_unit"] = metresPerUnit;
         j["units"] = units;
+        j["height_m"] = round6(rigHeight(anim.skeleton, metresPerUnit).metres);
+        j["up"] = bvhUp(anim.skeleton);
         std::vector<std::string> moving;
         for (int k = 0; k < anim.skeleton.jointCount(); ++k) {
           if (anim.clip.hasTranslation(k)) moving.push_back(anim.skeleton.name(k));
@@ -136,6 +179,7 @@ Runner addInspectCommand(CLI::App& app) {
                     r.file.frames, r.file.frame_time, r.file.frames > 0 ? (r.file.frames - 1) * r.file.frame_time : 0.0,
                     formats::terminalText(r.file.joints[0].name).c_str());
         std::printf("  %s\n", units.c_str());
+        std::printf("%s", heightLine(rigHeight(anim.skeleton, metresPerUnit), "", bvhUp(anim.skeleton)).c_str());
         // Where the locomotion is: position channels whose values move, and how far the hips travel.
         const int n = anim.skeleton.jointCount(), last = anim.clip.frameCount() - 1;
         std::string moving;
@@ -168,6 +212,7 @@ Runner addInspectCommand(CLI::App& app) {
       const formats::GltfAnimation anim = formats::readGltf(a->file, go);
       if (!anim.skin_note.empty()) std::cerr << a->file << ": " << anim.skin_note << "\n";
       if (!anim.pose_note.empty()) std::cerr << a->file << ": " << anim.pose_note << "\n";
+      if (!anim.time_note.empty()) std::cerr << a->file << ": " << anim.time_note << "\n";
       if (printRequested(*a, anim.skeleton, anim.clip)) return kExitOk;
       const std::vector<formats::GltfAnimationInfo> animations = formats::listGltfAnimations(a->file);
       if (a->json) {
@@ -179,6 +224,10 @@ Runner addInspectCommand(CLI::App& app) {
         j["frame_time"] = anim.clip.frameTime();
         j["skin"] = anim.skin;
         j["skins"] = anim.skins;
+        j["height_m"] = round6(rigHeight(anim.skeleton, 1.0).metres);
+        j["units"] = "m";
+        j["up"] = "+Y";
+        j["start_time"] = anim.start_time;
         nlohmann::ordered_json list = nlohmann::ordered_json::array();
         for (const formats::GltfAnimationInfo& info : animations) {
           list.push_back({{"name", info.name}, {"duration_seconds", info.duration_s}, {"channels", info.channels}});
@@ -190,6 +239,7 @@ Runner addInspectCommand(CLI::App& app) {
                     formats::terminalText(anim.skeleton.name(0)).c_str(),
                     anim.animated ? (std::to_string(anim.clip.frameCount()) + " frames at " + std::to_string(anim.clip.frameTime()) + " s").c_str()
                                   : "no animation");
+        std::printf("%s", heightLine(rigHeight(anim.skeleton, 1.0), "metres (glTF)", "+Y (glTF)").c_str());
         std::printf("  %zu animation%s%s\n", animations.size(), animations.size() == 1 ? "" : "s", animations.empty() ? "" : ":");
         for (std::size_t k = 0; k < animations.size(); ++k) {
           std::printf("    %zu '%s': %.2f s, %d channels\n", k, formats::terminalText(animations[k].name).c_str(), animations[k].duration_s, animations[k].channels);
@@ -218,6 +268,9 @@ Runner addInspectCommand(CLI::App& app) {
         j["frames"] = report.frames;
         j["frame_time"] = clip.frameTime();
         j["duration_seconds"] = report.duration_seconds;
+        j["height_m"] = round6(rigHeight(action.task->skeleton(), 1.0).metres);
+        j["units"] = "m";
+        j["up"] = "+Y";
         j["collision_free"] = report.first_collision_frame < 0;
         j["touch_frame"] = report.touch_frame;
         j["door_open_frame"] = report.door_open_frame;
@@ -232,6 +285,7 @@ Runner addInspectCommand(CLI::App& app) {
                     a->file.c_str(), learn::controlName(action.task_options.control), action.solved ? "solved" : "NOT solved",
                     action.recorded.actions.size(), names.c_str(), report.frames, report.duration_seconds,
                     report.first_collision_frame < 0 ? "collision-free" : "with a collision", report.max_foot_slide_m);
+        std::printf("%s", heightLine(rigHeight(action.task->skeleton(), 1.0), "metres", "+Y").c_str());
         if (a->verify && verified.ok) {
           std::printf("  verified: the %zu actions re-simulated on the task give every recorded pose (joints within 0.001 degrees, "
                       "root%s within 0.1 mm)%s\n",

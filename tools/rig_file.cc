@@ -50,6 +50,7 @@ Rig loadRig(const std::string& path, bool wantMotion, const RigOptions& options)
     Rig rig{std::move(a.skeleton), std::move(a.clip), std::nullopt, 1.0, a.animated, std::move(a.joint_nodes), {}};
     if (!a.skin_note.empty()) rig.notes.push_back(a.skin_note);
     if (!a.pose_note.empty()) rig.notes.push_back(a.pose_note);
+    if (wantMotion && !a.time_note.empty()) rig.notes.push_back(a.time_note);
     return rig;
   }
   throw std::invalid_argument("expected a .bvh, .gltf or .glb file, got '" + path + "'");

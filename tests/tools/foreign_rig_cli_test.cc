@@ -178,6 +178,28 @@ TEST_P(ForeignCharacter, AMocapWalkKeepsTheCharactersSize) {
   for (const nlohmann::json& sample : played["samples"]) {
     EXPECT_GT(sample["mesh"]["min"][1].get<double>(), -0.015) << fx.file << " t=" << sample["time"];
   }
+  // Each stance Blender's walk plants (its truth: the foot still from one frame to another)
+  // is still on the character too: the target's foot joint, as three.js plays it, slides at
+  // most 1 cm over the stance.
+  const std::string leftFoot = truth["rest"]["joints"]["left_foot"]["name"], rightFoot = truth["rest"]["joints"]["right_foot"]["name"];
+  int stances = 0;
+  for (const nlohmann::json& planted : walk["planted"]) {
+    if (planted["joint"] != "LeftFoot" && planted["joint"] != "RightFoot") continue;
+    const int first = planted["first_frame"].get<int>(), last = planted["last_frame"].get<int>();
+    if (last - first < 6) continue;  // a stance cut by the clip's start: too short to slide
+    std::string times;
+    for (int f = first + 1; f < last; ++f) times += (times.empty() ? "" : ",") + std::to_string(f / 30.0);
+    const nlohmann::json stance = threeReads(glb, "--animation walk_blender --times " + times);
+    ASSERT_FALSE(stance.is_null());
+    const std::string foot = planted["joint"] == "LeftFoot" ? leftFoot : rightFoot;
+    const nlohmann::json* start = jointNamed(stance["samples"][0]["joints"], foot);
+    ASSERT_NE(start, nullptr) << foot;
+    double slide = 0;
+    for (const nlohmann::json& sample : stance["samples"]) slide = std::max(slide, distance((*jointNamed(sample["joints"], foot))["position"], (*start)["position"]));
+    EXPECT_LE(slide, 0.01) << fx.file << ": " << foot << " slides over frames " << first << "-" << last;
+    ++stances;
+  }
+  EXPECT_GE(stances, 4);
 }
 
 INSTANTIATE_TEST_SUITE_P(Foreign, ForeignCharacter, testing::ValuesIn(kHumanoids),
