@@ -16,6 +16,7 @@
 #include "formats/input_error.h"
 #include "learn/door_task.h"
 #include "kine/biped.h"
+#include "kine/body_measure.h"
 #include "kine/fk.h"
 #include "kine/retarget.h"
 #include "learn/bake.h"
@@ -50,9 +51,18 @@ struct RetargetArgs {
   RigOptions target_rig, source_rig;
 };
 
-// The largest standing height over a clip (highest joint above the lowest, each frame), over
-// the same of the rest pose: how tall the motion shows the rig against how tall it is.
+// The largest height over a clip (highest joint above the lowest, each frame) over the same
+// of the rest pose: how tall the motion shows the rig against how tall it stands. 0 when the
+// rest does not stand upright (bones along X) or lacks the body roles: then there is no
+// standing height of the same kind to compare with.
 float heightInMotion(const Skeleton& s, const MotionClip& clip) {
+  try {
+    const RoleMap roles = mapRoles(s);
+    requireBodyRoles(s, roles);
+    if (!measureBody(s, roles).upright) return 0.0f;
+  } catch (const std::invalid_argument&) {
+    return 0.0f;
+  }
   const Pose rest(s);
   float lo = rest.world[0].translation.y, hi = lo;
   for (const Transform& t : rest.world) {
@@ -213,7 +223,7 @@ Runner addRetargetCommand(CLI::App& app) {
     // applied twice is caught here), and two human rigs differ by less than 5 times.
     std::vector<std::string> nonsense;
     const float shownSource = heightInMotion(source, motion), shownTarget = heightInMotion(target.skeleton, out);
-    if (shownSource > 0 && std::fabs(shownTarget / shownSource - 1.0f) > 0.05f) {
+    if (shownSource > 0 && shownTarget > 0 && std::fabs(shownTarget / shownSource - 1.0f) > 0.05f) {
       char buf[300];
       std::snprintf(buf, sizeof buf, "the output shows the target at %.1f%% of its own height where the source shows itself at %.1f%% of its own "
                                      "(more than 5%% apart)", 100.0 * shownTarget, 100.0 * shownSource);
