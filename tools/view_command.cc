@@ -84,7 +84,7 @@ view::PageInput actionPage(const std::string& path, float fps, view::Curve& curv
   return page;
 }
 
-view::PageInput rigPage(const std::string& path, const std::string& ext, const RigOptions& rigOptions) {
+view::PageInput rigPage(const std::string& path, const std::string& ext, const RigOptions& rigOptions, const std::string& animation) {
   // kine's own reader first: a clear "file: expected X, found Y" for a malformed file, and every
   // index checked before the browser sees it.
   const Rig rig = loadRig(path, false, rigOptions);
@@ -106,6 +106,19 @@ view::PageInput rigPage(const std::string& path, const std::string& ext, const R
     page.model = view::packGltfAsGlb(path);
   }
   const std::vector<formats::GltfAnimationInfo> animations = formats::listGltfAnimations(path);
+  if (!animation.empty()) {
+    std::string names;
+    bool found = false;
+    for (const formats::GltfAnimationInfo& info : animations) {
+      found = found || info.name == animation;
+      names += (names.empty() ? "'" : ", '") + info.name + "'";
+    }
+    if (!found) {
+      throw formats::InputError(path + ": expected an animation named '" + animation + "' (--animation), found " +
+                                (names.empty() ? std::string("none") : names));
+    }
+    page.animation = animation;
+  }
   page.summary = "glTF, " + std::to_string(rig.skeleton.jointCount()) + " joints; " + std::to_string(animations.size()) +
                  (animations.size() == 1 ? " animation" : " animations");
   for (std::size_t i = 0; i < animations.size() && i < 4; ++i) page.summary += (i == 0 ? ": " : ", ") + animations[i].name;
@@ -122,6 +135,9 @@ std::string writeViewFolder(const ViewRequest& request) {
   }
   if (ext != ".bvh" && !request.rig.units.empty()) throw std::invalid_argument("--units: expected a .bvh with it, got '" + request.input + "'");
   if (!isAction && request.fps > 0) throw std::invalid_argument("--fps: expected an action.json with it, got '" + request.input + "'");
+  if (!request.animation.empty() && ext != ".glb" && ext != ".gltf") {
+    throw std::invalid_argument("--animation: expected a .glb or .gltf with it (its animations by name), got '" + request.input + "'");
+  }
   std::error_code ec;
   const fs::path dir(request.out);
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
@@ -136,7 +152,7 @@ std::string writeViewFolder(const ViewRequest& request) {
 
   view::Curve curveData;
   const float fps = request.fps > 0 ? request.fps : 30.0f;
-  view::PageInput page = isAction ? actionPage(request.input, fps, curveData) : rigPage(request.input, ext, request.rig);
+  view::PageInput page = isAction ? actionPage(request.input, fps, curveData) : rigPage(request.input, ext, request.rig, request.animation);
   page.title = fs::path(request.input).filename().string();
   page.model_file = modelName;
   page.generator = std::string("kine ") + KINE_VERSION;
@@ -171,6 +187,8 @@ Runner addViewCommand(CLI::App& app) {
   cmd->add_option("-o,--out", a->out, "Output folder (made if missing)")->required();
   cmd->add_option("--fps", a->fps, "For an action.json: frames per second of the bake, 1 to 1000 (default 30)")
       ->check(numberIn(1, 1000, true, true, "frames per second"));
+  cmd->add_option("--animation", a->animation, "For a .glb or .gltf: the animation the page opens on, by name (default: the last, "
+                                               "the one kine retarget or export added)");
   cmd->add_option("--units", a->rig.units,
                   "For a .bvh: its units, m, cm, mm, in or metres per unit (default: guessed from a human height, and said)");
   return [a]() {

@@ -11,6 +11,7 @@ struct ViewRequest {
   std::string input, out;  // the file to play; the folder to write (made if missing)
   float fps = 0.0f;        // action.json: frames per second of the bake; 0: 30
   RigOptions rig;          // .bvh: its units
+  std::string animation;   // glTF: the animation the page opens on, by name; empty: the last (the one kine just added)
 };
 
 // Writes out/index.html, the model beside it and three.js's LICENSE, whole or not at all;

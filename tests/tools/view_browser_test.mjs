@@ -43,6 +43,14 @@ try {
   run(['view', join(dataDir, 'character', 'textured_character.gltf'), '-o', join(work, 'gltf')]);
   run(['export', join(work, 'learn', 'action.json'), '-o', join(work, 'door.bvh')]);
   run(['view', join(work, 'door.bvh'), '-o', join(work, 'bvh')]);
+  // Names three.js treats specially in track names (Mixamo's ':'), a Z-up BVH (Blender's
+  // exporter), and a retargeted character whose new animation is its last.
+  run(['convert', join(work, 'door.bvh'), '--names', 'mixamo', '-o', join(work, 'mixamo.bvh')]);
+  run(['view', join(work, 'mixamo.bvh'), '-o', join(work, 'mixamo')]);
+  run(['view', join(dataDir, 'foreign', 'walk_zup.bvh'), '-o', join(work, 'zup')]);
+  run(['retarget', join(work, 'learn', 'action.json'), '--to', join(dataDir, 'foreign', 'mixamo_blender.glb'), '-o', join(work, 'retargeted.glb')]);
+  run(['view', join(work, 'retargeted.glb'), '-o', join(work, 'retargeted')]);
+  run(['view', join(work, 'retargeted.glb'), '--animation', 'Wave', '-o', join(work, 'wave')]);
   for (const d of ['action', 'glb', 'gltf', 'bvh']) {
     const model = d === 'bvh' ? 'model.bvh' : 'model.glb';
     check(['index.html', model, 'LICENSE.three.txt'].every((f) => existsSync(join(work, d, f))), `${d}: index.html, ${model} and LICENSE.three.txt written`);
@@ -217,6 +225,43 @@ try {
     const { page, problems } = await open(fileUrl('bvh'), 'bvh', 'file://');
     await checkMoves(page, 'bvh');
     check(problems.length === 0, 'bvh (file://): no console error, page error or failed request', problems.join('; '));
+    await page.close();
+  }
+
+  // Joint names with ':' play (the pose moves), a Z-up BVH is turned to stand, and the page of
+  // a retargeted character opens on the animation just added (or on --animation).
+  {
+    const { page, problems } = await open(fileUrl('mixamo'), 'mixamo', 'file://');
+    await checkMoves(page, 'bvh-mixamo-names');
+    // The joints turn, not only the root: the same frame as the plain names' page shows the
+    // same figure on screen (the arm raised to the knob, not a T-pose carried along).
+    const shape = async (p) => {
+      await p.evaluate(() => { window.kineView.pause(); window.kineView.setFrame(60); });
+      return p.evaluate(() => window.kineView.characterRect());
+    };
+    const plain = await open(fileUrl('bvh'), 'bvh-again', 'file://');
+    const a = await shape(page), b = await shape(plain.page);
+    check(Math.abs(a.width - b.width) < 0.05 * b.width && Math.abs(a.height - b.height) < 0.05 * b.height,
+          'mixamo names: frame 60 is the same figure as with plain names', `${Math.round(a.width)}x${Math.round(a.height)} against ${Math.round(b.width)}x${Math.round(b.height)} px`);
+    await plain.page.close();
+    check(problems.length === 0, 'mixamo names (file://): no console error, page error or failed request', problems.join('; '));
+    await page.close();
+  }
+  {
+    const { page, problems } = await open(fileUrl('zup'), 'zup', 'file://');
+    const zUp = await page.evaluate(() => window.kineView.zUp);
+    check(zUp === true, 'a Z-up BVH is seen as Z-up and turned');
+    await page.evaluate(() => { window.kineView.pause(); window.kineView.setFrame(0); });
+    const rect = await page.evaluate(() => window.kineView.characterRect());
+    check(rect.height > 1.3 * rect.width, 'a Z-up BVH stands: taller than wide on screen', `${Math.round(rect.width)}x${Math.round(rect.height)} px`);
+    check(problems.length === 0, 'Z-up BVH (file://): no console error, page error or failed request', problems.join('; '));
+    await page.close();
+  }
+  for (const [dir, expected] of [['retargeted', 'open door'], ['wave', 'Wave']]) {
+    const { page, problems } = await open(fileUrl(dir), dir, 'file://');
+    const shown = await page.evaluate(() => window.kineView.animation);
+    check(shown === expected, `${dir}: the page opens on '${expected}'`, String(shown));
+    check(problems.length === 0, `${dir} (file://): no console error, page error or failed request`, problems.join('; '));
     await page.close();
   }
 

@@ -115,6 +115,7 @@ std::string indexHtml(const PageInput& in) {
       {"metres_per_unit", in.metres_per_unit},
   };
   config["fps"] = in.fps > 0 ? nlohmann::json(in.fps) : nlohmann::json(nullptr);
+  config["animation"] = in.animation.empty() ? nlohmann::json(nullptr) : nlohmann::json(in.animation);
   if (in.curve != nullptr && !in.curve->epoch.empty()) {
     config["curve"] = {{"epoch", in.curve->epoch}, {"actions", in.curve->actions}, {"average", in.curve->average}};
   } else {

@@ -24,6 +24,7 @@ struct PageInput {
   int touch_frame = -1, door_open_frame = -1;  // marked on the timeline; -1: none
   const Curve* curve = nullptr;
   std::string generator;     // "kine 0.1.0"
+  std::string animation;     // the animation the page opens on, by name; empty: the last
 };
 
 std::string indexHtml(const PageInput& input);

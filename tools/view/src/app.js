@@ -33,11 +33,40 @@ function loadGlb(bytes) {
 // absolute positions, so that agrees). Scaled to metres; joints drawn as lines and dots.
 function loadBvh(text, metresPerUnit) {
   const result = new BVHLoader().parse(text);
+  // three.js binds a track to a bone through its name, and ':', '.', '/', '[', ']' and spaces
+  // mean something there: Mixamo's "mixamorig:Hips" bound to nothing and played a still
+  // T-pose. Every bone gets three.js's sanitised name (unique), and its tracks follow.
+  const renamed = new Map();
+  const used = new Set();
+  for (const bone of result.skeleton.bones) {
+    const base = THREE.PropertyBinding.sanitizeNodeName(bone.name) || 'joint';
+    let name = base;
+    for (let k = 2; used.has(name); k++) name = base + '_' + k;
+    used.add(name);
+    if (!renamed.has(bone.name)) renamed.set(bone.name, name);
+    bone.name = name;
+  }
+  for (const track of result.clip.tracks) {
+    const m = /^(.*)\.(position|quaternion|scale)$/.exec(track.name);  // BVHLoader's "bone.position"
+    if (m && renamed.has(m[1])) track.name = renamed.get(m[1]) + '.' + m[2];
+  }
   const root = new THREE.Group();
   root.name = 'bvh';
   const rig = new THREE.Group();
   rig.scale.setScalar(metresPerUnit > 0 ? metresPerUnit : 1);
   rig.add(result.skeleton.bones[0]);
+  // A Z-up file (Blender's exporter writes an armature built in Blender so) stands along Z at
+  // rest: turned upright, -90 degrees about X.
+  const lo = new THREE.Vector3(Infinity, Infinity, Infinity), hi = new THREE.Vector3(-Infinity, -Infinity, -Infinity);
+  rig.updateMatrixWorld(true);
+  const p = new THREE.Vector3();
+  for (const bone of result.skeleton.bones) {
+    bone.getWorldPosition(p);
+    lo.min(p);
+    hi.max(p);
+  }
+  const zUp = hi.z - lo.z > 1.5 * (hi.y - lo.y);
+  if (zUp) rig.rotation.x = -Math.PI / 2;
   root.add(rig);
   const helper = new THREE.SkeletonHelper(result.skeleton.bones[0]);
   helper.material.linewidth = 2;
@@ -51,7 +80,7 @@ function loadBvh(text, metresPerUnit) {
     bone.add(m);
   }
   result.clip.name = result.clip.name && result.clip.name !== 'animation' ? result.clip.name : 'BVH motion';
-  return { root, clips: [result.clip], bones: result.skeleton.bones, helperRoot: rig };
+  return { root, clips: [result.clip], bones: result.skeleton.bones, helperRoot: rig, zUp };
 }
 
 // Frames per second of a clip from its keys: the smallest gap between two keys of any track.
@@ -283,7 +312,14 @@ async function start() {
     renderer.setSize(window.innerWidth, window.innerHeight);
   });
 
-  selectClip(0);
+  // The animation asked for by name, else the last: the one kine retarget or export just added.
+  let first = clips.length > 0 ? clips.length - 1 : 0;
+  if (config.animation) {
+    const k = clips.findIndex((c) => c.name === config.animation);
+    if (k >= 0) first = k;
+  }
+  if (clips.length > 0) ui.selectAnimation(first);
+  selectClip(first);
   const clock = new THREE.Clock();
   renderer.setAnimationLoop(() => {
     const dt = Math.min(clock.getDelta(), 0.1);
@@ -304,6 +340,8 @@ async function start() {
     get frameCount() { return frameCount; },
     get fps() { return fps; },
     get playing() { return playing; },
+    get animation() { return clip ? clip.name : null; },
+    zUp: !!model.zUp,
     touchFrame: config.touch_frame,
     doorOpenFrame: config.door_open_frame,
     animations: clips.map((c) => c.name),
