@@ -503,7 +503,7 @@ void requireBodyRoles(const Skeleton& s, const RoleMap& m) {
   if (missing.empty()) return;
   std::string seen;
   for (int j = 0; j < s.jointCount(); ++j) seen += (j ? ", " : "") + s.name(j);
-  throw std::invalid_argument("skeleton is missing roles the action needs: " + missing + " (joints seen: " + seen + ")");
+  throw std::invalid_argument("skeleton is missing roles a body motion needs: " + missing + " (joints seen: " + seen + ")");
 }
 
 }  // namespace kine

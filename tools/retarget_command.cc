@@ -203,10 +203,16 @@ Runner addRetargetCommand(CLI::App& app) {
     printNotes(a->target, target);
     const RoleMap sourceRoles = mapRoles(source);
     const RoleMap targetRoles = a->map == "auto" ? mapRoles(target.skeleton) : mapRoles(target.skeleton, readMapping(a->map));
+    // Each side's missing roles named with its file: the source's and the target's are told apart.
+    try {
+      requireBodyRoles(source, sourceRoles);
+    } catch (const std::invalid_argument& e) {
+      throw formats::InputError(a->source + ": the source " + e.what());
+    }
     try {
       requireBodyRoles(target.skeleton, targetRoles);
     } catch (const std::invalid_argument& e) {
-      throw formats::InputError(a->target + ": " + e.what());
+      throw formats::InputError(a->target + ": the target " + e.what());
     }
     RetargetReport report;
     RetargetOptions options;

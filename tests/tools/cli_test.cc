@@ -318,8 +318,12 @@ TEST(Cli, RetargetBadInputsSayWhatIsWrong) {
   std::ofstream(dir + "/stub.bvh") << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  JOINT Spine\n  {\n    OFFSET 0 10 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n    End Site\n    {\n      OFFSET 0 10 0\n    }\n  }\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0 0 0 0 0 0\n";
   CommandResult r = run("retarget " + dir + "/action.json --to " + dir + "/stub.bvh -o " + dir + "/o.bvh");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("missing roles the action needs: left upper arm"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(dir + "/stub.bvh: the target skeleton is missing roles a body motion needs: left upper arm"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("joints seen: Hips, Spine, Spine_End"), std::string::npos) << r.err;
+  // The same rig as the source: named as the source.
+  r = run("retarget " + dir + "/stub.bvh --units cm --to " + std::string(KINE_TEST_DATA) + "/cmu_like.bvh -o " + dir + "/o.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(dir + "/stub.bvh: the source skeleton is missing roles a body motion needs: left upper arm"), std::string::npos) << r.err;
   std::ofstream(dir + "/map.json") << R"({"NoSuchJoint": "hips"})";
   r = run("retarget " + dir + "/action.json --to " + std::string(KINE_TEST_DATA) + "/cmu_like.bvh --map " + dir + "/map.json -o " + dir + "/o.bvh");
   EXPECT_EQ(r.status, 2);

@@ -166,7 +166,7 @@ TEST(RigCli, ARigWithNoHumanReadingIsRefusedWithWhatWasMeasured) {
                                       "MOTION\nFrames: 1\nFrame Time: 0.1\n0 0 0 0 0 0\n";
   r = runKine("learn --character " + dir + "/stub.bvh --units cm --out " + dir + "/o");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("missing roles the action needs: left upper arm"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("missing roles a body motion needs: left upper arm"), std::string::npos) << r.err;
   std::filesystem::remove_all(dir);
 }
 
