@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cctype>
+#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -137,9 +138,11 @@ std::vector<TextLine> linesOf(const std::string& text) {
 std::vector<std::pair<std::size_t, std::string_view>> wordsOf(std::string_view l) {
   std::vector<std::pair<std::size_t, std::string_view>> words;
   for (std::size_t i = 0; i < l.size();) {
-    while (i < l.size() && (l[i] == ' ' || l[i] == '\t' || l[i] == '\r')) ++i;
+    // Split as OpenMesh's stream reads do: on every white space character (\v and \f too).
+    const auto space = [&](std::size_t k) { return std::isspace(static_cast<unsigned char>(l[k])) != 0; };
+    while (i < l.size() && space(i)) ++i;
     std::size_t j = i;
-    while (j < l.size() && l[j] != ' ' && l[j] != '\t' && l[j] != '\r') ++j;
+    while (j < l.size() && !space(j)) ++j;
     if (j > i) words.emplace_back(i, l.substr(i, j - i));
     i = j;
   }
@@ -171,15 +174,30 @@ void rejectBadFaceIndices(const std::string& path, const std::string& text, cons
     for (const TextLine& l : lines) {
       const auto words = wordsOf(l.text);
       if (words.empty()) continue;
-      if (words[0].second == "v") ++sofar;
+      if (words[0].second == "v") {
+        // A vertex OpenMesh would skip (fewer than three numbers) renumbers every later one.
+        double x = 0;
+        for (std::size_t k = 1; k <= 3; ++k) {
+          const std::string_view w = k < words.size() ? words[k].second : std::string_view();
+          const std::string number(w);
+          char* stop = nullptr;
+          x = std::strtod(number.c_str(), &stop);
+          if (w.empty() || w[0] == '#' || stop != number.c_str() + number.size()) {
+            fail(l, k < words.size() ? words[k].first : l.text.size(), "three coordinates on a vertex line", w.empty() ? std::string_view("the line's end") : w);
+          }
+        }
+        (void)x;
+        ++sofar;
+      }
       if (words[0].second != "f") continue;
       for (std::size_t k = 1; k < words.size(); ++k) {
         const std::string_view w = words[k].second;
+        if (w[0] == '#') break;  // a comment to the line's end
         long long index = 0;
         const std::size_t used = integer(w, index);
         const bool whole = used > 0 && (used == w.size() || w[used] == '/');
         const std::string range = "a vertex index from 1 to " + std::to_string(total) + " (or -1 to -" + std::to_string(sofar) + ")";
-        if (!whole || index == 0 || index > total || (index < 0 && -index > sofar)) fail(l, words[k].first, range, w);
+        if (!whole || index == 0 || index > total || (index < 0 && index < -sofar)) fail(l, words[k].first, range, w);
       }
     }
     return;

@@ -41,9 +41,11 @@ std::string validUtf8(std::string_view text, bool xml) {
   for (std::size_t i = 0; i < text.size();) {
     const std::size_t n = sequenceAt(text, i);
     const auto c = static_cast<unsigned char>(text[i]);
-    if (n == 0 || (xml && c < 0x20 && c != '\t' && c != '\n' && c != '\r')) {
+    // XML 1.0 forbids U+FFFE and U+FFFF too (EF BF BE, EF BF BF).
+    const bool nonCharacter = n == 3 && c == 0xef && static_cast<unsigned char>(text[i + 1]) == 0xbf && static_cast<unsigned char>(text[i + 2]) >= 0xbe;
+    if (n == 0 || (xml && ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || nonCharacter))) {
       out += kReplacement;
-      ++i;
+      i += nonCharacter ? 3 : 1;
       continue;
     }
     out.append(text.substr(i, n));
@@ -58,8 +60,15 @@ std::string terminalText(std::string_view text) {
   out.reserve(text.size());
   for (std::size_t i = 0; i < text.size();) {
     const std::size_t n = sequenceAt(text, i);
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (n == 0 || c < 0x20 || c == 0x7f) {
+    auto c = static_cast<unsigned char>(text[i]);
+    // C1 controls (U+0080 to U+009F, C2 80 to C2 9F) drive some terminals as ESC does.
+    const bool c1 = n == 2 && c == 0xc2 && static_cast<unsigned char>(text[i + 1]) <= 0x9f;
+    if (n == 0 || c < 0x20 || c == 0x7f || c1) {
+      if (c1) {
+        out += "\\xc2";
+        c = static_cast<unsigned char>(text[i + 1]);
+        ++i;
+      }
       out += "\\x";
       out += kHex[c >> 4];
       out += kHex[c & 15];

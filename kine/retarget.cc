@@ -1,5 +1,7 @@
 #include "kine/retarget.h"
 
+#include "kine/body_measure.h"
+
 #include "kine/ik.h"
 
 #include <algorithm>
@@ -261,7 +263,16 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
   float lowestRestS = srcRest.world[0].translation.y;
   for (int j = 0; j < src.jointCount(); ++j) lowestRestS = std::min(lowestRestS, srcRest.world[j].translation.y);
   const float standS = restHipsS.y - lowestRestS, standT = restHipsT.y - lowestT;
-  const float heightScale = standS > 1e-6f && standT > 1e-6f ? standT / standS : scale;
+  // Only rests that stand give such heights (a Z-up or lying rest has none along Y): else the legs.
+  const auto upright = [](const Skeleton& s, const RoleMap& r) {
+    try {
+      return measureBody(s, r).upright;
+    } catch (const std::invalid_argument&) {
+      return false;
+    }
+  };
+  const bool bothStand = upright(src, srcRoles) && upright(trg, trgRoles);
+  const float heightScale = bothStand && standS > 1e-6f && standT > 1e-6f ? standT / standS : scale;
   const int carrier = options.motion_joint >= 0 && options.motion_joint < n ? options.motion_joint : rootMotionJoint(trg, trgRoles, nullptr);
 
   RawClip out = makeRestClip(trg, clip.frameCount(), clip.frameTime(), clip.hingeCount(), clip.moverCount());

@@ -460,7 +460,7 @@ RoleMap mapRoles(const Skeleton& s, const std::vector<std::pair<std::string, std
   // Names that gave no limb at all: the shape gives the body.
   bool limbByName = false;
   for (int j = 0; j < s.jointCount(); ++j) limbByName = limbByName || (m.role_of_joint[j] && m.role_of_joint[j]->side != Side::kCenter);
-  if (!limbByName) {
+  if (!limbByName && overrides.empty()) {  // a mapping file is the user's word: never replaced
     RoleMap shaped;
     shaped.role_of_joint.assign(s.jointCount(), std::nullopt);
     shaped.by_structure.assign(s.jointCount(), false);

@@ -131,7 +131,10 @@ TrainingResult train(const Task& task, const TrainingOptions& options) {
     }
     if (options.progress && epoch % 16 == 0) options.progress({epoch, data.evaluations, greedyLength, elapsed});
   }
-  if (result.epochs_run > 0 && (result.curve.empty() || result.curve.back().epoch != result.epochs_run)) result.curve.push_back(lastPoint);
+  if (result.epochs_run > 0 && (result.curve.empty() || result.curve.back().epoch != result.epochs_run)) {
+    if (result.curve.size() == kMaxCurvePoints) result.curve.back() = lastPoint;  // never past the bound
+    else result.curve.push_back(lastPoint);
+  }
   if (!result.solved) result.solution = greedy;
   result.solution_length = result.solution.reaches_goal ? static_cast<int>(result.solution.actions.size()) : -1;
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - begin).count();

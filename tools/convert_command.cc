@@ -223,6 +223,22 @@ std::string convertOne(const std::string& in, const std::string& out, const std:
 
 bool hasGlob(const std::string& s) { return s.find_first_of("*?[") != std::string::npos; }
 
+// Every entry a folder or glob names, links and other files included: none may be written over.
+std::vector<std::string> everythingNamed(const std::string& in) {
+  std::vector<std::string> all;
+  std::error_code ec;
+  if (fs::is_directory(in, ec)) {
+    for (const fs::directory_entry& e : fs::directory_iterator(in, ec)) all.push_back(e.path().string());
+  } else {
+    glob_t g{};
+    if (::glob(in.c_str(), 0, nullptr, &g) == 0) {
+      for (std::size_t k = 0; k < g.gl_pathc; ++k) all.emplace_back(g.gl_pathv[k]);
+    }
+    globfree(&g);
+  }
+  return all;
+}
+
 // The files a folder or glob names: those kine convert reads, sorted.
 std::vector<std::string> batchInputs(const std::string& in) {
   std::vector<std::string> files;
@@ -283,7 +299,16 @@ int convertMany(const ConvertArgs& a) {
     if (!errors[k].empty()) continue;
     for (std::string& f : filesWritten(outputs[k], a.format)) written.push_back(std::move(f));
   }
-  checkOutputsAreNotInputs("-o", written, inputs);
+  // The inputs, and everything else the folder holds (a link to a file elsewhere, a .gltf's
+  // .bin): an output over any of them is refused, whatever the writer would follow.
+  std::vector<std::string> guarded = inputs;
+  for (std::string& e : everythingNamed(a.in)) guarded.push_back(std::move(e));
+  checkOutputsAreNotInputs("-o", written, guarded);
+  for (const std::string& w : written) {
+    if (fs::is_symlink(fs::symlink_status(w, ec))) {
+      throw std::invalid_argument("-o: expected outputs that are not symbolic links in a folder convert, got '" + w + "'");
+    }
+  }
 
   std::vector<std::vector<std::string>> notes(inputs.size());
   std::atomic<std::size_t> next{0}, done{0};

@@ -55,28 +55,26 @@ struct RetargetArgs {
 // of the rest pose: how tall the motion shows the rig against how tall it stands. 0 when the
 // rest does not stand upright (bones along X) or lacks the body roles: then there is no
 // standing height of the same kind to compare with.
-float heightInMotion(const Skeleton& s, const MotionClip& clip) {
+float heightInMotion(const Skeleton& s, const RoleMap& roles, const MotionClip& clip) {
   try {
-    const RoleMap roles = mapRoles(s);
     requireBodyRoles(s, roles);
     if (!measureBody(s, roles).upright) return 0.0f;
   } catch (const std::invalid_argument&) {
     return 0.0f;
   }
-  const Pose rest(s);
-  float lo = rest.world[0].translation.y, hi = lo;
-  for (const Transform& t : rest.world) {
+  Pose pose(s);
+  float lo = pose.world[0].translation.y, hi = lo;
+  for (const Transform& t : pose.world) {
     lo = std::min(lo, t.translation.y);
     hi = std::max(hi, t.translation.y);
   }
-  const std::vector<glm::vec3> w = worldPositions(s, clip);
-  const int n = s.jointCount();
   float most = 0.0f;
-  for (int f = 0; f < clip.frameCount(); ++f) {
-    float a = w[static_cast<std::size_t>(f) * n].y, b = a;
-    for (int j = 0; j < n; ++j) {
-      a = std::min(a, w[static_cast<std::size_t>(f) * n + j].y);
-      b = std::max(b, w[static_cast<std::size_t>(f) * n + j].y);
+  for (int f = 0; f < clip.frameCount(); ++f) {  // frame by frame: memory for one pose
+    poseAtFrame(s, clip, f, pose);
+    float a = pose.world[0].translation.y, b = a;
+    for (const Transform& t : pose.world) {
+      a = std::min(a, t.translation.y);
+      b = std::max(b, t.translation.y);
     }
     most = std::max(most, b - a);
   }
@@ -228,7 +226,7 @@ Runner addRetargetCommand(CLI::App& app) {
     // own rest, as it shows the source against the source's (a 1.5 cm character from a scale
     // applied twice is caught here), and two human rigs differ by less than 5 times.
     std::vector<std::string> nonsense;
-    const float shownSource = heightInMotion(source, motion), shownTarget = heightInMotion(target.skeleton, out);
+    const float shownSource = heightInMotion(source, sourceRoles, motion), shownTarget = heightInMotion(target.skeleton, targetRoles, out);
     if (shownSource > 0 && shownTarget > 0 && std::fabs(shownTarget / shownSource - 1.0f) > 0.05f) {
       char buf[300];
       std::snprintf(buf, sizeof buf, "the output shows the target at %.1f%% of its own height where the source shows itself at %.1f%% of its own "

@@ -6,6 +6,8 @@
 #include "formats/detail/json_text.h"
 #include "formats/gltf.h"
 #include "formats/input_error.h"
+#include "kine/clip_edit.h"
+#include "kine/fk.h"
 #include "tools/commands.h"
 
 namespace kine::cli {
@@ -35,6 +37,23 @@ Rig loadRig(const std::string& path, bool wantMotion, const RigOptions& options)
     }
     Rig rig{std::move(a.skeleton), std::move(a.clip), r.file, a.metres_per_unit, true, {}, {}};
     if (a.units_guessed) rig.notes.push_back(a.units_note);
+    // A motion whose rest stands along Z (Blender's exporter writes an armature built in
+    // Blender so) is turned to kine's +Y up; a target keeps its own axes (its file is written
+    // back in them).
+    if (wantMotion) {
+      const Pose rest(rig.skeleton);
+      glm::vec3 lo = rest.world[0].translation, hi = lo;
+      for (const Transform& t : rest.world) {
+        lo = glm::min(lo, t.translation);
+        hi = glm::max(hi, t.translation);
+      }
+      if (hi.z - lo.z > 1.5f * (hi.y - lo.y)) {
+        Motion turned = turnWorld(rig.skeleton, rig.clip, glm::inverse(yUpToZUp()));
+        rig.skeleton = std::move(turned.skeleton);
+        rig.clip = std::move(turned.clip);
+        rig.notes.push_back("the rest stands along Z (a Z-up file): turned to +Y up");
+      }
+    }
     return rig;
   }
   if (endsWith(path, ".gltf") || endsWith(path, ".glb")) {

@@ -172,6 +172,10 @@ TEST(MeshRead, FaceIndicesPastTheVerticesAreErrorsAtTheirPlace) {
       {"crate_past.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 4\n", ":8:7: expected a vertex index from 0 to 3, found '4'"},
       {"crate_negative.off", "OFF 4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n\n3 0 -1 2\n", ":7:5: expected a vertex index from 0 to 3, found '-1'"},
       {"crate_short.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n4 0 1 2\n", ":7:7: expected 4 vertex indices, found '2'"},
+      // A vertex OpenMesh would skip (two numbers) renumbers every later one.
+      {"crate_short_vertex.obj", "v 0 0 0\nv 1 0 0\nv 1 1\nv 0 1 0\nf 1 2 3\n", ":3:6: expected three coordinates on a vertex line, found 'the line's end'"},
+      {"crate_llong_min.obj", cube + "f 1 2 -9223372036854775808\n", ":9:7: expected a vertex index from 1 to 8 (or -1 to -8), found '-9223372036854775808'"},
+      {"crate_vertical_tab.obj", cube + "f\v1 3 9\n", ":9:7: expected a vertex index from 1 to 8 (or -1 to -8), found '9'"},
   };
   for (const auto& c : cases) {
     const std::string path = writeFile(c.name, c.text).string();
@@ -182,6 +186,8 @@ TEST(MeshRead, FaceIndicesPastTheVerticesAreErrorsAtTheirPlace) {
   // The same files with every index in range read, the crate's size as written.
   const TriangleMesh crate = readMesh(writeFile("crate_good.obj", cube + faces).string());
   for (const glm::vec3& v : crate.vertices) EXPECT_LE(glm::length(v), std::sqrt(0.75f) + 1e-5f);
+  // A comment after a face's corners is no corner.
+  EXPECT_EQ(readMesh(writeFile("crate_comment.obj", cube + "f 1 2 3 # a triangle\n").string()).triangles.size(), 1u);
   EXPECT_NO_THROW(readMesh(writeFile("crate_good.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n").string()));
 }
 

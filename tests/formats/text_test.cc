@@ -35,6 +35,7 @@ TEST(Text, ValidUtf8KeepsWellFormedSequencesAndReplacesEachBadByte) {
 
 TEST(Text, XmlTextHasNoForbiddenControlCharacters) {
   EXPECT_EQ(validUtf8(std::string("a\x1b\x01") + '\0' + "\t\n\r", true), "a" + kFffd + kFffd + kFffd + "\t\n\r");
+  EXPECT_EQ(validUtf8("\xef\xbf\xbe\xef\xbf\xbf\xef\xbf\xbd", true), kFffd + kFffd + kFffd);  // U+FFFE, U+FFFF are no XML
 }
 
 TEST(Text, TerminalTextEscapesControlBytesAndBadBytes) {
@@ -42,6 +43,7 @@ TEST(Text, TerminalTextEscapesControlBytesAndBadBytes) {
   EXPECT_EQ(terminalText("\x1b[31mred"), "\\x1b[31mred");
   EXPECT_EQ(terminalText(std::string("a") + '\0' + "\x7f\n"), "a\\x00\\x7f\\x0a");
   EXPECT_EQ(terminalText("caf\xe9 \xe6\x97\xa5"), "caf\\xe9 \xe6\x97\xa5");
+  EXPECT_EQ(terminalText("a\xc2\x9b" "31m \xc2\xa0"), "a\\xc2\\x9b31m \xc2\xa0");  // C1 CSI escaped, a no-break space kept
 }
 
 }  // namespace

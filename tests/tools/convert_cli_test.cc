@@ -419,6 +419,14 @@ TEST(ConvertCli, AFolderConvertNeverFollowsALinkOutOfIt) {
   const auto g = runKine("convert '" + dir + "/in/*.bvh' -o " + dir + "/glob --format bvh");
   EXPECT_EQ(g.err.find("SECRET"), std::string::npos) << g.err;
   EXPECT_FALSE(fs::exists(dir + "/glob/a.bvh"));
+  // A link in the folder is still guarded: an output there would write through it.
+  fs::create_directories(dir + "/precious");
+  fs::copy_file(kData + "walk_120.bvh", dir + "/precious/w.glb");
+  fs::create_symlink(dir + "/precious/w.glb", dir + "/in/walk.glb");
+  const std::string before = kine_test::slurpFile(dir + "/precious/w.glb");
+  const auto into = runKine("convert " + dir + "/in -o " + dir + "/in --format glb");
+  EXPECT_EQ(into.status, 2) << into.err;
+  EXPECT_TRUE(kine_test::slurpFile(dir + "/precious/w.glb") == before) << "a file outside the folder was written through a link";
 }
 
 // A folder converted into itself: a.bvh's output a.glb is the input a.glb (and b.gltf's

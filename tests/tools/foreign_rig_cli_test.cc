@@ -202,6 +202,26 @@ TEST_P(ForeignCharacter, AMocapWalkKeepsTheCharactersSize) {
   EXPECT_GE(stances, 4);
 }
 
+// Blender's Z-up walk is the Y-up walk turned: retargeted, it gives the same motion (the rest
+// standing along Z is turned to +Y up, and said), as three.js plays both.
+TEST(ForeignWalk, AZUpSourceIsTurnedUpright) {
+  const std::string dir = work("zup");
+  const std::string rig = kForeign + "mixamo_blender.glb";
+  const CommandResult z = runKine("retarget " + kForeign + "walk_zup.bvh --to " + rig + " -o " + dir + "/z.glb --name walk");
+  ASSERT_EQ(z.status, 0) << z.err;
+  EXPECT_NE(z.err.find("the rest stands along Z (a Z-up file): turned to +Y up"), std::string::npos) << z.err;
+  ASSERT_EQ(runKine("retarget " + kForeign + "walk_blender.bvh --to " + rig + " -o " + dir + "/y.glb --name walk").status, 0);
+  const nlohmann::json a = threeReads(dir + "/z.glb", "--animation walk --times 0,1,2"), b = threeReads(dir + "/y.glb", "--animation walk --times 0,1,2");
+  ASSERT_FALSE(a.is_null() || b.is_null());
+  for (std::size_t k = 0; k < a["samples"].size(); ++k) {
+    for (const nlohmann::json& j : a["samples"][k]["joints"]) {
+      const nlohmann::json* same = jointNamed(b["samples"][k]["joints"], j["name"].get<std::string>());
+      ASSERT_NE(same, nullptr);
+      EXPECT_LT(distance(j["position"], (*same)["position"]), 0.005) << j["name"] << " at sample " << k;
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Foreign, ForeignCharacter, testing::ValuesIn(kHumanoids),
                          [](const testing::TestParamInfo<Fixture>& info) { return std::string(info.param.file); });
 
