@@ -121,14 +121,23 @@ float rigSize(const Skeleton& s) {
   } catch (const std::invalid_argument&) {
     // Not a body we can read: the rest pose's extent below.
   }
+  const glm::vec3 d = restExtent(s);
+  return std::max(d.x, std::max(d.y, d.z));
+}
+
+glm::vec3 restExtent(const Skeleton& s) {
   const Pose rest(s);
   glm::vec3 lo = rest.world[0].translation, hi = lo;
   for (const Transform& t : rest.world) {
     lo = glm::min(lo, t.translation);
     hi = glm::max(hi, t.translation);
   }
-  const glm::vec3 d = hi - lo;
-  return std::max(d.x, std::max(d.y, d.z));
+  return hi - lo;
+}
+
+bool restStandsAlongZ(const Skeleton& s) {
+  const glm::vec3 d = restExtent(s);
+  return d.z > 1.5f * d.y;
 }
 
 }  // namespace kine

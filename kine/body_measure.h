@@ -4,6 +4,8 @@
 // learn on a character's proportions and to scale root motion when retargeting.
 #pragma once
 
+#include <glm/vec3.hpp>
+
 #include "kine/roles.h"
 #include "kine/skeleton.h"
 
@@ -32,5 +34,11 @@ BodyMeasure measureBody(const Skeleton& skeleton, const RoleMap& roles);
 // A size for any rig, human or not: the standing height from the legs when the body roles are
 // there, else the largest extent of the rest pose. 0 for a rig whose joints all sit at one point.
 float rigSize(const Skeleton& skeleton);
+
+// The rest pose's extent along each axis (highest joint less lowest), in the rig's units.
+glm::vec3 restExtent(const Skeleton& skeleton);
+// The rest stands along Z rather than Y (a Z-up file, as Blender's exporter writes an
+// armature built in Blender): its Z extent is over 1.5 times its Y extent.
+bool restStandsAlongZ(const Skeleton& skeleton);
 
 }  // namespace kine

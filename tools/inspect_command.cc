@@ -9,7 +9,6 @@
 #include <memory>
 #include <string_view>
 
-#include <glm/common.hpp>
 #include <nlohmann/json.hpp>
 
 #include "formats/action_json.h"
@@ -19,7 +18,6 @@
 #include "formats/input_error.h"
 #include "formats/text.h"
 #include "kine/body_measure.h"
-#include "kine/fk.h"
 #include "kine/roles.h"
 #include "learn/bake.h"
 #include "tools/commands.h"
@@ -59,16 +57,7 @@ RigHeight rigHeight(const Skeleton& s, double metresPerUnit) {
 }
 // A BVH's up axis, from its rest pose: a rig that stands along Z (legs down -Z) is Z-up, as
 // Blender's exporter writes an armature built in Blender.
-std::string bvhUp(const Skeleton& s) {
-  const Pose rest(s);
-  glm::vec3 lo = rest.world[0].translation, hi = lo;
-  for (const Transform& t : rest.world) {
-    lo = glm::min(lo, t.translation);
-    hi = glm::max(hi, t.translation);
-  }
-  const glm::vec3 extent = hi - lo;
-  return extent.z > 1.5f * extent.y ? "+Z" : "+Y";
-}
+std::string bvhUp(const Skeleton& s) { return restStandsAlongZ(s) ? "+Z" : "+Y"; }
 std::string heightLine(const RigHeight& h, const std::string& units, const std::string& up) {
   char buf[240];
   std::snprintf(buf, sizeof buf, "  height %.3f m (%s), %s%s%s up%s\n", h.metres,

@@ -6,8 +6,8 @@
 #include "formats/detail/json_text.h"
 #include "formats/gltf.h"
 #include "formats/input_error.h"
+#include "kine/body_measure.h"
 #include "kine/clip_edit.h"
-#include "kine/fk.h"
 #include "tools/commands.h"
 
 namespace kine::cli {
@@ -41,13 +41,7 @@ Rig loadRig(const std::string& path, bool wantMotion, const RigOptions& options)
     // Blender so) is turned to kine's +Y up; a target keeps its own axes (its file is written
     // back in them).
     if (wantMotion) {
-      const Pose rest(rig.skeleton);
-      glm::vec3 lo = rest.world[0].translation, hi = lo;
-      for (const Transform& t : rest.world) {
-        lo = glm::min(lo, t.translation);
-        hi = glm::max(hi, t.translation);
-      }
-      if (hi.z - lo.z > 1.5f * (hi.y - lo.y)) {
+      if (restStandsAlongZ(rig.skeleton)) {
         Motion turned = turnWorld(rig.skeleton, rig.clip, glm::inverse(yUpToZUp()));
         rig.skeleton = std::move(turned.skeleton);
         rig.clip = std::move(turned.clip);
