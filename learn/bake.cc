@@ -36,8 +36,6 @@ void mix(const Joints& a, const Joints& b, float t, Joints& m) {
   }
 }
 
-int framesFor(float seconds, float fps) { return std::max(1, static_cast<int>(std::lround(seconds * fps))); }
-
 }  // namespace
 
 void validate(const BakeOptions& o) {
@@ -92,23 +90,18 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
       seg.kind = SegmentKind::kGrasp;  // the hand closes on the object
       seg.frames = framesFor(o.grasp_seconds, o.fps);
       if (!segments.empty()) segments.back().reaches_object = true;  // the move (an arm's or a step) that brings the hand there
-    } else if (dim.kind == DimensionKind::kWalk) {
-      seg.kind = SegmentKind::kWalk;
-      seg.frames = framesFor(o.walk_step_seconds * static_cast<float>(std::fabs(dim.step) / 0.35), o.fps);
     } else {
-      seg.kind = SegmentKind::kArm;
-      const float seconds = dim.kind == DimensionKind::kPalm ? o.palm_step_seconds * static_cast<float>(dim.step / 0.05)
-                                                             : o.joint_step_seconds * static_cast<float>(dim.step / 20.0);
-      seg.frames = framesFor(seconds, o.fps);
+      seg.kind = dim.kind == DimensionKind::kWalk ? SegmentKind::kWalk : SegmentKind::kArm;
+      seg.frames = moveFrames(dim.kind, dim.step, o.fps, o.joint_step_seconds, o.palm_step_seconds, o.walk_step_seconds);
     }
     seg.opens_door = doorTask && poses[k + 1].event && !poses[k].event;
     segments.push_back(seg);
     if (pulled) {
       // A pulled door swings open when the hand lets go of it (it has held it up to here).
       if (poses[k + 1].event && !poses[k + 1].held && (poses[k].held || !poses[k].event)) {
-        segments.push_back({SegmentKind::kLetGo, seg.to, seg.to, framesFor(2.0f * o.joint_step_seconds, o.fps), false});
+        segments.push_back({SegmentKind::kLetGo, seg.to, seg.to, letGoFrames(o.fps, o.joint_step_seconds), false});
         segments.push_back({SegmentKind::kDoor, seg.to, seg.to, framesFor(o.door_swing_seconds, o.fps), false});
-        segments.push_back({SegmentKind::kArmBack, seg.to, seg.to, framesFor(2.0f * o.joint_step_seconds, o.fps), false});
+        segments.push_back({SegmentKind::kArmBack, seg.to, seg.to, letGoFrames(o.fps, o.joint_step_seconds), false});
       }
     } else if (seg.opens_door) {
       segments.push_back({SegmentKind::kDoor, seg.to, seg.to, framesFor(o.door_swing_seconds, o.fps), false});
@@ -168,8 +161,6 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
   // Where the wrist holds the knob, from its centre with the door closed: where the touch left
   // it, moving over the first held move to the task's grip (where the learned states hold it).
   glm::vec3 grip(0.0f), touchGrip(0.0f);
-  // The holding arm's boxes (upper arm, forearm, hand, fingers): they go with the knob.
-  const std::vector<unsigned char> armBox = task.boxesBelow(task.arm().upper);
   auto emit = [&](int f, const Joints& joints, glm::vec3 root, const glm::vec3* footTargets, float doorAngle, bool palmMayTouch,
                   int plantedFoot, const glm::vec3* plant) {
     // The recorded (interpolated) joints and root.
@@ -183,20 +174,7 @@ MotionClip bakeRecorded(const Task& task, const RecordedAction& rec, const BakeO
     if (pulled && hold > 0.0f) {
       // The hand on the knob (two-bone IK), the door where it holds it; blended with the
       // recorded arm while the hand takes hold or lets go.
-      float angle = holdAngle;
-      if (angle < 0.0f) {
-        angle = doorTask->heldAngle(pose, &grip);  // the angle the hand has pulled the door to
-        // Between two states the door comes only as far as the body lets it (a foot still
-        // planted where the door swings): the largest angle toward that clears it, by bisection.
-        updateBodyBoxes(task.world(), pose, cs);
-        auto clear = [&](float a) { return doorTask->doorClearOf(cs, a, &armBox); };
-        if (angle > heldAngle && !clear(angle)) {
-          float lo = heldAngle, hi = angle;
-          for (int i = 0; i < 12; ++i) (clear(0.5f * (lo + hi)) ? lo : hi) = 0.5f * (lo + hi);
-          angle = lo;
-        }
-      }
-      doorTask->holdDoorAt(pose, angle, hold, &grip);
+      const float angle = doorTask->holdFrame(pose, cs, grip, hold, heldAngle, holdAngle);
       heldAngle = angle;
       doorAngle = angle;
       palmMayTouch = true;

@@ -17,11 +17,11 @@
 namespace kine::learn {
 
 struct BakeOptions {
-  float fps = 30.0f;
-  float joint_step_seconds = 0.25f;   // one joint step (20 degrees)
-  float palm_step_seconds = 0.1f;     // one palm step (5 cm)
-  float walk_step_seconds = 0.5f;     // one walking step (35 cm), both feet
-  float door_swing_seconds = 0.8f;    // the door swinging open after the touch
+  float fps = kBakeFps;
+  float joint_step_seconds = kJointStepSeconds;  // one joint step (20 degrees)
+  float palm_step_seconds = kPalmStepSeconds;    // one palm step (5 cm)
+  float walk_step_seconds = kWalkStepSeconds;    // one walking step (35 cm), both feet
+  float door_swing_seconds = kDoorSwingSeconds;  // the door swinging open after the touch
   float grasp_seconds = 0.4f;         // the hand closing on the object, which slides into it
   float hold_seconds = 0.3f;          // still frames before the first and after the last action
   float step_height_m = kStepHeightM; // how high the swing foot lifts

@@ -23,11 +23,18 @@ std::string format(const char* pattern, Args... args) {
 }
 
 // Whether a door task with these options in this scene is solvable by `control`; false also
-// for a scene the body cannot start in (the start inside the door, a route too long).
+// for a scene the body cannot start in (the start inside the door, a route too long). The
+// states alone are searched first: a way through them is needed for one whose every frame is
+// clear too (the moves are a subset), and that search takes a fraction of the time.
 bool solvable(const Skeleton& skeleton, TaskOptions options, const DoorSceneOptions& scene, Control control) {
   options.control = control;
   options.both_arms = false;
   try {
+    if (options.check_frames) {
+      TaskOptions states = options;
+      states.check_frames = false;
+      if (searchShortest(DoorTask(skeleton, states, scene)).result != SearchResult::kFound) return false;
+    }
     const DoorTask task(skeleton, options, scene);
     return searchShortest(task).result == SearchResult::kFound;
   } catch (const std::invalid_argument&) {

@@ -36,6 +36,7 @@ DoorTask::DoorTask(const Skeleton& skeleton, const DoorTaskOptions& options, con
   // Holding the knob, the wrist stands in front of it, the hand reaching it.
   grip_ = glm::vec3(0.0f, 0.0f, -(0.5f * sceneOptions.knob_size + 0.05f));
   buildContactRules();
+  holding_arm_ = boxesBelow(arm_.upper);
   // How far the door's farthest point is from its hinge: how fast it moves as the door turns.
   {
     const SceneHinge& h = world_.scene().hinges[0];
@@ -229,7 +230,111 @@ Outcome DoorTask::evaluate(TaskData& data, StateIndex state, bool doorOpen) cons
   return touch ? Outcome::kTouch : Outcome::kFree;
 }
 
-bool DoorTask::playedAsStates(StateIndex from, StateIndex to) const { return pulled_ && (doorLevel(from) == 1 || doorLevel(to) == 1); }
+float DoorTask::holdFrame(Pose& pose, CollisionState& cs, const glm::vec3& wristGrip, float hold, float previous, float fixed) const {
+  float angle = fixed;
+  if (angle < 0.0f) {
+    angle = heldAngle(pose, &wristGrip);  // the angle the hand has pulled the door to
+    // Between two states the door comes only as far as the body lets it (a foot still planted
+    // where the door swings): the largest angle toward that clears it, by bisection.
+    if (angle > previous) {
+      updateBodyBoxes(world_, pose, cs);
+      auto clear = [&](float a) { return doorClearOf(cs, a, &holding_arm_); };
+      if (!clear(angle)) {
+        float lo = previous, hi = angle;
+        for (int i = 0; i < 12; ++i) (clear(0.5f * (lo + hi)) ? lo : hi) = 0.5f * (lo + hi);
+        angle = lo;
+      }
+    }
+  }
+  holdDoorAt(pose, angle, hold, &wristGrip);
+  return angle;
+}
+
+bool DoorTask::playsOwnMove(StateIndex from, StateIndex to) const { return pulled_ && (doorLevel(from) == 1 || doorLevel(to) == 1); }
+
+Outcome DoorTask::evaluateOwnMove(TaskData& data, StateIndex from, StateIndex to, int action) const {
+  // Both ends legal, or the move is not made (step() says why).
+  if (memoisedState(*this, data, from, true) == Outcome::kForbidden) return Outcome::kFree;
+  const Outcome end = memoisedState(*this, data, to, true);
+  if (end == Outcome::kForbidden || end == Outcome::kCollision) return Outcome::kFree;
+  // The held state the touch enters (its closed twin touches the knob): the first held move
+  // blends the wrist from where the touch left it to the grip.
+  const bool touched = memoisedState(*this, data, space_.moved(from, doorDimension(), -1), false) == Outcome::kTouch;
+  const Dimension& dim = space_.dimension(actions_[action].dimension);
+  const int frames = moveFrames(dim.kind, dim.step, kBakeFps, kJointStepSeconds, kPalmStepSeconds, kWalkStepSeconds);
+  const bool walk = dim.kind == DimensionKind::kWalk;
+  const glm::vec3 r0 = rootPosition(from);
+  const float d = rootPosition(to).z - r0.z;
+  const int lead = leadFoot(r0);
+  CollisionState& cs = data.moving;
+  for (int variant = touched ? 0 : 1; variant < 2; ++variant) {
+    const bool blend = variant == 0;
+    poseFor(from, data.pose);
+    data.rotations = data.pose.local_rotations;
+    const glm::vec3 feet[2] = {data.pose.world[legs_[0].end].translation, data.pose.world[legs_[1].end].translation};
+    const glm::vec3 touchGrip = data.pose.world[arm_.end].translation - knobPosition();
+    float previous = blend ? 0.0f : heldAngle(data.pose, &grip_);
+    glm::vec3 wristGrip = grip_;
+    for (int k = 1; k <= frames; ++k) {
+      const float u = static_cast<float>(k) / static_cast<float>(frames);
+      wristGrip = blend ? touchGrip + (grip_ - touchGrip) * ease(u) : grip_;
+      if (walk) {
+        // Stepping back holding the door, the feet step first and the body follows, pulling.
+        const StepFrame f = stepFrame(r0, d, feet, lead, u, kStepPelvisDropM, kStepHeightM, d < 0.0f);
+        std::copy(data.rotations.begin(), data.rotations.end(), data.pose.local_rotations.begin());
+        data.pose.local_translations[0] = f.root;
+        forwardKinematics(skeleton_, data.pose);
+        placeFeet(skeleton_, data.pose, legs_, f.feet);
+      } else {
+        poseBetween(from, to, ease(u), data.pose);
+      }
+      previous = holdFrame(data.pose, cs, wristGrip, 1.0f, previous);
+      cs.hinge_angles[0] = previous;
+      updateSceneBoxes(world_, cs);
+      updateBodyBoxes(world_, data.pose, cs);
+      if (queryContacts(world_, cs, contactRules(DoorPhase::kHeld)).collision) return Outcome::kCollision;
+    }
+    if (end == Outcome::kRelease && !letGoClear(data, to, previous, wristGrip)) return Outcome::kCollision;
+  }
+  return Outcome::kFree;
+}
+
+bool DoorTask::letGoClear(TaskData& data, StateIndex state, float radians, const glm::vec3& wristGrip) const {
+  CollisionState& cs = data.moving;
+  const int frames = letGoFrames(kBakeFps, kJointStepSeconds);
+  // The hand lets go of the knob where it held it and drops to hang; the door waits.
+  cs.hinge_angles[0] = radians;
+  updateSceneBoxes(world_, cs);
+  for (int k = 1; k <= frames; ++k) {
+    const float u = static_cast<float>(k) / static_cast<float>(frames);
+    const float hold = 1.0f - ease(u);
+    poseTowardHanging(state, ease(u), data.pose);
+    if (hold > 0.0f) holdFrame(data.pose, cs, wristGrip, hold, radians, radians);
+    updateBodyBoxes(world_, data.pose, cs);
+    if (queryContacts(world_, cs, contactRules(DoorPhase::kHeld)).collision) return false;
+  }
+  // The door swings on, past the arm hanging (every body box an obstacle); its points move at
+  // most its reach from the hinge per radian.
+  const float open = doorOpenRadians();
+  std::fill(data.box_speed.begin(), data.box_speed.end(), (open - radians) * hinge_reach_);
+  const bool swing = sweptClear(
+      [&](float t, float h) {
+        cs.hinge_angles[0] = radians + (open - radians) * t;
+        updateSceneBoxes(world_, cs);
+        updateBodyBoxes(world_, data.pose, cs);
+        growBodyBoxes(cs, data.box_speed, h);
+        return !queryContacts(world_, cs, contactRules(DoorPhase::kOpen)).collision;
+      },
+      (open - radians) * hinge_reach_);
+  if (!swing) return false;
+  // The door open, the arm takes the pose the state records.
+  for (int k = 1; k < frames; ++k) {
+    poseTowardHanging(state, 1.0f - ease(static_cast<float>(k) / static_cast<float>(frames)), data.pose);
+    updateBodyBoxes(world_, data.pose, data.after);
+    if (queryContacts(world_, data.after, contactRules(DoorPhase::kOpen)).collision) return false;
+  }
+  return true;
+}
 
 bool DoorTask::frameClear(TaskData& data, float h, bool doorOpen, bool touchEnd) const {
   // The door closed, a move that ends touching the knob may meet the knob and its panel on the
@@ -243,8 +348,15 @@ bool DoorTask::frameClear(TaskData& data, float h, bool doorOpen, bool touchEnd)
 }
 
 Outcome DoorTask::evaluateEventPlay(TaskData& data, StateIndex state) const {
-  if (pulled_) return Outcome::kFree;  // held, then let go of once its swing is clear (swingClear)
   if (!poseFor(state, data.pose)) return Outcome::kFree;
+  if (pulled_) {
+    // Held, nothing moves; but where the rest of the swing is clear at once, the hand lets go
+    // of it where the touch left it, the door closed.
+    const glm::vec3 touchGrip = data.pose.world[arm_.end].translation - knobPosition();
+    const StateIndex held = space_.moved(state, doorDimension(), +1);
+    if (memoisedState(*this, data, held, true) != Outcome::kRelease) return Outcome::kFree;
+    return letGoClear(data, held, 0.0f, touchGrip) ? Outcome::kFree : Outcome::kCollision;
+  }
   CollisionState& cs = data.moving;
   const float open = doorOpenRadians();
   // The body stands; the door's points move at most its reach from the hinge per radian.

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "kine/fk.h"
 #include "kine/scene.h"
@@ -43,10 +44,16 @@ class DoorTask final : public Task {
   std::string eventName() const override { return "door opens"; }
   Outcome evaluate(TaskData& data, StateIndex state, bool door_open) const override;
   bool frameClear(TaskData& data, float h, bool door_open, bool touch_end) const override;
-  // The door swinging open from the touch, the body standing in the touching pose.
+  // The door swinging open from the touch, the body standing in the touching pose (a pulled door
+  // held: nothing moves, but where the touch lets go of it at once, as letGoClear plays it).
   Outcome evaluateEventPlay(TaskData& data, StateIndex state) const override;
-  // A pulled door held: the door follows the hand.
-  bool playedAsStates(StateIndex from, StateIndex to) const override;
+  // A pulled door held: the door follows the hand. The move's frames as the bake plays them at
+  // its default timing (learn/perform.h), the hand holding the knob by IK and the door where it
+  // pulls it; the first held move blends the wrist from where the touch left it (the state is
+  // then checked both ways: entered by the touch or by another held move). A move into a state
+  // that lets go (kRelease) adds the letting go (letGoClear).
+  bool playsOwnMove(StateIndex from, StateIndex to) const override;
+  Outcome evaluateOwnMove(TaskData& data, StateIndex from, StateIndex to, int action) const override;
   bool eventOnTouch() const override { return true; }
   void prepare(TaskData& data) const override;
 
@@ -79,6 +86,18 @@ class DoorTask final : public Task {
   // Held: whether the door can swing from `radians` to open_degrees without meeting the body
   // standing at `root` with the arm let go, hanging (`pose` and `cs` are scratch).
   bool swingClear(Pose& pose, CollisionState& cs, const glm::vec3& root, float radians) const;
+  // One frame of the door held, as the bake plays it: `pose` (FK up to date) with the arm moved
+  // `hold` of the way (1 fully; less: letting go) to hold the knob with the wrist at `grip`
+  // from the knob's centre. The door stands at `fixed` radians when that is >= 0; otherwise
+  // where the hand pulls it (heldAngle), but opening past `previous` only as far as it clears
+  // the body but the holding arm (a foot still planted where it swings; by bisection). Returns
+  // the door's angle. `cs`: scratch (its body boxes may be overwritten). No allocation.
+  float holdFrame(Pose& pose, CollisionState& cs, const glm::vec3& grip, float hold, float previous, float fixed = -1.0f) const;
+  // A pulled door held at `radians` by the wrist at `grip`, let go of in `state` (whose root and
+  // arm the bake plays) as the bake plays it at its default timing: the arm dropping from the
+  // knob to hang, the door swinging on to open_degrees past it, the arm taking the state's pose
+  // again. Whether every frame is clear (the door's swing by conservative advancement).
+  bool letGoClear(TaskData& data, StateIndex state, float radians, const glm::vec3& grip) const;
   // Whether the door and its knob at `radians` meet none of the body boxes of `cs` (up to
   // date), but those flagged in `except` (one flag per body box; null: none excepted).
   bool doorClearOf(const CollisionState& cs, float radians, const std::vector<unsigned char>* except = nullptr) const;
@@ -97,6 +116,7 @@ class DoorTask final : public Task {
   float hinge_reach_ = 0.0f;  // the farthest point of the door and its knob from the hinge's axis
   bool pulled_ = false;
   glm::vec3 grip_{0.0f};  // pulled: the hand joint's place relative to the knob's centre, closed
+  std::vector<unsigned char> holding_arm_;  // the holding arm's boxes (upper arm and below): they go with the knob
 };
 
 }  // namespace kine::learn

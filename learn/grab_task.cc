@@ -64,6 +64,14 @@ GrabTask::GrabTask(const Skeleton& skeleton, const TaskOptions& options, const D
   if (o.both_arms) throw std::invalid_argument("both_arms (--arm both): expected the door task, got grab (the grab task closes one hand)");
   object_ = world_.scene().findObject(o.object);
   hand_box_ = world_.bodyBoxOf(arm_.end);
+  if (hand_box_ >= 0) {
+    // The grip is 1.5 times as far from the wrist as the hand box's centre; a joint above
+    // turning moves it at most (along + 1.5 c) per radian, where the box's bound has
+    // (along + c + its half diagonal): the ratio, at least 1, bounds the grip by the box.
+    const Obb& local = world_.bodyBoxes()[hand_box_].local;
+    const float c = glm::length(local.center), half = glm::length(local.half_extents);
+    grip_speed_ = std::max(1.0f, 1.5f * c / std::max(c + half, 1e-6f));
+  }
   // The fingers that curl when the hand closes (as the bake curls them): up to 50 degrees.
   for (int j = 0; j < skeleton_.jointCount(); ++j) {
     bool below = false;
@@ -86,6 +94,10 @@ GrabTask::GrabTask(const Skeleton& skeleton, const TaskOptions& options, const D
         break;
       }
     }
+    // How far the object reaches across, from its centre (upright, as it is carried).
+    float ex = 0.0f, ez = 0.0f;
+    for (int i = 0; i < 3; ++i) ex += std::fabs(box.axes[i].x) * box.half_extents[i], ez += std::fabs(box.axes[i].z) * box.half_extents[i];
+    carry_radius_ = std::sqrt(ex * ex + ez * ez);
   }
 
   // Reaching: the object is a thing to grasp, sensing the hand's box within the margin; the
@@ -148,11 +160,23 @@ bool GrabTask::canClose(const CollisionState& state) const {
 
 glm::vec3 GrabTask::carriedOffset(const CollisionState& state) const {
   const glm::vec3 grip = this->grip(state);
-  const glm::vec3 rest = objectRest();
-  glm::vec3 offset = grip - rest;
-  // Over what it stood on, the object slides on it: never lower than where it stood.
-  if (support_ >= 0 && contains(world_.scene().objects[support_].box, glm::vec3(grip.x, support_top_ - 1e-3f, grip.z), 1e-3f)) {
-    offset.y = std::max(offset.y, 0.0f);
+  glm::vec3 offset = grip - objectRest();
+  if (support_ >= 0) {
+    // Over what it stood on, and as long as it still overlaps it (the grip within the object's
+    // reach across of the top's edge), the object slides on it: never lower than where it
+    // stood. Past that it comes down as far as the grip is beyond (at 45 degrees), so that it
+    // follows the grip without a jump: no faster than sqrt(2) times the grip (carriedSpeed).
+    const Obb& top = world_.scene().objects[support_].box;
+    const glm::vec3 local = glm::transpose(top.axes) * (grip - top.center);
+    int up = 0;
+    for (int i = 1; i < 3; ++i) up = std::fabs(top.axes[i].y) > std::fabs(top.axes[up].y) ? i : up;
+    float beyond = 0.0f;
+    for (int i = 0; i < 3; ++i) {
+      if (i == up) continue;
+      const float e = std::max(0.0f, std::fabs(local[i]) - (top.half_extents[i] + carry_radius_));
+      beyond += e * e;
+    }
+    offset.y = std::max(offset.y, -std::sqrt(beyond));
   }
   return offset;
 }
@@ -166,11 +190,12 @@ glm::vec3 GrabTask::objectAt(TaskData& data, StateIndex state, bool held) const 
 
 void GrabTask::prepare(TaskData&) const {}
 
-GrabTask::Contacts GrabTask::contacts(CollisionState& cs, GrabPhase phase, const glm::vec3* offset) const {
+GrabTask::Contacts GrabTask::contacts(CollisionState& cs, GrabPhase phase, const glm::vec3* offset, float grow) const {
   const Scene& scene = world_.scene();
   if (phase == GrabPhase::kHolding) {
     cs.mover_offsets[0] = offset ? *offset : carriedOffset(cs);
     cs.scene[object_] = worldBox(scene, object_, cs.hinge_angles, cs.mover_offsets);
+    cs.scene[object_].half_extents += glm::vec3(grow);
   } else {
     cs.mover_offsets[0] = glm::vec3(0.0f);
     cs.scene[object_] = scene.objects[object_].box;
@@ -242,12 +267,15 @@ Outcome GrabTask::evaluateEventPlay(TaskData& data, StateIndex state) const {
 
 bool GrabTask::frameClear(TaskData& data, float h, bool holding, bool touchEnd) const {
   // Reaching, the hand may touch the cup only where it may close on it; on the move that ends
-  // there it may touch it on the way; held, the cup goes with the hand.
+  // there it may touch it on the way; held, the cup goes with the hand: upright, carried by the
+  // grip (a point fixed to the hand) or sliding on the table, so its points move no farther
+  // than the grip within the interval, and it grows by as much.
   CollisionState& cs = holding ? data.after : data.before;
   if (holding) curlFingers(data.pose, 1.0f);  // the hand closed on the object
   updateBodyBoxes(world_, data.pose, cs);
   growBodyBoxes(cs, data.box_speed, h);
-  return !contacts(cs, holding ? GrabPhase::kHolding : touchEnd ? GrabPhase::kTouching : GrabPhase::kReaching).collision;
+  const float grow = holding && h > 0.0f ? h * carriedSpeed(data.box_speed) : 0.0f;
+  return !contacts(cs, holding ? GrabPhase::kHolding : touchEnd ? GrabPhase::kTouching : GrabPhase::kReaching, nullptr, grow).collision;
 }
 
 }  // namespace kine::learn

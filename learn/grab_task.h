@@ -33,6 +33,12 @@ class GrabTask final : public Task {
   // The hand closing on the object in the touching `state`, the object sliding into it, as the
   // bake plays it (64 frames, each exact).
   Outcome evaluateEventPlay(TaskData& data, StateIndex state) const override;
+  // How fast a held object's points move (per unit of a move's t, as Task::moveSpeeds gives
+  // the body boxes' `box_speed`): as fast as the grip, a point fixed to the hand, at most
+  // grip_speed_ times the hand box's bound; sqrt(2) times that sliding on its support.
+  float carriedSpeed(const std::vector<float>& box_speed) const {
+    return (support_ >= 0 ? 1.41422f : 1.0f) * grip_speed_ * box_speed[hand_box_];  // sliding on its support: sqrt(2) (carriedOffset)
+  }
   // Curls the fingers of `pose` by `amount` (0 open, 1 closed on the object), FK after.
   void curlFingers(Pose& pose, float amount) const;
   bool eventOnTouch() const override { return false; }
@@ -65,16 +71,19 @@ class GrabTask final : public Task {
   // With the body boxes of `state` up to date: places the object (held or where it stands)
   // and queries the phase's rules, the held object against the rest of the scene included.
   // `offset`, if given, places a held object instead of the hand (the bake's object sliding
-  // into the hand). Does not allocate.
-  Contacts contacts(CollisionState& state, GrabPhase phase, const glm::vec3* offset = nullptr) const;
+  // into the hand). `grow`: metres the held object grows by on every side (the most the grip
+  // moves within the interval a frame of a move covers). Does not allocate.
+  Contacts contacts(CollisionState& state, GrabPhase phase, const glm::vec3* offset = nullptr, float grow = 0.0f) const;
   // "Bip01 R Forearm / table" or "cup / wall left".
   std::string describe(const Contacts& contacts) const;
 
  private:
   int object_ = -1;
   int hand_box_ = -1;
+  float grip_speed_ = 1.0f;   // the grip's speed bound over the hand box's (frameClear)
   int support_ = -1;          // the object it stands on (a table), or -1
   float support_top_ = 0.0f;  // the height of its base
+  float carry_radius_ = 0.0f;  // how far the object reaches across from its centre
   ContactRules rules_[3];
   std::uint64_t object_bit_ = 0;
   std::vector<int> fingers_;     // the one-DOF flexion joints below the hand: they curl when it closes

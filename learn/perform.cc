@@ -30,6 +30,17 @@ StepFrame stepFrame(const glm::vec3& r0, float d, const glm::vec3 (&feetStart)[2
   return f;
 }
 
+int framesFor(float seconds, float fps) { return std::max(1, static_cast<int>(std::lround(seconds * fps))); }
+
+int moveFrames(DimensionKind kind, double step, float fps, float jointStepSeconds, float palmStepSeconds, float walkStepSeconds) {
+  const float seconds = kind == DimensionKind::kWalk   ? walkStepSeconds * static_cast<float>(std::fabs(step) / 0.35)
+                        : kind == DimensionKind::kPalm ? palmStepSeconds * static_cast<float>(step / 0.05)
+                                                       : jointStepSeconds * static_cast<float>(step / 20.0);
+  return framesFor(seconds, fps);
+}
+
+int letGoFrames(float fps, float jointStepSeconds) { return framesFor(2.0f * jointStepSeconds, fps); }
+
 void placeFeet(const Skeleton& skel, Pose& pose, const TwoBoneChain (&legs)[2], const glm::vec3* targets) {
   for (int side = 0; side < 2; ++side) {
     solveTwoBoneIk(skel, pose, legs[side], targets[side], glm::vec3(0, 0, 1));

@@ -17,6 +17,7 @@
 #include "kine/fk.h"
 #include "kine/ik.h"
 #include "kine/skeleton.h"
+#include "learn/state_space.h"
 
 namespace kine::learn {
 
@@ -27,6 +28,23 @@ inline constexpr float kEaseMaxSlope = 1.5f;
 
 // How high the swing foot lifts in the baked walk (BakeOptions::step_height_m's default).
 inline constexpr float kStepHeightM = 0.05f;
+
+// The bake's default timing (BakeOptions' defaults). The learner checks a pulled door's held
+// moves and its letting go at the frames the bake plays with this timing (the hand holding the
+// knob by IK and the door following it take no bound on how fast they move).
+inline constexpr float kBakeFps = 30.0f;
+inline constexpr float kJointStepSeconds = 0.25f;  // one joint step (20 degrees)
+inline constexpr float kPalmStepSeconds = 0.1f;    // one palm step (5 cm)
+inline constexpr float kWalkStepSeconds = 0.5f;    // one walking step (35 cm), both feet
+inline constexpr float kDoorSwingSeconds = 0.8f;   // the door swinging open
+// The frames of `seconds` at `fps`: at least one.
+int framesFor(float seconds, float fps);
+// The frames the bake gives one action on a dimension of `kind` (the arm's joints, the palm grid
+// or the walk) whose step is `step` (degrees, metres).
+int moveFrames(DimensionKind kind, double step, float fps, float joint_step_seconds, float palm_step_seconds, float walk_step_seconds);
+// A pulled door let go of: the frames of the hand dropping from the knob (and of the arm
+// taking the state's pose again after the door has swung).
+int letGoFrames(float fps, float joint_step_seconds);
 
 // One frame of a walking step of `d` metres along +Z from the root at `r0` with the feet
 // planted at `feet_start`: at u in [0, 1], the root (the hips sink by `pelvis_drop` mid-step)

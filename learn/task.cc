@@ -509,6 +509,17 @@ bool Task::poseBetween(StateIndex from, StateIndex to, float t, Pose& pose) cons
   return legal;
 }
 
+void Task::poseTowardHanging(StateIndex state, float t, Pose& pose) const {
+  Angles a0, a1, acting, other;
+  armAngles(state, a0.upper, a0.middle, a0.hand);
+  armAngles(-1, a1.upper, a1.middle, a1.hand);
+  mixAngles(a0.upper, a1.upper, 3, t, acting.upper);
+  mixAngles(&a0.middle, &a1.middle, 1, t, &acting.middle);
+  mixAngles(a0.hand, a1.hand, 3, t, acting.hand);
+  if (options_.both_arms) otherArmAngles(state, other.upper, other.middle, other.hand);
+  placeArms(pose, acting, options_.both_arms ? &other : nullptr, rootPosition(state));
+}
+
 float Task::moveSpeeds(StateIndex from, StateIndex to, std::vector<float>& speed) const {
   // A joint turning by angles of its DOFs turns by at most their sum (the axes compose), so a
   // point below it moves at most that times its distance from the joint; the root's move adds.
@@ -586,8 +597,7 @@ Outcome evaluateState(const Task& task, TaskData& data, StateIndex state, bool e
   return task.evaluate(data, state, event);
 }
 
-namespace {
-Outcome memoised(const Task& task, TaskData& data, StateIndex state, bool event) {
+Outcome memoisedState(const Task& task, TaskData& data, StateIndex state, bool event) {
   const StateIndex index = (event ? task.stateCount() : 0) + state;
   Outcome o = data.memo.get(index);
   if (o == Outcome::kUnknown) {
@@ -596,7 +606,6 @@ Outcome memoised(const Task& task, TaskData& data, StateIndex state, bool event)
   }
   return o;
 }
-}  // namespace
 
 Outcome Task::evaluateMove(TaskData& data, StateIndex from, int action, bool event) const {
   if (action == kEventPlay) return evaluateEventPlay(data, from);
@@ -605,10 +614,11 @@ Outcome Task::evaluateMove(TaskData& data, StateIndex from, int action, bool eve
   const int c = space_.coordinate(from, a.dimension) + a.delta;
   if (c < 0 || c >= space_.dimension(a.dimension).count) return Outcome::kFree;  // no move: step() says why
   const StateIndex to = space_.moved(from, a.dimension, a.delta);
-  if (space_.forbidden(from) || space_.forbidden(to) || playedAsStates(from, to)) return Outcome::kFree;
+  if (space_.forbidden(from) || space_.forbidden(to)) return Outcome::kFree;
+  if (playsOwnMove(from, to)) return evaluateOwnMove(data, from, to, action);
   // The move that ends touching may meet what it touches before it ends (the palm the knob and
   // its panel): the bake plays it so.
-  const bool touchEnd = !event && memoised(*this, data, to, false) == Outcome::kTouch;
+  const bool touchEnd = !event && memoisedState(*this, data, to, false) == Outcome::kTouch;
   if (a.dimension != walk_dim_) {
     const float fastest = moveSpeeds(from, to, data.box_speed);
     const bool clear = sweptClear(
@@ -712,14 +722,14 @@ StepResult step(const Task& task, TaskData& data, StateIndex state, int action) 
   bool event = task.eventDimension() >= 0 ? space.coordinate(r.next, task.eventDimension()) >= 1 : data.event;
   if (a.dimension == task.eventDimension() && a.delta > 0) {
     // The event action (closing the hand): only where the state touches its target.
-    if (memoised(task, data, state, false) != Outcome::kTouch) return illegal(Outcome::kForbidden);
+    if (memoisedState(task, data, state, false) != Outcome::kTouch) return illegal(Outcome::kForbidden);
     // The hand closing on the object as the bake plays it, clear of everything else.
     if (moveCollides(task, data, state, Task::kEventPlay, false)) return illegal(Outcome::kCollision);
     data.event = true;
     r.event = true;
-    r.outcome = memoised(task, data, r.next, true);
+    r.outcome = memoisedState(task, data, r.next, true);
   } else {
-    r.outcome = memoised(task, data, r.next, event);
+    r.outcome = memoisedState(task, data, r.next, event);
     // Every frame the bake plays between the two states (the arm's move, the walking step with
     // its sinking hips and swinging feet) clear of the scene: a thin body must not slip through
     // the closed door, nor a finger through the wall.
@@ -732,12 +742,12 @@ StepResult step(const Task& task, TaskData& data, StateIndex state, int action) 
       data.event = true;
       r.event = true;
       if (task.eventDimension() >= 0) r.next = space.moved(r.next, task.eventDimension(), +1);
-      r.outcome = memoised(task, data, r.next, true);
+      r.outcome = memoisedState(task, data, r.next, true);
     }
     if (r.outcome == Outcome::kRelease) {
       // A pulled door the hand lets go of once the rest of its swing is clear: it swings open.
       r.next = space.moved(r.next, task.eventDimension(), +1);
-      r.outcome = memoised(task, data, r.next, true);
+      r.outcome = memoisedState(task, data, r.next, true);
     }
   }
   switch (r.outcome) {
@@ -768,7 +778,7 @@ StateIndex randomStartState(const Task& task, TaskData& data, std::mt19937_64& r
       data.coords[d] = std::uniform_int_distribution<int>(lo, std::max(lo, hi))(rng);
     }
     const StateIndex s = space.pack(data.coords);
-    if (memoised(task, data, s, false) == Outcome::kFree) return s;
+    if (memoisedState(task, data, s, false) == Outcome::kFree) return s;
   }
   return task.startState();
 }

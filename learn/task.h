@@ -126,10 +126,11 @@ class Task {
   // What the event plays in the touching `state` (the door swinging open past the body), every
   // frame of it checked; kFree where the event plays nothing that moves (a grasp, a pulled door).
   virtual Outcome evaluateEventPlay(TaskData& /*data*/, StateIndex /*state*/) const { return Outcome::kFree; }
-  // A move between two states the bake plays by other rules than the task's frames (a pulled
-  // door held, the door following the hand): both ends are checked as states, and its frames
-  // by the bake.
-  virtual bool playedAsStates(StateIndex /*from*/, StateIndex /*to*/) const { return false; }
+  // A move between two states the bake plays by the task's own rules (a pulled door held, the
+  // door following the hand), and what its frames meet (kCollision or kFree), checked by
+  // evaluateOwnMove instead of the arm's and the walk's frames.
+  virtual bool playsOwnMove(StateIndex /*from*/, StateIndex /*to*/) const { return false; }
+  virtual Outcome evaluateOwnMove(TaskData& /*data*/, StateIndex /*from*/, StateIndex /*to*/, int /*action*/) const { return Outcome::kFree; }
   // True when a touch makes the event happen by itself (the door); false when it takes the
   // event action, allowed only in a touching state (closing the hand on the cup).
   virtual bool eventOnTouch() const = 0;
@@ -172,6 +173,10 @@ class Task {
   // linearly, the root too (FK up to date), as the bake plays the move. Returns false as
   // poseFor does for either end.
   bool poseBetween(StateIndex from, StateIndex to, float t, Pose& pose) const;
+  // The pose of `state` with the acting arm `t` of the way to hanging (0: the state's arm, 1:
+  // hanging; its angles mixed linearly), FK up to date: a pulled door let go of, as the bake
+  // plays it.
+  void poseTowardHanging(StateIndex state, float t, Pose& pose) const;
   // For each body box, a bound on how far any of its points moves per unit of t along
   // poseBetween(from, to, t) (the sum over the moved joints above it of their angle change times
   // their reach to it, and the root's move), into `speed` (one per body box); returns the largest.
@@ -220,6 +225,7 @@ class Task {
   std::vector<unsigned char> palm_box_;
   glm::vec3 root_start_{0.0f};
   float back_margin_ = 0.0f;  // body depth behind the root at rest, arm hanging
+  TwoBoneChain legs_[2];      // left, right
 
  private:
   void buildIkGrid();
@@ -236,7 +242,6 @@ class Task {
   // Per step (forward, back) and lead foot, per bin, per body box: metres per unit of a walking
   // step's time; and per end (start, finish) and level, how far each box gets from the end's pose.
   std::vector<float> walk_speed_, walk_end_;
-  TwoBoneChain legs_[2];  // left, right
   void chainAngles(StateIndex state, const TwoBoneChain& chain, int abduction, float (&upper)[3], float& middle, float (&hand)[3]) const;
 
   TwoBoneChain other_arm_;
@@ -278,6 +283,8 @@ StateIndex reset(const Task& task, TaskData& data, StateIndex state);
 StepResult step(const Task& task, TaskData& data, StateIndex state, int action);
 // task.evaluate(), counted in data.evaluations.
 Outcome evaluateState(const Task& task, TaskData& data, StateIndex state, bool event);
+// evaluateState(), memoised in data.memo: what step() sees of a state.
+Outcome memoisedState(const Task& task, TaskData& data, StateIndex state, bool event);
 // Grows each body box of `state` by h * speed[box] on every side.
 void growBodyBoxes(CollisionState& state, const std::vector<float>& speed, float h);
 // task.evaluateMove(), memoised: whether the frames the bake plays for `action` (or the event's

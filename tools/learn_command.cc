@@ -22,6 +22,7 @@ struct LearnArgs {
   LearnJob job;
   std::string task = "door";
   std::string table = "auto";
+  std::string check = "frames";
   std::string control = "fk";
   std::string door = "external";
   std::string arm = "knob";
@@ -75,8 +76,14 @@ Runner addLearnCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--table", a->table, "Q table storage: dense, sparse (rows only for the states visited) or auto (sparse above 64 MB); all learn the same")
       ->capture_default_str();
+  cmd->add_option("--check", a->check,
+                  "What learning checks: frames (every frame the bake plays between two states is clear of the scene, so a solution bakes clean) "
+                  "or states (only the states, as the paper did: faster, but a solution whose baked motion collides is then not counted as solved)")
+      ->capture_default_str();
   cmd->add_flag("--json", a->job.json, "Print a JSON summary on stdout");
   return [a, doorOption]() {
+    if (a->check != "frames" && a->check != "states") throw std::invalid_argument("--check: expected frames or states, got '" + a->check + "'");
+    a->job.task.check_frames = a->check == "frames";
     a->job.training.table = learn::parseTableKind(a->table);
     a->job.task.kind = learn::parseTaskKind(a->task);
     a->job.task.control = learn::parseControl(a->control);

@@ -297,13 +297,9 @@ int runLearnJob(const LearnJob& job) {
     out << "\n";
     std::cout << out.str();
   }
-  const auto* doorTask = dynamic_cast<const learn::DoorTask*>(&task);
-  const bool pulledDoor = doorTask && doorTask->pulled();
   if (!main.solved && mainFound) {
     std::cerr << job.label << ": the solution found bakes with a collision (said above), so it is not counted; wrote it, marked unsolved, to "
-              << files.front()
-              << (pulledDoor ? " (the learner does not yet check the frames of a pulled door held and let go of: try another --seed)\n"
-                             : " (the learner checks every frame the bake plays, so this is a defect of kine's: try another --seed)\n");
+              << files.front() << " (the learner checks every frame the bake plays, so this is a defect of kine's: try another --seed)\n";
     return 1;
   }
   if (!main.solved) {

@@ -181,16 +181,7 @@ TEST(BodyGrid, EveryHeightSolvesEveryControlOnTheShippedDoors) {
         EXPECT_TRUE(validateSolution(task, found.solution.actions, &why)) << why;
         BakeReport report;
         bakeSolution(task, found.solution, {}, &report);
-        if (pull) {
-          // The pulled door's held and let-go frames are not all checked by the learner yet
-          // (issue 22 item 1): said, not asserted.
-          if (report.first_collision_frame >= 0) {
-            std::printf("[ note     ] %s, %s: baked collision at frame %d (%s)\n", where, controlName(c), report.first_collision_frame,
-                        report.first_collision.c_str());
-          }
-        } else {
-          EXPECT_EQ(report.first_collision_frame, -1) << "baked: " << report.first_collision;
-        }
+        EXPECT_EQ(report.first_collision_frame, -1) << "baked: " << report.first_collision;
         if (c == Control::kFk) {
           EXPECT_TRUE(solvesAsFk6(s, g, task, found.solution, &why)) << "fk6: " << why;
         }

@@ -3,6 +3,9 @@
 #include "learn/grab_task.h"
 
 
+#include <cstdio>
+#include <random>
+
 #include <gtest/gtest.h>
 
 #include "kine/biped.h"
@@ -211,6 +214,52 @@ TEST(GrabTask, TheClosingHandIsCheckedAsTheBakePlaysIt) {
     curled += closed.local_rotations[j] != before;
   }
   EXPECT_GE(curled, 1) << "the hand has fingers that curl";
+}
+
+// The held cup goes with the hand on every move, and the check of a move's frames grows it by
+// how far it can move (GrabTask::carriedSpeed, from the hand box's bound) as it grows the body
+// boxes. Measured on random held moves at 600 evenly spaced frames, each placed exactly: the
+// cup never moves faster than that bound, which is not loose by orders of magnitude either.
+// (A cup that dropped into the hand once the grip passed the table's edge, as it did before
+// it came down that edge at 45 degrees, jumped 3.3 cm in a 1/600 step under fk6 and failed.)
+TEST(GrabTask, TheHeldCupMovesNoFasterThanTheBoundItIsGrownBy) {
+  for (Control c : {Control::kIk, Control::kFk6}) {
+    const GrabTask task(makeBiped(), grabOptions(c), grabScene());
+    TaskData data(task);
+    std::vector<float> speeds(task.world().bodyBoxes().size());
+    std::mt19937_64 rng(5);
+    int moves = 0;
+    float tightest = 0.0f;  // the largest measured speed over its bound
+    for (int k = 0; k < 400000 && moves < 300; ++k) {
+      const StateIndex from = static_cast<StateIndex>(rng() % static_cast<std::uint64_t>(task.stateCount()));
+      if (task.space().coordinate(from, task.eventDimension()) != 1) continue;
+      const int a = static_cast<int>(rng() % static_cast<unsigned>(task.actionCount()));
+      const TaskAction& act = task.action(a);
+      if (act.dimension == task.eventDimension() || act.dimension == task.walkDimension()) continue;
+      const int toCoordinate = task.space().coordinate(from, act.dimension) + act.delta;
+      if (toCoordinate < 0 || toCoordinate >= task.space().dimension(act.dimension).count) continue;
+      const StateIndex to = task.space().moved(from, act.dimension, act.delta);
+      if (evaluateState(task, data, from, true) != Outcome::kFree || evaluateState(task, data, to, true) == Outcome::kForbidden) continue;
+      ++moves;
+      task.moveSpeeds(from, to, speeds);
+      const float bound = task.carriedSpeed(speeds);
+      glm::vec3 last(0.0f);
+      for (int f = 0; f <= 600; ++f) {
+        task.poseBetween(from, to, static_cast<float>(f) / 600.0f, data.pose);
+        task.frameClear(data, 0.0f, true, false);  // places the held cup
+        const glm::vec3 at = data.after.mover_offsets[0];
+        if (f > 0) {
+          const float speed = glm::distance(at, last) * 600.0f;
+          ASSERT_LE(speed, bound * 1.001f + 1e-4f) << controlName(c) << ": '" << act.name << "' from held state " << from << ", frame " << f << " from " << last.x << " " << last.y << " " << last.z << " to " << at.x << " " << at.y << " " << at.z;
+          if (bound > 0.0f) tightest = std::max(tightest, speed / bound);
+        }
+        last = at;
+      }
+    }
+    std::printf("%s: %d held moves, the cup's fastest at %.2f of its bound\n", controlName(c), moves, tightest);
+    EXPECT_EQ(moves, 300) << controlName(c);
+    EXPECT_GT(tightest, 0.2f) << controlName(c) << ": the bound is loose";
+  }
 }
 
 }  // namespace

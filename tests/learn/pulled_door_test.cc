@@ -11,6 +11,7 @@
 
 #include "kine/biped.h"
 #include "learn/bake.h"
+#include "learn/body_grid.h"
 #include "learn/door_task.h"
 #include "learn/recorded.h"
 #include "learn/trainer.h"
@@ -225,6 +226,47 @@ TEST(PulledDoor, LearnedAndBakedTheHandHoldsTheKnobUntilItLetsGo) {
     EXPECT_LE(turn, 0.08f);  // measured: 0.013 fk, 0.045 ik; the door jumping 0.095 rad open at the first held frame broke it
     EXPECT_LE(move, 0.03f);  // measured: 0.019 fk, 0.023 ik; the wrist jumping 8 cm broke it
   }
+}
+
+// Every frame the bake plays of a pulled door held (the hand on the knob, the door following
+// it, the feet stepping back) and let go of (the hand dropping, the door swinging on past the
+// arm, the arm back) is checked while learning: every solution found bakes clean, for short and
+// tall bodies on their own grids (as kine learn builds them). Checking the states only, the
+// 1.40 m Biped's fk finds one whose toe meets the door as it pulls it (the check this test
+// guards: without it, the test fails).
+TEST(PulledDoor, EverySolutionFoundBakesCleanForEveryBody) {
+  struct Case {
+    float height;
+    Control control;
+  };
+  int solved = 0;
+  for (const Case& c : {Case{1.40f, Control::kFk}, Case{1.60f, Control::kIk}, Case{1.90f, Control::kIk}}) {
+    SCOPED_TRACE(std::to_string(c.height) + " m " + controlName(c.control));
+    BipedOptions b;
+    b.height = c.height;
+    const Skeleton skeleton = makeBiped(b);
+    const BodyGrid grid = followBody(skeleton, withControl(c.control), pulledScene());
+    for (const bool frames : {true, false}) {
+      if (!frames && c.height != 1.40f) continue;
+      DoorTaskOptions o = grid.task;
+      o.check_frames = frames;
+      const DoorTask task(skeleton, o, grid.scene);
+      TrainingOptions t;
+      t.seed = 1;
+      const TrainingResult r = train(task, t);
+      ASSERT_TRUE(r.solved);
+      BakeReport rep;
+      bakeSolution(task, r.solution, {}, &rep);
+      if (frames) {
+        ++solved;
+        EXPECT_EQ(rep.first_collision_frame, -1) << rep.first_collision;
+        EXPECT_GT(rep.release_frame, rep.touch_frame);
+      } else {
+        EXPECT_GE(rep.first_collision_frame, 0) << "the states-only check found a clean solution here: the guard is untested";
+      }
+    }
+  }
+  EXPECT_EQ(solved, 3);
 }
 
 }  // namespace

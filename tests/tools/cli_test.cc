@@ -638,21 +638,25 @@ TEST(Cli, AnActionWhoseBakeCollidesDoesNotVerifyAndLearningAgainGivesACleanOne) 
 }  // namespace
 
 namespace {
-// The last guard: a solution whose bake collides is never counted as solved. The frames of a
-// pulled door held and let go of are the learner's one unchecked part (the 1.40 m Biped on
-// scenes/pull.json, fk, seed 1, finds one whose toe meets the door): exit 1, said, the file
-// marked unsolved.
+// The last guard: a solution whose bake collides is never counted as solved. The learner checks
+// every frame the bake plays, so only `--check states` (the paper's check) finds one: the
+// 1.70 m Biped, ik, seed 1, reaches through the knob with its forearm at frame 25. Exit 1, said,
+// the file marked unsolved; the default check finds a clean one.
 TEST(Cli, ASolutionWhoseBakeCollidesIsNotCountedAsSolved) {
-  const std::string dir = testing::TempDir() + "unclean_pull";
+  const std::string dir = testing::TempDir() + "unclean_states";
   std::filesystem::create_directories(dir);
-  std::ofstream(dir + "/body.json") << R"({"height": 1.4})";
-  const std::string scenes = std::string(KINE_TEST_DATA) + "/../../scenes/";
-  const CommandResult r = run("learn --character " + dir + "/body.json --scene " + scenes + "pull.json --control fk --out " + dir + "/out");
-  if (r.status == 0) GTEST_SKIP() << "the learner found a clean solution here (the pulled door's frames are checked now?): " << r.out;
+  std::ofstream(dir + "/body.json") << R"({"height": 1.7})";
+  const CommandResult r = run("learn --character " + dir + "/body.json --control ik --check states --out " + dir + "/states");
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("not counted as solved: seed 1: the baked motion collides at frame"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("so it is not counted"), std::string::npos) << r.err;
-  const nlohmann::json action = nlohmann::json::parse(slurp(dir + "/out/action.json"));
+  const nlohmann::json action = nlohmann::json::parse(slurp(dir + "/states/action.json"));
   EXPECT_EQ(action["solved"], false);
+  EXPECT_EQ(run("inspect --verify " + dir + "/states/action.json").status, 1);
+
+  const CommandResult clean = run("learn --character " + dir + "/body.json --control ik --out " + dir + "/frames");
+  EXPECT_EQ(clean.status, 0) << clean.err;
+  EXPECT_EQ(run("inspect --verify " + dir + "/frames/action.json").status, 0);
+  EXPECT_EQ(run("learn --control ik --check everything --out " + dir + "/bad").status, 2);
 }
 }  // namespace
