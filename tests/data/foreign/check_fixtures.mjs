@@ -145,7 +145,9 @@ async function checkBvh(truthFile, truth) {
     for (const st of truth.planted) times.push(st.first_time, st.last_time);
     const frames = rd.atTimes ? await rd.atTimes(times) : times.map((t) => rd.atTimeAll(t));
     truth.planted.forEach((st, i) => {
-      for (const k of [0, 1]) dplant = Math.max(dplant, dist(st.position_file, frames[2 * i + k][st.joint]));
+      // A sliding stance (walk_sliding.bvh) has its first and last positions; a still one, one.
+      const at = [st.first_position_file ?? st.position_file, st.last_position_file ?? st.position_file];
+      for (const k of [0, 1]) dplant = Math.max(dplant, dist(at[k], frames[2 * i + k][st.joint]));
     });
     if (rd.done) rd.done();
     const ok = drest <= TOL && dplant <= TOL;
@@ -163,6 +165,9 @@ async function checkBvh(truthFile, truth) {
 const truths = fs.readdirSync(dir).filter((f) => f.endsWith('.truth.json')).sort();
 for (const tf of truths) {
   const truth = JSON.parse(fs.readFileSync(path.join(dir, tf), 'utf8'));
+  // The FBX is Blender's intermediate, converted and removed by make_assimp.mjs; its truth is
+  // compared with the converted file there (against_source).
+  if (truth.fixture.endsWith('.fbx')) continue;
   if (truth.fixture.endsWith('.bvh')) await checkBvh(tf, truth);
   else await checkGlb(tf, truth);
 }

@@ -35,6 +35,10 @@ BVH_EXPORTER = None
 for mod in __import__("addon_utils").modules():
     if mod.__name__ == "io_anim_bvh":
         BVH_EXPORTER = "io_anim_bvh " + ".".join(str(v) for v in mod.bl_info["version"])
+FBX_EXPORTER = None
+for mod in __import__("addon_utils").modules():
+    if mod.__name__ == "io_scene_fbx":
+        FBX_EXPORTER = "io_scene_fbx " + ".".join(str(v) for v in mod.bl_info["version"])
 
 
 def r6(x):
@@ -125,7 +129,12 @@ for _s in ("l", "r"):
     ]
 
 
-def box_geometry(boxes, height, part_to_bone):
+def turned(v, turn_z_deg):
+    """v turned about Blender's Z (up) by turn_z_deg: 180 makes the character face +Y (glTF -Z)."""
+    return Matrix.Rotation(math.radians(turn_z_deg), 3, "Z") @ v if turn_z_deg else v
+
+
+def box_geometry(boxes, height, part_to_bone, turn_z_deg=0.0):
     k = height / BASE_HEIGHT
     verts, faces, groups = [], [], {}
     for part, xr, yr, zr in boxes:
@@ -138,7 +147,7 @@ def box_geometry(boxes, height, part_to_bone):
         for z in zr:
             for y in yr:
                 for x in (x0, x1):
-                    verts.append(Vector((x, y, z)) * k)
+                    verts.append(turned(Vector((x, y, z)) * k, turn_z_deg))
         # 0..3 bottom (z0), 4..7 top; index = zi*4 + yi*2 + xi
         quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
         for q in quads:
@@ -299,11 +308,12 @@ def clear_scene():
     scene.frame_set(1)
 
 
-def build_armature(name, bones, height, obj_rotation_x_deg=0.0, obj_scale=1.0):
+def build_armature(name, bones, height, obj_rotation_x_deg=0.0, obj_scale=1.0, turn_z_deg=0.0):
     """An armature object whose world placement is Rx(obj_rotation_x) * S(obj_scale); its bones
     are authored in the object's local space, so that the character stands in Blender's world
-    as body_points() places it. Returns (object, {bone: role}, {role: bone})."""
-    pts = body_points(height)
+    as body_points() places it (turned about Z by turn_z_deg). Returns (object, {bone: role},
+    {role: bone})."""
+    pts = {n: turned(v, turn_z_deg) for n, v in body_points(height).items()}
     data = bpy.data.armatures.new(name)
     obj = bpy.data.objects.new(name, data)
     bpy.context.scene.collection.objects.link(obj)
@@ -330,8 +340,8 @@ def build_armature(name, bones, height, obj_rotation_x_deg=0.0, obj_scale=1.0):
     return obj, roles, {role: bname for bname, role in roles.items()}
 
 
-def add_skinned_mesh(name, arm_obj, boxes, height, part_to_bone):
-    verts, faces, groups = box_geometry(boxes, height, part_to_bone)
+def add_skinned_mesh(name, arm_obj, boxes, height, part_to_bone, turn_z_deg=0.0):
+    verts, faces, groups = box_geometry(boxes, height, part_to_bone, turn_z_deg)
     to_local = arm_obj.matrix_world.inverted()  # the mesh object sits at the armature's origin
     me = bpy.data.meshes.new(name)
     me.from_pydata([to_local @ v for v in verts], [], faces)
@@ -498,10 +508,12 @@ def write_json(path, obj):
 
 
 # ----------------------------------------------------------------------------------------------
-def make_glb(fixture, convention, arm_name, bones, parts, height, rot_x, scale, meshes, sample_frames):
+def make_glb(fixture, convention, arm_name, bones, parts, height, rot_x, scale, meshes, sample_frames, turn_z=0.0):
+    """Builds the rig and writes it with Blender's glTF exporter, or with its FBX exporter when
+    `fixture` ends in .fbx (defaults: FBX binary 7.4, 'FBX Units Scale', -Z forward, Y up)."""
     clear_scene()
-    arm_obj, _roles, role_to_bone = build_armature(arm_name, bones, height, rot_x, scale)
-    mesh_objs = [add_skinned_mesh(mname, arm_obj, boxes, height, parts) for mname, boxes in meshes]
+    arm_obj, _roles, role_to_bone = build_armature(arm_name, bones, height, rot_x, scale, turn_z)
+    mesh_objs = [add_skinned_mesh(mname, arm_obj, boxes, height, parts, turn_z) for mname, boxes in meshes]
     action = key_wave(arm_obj, bones, height)
     scene = bpy.context.scene
     fps = scene.render.fps
@@ -524,15 +536,24 @@ def make_glb(fixture, convention, arm_name, bones, parts, height, rot_x, scale, 
 
     path = os.path.join(OUT, fixture)
     bpy.ops.object.select_all(action="DESELECT")
-    bpy.ops.export_scene.gltf(filepath=path, export_format="GLB", use_selection=False)
-    gj = glb_json(path)
+    fbx = fixture.endswith(".fbx")
+    if fbx:
+        bpy.ops.export_scene.fbx(filepath=path, use_selection=False)
+        made_by = "Blender %s (%s), bpy.ops.export_scene.fbx defaults" % (BLENDER_VERSION, FBX_EXPORTER)
+        generator = FBX_EXPORTER
+    else:
+        bpy.ops.export_scene.gltf(filepath=path, export_format="GLB", use_selection=False)
+        made_by = "Blender %s (%s), bpy.ops.export_scene.gltf defaults, GLB" % (BLENDER_VERSION, GLTF_EXPORTER)
+        generator = glb_json(path)["asset"].get("generator")
     top = max(rest_joints.items(), key=lambda kv: kv[1][1])
+    facing = "the character faces +Z" if not turn_z else "this character faces -Z, turned 180 deg: its left on -X"
     truth = {
         "fixture": fixture,
-        "made_by": "Blender %s (%s), bpy.ops.export_scene.gltf defaults, GLB" % (BLENDER_VERSION, GLTF_EXPORTER),
-        "generator": gj["asset"].get("generator"),
+        "made_by": made_by,
+        "generator": generator,
         "convention": convention,
-        "frame": "glTF: Y up, +Z forward (the character faces +Z), metres; every position below is world space",
+        "frame": "glTF: Y up, +Z forward (%s), metres; every position below is world space%s"
+                 % (facing, " (Blender's scene, before the FBX exporter)" if fbx else ""),
         "armature_object": {"name": arm_obj.name, "rotation_x_deg": rot_x, "scale": scale},
         "mesh_objects": [ob.name for ob in mesh_objs],
         "rest": {
@@ -550,6 +571,8 @@ def make_glb(fixture, convention, arm_name, bones, parts, height, rot_x, scale, 
             "samples": samples,
         },
     }
+    if turn_z:
+        truth["roles_by_key"] = {role: bone for role, bone in sorted(role_to_bone.items())}
     write_json(os.path.join(OUT, fixture.rsplit(".", 1)[0] + ".truth.json"), truth)
     print("wrote %s: mesh height %.4f m, hips %.4f m" % (path, rest_mesh["height"], truth["rest"]["hip_height"]))
 
@@ -591,8 +614,10 @@ def stance_intervals(phase, t_end):
     return out
 
 
-def foot_target(side, t, pts):
-    """The ankle's position (Blender world) at time t, and whether the foot is planted."""
+def foot_target(side, t, pts, slide=0.0):
+    """The ankle's position (Blender world) at time t, and whether the foot is planted. With
+    `slide` (metres), a planted foot skates forward by that much over its stance, as the feet of
+    captured motion do: from slide/2 behind its mark to slide/2 ahead of it."""
     phase = 0.0 if side == "l" else 0.5
     iv = stance_intervals(phase, 3.0)
     x = pts[side + "_ankle"].x
@@ -603,16 +628,17 @@ def foot_target(side, t, pts):
 
     for i, (t0, t1) in enumerate(iv):
         if t0 - 1e-9 <= t < t1 - 1e-9:
-            return Vector((x, plant_y(t0, t1), z0)), True
+            return Vector((x, plant_y(t0, t1) + slide * (0.5 - (t - t0) / (t1 - t0)), z0)), True
         if i + 1 < len(iv) and t1 - 1e-9 <= t < iv[i + 1][0] - 1e-9:
             u = (t - t1) / (iv[i + 1][0] - t1)
             s = (1 - math.cos(math.pi * u)) / 2
-            y = plant_y(t0, t1) + s * (plant_y(*iv[i + 1]) - plant_y(t0, t1))
+            y0, y1 = plant_y(t0, t1) - slide / 2, plant_y(*iv[i + 1]) + slide / 2
+            y = y0 + s * (y1 - y0)
             return Vector((x, y, z0 + 0.08 * math.sin(math.pi * u))), False
     raise RuntimeError("no interval at %f" % t)
 
 
-def walk_pose(t, pts):
+def walk_pose(t, pts, slide=0.0):
     hips = pts["hips"]
     bob = -0.07 + 0.022 * math.cos(4 * math.pi * (t / WALK_CYCLE - STANCE / 2))
     root = Vector((0.0, -WALK_SPEED * t, bob))
@@ -624,7 +650,7 @@ def walk_pose(t, pts):
     ankle_ahead = {}   # metres the ankle is behind (+) or ahead of (-) the hips, along -Y
     for s in ("l", "r"):
         H = pts[s + "_thigh"] + root
-        A, _planted = foot_target(s, t, pts)
+        A, _planted = foot_target(s, t, pts, slide)
         d = (A - H).length
         if d > 0.995 * (L1 + L2):
             raise RuntimeError("walk: the leg cannot reach at t=%.3f (%.4f of %.4f)" % (t, d, L1 + L2))
@@ -650,7 +676,7 @@ def walk_pose(t, pts):
     return pose, root
 
 
-def make_walk(fixture, convention, rot_x, file_to_yup):
+def make_walk(fixture, convention, rot_x, file_to_yup, slide=0.0):
     clear_scene()
     scene = bpy.context.scene
     scene.render.fps = WALK_FPS
@@ -666,10 +692,10 @@ def make_walk(fixture, convention, rot_x, file_to_yup):
     planted = {"l": [], "r": []}
     for i in range(WALK_FRAMES):
         t = i / WALK_FPS
-        pose, root = walk_pose(t, pts)
+        pose, root = walk_pose(t, pts, slide)
         apply_pose(arm_obj, bones, pose, root, 1 + i, prev)
         for s in ("l", "r"):
-            if foot_target(s, t, pts)[1]:
+            if foot_target(s, t, pts, slide)[1]:
                 planted[s].append(i)
 
     # Blender evaluates the keyed walk: file frame i is Blender frame 1 + i.
@@ -705,12 +731,19 @@ def make_walk(fixture, convention, rot_x, file_to_yup):
                 mean_w = sum(ws, Vector()) / len(ws)
                 mean_f = sum(fs, Vector()) / len(fs)
                 drift = max((w - mean_w).length for w in ws)
-                stances.append({
+                stance = {
                     "foot": side, "joint": bname, "first_frame": run[0], "last_frame": run[-1],
                     "first_time": r6(run[0] / WALK_FPS), "last_time": r6(run[-1] / WALK_FPS),
                     "position_file": [r6(x) for x in mean_f], "position_yup": yup(mean_w),
                     "max_drift_m": r6(drift),
-                })
+                }
+                if slide:
+                    # How far the foot skates over the stance: the farthest it gets from where it
+                    # is on the stance's first frame.
+                    stance["slide_m"] = r6(max((w - ws[0]).length for w in ws))
+                    stance["first_position_file"] = [r6(x) for x in fs[0]]
+                    stance["last_position_file"] = [r6(x) for x in fs[-1]]
+                stances.append(stance)
     hips_name = role_to_bone["hips"]
     h0, h1 = per_frame[0][hips_name][0], per_frame[-1][hips_name][0]
 
@@ -740,6 +773,7 @@ def make_walk(fixture, convention, rot_x, file_to_yup):
         },
         "walk": {
             "speed_m_s": WALK_SPEED, "cycle_s": WALK_CYCLE, "stance_fraction": STANCE,
+            **({"stance_slide_m": slide} if slide else {}),
             "direction_yup": [0, 0, 1],
             "hips_first_yup": yup(h0), "hips_last_yup": yup(h1),
             "travel_m": r6((h1 - h0).length),
@@ -781,4 +815,26 @@ make_walk("walk_blender.bvh",
           "a Y-up BVH from Blender: the armature object rotated +90 deg about X (as an FBX/BVH import leaves "
           "it), bones authored with local Y up, so the exporter's armature space is Y up, +Z forward, metres",
           90.0, "(x, y, z) -> (x, y, z)")
-print("Blender", BLENDER_VERSION, GLTF_EXPORTER, BVH_EXPORTER)
+make_walk("walk_sliding.bvh",
+          "the Y-up walk of walk_blender.bvh as captured motion gives it: every planted foot skates 4 cm "
+          "forward over its stance (from 2 cm behind its mark to 2 cm ahead), still on the floor",
+          90.0, "(x, y, z) -> (x, y, z)", slide=0.04)
+# A character that faces the other way and whose names say nothing: Blender's default bone
+# names (Bone, Bone.001, ...), the body turned 180 deg about Z (facing +Y in Blender, -Z in glTF,
+# its left on -X), so that left and right can only be told from where the feet point.
+DEFAULT_NAMES = {name: ("Bone" if k == 0 else "Bone.%03d" % k) for k, (name, *_rest) in enumerate(mixamo_bones(prefix=""))}
+make_glb("facing_back_blender.glb",
+         "Blender's default bone names (Bone, Bone.001, ... in the order of mixamo_bones), so no role by name; "
+         "the character turned 180 deg about the vertical: it faces -Z in glTF, its left on -X; metres",
+         "Armature", [(DEFAULT_NAMES[n], h, t, DEFAULT_NAMES[p] if p else None, c, r) for n, h, t, p, c, r in mixamo_bones(prefix="")],
+         {part: DEFAULT_NAMES[b] for part, b in MIXAMO_PARTS.items()}, 1.75, 0.0, 1.0, [("Body", BOXES)], SAMPLES, turn_z=180.0)
+# The Mixamo-named rig in metres, written by Blender's FBX exporter with two skinned meshes
+# (two Armature-modifier meshes: the body, and boxes at the elbows, shoulders and knees);
+# make_assimp.mjs converts it to fbx_two_skins.glb with `assimp export`.
+make_glb("fbx_two_skins_blender.fbx",
+         "a Mixamo-named rig (mixamorig:Hips ...) in metres, armature object 'Armature' unscaled, two "
+         "skinned mesh objects ('Body' over every deforming bone, 'Joints' over the shoulders, elbows and "
+         "knees), written by Blender's FBX exporter with its defaults (centimetres in the FBX)",
+         "Armature", mixamo_bones(), {p: "mixamorig:" + b for p, b in MIXAMO_PARTS.items()},
+         1.70, 0.0, 1.0, [("Body", BOXES), ("Joints", JOINT_BOXES)], SAMPLES)
+print("Blender", BLENDER_VERSION, GLTF_EXPORTER, BVH_EXPORTER, FBX_EXPORTER)
