@@ -73,26 +73,9 @@ std::string percentDecoded(const std::string& s) {
   return out;
 }
 
-std::string kindOf(mode_t mode) {
-  if (S_ISLNK(mode)) return "a symbolic link";
-  if (S_ISDIR(mode)) return "a directory";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "something that is not a regular file";
-}
-
-struct Descriptor {
-  int fd = -1;
-  ~Descriptor() {
-    if (fd >= 0) ::close(fd);
-  }
-};
-
 }  // namespace
 
-std::string readGltfExternalFile(const std::string& gltf_path, const std::string& uri, const std::string& what) {
+std::string readGltfExternalFile(const std::string& gltf_path, const std::string& uri, const std::string& what, UriForm form) {
   const std::string shown = printable(uri.size() > 200 ? uri.substr(0, 200) + "..." : uri);
   const auto refuse = [&](const std::string& found) -> InputError {
     return InputError(gltf_path + ": expected " + what + " '" + shown + "' to name a regular file inside the glTF's folder, found " + found);
@@ -104,7 +87,7 @@ std::string readGltfExternalFile(const std::string& gltf_path, const std::string
                   [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.'; })) {
     throw refuse("a URI with a scheme ('" + printable(uri.substr(0, colon)) + ":')");
   }
-  const std::string decoded = percentDecoded(uri);
+  const std::string decoded = form == UriForm::kDecoded ? uri : percentDecoded(uri);
   if (decoded.find('\0') != std::string::npos) throw refuse("a NUL byte in it");
   const std::filesystem::path rel = std::filesystem::path(decoded).lexically_normal();
   if (decoded.empty() || rel.empty() || rel == ".") throw refuse("an empty path");
@@ -118,7 +101,7 @@ std::string readGltfExternalFile(const std::string& gltf_path, const std::string
 
   std::string folder = std::filesystem::path(gltf_path).parent_path().string();
   if (folder.empty()) folder = ".";
-  Descriptor dir{::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)};
+  FileDescriptor dir{::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)};
   if (dir.fd < 0) throw InputError(gltf_path + ": cannot open the glTF's folder " + folder + " (" + std::strerror(errno) + ")");
   std::string walked;
   for (std::size_t k = 0; k < parts.size(); ++k) {
@@ -130,7 +113,7 @@ std::string readGltfExternalFile(const std::string& gltf_path, const std::string
     const bool last = k + 1 == parts.size();
     if (S_ISLNK(st.st_mode)) throw refuse("that '" + printable(walked) + "' is a symbolic link");
     if (!last && !S_ISDIR(st.st_mode)) throw refuse("that '" + printable(walked) + "' is not a folder");
-    if (last && !S_ISREG(st.st_mode)) throw refuse("that '" + printable(walked) + "' is " + kindOf(st.st_mode));
+    if (last && !S_ISREG(st.st_mode)) throw refuse("that '" + printable(walked) + "' is " + fileKind(st.st_mode));
     // O_NOFOLLOW: a link swapped in after the check is refused by the open itself; O_NONBLOCK:
     // a FIFO swapped in does not block it.
     const int flags = last ? O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY | O_CLOEXEC : O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC;

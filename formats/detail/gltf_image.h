@@ -29,6 +29,9 @@ std::string decodableImageType(const std::string& bytes);
 // is a device or a FIFO), at most maxInputBytes(). The glTF's own folder is taken as given.
 // Throws InputError "gltf_path: expected <what> 'uri' to name a regular file inside the
 // glTF's folder, found ..."; `what` is "buffer 0's URI", "image 2's URI" and so on.
-std::string readGltfExternalFile(const std::string& gltf_path, const std::string& uri, const std::string& what);
+// `form` kDecoded: `uri` has been percent-decoded already (tinygltf's file callbacks get it so).
+enum class UriForm { kPercentEncoded, kDecoded };
+std::string readGltfExternalFile(const std::string& gltf_path, const std::string& uri, const std::string& what,
+                                 UriForm form = UriForm::kPercentEncoded);
 
 }  // namespace kine::formats::detail

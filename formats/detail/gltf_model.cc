@@ -22,44 +22,35 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Guards the external files tinygltf asks for: inside the glTF's folder, regular, capped.
+// The external files tinygltf asks for (a .gltf's buffers; images are not loaded by it) go
+// through readGltfExternalFile, the one rule for them: inside the glTF's folder, no symbolic
+// link, regular, capped. tinygltf joins its base folder and the decoded URI; the URI is what
+// follows the base folder. The first refusal is kept whole (it names the file and the URI).
 struct UriGuard {
-  fs::path folder;  // canonical
-  std::string error;
+  std::string gltfPath;  // as given
+  std::string base;      // the folder handed to tinygltf, ending in '/'
+  const tinygltf::Model* model = nullptr;  // being filled: tinygltf reads buffer k while it holds k buffers
+  std::string refusal;
 };
 
-bool guardedFileExists(const std::string& path, void* user) {
-  auto* g = static_cast<UriGuard*>(user);
-  std::error_code ec;
-  const fs::path p = fs::weakly_canonical(fs::path(path), ec);
-  if (ec) return false;
-  const auto rel = p.lexically_relative(g->folder);
-  if (rel.empty() || *rel.begin() == "..") {
-    g->error = "expected an external file inside the glTF's folder, found '" + path + "'";
-    return false;
-  }
-  return fs::is_regular_file(p, ec);
-}
+bool underBase(const std::string& path, const UriGuard& g) { return path.size() > g.base.size() && path.compare(0, g.base.size(), g.base) == 0; }
+
+// Every path under the base "exists", so that the read says why it is refused; tinygltf's
+// fallback to the working folder ("./uri") is never taken.
+bool guardedFileExists(const std::string& path, void* user) { return underBase(path, *static_cast<UriGuard*>(user)); }
 
 std::string guardedExpand(const std::string& path, void*) { return path; }
 
 bool guardedRead(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
   auto* g = static_cast<UriGuard*>(user);
-  std::error_code ec;
-  const fs::path p = fs::weakly_canonical(fs::path(path), ec);
-  const auto rel = ec ? fs::path() : p.lexically_relative(g->folder);
-  if (rel.empty() || *rel.begin() == "..") {
-    g->error = "expected an external file inside the glTF's folder, found '" + path + "'";
-    if (err) *err = g->error;
-    return false;
-  }
   try {
-    const std::string text = readText(p.string());
-    out->assign(text.begin(), text.end());
+    if (!underBase(path, *g)) throw InputError(g->gltfPath + ": expected buffer " + std::to_string(g->model->buffers.size()) + "'s URI inside the glTF's folder, found '" + printable(path) + "'");
+    const std::string bytes = readGltfExternalFile(g->gltfPath, path.substr(g->base.size()), "buffer " + std::to_string(g->model->buffers.size()) + "'s URI", UriForm::kDecoded);
+    out->assign(bytes.begin(), bytes.end());
     return true;
   } catch (const std::exception& e) {
-    g->error = e.what();
-    if (err) *err = g->error;
+    if (g->refusal.empty()) g->refusal = e.what();
+    if (err) *err = e.what();
     return false;
   }
 }
@@ -127,13 +118,16 @@ void loadGltfModel(const std::string& path, tinygltf::Model& m, GltfImages image
   const std::string bytes = readText(path);
   if (bytes.size() > std::numeric_limits<unsigned int>::max()) throw InputError(path + ": expected a glTF under 4 GB, found " + std::to_string(bytes.size()) + " bytes");
   UriGuard guard;
-  guard.folder = fs::path(gltfFolder(path));
+  guard.gltfPath = path;
+  guard.model = &m;
+  guard.base = gltfFolder(path);
+  if (guard.base.empty() || guard.base.back() != '/') guard.base += '/';
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(images == GltfImages::kKeepBytes ? keepImageBytes : images == GltfImages::kDecodeRgba8 ? decodeImage : skipImage, nullptr);
   loader.SetFsCallbacks(tinygltf::FsCallbacks{guardedFileExists, guardedExpand, guardedRead, refuseWrite, &guard});
   std::string err, warn;
   const bool glb = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
-  const std::string base = guard.folder.string();
+  const std::string base = guard.base;
   bool ok = false;
   try {
     ok = glb ? loader.LoadBinaryFromMemory(&m, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
@@ -144,7 +138,8 @@ void loadGltfModel(const std::string& path, tinygltf::Model& m, GltfImages image
     throw InputError(path + ": expected a glTF 2.0 file, found one tinygltf could not read (" + oneLine(e.what()) + ")");
   }
   if (!ok) {
-    const std::string why = !guard.error.empty() ? guard.error : err.empty() ? std::string("one tinygltf could not read") : oneLine(err);
+    if (!guard.refusal.empty()) throw InputError(guard.refusal);
+    const std::string why = err.empty() ? std::string("one tinygltf could not read") : oneLine(err);
     throw InputError(path + ": expected a glTF 2.0 file, found " + why);
   }
 }

@@ -18,7 +18,10 @@ namespace {
 
 std::string errnoText(int error) { return std::error_code(error, std::generic_category()).message(); }
 
+}  // namespace
+
 std::string fileKind(mode_t mode) {
+  if (S_ISLNK(mode)) return "a symbolic link";
   if (S_ISDIR(mode)) return "a directory";
   if (S_ISFIFO(mode)) return "a FIFO";
   if (S_ISCHR(mode)) return "a character device";
@@ -26,13 +29,6 @@ std::string fileKind(mode_t mode) {
   if (S_ISSOCK(mode)) return "a socket";
   return "something that is not a regular file";
 }
-
-struct FileDescriptor {
-  int fd;
-  ~FileDescriptor() { ::close(fd); }
-};
-
-}  // namespace
 
 std::uint64_t maxInputBytes() {
   const char* env = std::getenv("KINE_MAX_INPUT_BYTES");

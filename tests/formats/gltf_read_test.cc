@@ -38,7 +38,7 @@ struct Buffer {
 
 // Three joints in a chain, 1 m apart along +Y, under an "Armature" node; joint "a" turns 90
 // degrees about Z over one second, the armature moves 2 m along +X.
-json validFile() {
+json validFile(std::string* bufferBytes = nullptr) {
   Buffer b;
   std::vector<float> ibm;
   for (int k = 0; k < 3; ++k) {
@@ -66,6 +66,7 @@ json validFile() {
   j["bufferViews"] = b.views;
   j["accessors"] = b.accessors;
   j["buffers"] = json::array({{{"byteLength", b.bytes.size()}, {"uri", "data:application/octet-stream;base64," + base64(b.bytes)}}});
+  if (bufferBytes) *bufferBytes = b.bytes;
   return j;
 }
 
@@ -177,7 +178,9 @@ TEST(GltfRead, HostileFilesAreRefusedWithWhatWasExpected) {
       {"integer data where floats belong", [](json& j) { j["accessors"][1]["componentType"] = 5125; }, "expected float or normalised integer data"},
       {"non-finite node values", [](json& j) { j["nodes"][1]["translation"] = {0, 1e300, 0}; }, "expected finite numbers in node 1's translation"},
       {"a buffer outside the folder", [](json& j) { j["buffers"][0]["uri"] = "../../../../etc/passwd"; j["buffers"][0]["byteLength"] = 10; },
-       "expected an external file inside the glTF's folder"},
+       "expected buffer 0's URI '../../../../etc/passwd' to name a regular file inside the glTF's folder, found a path that leaves the folder ('..')"},
+      {"a buffer by absolute path", [](json& j) { j["buffers"][0]["uri"] = "/etc/passwd"; j["buffers"][0]["byteLength"] = 10; },
+       "expected buffer 0's URI '/etc/passwd' to name a regular file inside the glTF's folder, found an absolute path"},
       {"not glTF at all", [](json& j) { j = json::array(); }, "expected a glTF 2.0 file"},
   };
   for (const Hostile& c : cases) {
@@ -192,6 +195,71 @@ TEST(GltfRead, HostileFilesAreRefusedWithWhatWasExpected) {
       EXPECT_NE(m.find(path), std::string::npos) << c.name << ": " << m;
       EXPECT_NE(m.find(c.expected), std::string::npos) << c.name << ": " << m;
       EXPECT_EQ(m.find('\n'), std::string::npos) << c.name << ": one line: " << m;
+    }
+  }
+}
+
+// A .gltf's external buffer is read by the one rule for its external files (the one `kine
+// view` applies): a regular file inside the glTF's folder, reached through no symbolic link,
+// even one that stays inside. Every refusal names the file and the URI.
+TEST(GltfRead, ExternalBuffersAreRegularFilesInsideTheFolderWithoutLinks) {
+  namespace fs = std::filesystem;
+  std::string bytes;
+  const json valid = validFile(&bytes);
+  const std::string root = testing::TempDir() + "gltf_read_buffers_" + std::to_string(::getpid());
+  fs::remove_all(root);
+  fs::create_directories(root + "/outside/folder");
+  std::ofstream(root + "/outside/body.bin", std::ios::binary) << bytes;
+  std::ofstream(root + "/outside/folder/body.bin", std::ios::binary) << bytes;
+  struct Case {
+    const char* name;
+    const char* uri;
+    std::function<void(const std::string& dir)> make;
+    const char* found;  // empty: read
+  };
+  const Case cases[] = {
+      {"a file beside it", "body.bin", [&](const std::string& dir) { std::ofstream(dir + "/body.bin", std::ios::binary) << bytes; }, ""},
+      {"a file in a subfolder", "sub/body%20one.bin",
+       [&](const std::string& dir) {
+         fs::create_directories(dir + "/sub");
+         std::ofstream(dir + "/sub/body one.bin", std::ios::binary) << bytes;
+       },
+       ""},
+      {"a link out of the folder", "body.bin", [&](const std::string& dir) { fs::create_symlink(root + "/outside/body.bin", dir + "/body.bin"); },
+       "found that 'body.bin' is a symbolic link"},
+      {"a link inside the folder", "body.bin",
+       [&](const std::string& dir) {
+         std::ofstream(dir + "/real.bin", std::ios::binary) << bytes;
+         fs::create_symlink("real.bin", dir + "/body.bin");
+       },
+       "found that 'body.bin' is a symbolic link"},
+      {"a linked folder", "linked/body.bin", [&](const std::string& dir) { fs::create_directory_symlink(root + "/outside/folder", dir + "/linked"); },
+       "found that 'linked' is a symbolic link"},
+      {"up and out", "../outside/body.bin", [](const std::string&) {}, "found a path that leaves the folder ('..')"},
+      {"a folder", "sub", [](const std::string& dir) { fs::create_directories(dir + "/sub"); }, "found that 'sub' is a directory"},
+      {"nothing there", "none.bin", [](const std::string&) {}, "found no 'none.bin' there"},
+  };
+  int k = 0;
+  for (const Case& c : cases) {
+    const std::string dir = root + "/case" + std::to_string(k++);
+    fs::create_directories(dir);
+    c.make(dir);
+    json j = valid;
+    j["buffers"][0]["uri"] = c.uri;
+    const std::string path = dir + "/model.gltf";
+    std::ofstream(path, std::ios::binary) << j.dump();
+    if (std::string(c.found).empty()) {
+      EXPECT_NO_THROW(readGltf(path)) << c.name;
+      continue;
+    }
+    try {
+      readGltf(path);
+      ADD_FAILURE() << c.name << ": accepted";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      const std::string expected = path + ": expected buffer 0's URI '" + c.uri + "' to name a regular file inside the glTF's folder, ";
+      EXPECT_EQ(m.rfind(expected, 0), 0u) << c.name << ": " << m;
+      EXPECT_NE(m.find(c.found), std::string::npos) << c.name << ": " << m;
     }
   }
 }

@@ -176,8 +176,7 @@ TEST(ViewCli, BuffersFollowTheSameRule) {
   fs::copy_file(kCharacter + "textured_character.bin", outside + "/textured_character.bin");
   fs::create_directories(outside + "/folder");
   fs::copy_file(kCharacter + "textured_character.bin", outside + "/folder/textured_character.bin");
-  // kine's glTF reader, which reads the file first, refuses a buffer whose link leads out of the
-  // folder by a message of its own; the link that stays inside is the packer's to refuse.
+  // kine's glTF reader, which reads the file first, refuses each by the same rule and message.
   const std::vector<Refused> cases = {
       {"buffer_symlink_outside", "textured_character.bin"},
       {"buffer_symlink_inside", "expected buffer 0's URI 'textured_character.bin' to name a regular file inside the glTF's folder, found that "
@@ -207,6 +206,41 @@ TEST(ViewCli, BuffersFollowTheSameRule) {
     EXPECT_EQ(error.rfind("kine view: " + input + ": expected ", 0), 0u) << n << ": " << r.err;
     EXPECT_NE(error.find(c.expected), std::string::npos) << n << ": " << r.err;
     EXPECT_FALSE(fs::exists(dir + "/out")) << n << ": nothing is written";
+  }
+}
+
+// Every command reads a .gltf's buffers by that rule, not only view: a buffer linked out of the
+// folder, or linked inside it, is exit 2 naming the file and the URI, with nothing written.
+TEST(ViewCli, EveryCommandReadsBuffersByTheSameRule) {
+  const std::string outside = work("every_command_outside");
+  fs::copy_file(kCharacter + "textured_character.bin", outside + "/textured_character.bin");
+  const std::string walk = std::string(KINE_TEST_DATA) + "/foreign/walk_blender.bvh";
+  for (const char* link : {"out", "in"}) {
+    const std::string dir = work(std::string("every_command_") + link);
+    writeText(dir + "/skin.png", image("png"));
+    const std::string input = characterWithImage(dir, "skin.png");
+    fs::remove(dir + "/textured_character.bin");
+    if (std::string(link) == "out") {
+      fs::create_symlink(outside + "/textured_character.bin", dir + "/textured_character.bin");
+    } else {
+      fs::copy_file(kCharacter + "textured_character.bin", dir + "/real.bin");
+      fs::create_symlink("real.bin", dir + "/textured_character.bin");
+    }
+    const std::vector<std::string> commands = {"inspect " + input, "convert " + input + " -o " + dir + "/out.bvh",
+                                               "retarget " + walk + " --to " + input + " -o " + dir + "/out.gltf",
+                                               "learn --character " + input + " --epochs 10 --out " + dir + "/out"};
+    for (const std::string& command : commands) {
+      const auto r = runKine(command);
+      EXPECT_EQ(r.status, 2) << link << " " << command << ": " << r.err;
+      EXPECT_NE(errorLine(r.err).find(input + ": expected buffer 0's URI 'textured_character.bin' to name a regular file inside the glTF's folder, found that "
+                                      "'textured_character.bin' is a symbolic link"),
+                std::string::npos)
+          << link << " " << command << ": " << r.err;
+      EXPECT_EQ(r.out.find(kSecret), std::string::npos);
+    }
+    EXPECT_FALSE(fs::exists(dir + "/out.bvh"));
+    EXPECT_FALSE(fs::exists(dir + "/out.gltf"));
+    EXPECT_FALSE(fs::exists(dir + "/out.bin"));
   }
 }
 
