@@ -6,6 +6,8 @@
 #include <map>
 #include <stdexcept>
 
+#include <glm/geometric.hpp>
+
 #include "kine/fk.h"
 
 namespace kine {
@@ -224,15 +226,17 @@ void inferByStructure(const Skeleton& s, RoleMap& m) {
 }
 
 // When the names say nothing (three.js's UUIDs, "joint17"): the body from the rest pose's
-// shape, +Y up, facing +Z (the character's left on +X), as glTF and our BVH readers give it.
-// The feet are the two lowest leaves, one each side; the hips the joint where their chains
-// meet; the hands the two leaves farthest out on each side above the hips; the chest where
-// their chains meet, the spine the links from the hips to it; the head on the highest leaf's
-// chain above the chest (the leaf itself when the chain has at most two links, else its
-// parent: a head-top end). Down each leg the foot is the lowest joint reached by a steep
-// segment (a toe leaf lies flat ahead), the calf and thigh above it; along each arm the hand
-// is the first joint that branches into several fingers (else the leaf), the forearm and
-// upper arm above it, and a joint between the chest and the upper arm the clavicle.
+// shape, +Y up, as glTF and our BVH readers give it. The feet are the two lowest leaves on two
+// legs (their chains meet high above the floor); the hips the joint where they meet. Down each leg the foot is
+// the lowest joint reached by a steep segment (a toe leaf lies flat ahead), the calf and thigh
+// above it. The character faces where its feet point (ankle to toe, over both feet; +Z when
+// neither has a toe), and its left is up x forward (+X when it faces +Z): so a rig facing -Z
+// is not mirrored. The hands are the two leaves farthest out on each side above the hips; the
+// chest where their chains meet, the spine the links from the hips to it; the head on the
+// highest leaf's chain above the chest (the leaf itself when the chain has at most two links,
+// else its parent: a head-top end). Along each arm the hand is the first joint that branches
+// into several fingers (else the leaf), the forearm and upper arm above it, and a joint between
+// the chest and the upper arm the clavicle.
 void inferByShape(const Skeleton& s, RoleMap& m) {
   const int n = s.jointCount();
   if (n < 10) return;
@@ -262,19 +266,41 @@ void inferByShape(const Skeleton& s, RoleMap& m) {
   }
   const float size = hi - lo;
   if (!(size > 0) || leaves.size() < 5) return;
-  // Feet: the lowest leaf, then the lowest on the other side of the root.
+  // Feet: the lowest leaf, then the lowest on another leg: whose chain meets the first's high
+  // above the floor (at the hips), not at a foot (a second toe), whichever way the rig faces.
   std::vector<int> byHeight = leaves;
   std::stable_sort(byHeight.begin(), byHeight.end(), [&](int a, int b) { return at(a).y < at(b).y; });
   const int foot1 = byHeight[0];
   int foot2 = -1;
+  const auto flat = [](glm::vec3 v) { return glm::vec3(v.x, 0.0f, v.z); };
   for (std::size_t k = 1; k < byHeight.size() && foot2 < 0; ++k) {
     const int c = byHeight[k];
-    if ((at(c).x - at(0).x) * (at(foot1).x - at(0).x) < 0 && at(c).y < lo + 0.25f * size) foot2 = c;
+    const int meet = commonAncestor(foot1, c);
+    if (at(c).y < lo + 0.25f * size && meet >= 0 && at(meet).y >= lo + 0.3f * size && glm::length(flat(at(c) - at(foot1))) > 1e-3f * size) foot2 = c;
   }
   if (foot2 < 0) return;
   const int hips = commonAncestor(foot1, foot2);
   if (hips < 0 || at(hips).y < lo + 0.3f * size) return;
-  const int leftLeg = at(foot1).x > at(foot2).x ? foot1 : foot2, rightLeg = leftLeg == foot1 ? foot2 : foot1;
+  // Down a leg (its joints below the hips), the foot's index, or -1.
+  const auto footIndex = [&](const std::vector<int>& leg) {
+    int foot = -1;
+    for (std::size_t k = 0; k < leg.size(); ++k) {
+      const glm::vec3 d = at(leg[k]) - at(s.parent(leg[k]));
+      if (std::fabs(d.y) >= std::hypot(d.x, d.z)) foot = static_cast<int>(k);
+    }
+    return foot;
+  };
+  // Facing from the feet: ankle to toe tip, over both legs.
+  glm::vec3 ahead(0.0f);
+  for (const int leaf : {foot1, foot2}) {
+    const std::vector<int> leg = pathUp(leaf, hips);
+    const int foot = footIndex(leg);
+    if (foot >= 0 && foot + 1 < static_cast<int>(leg.size())) ahead += flat(at(leaf) - at(leg[foot]));
+  }
+  const glm::vec3 forward = glm::length(ahead) > 1e-4f * size ? glm::normalize(ahead) : glm::vec3(0, 0, 1);
+  const glm::vec3 leftward(forward.z, 0.0f, -forward.x);  // up x forward
+  const auto outLeft = [&](int j) { return glm::dot(at(j) - at(hips), leftward); };
+  const int leftLeg = outLeft(foot1) > outLeft(foot2) ? foot1 : foot2, rightLeg = leftLeg == foot1 ? foot2 : foot1;
   // Hands: above the hips, outside the legs' chains, farthest out on each side.
   std::vector<bool> inLeg(n, false);
   for (int leaf : {foot1, foot2}) {
@@ -286,9 +312,9 @@ void inferByShape(const Skeleton& s, RoleMap& m) {
     bool under = false;
     for (int p = c; p >= 0 && !under; p = s.parent(p)) under = p == hips;
     if (!under && hips != 0) continue;
-    const float dx = at(c).x - at(hips).x;
-    if (dx > 0 && (leftHand < 0 || dx > at(leftHand).x - at(hips).x)) leftHand = c;
-    if (dx < 0 && (rightHand < 0 || dx < at(rightHand).x - at(hips).x)) rightHand = c;
+    const float dx = outLeft(c);
+    if (dx > 0 && (leftHand < 0 || dx > outLeft(leftHand))) leftHand = c;
+    if (dx < 0 && (rightHand < 0 || dx < outLeft(rightHand))) rightHand = c;
   }
   if (leftHand < 0 || rightHand < 0) return;
   const int chest = commonAncestor(leftHand, rightHand);
@@ -322,11 +348,7 @@ void inferByShape(const Skeleton& s, RoleMap& m) {
   }
   for (const Side side : {Side::kLeft, Side::kRight}) {
     const std::vector<int> leg = pathUp(side == Side::kLeft ? leftLeg : rightLeg, hips);
-    int foot = -1;
-    for (std::size_t k = 0; k < leg.size(); ++k) {
-      const glm::vec3 d = at(leg[k]) - at(s.parent(leg[k]));
-      if (std::fabs(d.y) >= std::hypot(d.x, d.z)) foot = static_cast<int>(k);
-    }
+    const int foot = footIndex(leg);
     if (foot >= 2) {
       give(leg[foot], {Role::kFoot, side});
       give(leg[foot - 1], {Role::kCalf, side});

@@ -55,9 +55,10 @@ struct RoleMap {
 // last neck or spine link's, the head); a missing thigh is a found calf's parent, missing hips
 // the joint where both thighs meet. Such roles are marked by_structure.
 // When no name gives a limb (UUIDs, "joint17"), the rest pose's shape gives the whole body
-// (+Y up, facing +Z): the feet are the two lowest leaves, the hands the two leaves farthest out
-// on each side, the hips and chest where their chains meet, the head on the highest leaf's
-// chain (roles.cc says how each link is told). Those roles are marked by_structure and by_shape.
+// (+Y up; facing where the feet point, ankle to toe, so left is up x forward): the feet are the
+// two lowest leaves, the hands the two leaves farthest out on each side, the hips and chest
+// where their chains meet, the head on the highest leaf's chain (roles.cc says how each link
+// is told). Those roles are marked by_structure and by_shape.
 RoleMap mapRoles(const Skeleton& skeleton, const std::vector<std::pair<std::string, std::string>>& overrides = {});
 
 // The roles a body action needs: hips, a spine, both arms (upper arm, forearm, hand) and both
