@@ -101,14 +101,17 @@ void keepContacts(const Skeleton& src, const RoleMap& srcRoles, const std::vecto
     return TwoBoneChain{roles.joint(a, side), roles.joint(b, side), roles.joint(c, side)};
   };
   if (o.feet) {
-    // Near the floor means within a tenth of the leg's length.
+    // Near the floor means within a tenth of the leg's length; still, slower than
+    // still_legs_per_s leg lengths a second, as the clip's frames are timed.
     const float hips = legLength(src, srcRoles);
+    const float stillPerFrame = o.still_legs_per_s * hips * transferred.frameTime();
     for (const Side side : {Side::kLeft, Side::kRight}) {
       const int sf = srcRoles.joint(Role::kFoot, side);
       const TwoBoneChain leg = chainOf(trgRoles, Role::kThigh, Role::kCalf, Role::kFoot, side);
-      for (const Interval& i : stillIntervals(ws, ns, sf, frames, o.still_m, floorY, 0.1f * hips)) {
-        // Hold the target's foot where the transfer put it when the stance began.
-        goals.push_back({leg, i, wt[static_cast<std::size_t>(i.first) * nt + leg.end], true, {}});
+      for (const Interval& i : stillIntervals(ws, ns, sf, frames, stillPerFrame, floorY, 0.1f * hips)) {
+        // Hold the target's foot where the transfer puts it in the middle of the stance (where
+        // a still source's foot is all along; a skating one's, halfway through its skate).
+        goals.push_back({leg, i, wt[static_cast<std::size_t>((i.first + i.last) / 2) * nt + leg.end], true, {}});
       }
     }
   }

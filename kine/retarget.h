@@ -24,14 +24,19 @@ struct HandContact {
 };
 
 // Contacts kept by two-bone IK after the transfer: the hands listed, and (if `feet`) the
-// source's stance feet, found where a foot stays still near the floor; each stance foot of the
-// target is held where it lands. IK is blended in and out over `blend_frames` outside each
-// contact, so the motion stays smooth.
+// source's stance feet, found where a foot stays near the floor and nearly still as the clip
+// plays it (its height and its speed: captured feet skate a few centimetres over a stance);
+// each stance foot of the target is held at one point, where the transfer puts it in the
+// middle of the stance, so that it does not skate at all. IK is blended in and out over
+// `blend_frames` outside each contact, so the motion stays smooth.
 struct ContactOptions {
   bool feet = true;
   std::vector<HandContact> hands;
   int blend_frames = 4;
-  float still_m = 0.002f;  // a foot moving less than this between frames is still
+  // A foot slower than this many of the source's leg lengths a second is still: 0.15, 13.5 cm/s
+  // for a 0.9 m leg (a foot skating 4 cm over a 0.6 s stance moves at 6.7 cm/s; a swinging foot
+  // leaves the floor at over 0.5 m/s).
+  float still_legs_per_s = 0.15f;
 };
 
 // One contact held after the transfer, and how well.
