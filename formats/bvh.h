@@ -89,6 +89,9 @@ struct BvhUnitsGuess {
   std::string name;           // "cm", ..., or the factor when no standard unit fits
   double rig_size_units = 0;  // the standing height (from the legs) or the rest's extent, in file units
 };
+// The standard unit (cm, m, mm, in) that makes a rig `size_units` tall a human height, the one
+// nearest 1.75 m; `name` empty when none does. For BVH and glTF alike.
+BvhUnitsGuess guessUnitsOfSize(double size_units);
 // The standard unit (cm, m, mm, in) that makes the rig a plausible human height (1.0 to 2.3 m,
 // nearest 1.75 m), else the factor that makes it 1.75 m. The height comes from the legs' bone
 // lengths when the joint roles are found (any rest pose), else the rest pose's largest extent.

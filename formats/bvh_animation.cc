@@ -54,12 +54,7 @@ double parseRigUnits(std::string_view u, std::string_view option) {
   throw std::invalid_argument(std::string(option) + ": expected m, cm, mm, in or metres per unit (a number from 1e-6 to 1e6), got '" + std::string(u) + "'");
 }
 
-BvhUnitsGuess guessBvhUnits(const BvhFile& f) {
-  if (f.joints.empty()) throw std::invalid_argument("BVH: expected at least one joint");
-  const double size = rigSize(skeletonOf(f, 1.0, false));
-  if (!(size > 0) || !std::isfinite(size)) {
-    throw std::invalid_argument("BVH: expected a rig with a size, found all joints at one point");
-  }
+BvhUnitsGuess guessUnitsOfSize(double size) {
   BvhUnitsGuess g;
   g.rig_size_units = size;
   static const std::pair<const char*, double> units[] = {{"cm", 0.01}, {"m", 1.0}, {"mm", 0.001}, {"in", 0.0254}};
@@ -74,6 +69,16 @@ BvhUnitsGuess guessBvhUnits(const BvhFile& f) {
       g.name = name;
     }
   }
+  return g;
+}
+
+BvhUnitsGuess guessBvhUnits(const BvhFile& f) {
+  if (f.joints.empty()) throw std::invalid_argument("BVH: expected at least one joint");
+  const double size = rigSize(skeletonOf(f, 1.0, false));
+  if (!(size > 0) || !std::isfinite(size)) {
+    throw std::invalid_argument("BVH: expected a rig with a size, found all joints at one point");
+  }
+  BvhUnitsGuess g = guessUnitsOfSize(size);
   if (g.name.empty()) {
     g.metres_per_unit = 1.75 / size;
     char buf[32];

@@ -23,6 +23,7 @@
 #define TINYGLTF_USE_CPP14
 #include <tiny_gltf.h>
 
+#include "formats/detail/gltf_image.h"
 #include "formats/detail/gltf_model.h"
 #include "formats/detail/input_file.h"
 #include "formats/input_error.h"
@@ -121,7 +122,7 @@ std::string fileStem(const std::string& path) { return fs::path(path).stem().str
 
 // The new animation's channels for the joint nodes (see gltf_character.h).
 tinygltf::Animation buildAnimation(tinygltf::Model& m, const std::string& character, const GltfAnimation& rig, const MotionClip& clip,
-                                   const std::string& name) {
+                                   const std::string& name, double metresPerUnit) {
   const Skeleton& s = rig.skeleton;
   const int nodeCount = static_cast<int>(m.nodes.size());
   std::vector<int> parentNode(nodeCount, -1);
@@ -177,7 +178,9 @@ tinygltf::Animation buildAnimation(tinygltf::Model& m, const std::string& charac
         world[n] = parent * staticLocal[n];
         continue;
       }
-      world[n] = matrixOf(pose.world[j]) * residual[n];
+      Transform inFile = pose.world[j];  // metres, back into the file's units
+      inFile.translation /= static_cast<float>(metresPerUnit);
+      world[n] = matrixOf(inFile) * residual[n];
       keys[static_cast<std::size_t>(f) * nodeCount + n] = decompose(glm::inverse(parent) * world[n]);
     }
   }
@@ -275,7 +278,11 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character, 
     image.bufferView = detail::GltfPacker(m).view(image.image.data(), image.image.size(), 0);
   }
 
-  tinygltf::Animation anim = buildAnimation(m, character, rig, clip, options.name);
+  if (options.scene && options.metres_per_unit != 1.0) {
+    throw InputError(character + ": expected a character in metres to add the door scene to, found one in units of " +
+                     std::to_string(options.metres_per_unit) + " m");
+  }
+  tinygltf::Animation anim = buildAnimation(m, character, rig, clip, options.name, options.metres_per_unit);
   if (options.scene) detail::addDoorScene(m, *options.scene, clip, anim);
   if (replaced >= 0) m.animations[replaced] = std::move(anim);
   else m.animations.push_back(std::move(anim));
@@ -307,13 +314,15 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character, 
   }
   // Image files keep their URIs; in another folder they come along.
   if (outFolder != inFolder) {
-    for (const tinygltf::Image& image : m.images) {
+    for (std::size_t k = 0; k < m.images.size(); ++k) {
+      const tinygltf::Image& image = m.images[k];
       if (image.uri.empty() || isDataUri(image.uri)) continue;
       const fs::path rel = fs::path(percentDecoded(image.uri)).lexically_normal();
       if (rel.is_absolute() || rel.empty() || *rel.begin() == "..") continue;  // outside the folder: left as the file had it
       std::error_code ec;
-      if (!fs::is_regular_file(inFolder / rel, ec)) continue;
-      beside.push_back({(outFolder / rel).string(), detail::readText((inFolder / rel).string())});
+      if (!fs::exists(fs::symlink_status(inFolder / rel, ec))) continue;  // a missing image stays missing
+      // The one rule for a glTF's external files (no symbolic link, inside the folder, regular).
+      beside.push_back({(outFolder / rel).string(), detail::readGltfExternalFile(character, image.uri, "image " + std::to_string(k) + "'s URI")});
     }
   }
   files.push_back({outPath, binary ? serialised : j.dump(2) + "\n"});

@@ -22,6 +22,9 @@ struct CharacterAnimationOptions {
   // tracks in the new animation), at the place the action had it in the world: the clip's
   // world is the file's, so a hand kept on the knob by retargeting meets it there.
   const Scene* scene = nullptr;
+  // Metres per unit of the character's world: `rig` and `clip` are in metres, the file keeps
+  // its own units (a converter's centimetres: 0.01). A scene is refused unless it is 1.
+  double metres_per_unit = 1.0;
 };
 
 // The files writeCharacterAnimation writes, main file first: `out_path` (a GLB, or the .gltf's

@@ -15,7 +15,9 @@ BipedOptions loadCharacter(const std::string& path, const RigOptions& rigOptions
   if (!endsWith(path, ".bvh") && !endsWith(path, ".gltf") && !endsWith(path, ".glb")) {
     throw std::invalid_argument("--character: expected a Biped .json, a .bvh, .gltf or .glb, got '" + path + "'");
   }
-  const Rig rig = loadRig(path, false, rigOptions);
+  RigOptions metric = rigOptions;
+  metric.gltf_units = true;  // a converter's centimetres are measured as such
+  const Rig rig = loadRig(path, false, metric);
   const auto note = [&](const std::string& text) {
     if (notes) notes->push_back(path + ": " + text);
     else std::cerr << path << ": " << text << "\n";

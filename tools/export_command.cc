@@ -107,7 +107,9 @@ std::string exportOntoCharacter(const formats::LoadedAction& a, const std::strin
   learn::BakeReport report;
   const MotionClip clip = learn::bakeRecorded(*a.task, a.recorded, bake, &report);
   const Skeleton& biped = a.task->skeleton();
-  const Rig character = loadRig(characterPath, false, rigOptions);
+  RigOptions metric = rigOptions;
+  metric.gltf_units = true;  // measured and moved in metres, written back in its own units
+  const Rig character = loadRig(characterPath, false, metric);
   printNotes(characterPath, character);
   const RoleMap bipedRoles = mapRoles(biped), characterRoles = mapRoles(character.skeleton);
   RetargetOptions ro;
@@ -124,7 +126,9 @@ std::string exportOntoCharacter(const formats::LoadedAction& a, const std::strin
   formats::GltfAnimation rig;
   rig.skeleton = character.skeleton;
   rig.joint_nodes = character.joint_nodes;
-  formats::writeCharacterAnimation(characterPath, rig, moved, out, options);
+  formats::CharacterAnimationOptions inUnits = options;
+  inUnits.metres_per_unit = character.metres_per_unit;
+  formats::writeCharacterAnimation(characterPath, rig, moved, out, inUnits);
   char buf[256];
   std::snprintf(buf, sizeof buf, "%d frames at %g fps (%.2f s) onto %s as '%s', %s", report.frames, fps, report.duration_seconds,
                 characterPath.c_str(), options.name.c_str(),

@@ -181,7 +181,9 @@ Runner addRetargetCommand(CLI::App& app) {
       scene = &action->task->world().scene();
       contacts = knobContacts(*action, motion, bake);
     } else {
-      Rig r = loadRig(a->source, true, a->source_rig);
+      RigOptions sourceRig = a->source_rig;
+      sourceRig.gltf_units = true;
+      Rig r = loadRig(a->source, true, sourceRig);
       printNotes(a->source, r);
       source = std::move(r.skeleton);
       motion = std::move(r.clip);
@@ -197,7 +199,9 @@ Runner addRetargetCommand(CLI::App& app) {
       animationName = !pick.empty() && !index ? pick : k < list.size() ? list[k].name : std::string();
     }
     if (animationName.empty()) animationName = stemOf(a->source);
-    const Rig target = loadRig(a->target, false, a->target_rig);
+    RigOptions targetRig = a->target_rig;
+    targetRig.gltf_units = true;  // measured and moved in metres, written back in its own units
+    const Rig target = loadRig(a->target, false, targetRig);
     printNotes(a->target, target);
     const RoleMap sourceRoles = mapRoles(source);
     const RoleMap targetRoles = a->map == "auto" ? mapRoles(target.skeleton) : mapRoles(target.skeleton, readMapping(a->map));
@@ -253,6 +257,7 @@ Runner addRetargetCommand(CLI::App& app) {
         o.name = animationName;
         o.replace = !a->replace.empty();
         o.scene = a->with_scene ? scene : nullptr;
+        o.metres_per_unit = target.metres_per_unit;
         formats::writeCharacterAnimation(a->target, character, out, a->out, o);
       } else if (format == "glb" || format == "gltf") {
         formats::GltfWriteOptions o;

@@ -1,5 +1,6 @@
 #include "tools/rig_file.h"
 
+#include <cstdio>
 #include <iostream>
 #include <stdexcept>
 
@@ -18,7 +19,8 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 void addRigOptions(CLI::App& cmd, RigOptions& o, const std::string& prefix, const std::string& what) {
   cmd.add_option("--" + prefix + "units", o.units,
-                 "BVH units of " + what + ": m, cm, mm, in or metres per unit (default: guessed from a human height, and said)");
+                 "Units of " + what + " (BVH; glTF for learn, retarget and export): m, cm, mm, in or metres per unit (default: guessed from a human "
+                 "height, and said)");
   cmd.add_option("--" + prefix + "skin", o.skin, "glTF skin of " + what + " (default: the first with the body roles)")
       ->check(integerIn(0, 1 << 20));
 }
@@ -61,6 +63,29 @@ Rig loadRig(const std::string& path, bool wantMotion, const RigOptions& options)
     formats::GltfAnimation a = formats::readGltf(path, go);
     if (wantMotion && !a.animated) throw formats::InputError(path + ": expected an animation to retarget, found none");
     Rig rig{std::move(a.skeleton), std::move(a.clip), std::nullopt, 1.0, a.animated, std::move(a.joint_nodes), {}};
+    if (options.gltf_units) {
+      const double size = rigSize(rig.skeleton);
+      double mpu = 1.0;
+      char buf[200] = "";
+      if (!options.units.empty()) {
+        mpu = formats::parseRigUnits(options.units);
+        if (mpu != 1.0) std::snprintf(buf, sizeof buf, "units: %s (--units), the character %.3f m tall", options.units.c_str(), size * mpu);
+      } else if (size > 0 && (size < formats::kPlausibleHeightMin || size > formats::kPlausibleHeightMax)) {
+        const formats::BvhUnitsGuess g = formats::guessUnitsOfSize(size);
+        if (!g.name.empty() && g.metres_per_unit != 1.0) {
+          mpu = g.metres_per_unit;
+          std::snprintf(buf, sizeof buf, "units: %s, not glTF's metres (guessed from a %.1f-unit tall rig, as a converter from FBX leaves it; --units to set)",
+                        g.name.c_str(), size);
+        }
+      }
+      if (mpu != 1.0) {
+        Motion scaled = scaleMotion(rig.skeleton, rig.clip, mpu);
+        rig.skeleton = std::move(scaled.skeleton);
+        rig.clip = std::move(scaled.clip);
+        rig.metres_per_unit = mpu;
+        rig.notes.push_back(buf);
+      }
+    }
     if (!a.skin_note.empty()) rig.notes.push_back(a.skin_note);
     if (!a.pose_note.empty()) rig.notes.push_back(a.pose_note);
     if (wantMotion && !a.time_note.empty()) rig.notes.push_back(a.time_note);

@@ -21,6 +21,11 @@ struct RigOptions {
   std::string units;  // BVH: m, cm, mm, in or metres per unit; empty: guessed from the rig's height
   int skin = -1;      // glTF: which skin; -1: the first with the body roles
   std::string animation;  // glTF: the animation to read, by name or index; empty: the first
+  // glTF: its world in metres, as glTF defines it, unless it is no human height in metres and
+  // a standard unit makes it one (an FBX converter's centimetres: the character 170 units
+  // tall); then scaled to metres (Rig::metres_per_unit) and said. `units` sets the unit.
+  // For the commands that measure and move a body (learn --character, retarget, export).
+  bool gltf_units = false;
 };
 
 // Adds --units and --skin (with `prefix`, e.g. "source-") to a command.

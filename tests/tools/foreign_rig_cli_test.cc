@@ -71,6 +71,7 @@ struct Fixture {
   const char* file;
   const char* left_hand;  // the hand joints' names in the file
   const char* right_hand;
+  double units_m = 1.0;   // metres per unit of the file's world (0.01: an FBX's centimetres)
 };
 
 const Fixture kHumanoids[] = {
@@ -80,6 +81,7 @@ const Fixture kHumanoids[] = {
     {"b_family_blender", "b_l_wrist", "b_r_wrist"},
     {"three_uuid", "5193f0ce-d5ef-4d3c-adc3-7eacd31c568c", "0562be33-ebac-4a44-ab3f-5762e2094264"},
     {"assimp_export", "mixamorig:LeftHand", "mixamorig:RightHand"},
+    {"fbx_two_skins", "mixamorig:LeftHand", "mixamorig:RightHand", 0.01},
 };
 
 class ForeignCharacter : public testing::TestWithParam<Fixture> {};
@@ -88,7 +90,7 @@ TEST_P(ForeignCharacter, LearnsRetargetsWithContactsAndKeepsItsHeightAsThreeJsDr
   const Fixture& fx = GetParam();
   const std::string dir = work(fx.file), rig = kForeign + fx.file + ".glb";
   const nlohmann::json truth = truthOf(fx.file);
-  const double meshHeight = truth["rest"]["mesh_height"].get<double>();
+  const double meshHeight = truth["rest"]["mesh_height"].get<double>(), unit = fx.units_m;
   for (const char* control : {"fk", "ik", "fk6"}) {
     const std::string out = dir + "/" + control;
     const CommandResult learn = runKine(std::string("learn --control ") + control + " --character " + rig + " --out " + out + " --json");
@@ -99,7 +101,7 @@ TEST_P(ForeignCharacter, LearnsRetargetsWithContactsAndKeepsItsHeightAsThreeJsDr
     // (lowest to highest) three.js puts at rest.
     const nlohmann::json action = nlohmann::json::parse(slurpFile(out + "/action.json"));
     const double learnedHeight = action["character"]["height"].get<double>();
-    EXPECT_NEAR(learnedHeight, meshHeight, 0.04 * meshHeight) << control << ": learned on a " << learnedHeight << " m Biped";
+    EXPECT_NEAR(learnedHeight, meshHeight * unit, 0.04 * meshHeight * unit) << control << ": learned on a " << learnedHeight << " m Biped";
   }
 
   // The fk action back onto the character, with the hand and feet kept.
@@ -141,8 +143,8 @@ TEST_P(ForeignCharacter, LearnsRetargetsWithContactsAndKeepsItsHeightAsThreeJsDr
     const nlohmann::json& mesh = sample["mesh"];
     // Standing on the floor, as tall as it is (a reach raises the hand above the head only
     // for a short character: the joints' top is compared, the head's end or the head).
-    EXPECT_GT(mesh["min"][1].get<double>(), -0.015) << fx.file << " t=" << sample["time"] << ": the feet sink into the floor";
-    EXPECT_LT(mesh["min"][1].get<double>(), 0.03) << fx.file << " t=" << sample["time"] << ": the feet float";
+    EXPECT_GT(mesh["min"][1].get<double>() * unit, -0.015) << fx.file << " t=" << sample["time"] << ": the feet sink into the floor";
+    EXPECT_LT(mesh["min"][1].get<double>() * unit, 0.03) << fx.file << " t=" << sample["time"] << ": the feet float";
     if (k == 0) {
       EXPECT_NEAR(mesh["height"].get<double>(), meshHeight, 0.01 * meshHeight) << "standing at the start";
     }
@@ -150,7 +152,9 @@ TEST_P(ForeignCharacter, LearnsRetargetsWithContactsAndKeepsItsHeightAsThreeJsDr
     if (sampled[k] < touchFrame || sampled[k] > openFrame) continue;
     const nlohmann::json* hand = jointNamed(sample["joints"], right ? fx.right_hand : fx.left_hand);
     ASSERT_NE(hand, nullptr);
-    EXPECT_LT(distance((*hand)["position"], learnedHand), 0.02) << fx.file << " t=" << sample["time"];
+    const nlohmann::json inMetres = {(*hand)["position"][0].get<double>() * unit, (*hand)["position"][1].get<double>() * unit,
+                                     (*hand)["position"][2].get<double>() * unit};
+    EXPECT_LT(distance(inMetres, learnedHand), 0.02) << fx.file << " t=" << sample["time"];
     ++touching;
   }
   EXPECT_GT(touching, 0) << "no sampled frame of the touch";
@@ -176,7 +180,7 @@ TEST_P(ForeignCharacter, AMocapWalkKeepsTheCharactersSize) {
   const double restHips = truth["rest"]["hip_height"].get<double>();
   EXPECT_NEAR((*hips)["position"][1].get<double>() / restHips, sink, 0.02) << "the hips in the walk, relative to standing";
   for (const nlohmann::json& sample : played["samples"]) {
-    EXPECT_GT(sample["mesh"]["min"][1].get<double>(), -0.015) << fx.file << " t=" << sample["time"];
+    EXPECT_GT(sample["mesh"]["min"][1].get<double>() * fx.units_m, -0.015) << fx.file << " t=" << sample["time"];
   }
   // Each stance Blender's walk plants (its truth: the foot still from one frame to another)
   // is still on the character too: the target's foot joint, as three.js plays it, slides at
@@ -196,10 +200,71 @@ TEST_P(ForeignCharacter, AMocapWalkKeepsTheCharactersSize) {
     ASSERT_NE(start, nullptr) << foot;
     double slide = 0;
     for (const nlohmann::json& sample : stance["samples"]) slide = std::max(slide, distance((*jointNamed(sample["joints"], foot))["position"], (*start)["position"]));
-    EXPECT_LE(slide, 0.01) << fx.file << ": " << foot << " slides over frames " << first << "-" << last;
+    EXPECT_LE(slide * fx.units_m, 0.01) << fx.file << ": " << foot << " slides over frames " << first << "-" << last;
     ++stances;
   }
   EXPECT_GE(stances, 4);
+}
+
+// Captured motion's feet skate: walk_sliding.bvh (Blender's BVH exporter) plants each foot and
+// slides it 3.8 cm forward over the stance, as its truth measures. --contacts finds those
+// stances from the feet's height and speed as the BVH plays them and holds each foot still on
+// the character by IK: as three.js plays kine's output, every stance foot (and its toe) stays
+// within 1 cm of where it was at the stance's first frame.
+TEST_P(ForeignCharacter, ASlidingMocapSourcesFeetAreHeldPlanted) {
+  const Fixture& fx = GetParam();
+  const std::string dir = work(std::string(fx.file) + "_sliding"), rig = kForeign + fx.file + ".glb";
+  const nlohmann::json truth = truthOf(fx.file), walk = truthOf("walk_sliding");
+  const std::string glb = dir + "/walk.glb";
+  const CommandResult r = runKine("retarget " + kForeign + "walk_sliding.bvh --to " + rig + " -o " + glb + " --contacts");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const std::string feet[2] = {truth["rest"]["joints"]["left_foot"]["name"], truth["rest"]["joints"]["right_foot"]["name"]};
+  int stances = 0;
+  for (const nlohmann::json& planted : walk["planted"]) {
+    if (planted["joint"] != "LeftFoot" && planted["joint"] != "RightFoot") continue;
+    const int first = planted["first_frame"].get<int>(), last = planted["last_frame"].get<int>();
+    if (last - first < 6) continue;  // a stance cut by the clip's start
+    const double sourceSlide = planted["slide_m"].get<double>();
+    EXPECT_GE(sourceSlide, 0.025) << "the source slides";
+    EXPECT_LE(sourceSlide, 0.05) << "the source slides";
+    std::string times;
+    for (int f = first; f <= last; ++f) times += (times.empty() ? "" : ",") + std::to_string(f / 30.0);
+    const nlohmann::json stance = threeReads(glb, "--animation walk_sliding --times " + times);
+    ASSERT_FALSE(stance.is_null());
+    const std::string& foot = feet[planted["joint"] == "LeftFoot" ? 0 : 1];
+    const nlohmann::json* start = jointNamed(stance["samples"][0]["joints"], foot);
+    ASSERT_NE(start, nullptr) << foot;
+    double slide = 0;
+    for (const nlohmann::json& sample : stance["samples"]) slide = std::max(slide, distance((*jointNamed(sample["joints"], foot))["position"], (*start)["position"]));
+    EXPECT_LE(slide * fx.units_m, 0.01) << fx.file << ": " << foot << " slides " << slide * fx.units_m << " m over frames " << first << "-" << last
+                                        << " (the source's " << sourceSlide << " m)";
+    std::printf("%s: %s frames %d-%d: source slides %.4f m, kine's output %.4f m\n", fx.file, foot.c_str(), first, last, sourceSlide, slide * fx.units_m);
+    ++stances;
+  }
+  EXPECT_GE(stances, 4);
+}
+
+// A rig whose names say nothing (Blender's Bone, Bone.001, ...) facing -Z: its roles come from
+// its shape, and its left is where up x forward points, forward being where the toes point
+// (ankle to toe): the joints Blender built as the left limbs (the truth's roles_by_key, at
+// x < 0) are the left roles, not mirrored to the right.
+TEST(ForeignRoles, ARigFacingMinusZHasItsLeftOnItsLeft) {
+  const nlohmann::json truth = truthOf("facing_back_blender");
+  ASSERT_LT(truth["rest"]["joints"]["left_hand"]["position"][0].get<double>(), 0.0) << "the fixture faces -Z";
+  const CommandResult r = runKine("inspect --roles " + kForeign + "facing_back_blender.glb");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::pair<const char*, const char*> roles[] = {
+      {"hips", "hips"},           {"head", "head"},
+      {"l_upperarm", "left upper arm"}, {"l_forearm", "left forearm"}, {"l_hand", "left hand"},
+      {"r_upperarm", "right upper arm"}, {"r_forearm", "right forearm"}, {"r_hand", "right hand"},
+      {"l_thigh", "left thigh"},  {"l_shin", "left calf"},  {"l_foot", "left foot"},
+      {"r_thigh", "right thigh"}, {"r_shin", "right calf"}, {"r_foot", "right foot"},
+  };
+  for (const auto& [key, role] : roles) {
+    const std::string joint = truth["roles_by_key"][key].get<std::string>();
+    EXPECT_NE(r.out.find("  " + joint + " -> " + role + " (by the rig's shape: no name says it)\n"), std::string::npos)
+        << joint << " should be the " << role << ":\n" << r.out;
+  }
 }
 
 // Blender's Z-up walk is the Y-up walk turned: retargeted, it gives the same motion (the rest
