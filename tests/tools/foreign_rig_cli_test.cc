@@ -86,6 +86,35 @@ const Fixture kHumanoids[] = {
 
 class ForeignCharacter : public testing::TestWithParam<Fixture> {};
 
+// kine retarget tests/data/foreign/WALK.bvh --to the fixture --contacts: the output, or empty
+// with a failure.
+std::string retargetWalk(const Fixture& fx, const std::string& walk) {
+  const std::string glb = work(std::string(fx.file) + "_" + walk) + "/walk.glb";
+  const CommandResult r = runKine("retarget " + kForeign + walk + ".bvh --to " + kForeign + fx.file + ".glb -o " + glb + " --contacts");
+  if (r.status != 0) {
+    ADD_FAILURE() << fx.file << " " << walk << ": exit " << r.status << "\n" << r.out << r.err;
+    return "";
+  }
+  return glb;
+}
+
+// How far `joint` gets from where it is at frame `first` over frames first..last (30 fps), as
+// three.js plays `animation` of `glb`; -1 with a failure when three.js cannot say.
+double jointSlide(const std::string& glb, const std::string& animation, const std::string& joint, int first, int last) {
+  std::string times;
+  for (int f = first; f <= last; ++f) times += (times.empty() ? "" : ",") + std::to_string(f / 30.0);
+  const nlohmann::json played = threeReads(glb, "--animation " + animation + " --times " + times);
+  if (played.is_null()) return -1;
+  const nlohmann::json* start = jointNamed(played["samples"][0]["joints"], joint);
+  if (!start) {
+    ADD_FAILURE() << glb << ": no joint " << joint;
+    return -1;
+  }
+  double slide = 0;
+  for (const nlohmann::json& sample : played["samples"]) slide = std::max(slide, distance((*jointNamed(sample["joints"], joint))["position"], (*start)["position"]));
+  return slide;
+}
+
 TEST_P(ForeignCharacter, LearnsRetargetsWithContactsAndKeepsItsHeightAsThreeJsDrawsIt) {
   const Fixture& fx = GetParam();
   const std::string dir = work(fx.file), rig = kForeign + fx.file + ".glb";
@@ -165,11 +194,9 @@ TEST_P(ForeignCharacter, LearnsRetargetsWithContactsAndKeepsItsHeightAsThreeJsDr
 // standing height, and the feet planted where the source's are.
 TEST_P(ForeignCharacter, AMocapWalkKeepsTheCharactersSize) {
   const Fixture& fx = GetParam();
-  const std::string dir = work(std::string(fx.file) + "_walk"), rig = kForeign + fx.file + ".glb";
   const nlohmann::json truth = truthOf(fx.file), walk = truthOf("walk_blender");
-  const std::string glb = dir + "/walk.glb";
-  const CommandResult r = runKine("retarget " + kForeign + "walk_blender.bvh --to " + rig + " -o " + glb + " --contacts");
-  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const std::string glb = retargetWalk(fx, "walk_blender");
+  ASSERT_FALSE(glb.empty());
   const nlohmann::json played = threeReads(glb, "--animation walk_blender --times 0,0.5,1,1.5,2");
   ASSERT_FALSE(played.is_null());
   EXPECT_NEAR(played["rest"]["mesh"]["height"].get<double>(), truth["rest"]["mesh_height"].get<double>(),
@@ -191,15 +218,9 @@ TEST_P(ForeignCharacter, AMocapWalkKeepsTheCharactersSize) {
     if (planted["joint"] != "LeftFoot" && planted["joint"] != "RightFoot") continue;
     const int first = planted["first_frame"].get<int>(), last = planted["last_frame"].get<int>();
     if (last - first < 6) continue;  // a stance cut by the clip's start: too short to slide
-    std::string times;
-    for (int f = first + 1; f < last; ++f) times += (times.empty() ? "" : ",") + std::to_string(f / 30.0);
-    const nlohmann::json stance = threeReads(glb, "--animation walk_blender --times " + times);
-    ASSERT_FALSE(stance.is_null());
     const std::string foot = planted["joint"] == "LeftFoot" ? leftFoot : rightFoot;
-    const nlohmann::json* start = jointNamed(stance["samples"][0]["joints"], foot);
-    ASSERT_NE(start, nullptr) << foot;
-    double slide = 0;
-    for (const nlohmann::json& sample : stance["samples"]) slide = std::max(slide, distance((*jointNamed(sample["joints"], foot))["position"], (*start)["position"]));
+    const double slide = jointSlide(glb, "walk_blender", foot, first + 1, last - 1);
+    ASSERT_GE(slide, 0);
     EXPECT_LE(slide * fx.units_m, 0.01) << fx.file << ": " << foot << " slides over frames " << first << "-" << last;
     ++stances;
   }
@@ -213,11 +234,9 @@ TEST_P(ForeignCharacter, AMocapWalkKeepsTheCharactersSize) {
 // within 1 cm of where it was at the stance's first frame.
 TEST_P(ForeignCharacter, ASlidingMocapSourcesFeetAreHeldPlanted) {
   const Fixture& fx = GetParam();
-  const std::string dir = work(std::string(fx.file) + "_sliding"), rig = kForeign + fx.file + ".glb";
   const nlohmann::json truth = truthOf(fx.file), walk = truthOf("walk_sliding");
-  const std::string glb = dir + "/walk.glb";
-  const CommandResult r = runKine("retarget " + kForeign + "walk_sliding.bvh --to " + rig + " -o " + glb + " --contacts");
-  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const std::string glb = retargetWalk(fx, "walk_sliding");
+  ASSERT_FALSE(glb.empty());
   const std::string feet[2] = {truth["rest"]["joints"]["left_foot"]["name"], truth["rest"]["joints"]["right_foot"]["name"]};
   int stances = 0;
   for (const nlohmann::json& planted : walk["planted"]) {
@@ -227,15 +246,9 @@ TEST_P(ForeignCharacter, ASlidingMocapSourcesFeetAreHeldPlanted) {
     const double sourceSlide = planted["slide_m"].get<double>();
     EXPECT_GE(sourceSlide, 0.025) << "the source slides";
     EXPECT_LE(sourceSlide, 0.05) << "the source slides";
-    std::string times;
-    for (int f = first; f <= last; ++f) times += (times.empty() ? "" : ",") + std::to_string(f / 30.0);
-    const nlohmann::json stance = threeReads(glb, "--animation walk_sliding --times " + times);
-    ASSERT_FALSE(stance.is_null());
     const std::string& foot = feet[planted["joint"] == "LeftFoot" ? 0 : 1];
-    const nlohmann::json* start = jointNamed(stance["samples"][0]["joints"], foot);
-    ASSERT_NE(start, nullptr) << foot;
-    double slide = 0;
-    for (const nlohmann::json& sample : stance["samples"]) slide = std::max(slide, distance((*jointNamed(sample["joints"], foot))["position"], (*start)["position"]));
+    const double slide = jointSlide(glb, "walk_sliding", foot, first, last);
+    ASSERT_GE(slide, 0);
     EXPECT_LE(slide * fx.units_m, 0.01) << fx.file << ": " << foot << " slides " << slide * fx.units_m << " m over frames " << first << "-" << last
                                         << " (the source's " << sourceSlide << " m)";
     std::printf("%s: %s frames %d-%d: source slides %.4f m, kine's output %.4f m\n", fx.file, foot.c_str(), first, last, sourceSlide, slide * fx.units_m);
