@@ -204,6 +204,21 @@ Runner addInspectCommand(CLI::App& app) {
       if (!anim.time_note.empty()) std::cerr << a->file << ": " << anim.time_note << "\n";
       if (printRequested(*a, anim.skeleton, anim.clip)) return kExitOk;
       const std::vector<formats::GltfAnimationInfo> animations = formats::listGltfAnimations(a->file);
+      // glTF is in metres; a rig that is no human height in them but is one in a standard unit
+      // (a converter's centimetres) is said in that unit, as learn, retarget and export take it.
+      RigHeight height = rigHeight(anim.skeleton, 1.0);
+      std::string unitName = "m", units = "metres (glTF)";
+      if (height.metres < formats::kPlausibleHeightMin || height.metres > formats::kPlausibleHeightMax) {
+        const formats::BvhUnitsGuess g = formats::guessUnitsOfSize(height.metres);
+        if (!g.name.empty() && g.metres_per_unit != 1.0) {
+          char buf[200];
+          std::snprintf(buf, sizeof buf, "%s, not glTF's metres (guessed from a %.1f-unit tall rig, as learn, retarget and export take it)", g.name.c_str(),
+                        height.metres);
+          units = buf;
+          unitName = g.name;
+          height.metres *= g.metres_per_unit;
+        }
+      }
       if (a->json) {
         nlohmann::ordered_json j;
         j["format"] = endsWith(a->file, ".glb") ? "glb" : "gltf";
@@ -213,8 +228,8 @@ Runner addInspectCommand(CLI::App& app) {
         j["frame_time"] = anim.clip.frameTime();
         j["skin"] = anim.skin;
         j["skins"] = anim.skins;
-        j["height_m"] = round6(rigHeight(anim.skeleton, 1.0).metres);
-        j["units"] = "m";
+        j["height_m"] = round6(height.metres);
+        j["units"] = unitName;
         j["up"] = "+Y";
         j["start_time"] = anim.start_time;
         nlohmann::ordered_json list = nlohmann::ordered_json::array();
@@ -228,7 +243,7 @@ Runner addInspectCommand(CLI::App& app) {
                     formats::terminalText(anim.skeleton.name(0)).c_str(),
                     anim.animated ? (std::to_string(anim.clip.frameCount()) + " frames at " + std::to_string(anim.clip.frameTime()) + " s").c_str()
                                   : "no animation");
-        std::printf("%s", heightLine(rigHeight(anim.skeleton, 1.0), "metres (glTF)", "+Y (glTF)").c_str());
+        std::printf("%s", heightLine(height, units, "+Y (glTF)").c_str());
         std::printf("  %zu animation%s%s\n", animations.size(), animations.size() == 1 ? "" : "s", animations.empty() ? "" : ":");
         for (std::size_t k = 0; k < animations.size(); ++k) {
           std::printf("    %zu '%s': %.2f s, %d channels\n", k, formats::terminalText(animations[k].name).c_str(), animations[k].duration_s, animations[k].channels);

@@ -257,6 +257,25 @@ TEST_P(ForeignCharacter, ASlidingMocapSourcesFeetAreHeldPlanted) {
   EXPECT_GE(stances, 4);
 }
 
+// The FBX-converted character's world is in centimetres (Assimp puts the FBX's 100 on the
+// armature node): inspect says so and gives its height in metres, as learn and retarget take it
+// (three.js draws it 170 units tall; its joints stand 168.06).
+TEST(ForeignUnits, AnFbxConvertedCharacterIsInCentimetres) {
+  const nlohmann::json truth = truthOf("fbx_two_skins");
+  ASSERT_NEAR(truth["rest"]["mesh_height"].get<double>(), 170.0, 0.01);
+  const CommandResult text = runKine("inspect " + kForeign + "fbx_two_skins.glb");
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("height 1.681 m (measured by joint role in the rest pose), cm, not glTF's metres (guessed from a 168.1-unit tall rig"),
+            std::string::npos)
+      << text.out;
+  const nlohmann::json j = nlohmann::json::parse(runKine("inspect --json " + kForeign + "fbx_two_skins.glb").out);
+  EXPECT_EQ(j["units"], "cm");
+  EXPECT_NEAR(j["height_m"].get<double>(), 1.6806, 1e-3);
+  const CommandResult learn = runKine("learn --epochs 1 --character " + kForeign + "fbx_two_skins.glb --out " + work("fbx_units") + " --json");
+  EXPECT_NE(learn.err.find("units: cm, not glTF's metres (guessed from a 168.1-unit tall rig"), std::string::npos) << learn.err;
+  EXPECT_EQ(learn.err.find("not a human height"), std::string::npos) << learn.err;
+}
+
 // A rig whose names say nothing (Blender's Bone, Bone.001, ...) facing -Z: its roles come from
 // its shape, and its left is where up x forward points, forward being where the toes point
 // (ankle to toe): the joints Blender built as the left limbs (the truth's roles_by_key, at
