@@ -139,7 +139,12 @@ void keepContacts(const Skeleton& src, const RoleMap& srcRoles, const std::vecto
       const float w = contactWeight(g.when, f, o.blend_frames);
       if (w <= 0.0f) continue;
       const glm::vec3 now = pose.world[g.chain.end].translation;
-      const glm::vec3 target = glm::mix(now, g.point, w);
+      // Inside the contact the end joint is on its point; outside, the correction made at the
+      // contact's nearer end fades out, so a foot the transfer already plants keeps its swing
+      // as the source moves it (pulling it toward the point would land it early).
+      const int edge = std::clamp(f, g.when.first, g.when.last);
+      const glm::vec3 correction = g.point - wt[static_cast<std::size_t>(edge) * nt + g.chain.end];
+      const glm::vec3 target = (f >= g.when.first && f <= g.when.last) ? g.point : now + w * correction;
       // Out of the arm's reach: turn the clavicle and upper spine toward the target first
       // (cyclic coordinate descent, at most 15 degrees a joint a pass).
       const float reachLength = glm::length(trg.restOffset(g.chain.middle)) + glm::length(trg.restOffset(g.chain.end));

@@ -25,8 +25,9 @@ struct HandContact {
 
 // Contacts kept by two-bone IK after the transfer: the hands listed, and (if `feet`) the
 // source's stance feet, found where a foot stays still near the floor; each stance foot of the
-// target is held where it lands. IK is blended in and out over `blend_frames` outside each
-// contact, so the motion stays smooth.
+// target is held where it lands. Outside each contact the correction IK made at its nearer end
+// fades out over `blend_frames`, so the motion stays smooth and a contact the transfer already
+// keeps (the proportions scaled alike) changes no frame.
 struct ContactOptions {
   bool feet = true;
   std::vector<HandContact> hands;

@@ -143,6 +143,15 @@ if(KINE_BUILD_TOOLS)
   set_tests_properties(View.PagesPlayInChromiumFromFileAndServer PROPERTIES TIMEOUT 300)
 endif()
 
+if(KINE_BUILD_TOOLS AND KINE_NODE)
+  # kine retarget beside three.js's SkeletonUtils.retargetClip, Blender's walk onto Blender's
+  # Mixamo character, both read by three.js in node: kine's promises checked, the README's table
+  # printed. Exit 77 (skipped) when three.js is not installed (npm ci --prefix tools/view).
+  add_test(NAME Foreign.RetargetBesideThreeJsRetargetClip
+    COMMAND ${KINE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/data/foreign/compare_retarget.mjs $<TARGET_FILE:kine_cli>)
+  set_tests_properties(Foreign.RetargetBesideThreeJsRetargetClip PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
+
 # The generator of the rigs in tests/data (run by hand; its output is committed).
 add_executable(kine_make_fixtures data/make_fixtures.cc)
 target_link_libraries(kine_make_fixtures PRIVATE kine::formats kine_warnings)

@@ -313,8 +313,10 @@ Runner addRetargetCommand(CLI::App& app) {
                     a->replace.empty() ? "added" : "replaced");
       }
       if (a->contacts) {
-        std::printf("  contacts: %d foot stances held, foot slide at most %.4f m; hand on the knob within %.4f m\n", report.stances,
-                    report.max_foot_slide_m, report.max_hand_error_m);
+        const bool hand = std::any_of(report.contacts.begin(), report.contacts.end(), [](const kine::ContactResult& c) { return !c.foot; });
+        std::printf("  contacts: %d foot stances held, foot slide at most %.4f m", report.stances, report.max_foot_slide_m);
+        if (hand) std::printf("; hand on the knob within %.4f m", report.max_hand_error_m);
+        std::printf("\n");
       }
     }
     for (const std::string& m : misses) std::cerr << "kine retarget: " << m << "\n";
