@@ -12,6 +12,7 @@ add_library(kine_formats
   detail/gltf_anim.cc
   detail/gltf_image.cc
   detail/gltf_model.cc
+  detail/gltf_rig_copy.cc
   detail/input_file.cc
   detail/json_text.cc
   detail/number_text.cc

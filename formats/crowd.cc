@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <utility>
@@ -75,6 +76,24 @@ GltfEstimate estimateGltf(const std::vector<CrowdMember>& crowd) {
   for (const int k : sharing.first_member_of_character) {
     e.buffer += jointsOf(crowd[k]) * (64 + 36 * 44);
     e.json += 1000;
+  }
+  // Per user's character: its file's data once (at most its size), and per variant of it the
+  // keys of its joint nodes (a rotation, a translation and a scale per joint and frame).
+  std::set<const CrowdRig*> rigs;
+  for (const CrowdMember& m : crowd) {
+    if (!m.rig || !rigs.insert(m.rig).second) continue;
+    std::error_code error;
+    const std::uintmax_t size = std::filesystem::file_size(m.rig->file, error);
+    e.buffer += error ? 0 : static_cast<std::uint64_t>(size);
+    e.json += 200 * static_cast<std::uint64_t>(m.rig->character.joint_nodes.size()) + 4096;
+  }
+  for (const int k : sharing.first_member_of_variant) {
+    if (!crowd[k].rig) continue;
+    e.buffer += framesOf(crowd[k]) * crowd[k].rig->character.joint_nodes.size() * 40;
+    e.json += crowd[k].rig->character.joint_nodes.size() * 660;
+  }
+  for (const CrowdMember& m : crowd) {
+    if (m.rig) e.json += m.rig->character.joint_nodes.size() * (kGltfJointJsonBytes + 3 * 220) + 2000;
   }
   // Per distinct start and length: the key times.
   std::set<std::pair<int, std::uint64_t>> times;
@@ -200,6 +219,12 @@ void checkCrowd(const std::vector<CrowdMember>& crowd) {
     if (!firstScene && scene->second != m.scene) throw std::invalid_argument(which + ": expected one scene per clip, got the clip in another scene");
     if (std::fabs(m.clip->frameTime() - crowd[0].clip->frameTime()) > 1e-9f) {
       throw std::invalid_argument(which + ": expected the frame time of the others");
+    }
+    if (m.rig && (!m.rig_clip || m.rig_clip->jointCount() != m.rig->character.skeleton.jointCount() ||
+                  m.rig_clip->frameCount() != m.clip->frameCount() ||
+                  m.rig->character.joint_nodes.size() != static_cast<std::size_t>(m.rig->character.skeleton.jointCount()))) {
+      throw std::invalid_argument(which + ": expected a motion of its character's " + std::to_string(m.rig->character.skeleton.jointCount()) +
+                                  " joints on its clip's frames");
     }
   }
 }

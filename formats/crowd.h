@@ -13,12 +13,21 @@
 
 #include <glm/vec3.hpp>
 
+#include "formats/gltf.h"
 #include "kine/biped.h"
 #include "kine/motion_clip.h"
 #include "kine/scene.h"
 #include "kine/skeleton.h"
 
 namespace kine::formats {
+
+// The user's own character (a glTF rig with its skinned meshes, materials and textures) that a
+// member shows in the glTF instead of its Biped's boxes. The file's data is written once per
+// CrowdRig, its nodes once per member.
+struct CrowdRig {
+  std::string file;         // the .glb or .gltf
+  GltfAnimation character;  // readGltf of `file` (its skin's skeleton and joint nodes), as kine retarget reads a target
+};
 
 struct CrowdMember {
   const Skeleton* skeleton = nullptr;  // not owned; must outlive the writer's call
@@ -33,6 +42,11 @@ struct CrowdMember {
                                        // in its frame, moved by `place`, the door swinging by the clip's
                                        // hinge tracks; none: the character alone. Members of one variant
                                        // point at one scene.
+  // In the glTF, the member as the user's character: `rig` driven by `rig_clip` (the member's
+  // motion retargeted onto rig->character.skeleton, on the same frames as `clip`; members of
+  // one variant point at one). The MAXScript, and the layout, keep the Biped and `clip`.
+  const CrowdRig* rig = nullptr;
+  const MotionClip* rig_clip = nullptr;
 };
 
 // The ground a member takes in its own frame (before `place`; metres, our axes): its scene's
@@ -89,7 +103,8 @@ std::uint64_t estimateCrowdMemoryBytes(const std::vector<CrowdMember>& crowd, bo
 
 // Throws std::invalid_argument for an empty crowd, a member without skeleton or clip (or one
 // whose clip does not fit it), one clip played on two skeletons, root names that repeat, a
-// negative offset, or frame times that differ.
+// negative offset, frame times that differ, or a rig without a rig_clip of its skeleton on the
+// clip's frames.
 void checkCrowd(const std::vector<CrowdMember>& crowd);
 
 }  // namespace kine::formats

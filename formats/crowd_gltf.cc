@@ -13,7 +13,9 @@
 
 #include "formats/atomic_file.h"
 #include "formats/detail/gltf_body.h"
+#include "formats/detail/gltf_character_keys.h"
 #include "formats/detail/gltf_pack.h"
+#include "formats/detail/gltf_rig_copy.h"
 #include "formats/detail/gltf_scene.h"
 
 namespace kine::formats {
@@ -54,6 +56,8 @@ GltfBytes crowdGltfBytes(const std::vector<CrowdMember>& crowd, const std::strin
   std::vector<detail::GltfCharacterData> characterData(sharing.first_member_of_character.size());
   std::vector<int> firstJoints;
   std::vector<detail::GltfSceneNodes> sceneNodes(crowd.size());
+  std::map<const CrowdRig*, detail::GltfRigCopier> rigCopiers;
+  std::vector<std::vector<int>> rigNodes(crowd.size());  // a rig member's node for each of its file's nodes
   detail::GltfSceneShare sceneShare;
   for (std::size_t k = 0; k < crowd.size(); ++k) {
     const CrowdMember& c = crowd[k];
@@ -64,21 +68,29 @@ GltfBytes crowdGltfBytes(const std::vector<CrowdMember>& crowd, const std::strin
     m.nodes.push_back(place);
     const int placeNode = static_cast<int>(m.nodes.size()) - 1;
     m.scenes[0].nodes.push_back(placeNode);
-    const int character = sharing.character_of[k];
-    const bool first = sharing.first_member_of_character[character] == static_cast<int>(k);
-    int& colour = colourMaterial[k % kColours];
-    if (colour < 0) colour = detail::addMaterial(m, "body " + std::to_string(k % kColours + 1), kPalette[k % kColours], 0.0, 0.7);
-    detail::GltfCharacterStyle style;
-    style.parent = placeNode;
-    style.joint_names = crowdJointNames(c);
-    style.skin_name = "body " + n;
-    style.mesh_name = "body boxes " + n;
-    style.body_node_name = "body " + n;
-    style.material = colour;
-    style.shared = first ? nullptr : &characterData[character];
-    const detail::GltfCharacterNodes nodes = detail::addCharacter(m, pack, *c.skeleton, *c.clip, style);
-    if (first) characterData[character] = nodes.data;
-    firstJoints.push_back(nodes.first_joint);
+    if (c.rig) {
+      // The user's character: its file's data once, its nodes, meshes and skins per member.
+      auto copier = rigCopiers.find(c.rig);
+      if (copier == rigCopiers.end()) copier = rigCopiers.emplace(c.rig, detail::GltfRigCopier(m, pack, c.rig->file)).first;
+      rigNodes[k] = copier->second.addCopy(0, placeNode, "_" + n);
+      firstJoints.push_back(-1);
+    } else {
+      const int character = sharing.character_of[k];
+      const bool first = sharing.first_member_of_character[character] == static_cast<int>(k);
+      int& colour = colourMaterial[k % kColours];
+      if (colour < 0) colour = detail::addMaterial(m, "body " + std::to_string(k % kColours + 1), kPalette[k % kColours], 0.0, 0.7);
+      detail::GltfCharacterStyle style;
+      style.parent = placeNode;
+      style.joint_names = crowdJointNames(c);
+      style.skin_name = "body " + n;
+      style.mesh_name = "body boxes " + n;
+      style.body_node_name = "body " + n;
+      style.material = colour;
+      style.shared = first ? nullptr : &characterData[character];
+      const detail::GltfCharacterNodes nodes = detail::addCharacter(m, pack, *c.skeleton, *c.clip, style);
+      if (first) characterData[character] = nodes.data;
+      firstJoints.push_back(nodes.first_joint);
+    }
     // Its scene under its place: the wall, the door on its hinge and the knob, posed as at its
     // first frame (box meshes shared by size).
     if (c.scene) {
@@ -107,7 +119,15 @@ GltfBytes crowdGltfBytes(const std::vector<CrowdMember>& crowd, const std::strin
       if (sharing.first_member_of_variant[variant] == static_cast<int>(k)) {
         std::vector<int> keyFrames(static_cast<std::size_t>(length));
         for (int f = 0; f < length; ++f) keyFrames[f] = f;
-        variantOutputs[variant] = detail::addCharacterChannelOutputs(pack, *c.skeleton, *c.clip, keyFrames);
+        if (c.rig) {
+          for (const detail::GltfNodeKeys& keys : rigCopiers.at(c.rig).keys(c.rig->character, *c.rig_clip)) {
+            if (keys.moves) variantOutputs[variant].push_back({keys.node, "translation", pack.floats(keys.translation, 3, TINYGLTF_TYPE_VEC3, 0, false)});
+            variantOutputs[variant].push_back({keys.node, "rotation", pack.floats(keys.rotation, 4, TINYGLTF_TYPE_VEC4, 0, false)});
+            if (keys.scales) variantOutputs[variant].push_back({keys.node, "scale", pack.floats(keys.scale, 3, TINYGLTF_TYPE_VEC3, 0, false)});
+          }
+        } else {
+          variantOutputs[variant] = detail::addCharacterChannelOutputs(pack, *c.skeleton, *c.clip, keyFrames);
+        }
         if (c.scene) variantSceneOutputs[variant] = detail::addSceneChannelOutputs(pack, *c.scene, *c.clip);
       }
       const auto key = std::make_pair(c.offset_frames, length);
@@ -117,8 +137,10 @@ GltfBytes crowdGltfBytes(const std::vector<CrowdMember>& crowd, const std::strin
         for (int f = 0; f < length; ++f) times[f] = static_cast<float>(static_cast<double>(c.offset_frames + f) * frameTime);
         it = timesOf.emplace(key, pack.floats(times, 1, TINYGLTF_TYPE_SCALAR, 0, true)).first;
       }
+      // A Biped's channels name its joints; a rig's name its file's nodes (GltfChannelOutput::joint).
       for (const detail::GltfChannelOutput& out : variantOutputs[variant]) {
-        detail::addLinearChannel(anim, it->second, out.output, firstJoints[k] + out.joint, out.path);
+        const int node = c.rig ? rigNodes[k][out.joint] : firstJoints[k] + out.joint;
+        detail::addLinearChannel(anim, it->second, out.output, node, out.path);
       }
       for (const detail::GltfSceneOutput& out : variantSceneOutputs[variant]) {
         if (out.hinge >= 0) detail::addLinearChannel(anim, it->second, out.output, sceneNodes[k].hinges[out.hinge], "rotation");

@@ -4,8 +4,12 @@
 // timeline: each character holds its first pose until its offset and its last pose after its
 // action ends. Each variant's keys, each character's mesh data and each box size's mesh are
 // written once and shared (formats/crowd.h).
-// Names are unique in the file (each character's root renamed), so readers that bind by name
-// (Assimp, Blender) keep the characters apart. Written for the Khronos validator's 0 errors.
+// A member with a rig (CrowdMember::rig) is the user's character instead: its file's meshes,
+// skins, materials and textures written once per character, its nodes copied per member (names
+// followed by "_NN"), its joint nodes driven as kine retarget drives them
+// (formats/gltf_character.h). Names are unique in the file (each character's root renamed), so
+// readers that bind by name (Assimp, Blender) keep the characters apart. Written for the
+// Khronos validator's 0 errors.
 #pragma once
 
 #include <string>

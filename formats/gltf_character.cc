@@ -1,6 +1,8 @@
 #include "formats/gltf_character.h"
 
 #include "formats/detail/gltf_body.h"
+#include "formats/detail/gltf_character_keys.h"
+#include "formats/detail/gltf_image.h"
 #include "formats/detail/gltf_pack.h"
 #include "formats/detail/gltf_scene.h"
 
@@ -61,21 +63,6 @@ std::string base64(const std::vector<unsigned char>& bytes) {
   return out;
 }
 
-// A URI's path as a file name (%XX decoded), as the glTF spec reads relative URIs.
-std::string percentDecoded(const std::string& uri) {
-  std::string out;
-  for (std::size_t i = 0; i < uri.size(); ++i) {
-    if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit(static_cast<unsigned char>(uri[i + 1])) &&
-        std::isxdigit(static_cast<unsigned char>(uri[i + 2]))) {
-      out += static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
-      i += 2;
-    } else {
-      out += uri[i];
-    }
-  }
-  return out;
-}
-
 // tinygltf hands back images it decoded (data URIs) without their URI: write their bytes,
 // kept as they were read (Image::as_is), back as a data URI of their own MIME type. Images
 // with a URI (a file) or in a buffer view are left to tinygltf, which keeps both as they were.
@@ -118,10 +105,10 @@ glm::dmat4 matrixOf(const Transform& t) {
 
 std::string fileStem(const std::string& path) { return fs::path(path).stem().string(); }
 
+}  // namespace
 
-// The new animation's channels for the joint nodes (see gltf_character.h).
-tinygltf::Animation buildAnimation(tinygltf::Model& m, const std::string& character, const GltfAnimation& rig, const MotionClip& clip,
-                                   const std::string& name) {
+std::vector<detail::GltfNodeKeys> detail::characterNodeKeys(const tinygltf::Model& m, const std::string& character, const GltfAnimation& rig,
+                                                            const MotionClip& clip) {
   const Skeleton& s = rig.skeleton;
   const int nodeCount = static_cast<int>(m.nodes.size());
   std::vector<int> parentNode(nodeCount, -1);
@@ -182,16 +169,8 @@ tinygltf::Animation buildAnimation(tinygltf::Model& m, const std::string& charac
     }
   }
 
-  tinygltf::Animation anim;
-  anim.name = name;
-  std::vector<float> times(frames);
-  for (int f = 0; f < frames; ++f) times[f] = static_cast<float>(static_cast<double>(f) * clip.frameTime());
-  detail::GltfPacker pack(m);
-  const int input = pack.floats(times, 1, TINYGLTF_TYPE_SCALAR, 0, true);
-  auto channel = [&](int node, const char* path, const std::vector<float>& values, int components, int type) {
-    detail::addLinearChannel(anim, input, pack.floats(values, components, type, 0, false), node, path);
-  };
   // In joint order (root first), so that the file reads in the skeleton's order.
+  std::vector<detail::GltfNodeKeys> out;
   for (int j = 0; j < s.jointCount(); ++j) {
     const int n = rig.joint_nodes[j];
     if (n < 0) continue;
@@ -204,7 +183,13 @@ tinygltf::Animation buildAnimation(tinygltf::Model& m, const std::string& charac
       moves = moves || glm::length(parentLinear * (k.t - rest.t)) > 1e-6;
       for (int c = 0; c < 3; ++c) scales = scales || std::fabs(k.s[c] - rest.s[c]) > 1e-6 * std::max(1.0, std::fabs(rest.s[c]));
     }
-    std::vector<float> rotation, translation, scale;
+    detail::GltfNodeKeys keysOf;
+    keysOf.node = n;
+    keysOf.moves = moves;
+    keysOf.scales = scales;
+    std::vector<float>& rotation = keysOf.rotation;
+    std::vector<float>& translation = keysOf.translation;
+    std::vector<float>& scale = keysOf.scale;
     glm::dquat previous = rest.q;
     for (int f = 0; f < frames; ++f) {
       const NodeTrs& k = keys[static_cast<std::size_t>(f) * nodeCount + n];
@@ -215,9 +200,31 @@ tinygltf::Animation buildAnimation(tinygltf::Model& m, const std::string& charac
       translation.insert(translation.end(), {static_cast<float>(k.t.x), static_cast<float>(k.t.y), static_cast<float>(k.t.z)});
       scale.insert(scale.end(), {static_cast<float>(k.s.x), static_cast<float>(k.s.y), static_cast<float>(k.s.z)});
     }
-    if (moves) channel(n, "translation", translation, 3, TINYGLTF_TYPE_VEC3);
-    channel(n, "rotation", rotation, 4, TINYGLTF_TYPE_VEC4);
-    if (scales) channel(n, "scale", scale, 3, TINYGLTF_TYPE_VEC3);
+    out.push_back(std::move(keysOf));
+  }
+  return out;
+}
+
+namespace {
+
+// The new animation's channels for the joint nodes (see gltf_character.h).
+tinygltf::Animation buildAnimation(tinygltf::Model& m, const std::string& character, const GltfAnimation& rig, const MotionClip& clip,
+                                   const std::string& name) {
+  const std::vector<detail::GltfNodeKeys> keys = detail::characterNodeKeys(m, character, rig, clip);
+  tinygltf::Animation anim;
+  anim.name = name;
+  const int frames = clip.frameCount();
+  std::vector<float> times(frames);
+  for (int f = 0; f < frames; ++f) times[f] = static_cast<float>(static_cast<double>(f) * clip.frameTime());
+  detail::GltfPacker pack(m);
+  const int input = pack.floats(times, 1, TINYGLTF_TYPE_SCALAR, 0, true);
+  auto channel = [&](int node, const char* path, const std::vector<float>& values, int components, int type) {
+    detail::addLinearChannel(anim, input, pack.floats(values, components, type, 0, false), node, path);
+  };
+  for (const detail::GltfNodeKeys& k : keys) {
+    if (k.moves) channel(k.node, "translation", k.translation, 3, TINYGLTF_TYPE_VEC3);
+    channel(k.node, "rotation", k.rotation, 4, TINYGLTF_TYPE_VEC4);
+    if (k.scales) channel(k.node, "scale", k.scale, 3, TINYGLTF_TYPE_VEC3);
   }
   return anim;
 }
@@ -301,7 +308,7 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character, 
     } else if (!uri.empty()) {
       j["buffers"][k]["uri"] = uri;
       if (outFolder != inFolder) {
-        beside.push_back({(outFolder / percentDecoded(uri)).string(), std::string(m.buffers[k].data.begin(), m.buffers[k].data.end())});
+        beside.push_back({(outFolder / detail::percentDecoded(uri)).string(), std::string(m.buffers[k].data.begin(), m.buffers[k].data.end())});
       }
     }
   }
@@ -309,7 +316,7 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character, 
   if (outFolder != inFolder) {
     for (const tinygltf::Image& image : m.images) {
       if (image.uri.empty() || isDataUri(image.uri)) continue;
-      const fs::path rel = fs::path(percentDecoded(image.uri)).lexically_normal();
+      const fs::path rel = fs::path(detail::percentDecoded(image.uri)).lexically_normal();
       if (rel.is_absolute() || rel.empty() || *rel.begin() == "..") continue;  // outside the folder: left as the file had it
       std::error_code ec;
       if (!fs::is_regular_file(inFolder / rel, ec)) continue;

@@ -1,11 +1,16 @@
 #include "tools/batch_merge.h"
 
+#include <cctype>
 #include <filesystem>
 #include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "formats/atomic_file.h"
+#include "formats/detail/gltf_image.h"
 #include "formats/detail/input_file.h"
 #include "formats/input_error.h"
 #include "tools/batch_hash.h"
@@ -15,6 +20,48 @@
 #include "tools/commands.h"
 
 namespace kine::cli {
+
+namespace {
+
+bool endsWithLower(const std::string& s, const std::string& tail) {
+  if (s.size() < tail.size()) return false;
+  for (std::size_t k = 0; k < tail.size(); ++k) {
+    if (std::tolower(static_cast<unsigned char>(s[s.size() - tail.size() + k])) != tail[k]) return false;
+  }
+  return true;
+}
+
+// A character from a glTF rig comes into the library whole, so kine crowd can show it with its
+// own meshes and textures: CHARACTER/character.glb, or CHARACTER/character.gltf with the
+// buffers and images it names beside it (their relative paths kept). Paths relative to LIBRARY.
+std::vector<std::pair<std::string, std::string>> rigCopy(const BatchCharacter& c) {
+  std::vector<std::pair<std::string, std::string>> out;
+  const std::string bytes = formats::detail::readText(c.file);
+  if (endsWithLower(c.file, ".glb")) {
+    out.push_back({c.name + "/character.glb", bytes});
+    return out;
+  }
+  out.push_back({c.name + "/character.gltf", bytes});
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(bytes);
+  } catch (const nlohmann::json::exception&) {
+    throw formats::InputError(c.file + ": expected a glTF's JSON, found text that does not parse");
+  }
+  for (const char* list : {"buffers", "images"}) {
+    if (!j.contains(list) || !j[list].is_array()) continue;
+    for (const nlohmann::json& item : j[list]) {
+      if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
+      const std::string uri = item["uri"];
+      if (uri.rfind("data:", 0) == 0) continue;
+      const std::string bytesOf = formats::detail::readGltfExternalFile(c.file, uri, std::string(list) + "' URI");
+      out.push_back({c.name + "/" + std::filesystem::path(formats::detail::percentDecoded(uri)).lexically_normal().generic_string(), bytesOf});
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 int mergeBatch(const std::string& dir, const std::string& library) {
   // No run may change the jobs' files while they are checked and copied.
@@ -33,6 +80,17 @@ int mergeBatch(const std::string& dir, const std::string& library) {
   index["batch"] = std::filesystem::absolute(dir).lexically_normal().string();
   index["characters"] = nlohmann::ordered_json::array();
   for (const BatchCharacter& c : plan.characters) index["characters"].push_back(c.name);
+  // Characters from glTF rigs: their files copied, with the skin kine read of them.
+  std::vector<formats::FileContents> rigFiles;
+  nlohmann::ordered_json rigs = nlohmann::ordered_json::object();
+  for (const BatchCharacter& c : plan.characters) {
+    if (c.file.empty() || !(endsWithLower(c.file, ".glb") || endsWithLower(c.file, ".gltf"))) continue;
+    const std::vector<std::pair<std::string, std::string>> copy = rigCopy(c);
+    nlohmann::ordered_json rig = {{"file", copy.front().first}, {"sha256", sha256Hex(copy.front().second)}, {"source", c.file}};
+    if (c.rig.skin >= 0) rig["skin"] = c.rig.skin;
+    rigs[c.name] = rig;
+    for (const auto& [rel, bytes] : copy) rigFiles.push_back({library + "/" + rel, bytes});
+  }
   index["actions"] = nlohmann::ordered_json::array();
   for (const BatchAction& a : plan.actions) index["actions"].push_back(a.name);
   nlohmann::ordered_json entries = nlohmann::ordered_json::array(), leftOut = nlohmann::ordered_json::array();
@@ -84,7 +142,9 @@ int mergeBatch(const std::string& dir, const std::string& library) {
     throw formats::InputError(jobsFilePath(dir) + ": expected at least one finished job to merge, found none of " + std::to_string(plan.jobs.size()) +
                               " done (run kine batch run " + dir + " first)");
   }
+  if (!rigs.empty()) index["rigs"] = rigs;
   index["entries"] = entries;
+  files.insert(files.begin(), rigFiles.begin(), rigFiles.end());
   index["left_out"] = leftOut;
   const std::string indexPath = library + "/" + kLibraryIndexName;
   files.push_back({indexPath, index.dump(2) + "\n"});  // last: a library is only there once its copies are

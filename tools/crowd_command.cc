@@ -24,11 +24,14 @@
 #include "formats/detail/input_file.h"
 #include "formats/detail/json_text.h"
 #include "formats/input_error.h"
+#include "kine/retarget.h"
+#include "kine/roles.h"
 #include "learn/bake.h"
 #include "tools/batch_hash.h"
 #include "tools/batch_merge.h"
 #include "tools/commands.h"
 #include "tools/output_path.h"
+#include "tools/rig_file.h"
 
 namespace kine::cli {
 
@@ -44,12 +47,45 @@ struct CrowdArgs {
   bool no_scene = false;
 };
 
+// A library character from the user's glTF rig (library.json's "rigs"): its copy in the library.
+struct LibraryRig {
+  std::string file, sha256;
+  int skin = -1;
+};
+
 struct LibraryEntry {
   std::string character, action, file;
   int variant = 1;
   std::string sha256;
   std::string label() const { return character + " " + action + " v" + std::to_string(variant); }
 };
+
+// A library file's name, checked: inside the library.
+std::string insideLibrary(const std::string& where, const std::string& file) {
+  if (std::filesystem::path(file).is_absolute() || file.find("..") != std::string::npos) {
+    throw formats::InputError(where + ": expected a \"file\" inside the library, found \"" + file + "\"");
+  }
+  return file;
+}
+
+// LIBRARY/library.json's "rigs" (libraries merged before rigs were copied have none): character -> rig.
+std::map<std::string, LibraryRig> readLibraryRigs(const std::string& library) {
+  const std::string path = library + "/" + kLibraryIndexName;
+  const nlohmann::json j = formats::detail::parseJson(formats::detail::readText(path), path);
+  std::map<std::string, LibraryRig> out;
+  if (!j.is_object() || !j.contains("rigs")) return out;
+  if (!j["rigs"].is_object()) throw formats::InputError(path + ": expected \"rigs\" to be an object {character: rig}, found " + j["rigs"].dump());
+  for (auto it = j["rigs"].begin(); it != j["rigs"].end(); ++it) {
+    const nlohmann::json& r = it.value();
+    const std::string where = path + ": rigs." + it.key();
+    if (!r.is_object() || !r.contains("file") || !r["file"].is_string() || !r.contains("sha256") || !r["sha256"].is_string() ||
+        (r.contains("skin") && !r["skin"].is_number_integer())) {
+      throw formats::InputError(where + ": expected an object with \"file\" and \"sha256\" (and an integer \"skin\"), found " + r.dump());
+    }
+    out[it.key()] = {insideLibrary(where, r["file"]), r["sha256"], r.value("skin", -1)};
+  }
+  return out;
+}
 
 // LIBRARY/library.json, checked: every entry's keys typed, its file inside the library.
 std::vector<LibraryEntry> readLibrary(const std::string& library, const std::string& onlyAction) {
@@ -70,11 +106,7 @@ std::vector<LibraryEntry> readLibrary(const std::string& library, const std::str
         !e["sha256"].is_string()) {
       throw formats::InputError(where + ": expected an object with \"character\", \"action\", \"variant\", \"file\" and \"sha256\", found " + e.dump());
     }
-    LibraryEntry le{e["character"], e["action"], e["file"], e["variant"].get<int>(), e["sha256"]};
-    const std::filesystem::path file(le.file);
-    if (file.is_absolute() || le.file.find("..") != std::string::npos) {
-      throw formats::InputError(where + ": expected a \"file\" inside the library, found \"" + le.file + "\"");
-    }
+    LibraryEntry le{e["character"], e["action"], insideLibrary(where, e["file"]), e["variant"].get<int>(), e["sha256"]};
     if (onlyAction.empty() || le.action == onlyAction) entries.push_back(le);
   }
   if (entries.empty()) {
@@ -196,8 +228,10 @@ Runner addCrowdCommand(CLI::App& app) {
       for (const std::string& f : filesWritten(out, format)) written.push_back(f);
     }
     const std::vector<LibraryEntry> entries = readLibrary(a->library, a->action);
+    const std::map<std::string, LibraryRig> libraryRigs = readLibraryRigs(a->library);
     std::vector<std::string> inputs = {a->library + "/" + kLibraryIndexName};
     for (const LibraryEntry& e : entries) inputs.push_back(a->library + "/" + e.file);
+    for (const auto& [character, rig] : libraryRigs) inputs.push_back(a->library + "/" + rig.file);
     checkOutputsAreNotInputs("-o", written, inputs);
 
     const std::vector<std::size_t> order = interleaved(entries);
@@ -208,6 +242,7 @@ Runner addCrowdCommand(CLI::App& app) {
     std::vector<formats::LoadedAction> actions;
     std::vector<MotionClip> clips;
     std::vector<std::string> collisions;
+    std::vector<learn::BakeReport> bakeReports;
     actions.reserve(used);
     clips.reserve(used);
     learn::BakeOptions bake;
@@ -220,10 +255,59 @@ Runner addCrowdCommand(CLI::App& app) {
         throw formats::InputError(path + ": expected the bytes library.json records (sha256 " + e.sha256 + "), found others (changed after kine batch merge?)");
       }
       actions.push_back(formats::readActionJson(path));
-      learn::BakeReport report;
+      learn::BakeReport& report = bakeReports.emplace_back();
       clips.push_back(learn::bakeRecorded(*actions.back().task, actions.back().recorded, bake, &report));
       if (report.first_collision_frame >= 0) collisions.push_back(e.label() + ": collision at frame " + std::to_string(report.first_collision_frame));
       loadedOf[order[k]] = k;
+    }
+
+    // Characters from the user's glTF rigs: each read once (as kine retarget reads a target), and
+    // each variant of it retargeted onto it with its hand on the knob and its feet planted, as
+    // `kine retarget ACTION --to RIG --contacts` does: the glTF shows the rig, the MAXScript the Biped.
+    std::map<std::string, std::unique_ptr<formats::CrowdRig>> rigOf;
+    std::vector<MotionClip> rigClips(used);
+    std::vector<std::string> contactMisses;
+    for (std::size_t k = 0; k < used && gltf; ++k) {
+      const LibraryEntry& e = entries[order[k]];
+      const auto found = libraryRigs.find(e.character);
+      if (found == libraryRigs.end()) continue;
+      auto& rig = rigOf[e.character];
+      const std::string rigPath = a->library + "/" + found->second.file;
+      RigOptions rigOptions;
+      rigOptions.skin = found->second.skin;
+      if (!rig) {
+        if (sha256Hex(formats::detail::readText(rigPath)) != found->second.sha256) {
+          throw formats::InputError(rigPath + ": expected the bytes library.json records (sha256 " + found->second.sha256 +
+                                    "), found others (changed after kine batch merge?)");
+        }
+        Rig read = loadRig(rigPath, false, rigOptions);
+        rig = std::make_unique<formats::CrowdRig>();
+        rig->file = rigPath;
+        rig->character.skeleton = std::move(read.skeleton);
+        rig->character.clip = std::move(read.clip);
+        rig->character.joint_nodes = std::move(read.joint_nodes);
+      }
+      const Skeleton& source = actions[k].task->skeleton();
+      const RoleMap sourceRoles = mapRoles(source), rigRoles = mapRoles(rig->character.skeleton);
+      try {
+        requireBodyRoles(rig->character.skeleton, rigRoles);
+      } catch (const std::invalid_argument& error) {
+        throw formats::InputError(rigPath + ": the character " + error.what());
+      }
+      const ContactOptions contacts = knobContacts(actions[k], clips[k], bakeReports[k]);
+      RetargetOptions options;
+      options.motion_joint = rootMotionJoint(rig->character.skeleton, rigRoles, &rig->character.clip);
+      options.contacts = &contacts;
+      RetargetReport report;
+      rigClips[k] = retargetClip(source, sourceRoles, clips[k], rig->character.skeleton, rigRoles, options, &report);
+      for (const ContactResult& c : report.contacts) {
+        const float promise = c.foot ? 0.01f : 0.02f;
+        if (c.max_error_m <= promise) continue;
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "%s: its %s misses its contact by %.3f m (promise %.2f m) over frames %d-%d on %s", e.label().c_str(),
+                      c.foot ? "foot" : "hand", c.max_error_m, promise, c.first_frame, c.last_frame, found->second.file.c_str());
+        contactMisses.push_back(buf);
+      }
     }
 
     // One skeleton per character: its variants point at its first one (one mesh in the glTF).
@@ -249,6 +333,11 @@ Runner addCrowdCommand(CLI::App& app) {
       m.biped = actions[loaded].character;
       m.label = entries[order[slot]].label();
       m.root_name = crowdRootName(m.skeleton->name(0), k + 1);
+      const auto rig = rigOf.find(entries[order[slot]].character);
+      if (rig != rigOf.end()) {
+        m.rig = rig->second.get();
+        m.rig_clip = &rigClips[loaded];
+      }
       const Scene& scene = actions[loaded].task->world().scene();
       if (!a->no_scene && !scene.objects.empty()) m.scene = &scene;
       if (static_cast<std::size_t>(k) < used && m.scene) variantFootprint[loaded] = formats::crowdFootprint(m);
@@ -327,7 +416,7 @@ Runner addCrowdCommand(CLI::App& app) {
     for (int k = 0; k < n; ++k) {
       const formats::CrowdMember& m = crowd[k];
       std::cout << "  " << m.root_name << ": " << m.label << " at (" << number2(m.place.x) << ", " << number2(m.place.z) << "), from "
-                << number2(m.offset_frames / static_cast<double>(a->fps)) << " s\n";
+                << number2(m.offset_frames / static_cast<double>(a->fps)) << " s" << (m.rig ? ", in the glTF as " + m.rig->file : "") << "\n";
     }
     // What was written, and per character: a crowd's files grow by a small constant per character.
     std::cout << "kine crowd: sizes:";
@@ -345,6 +434,7 @@ Runner addCrowdCommand(CLI::App& app) {
       std::cerr << "kine crowd: " << n << " characters but " << order.size() << " variants in the library: characters " << order.size() + 1 << " to "
                 << n << " repeat the variants of characters 1 to " << n - order.size() << " in turn (each at its own place and offset)\n";
     }
+    for (const std::string& miss : contactMisses) std::cerr << "kine crowd: note: " << miss << ", which the shot shows\n";
     // A variant's baked contact with its own scene: kine export of that variant reports it (exit 1).
     for (const std::string& c : collisions) {
       std::cerr << "kine crowd: note: " << c << " in its own scene" << (scenes ? ", which the shot shows" : " (not part of the crowd)") << "\n";

@@ -55,8 +55,6 @@ std::string decodableImageType(const std::string& bytes) {
   return png ? "image/png" : "image/jpeg";
 }
 
-namespace {
-
 std::string percentDecoded(const std::string& s) {
   const auto hex = [](char c) {
     return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
@@ -72,6 +70,8 @@ std::string percentDecoded(const std::string& s) {
   }
   return out;
 }
+
+namespace {
 
 std::string kindOf(mode_t mode) {
   if (S_ISLNK(mode)) return "a symbolic link";

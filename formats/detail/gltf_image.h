@@ -21,6 +21,9 @@ bool decodeImageRgba8(const unsigned char* bytes, int size, int& width, int& hei
 // whole (decodeImageRgba8); empty otherwise.
 std::string decodableImageType(const std::string& bytes);
 
+// A relative URI's path as a file name: %XX decoded, as the glTF spec reads relative URIs.
+std::string percentDecoded(const std::string& uri);
+
 // The bytes of the file that `uri` (as written in the glTF at `gltf_path`: relative,
 // percent-encoded) names. The rule, for buffers and images alike: no scheme, no absolute path,
 // nothing outside the glTF's folder after `..` is resolved, no symbolic link at any part of

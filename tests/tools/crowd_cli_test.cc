@@ -223,9 +223,9 @@ TEST(Crowd, EightCharactersOfThreeVariantsInAssimpAtTheirPlacesMovingAsTheirVari
 }
 
 // three.js's reading of a file (tests/data/foreign/measure_three.mjs: GLTFLoader in node, no
-// kine code), at the given times.
-nlohmann::json threeReads(const std::string& file, const std::string& times) {
-  const std::string command = std::string(KINE_NODE) + " " + KINE_VALIDATOR + "/../../tests/data/foreign/measure_three.mjs " + file + " --nodes --times " + times;
+// kine code), every node, with measure_three's `args` (--times, --animation).
+nlohmann::json threeMeasures(const std::string& file, const std::string& args) {
+  const std::string command = std::string(KINE_NODE) + " " + KINE_VALIDATOR + "/../../tests/data/foreign/measure_three.mjs " + file + " --nodes " + args;
   FILE* pipe = popen(command.c_str(), "r");
   std::string text;
   char buf[65536];
@@ -234,6 +234,9 @@ nlohmann::json threeReads(const std::string& file, const std::string& times) {
   if (pipe) pclose(pipe);
   return nlohmann::json::parse(text, nullptr, false);
 }
+
+// The same at the given times.
+nlohmann::json threeReads(const std::string& file, const std::string& times) { return threeMeasures(file, "--times " + times); }
 
 // The shot: each member opens a door of its own, the scene of the job that learned it, placed
 // with it; three.js finds each member's knob at its place plus where the job's action.json says
@@ -410,3 +413,151 @@ TEST(Crowd, BadInputIsExitTwoNamingTheFileOrOptionAndNothingIsWritten) {
 }
 
 }  // namespace
+
+namespace {
+
+// Standard base64 (the truth file's PNG).
+std::string base64Decoded(const std::string& text) {
+  const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  int bits = 0, value = 0;
+  for (char c : text) {
+    const std::size_t v = alphabet.find(c);
+    if (v == std::string::npos) continue;  // '=' and line breaks
+    value = (value << 6) | static_cast<int>(v);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out += static_cast<char>((value >> bits) & 0xff);
+    }
+  }
+  return out;
+}
+
+// A GLB's JSON chunk, parsed (independently of kine's reader).
+nlohmann::json glbJson(const std::string& bytes) {
+  if (bytes.size() < 20 || bytes.compare(0, 4, "glTF") != 0) return nullptr;
+  const auto u32 = [&](std::size_t at) {
+    return static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at])) | static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + 1])) << 8 |
+           static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + 2])) << 16 | static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + 3])) << 24;
+  };
+  return nlohmann::json::parse(bytes.substr(20, u32(12)), nullptr, false);
+}
+
+glm::dvec3 jointPosition(const nlohmann::json& joints, const std::string& name) {
+  for (const auto& j : joints) {
+    if (j["name"].is_string() && j["name"] == name) return glm::dvec3(j["position"][0], j["position"][1], j["position"][2]);
+  }
+  ADD_FAILURE() << "no node " << name;
+  return glm::dvec3(0.0);
+}
+
+}  // namespace
+
+// A library character from the user's textured glTF rig (tests/data/character, made by a Python
+// generator independent of kine's writers) is in the crowd's glTF as that rig: three.js draws
+// each of its members with the rig's own skinned mesh, skinned to the member's own copies of
+// the joints, as tall as three.js draws the rig itself, at the member's place, and moving as
+// `kine retarget ACTION --to RIG --contacts` moves the rig; the texture image is in the file
+// once (the bytes the generator wrote), shared by the members; the validator finds no error;
+// the MAXScript keeps a Biped for every member.
+TEST(Crowd, AMemberFromTheUsersTexturedRigIsThatRigWithItsMeshAndTexture) {
+  const std::string dir = work("rig");
+  const std::string data = std::string(KINE_VALIDATOR) + "/../../tests/data";
+  const std::string rig = data + "/character/textured_character.glb";
+  writeText(dir + "/manifest.json", "{\"characters\": [{\"name\": \"b1\", \"biped\": {\"height\": 1.6}}, {\"name\": \"tex\", \"file\": \"" + rig +
+                                        "\"}], \"actions\": [{\"task\": \"door\", \"control\": \"fk\", \"scene\": \"" + data +
+                                        "/scenes/near_door.json\"}], \"variants\": 2, \"seed\": 3}\n");
+  ASSERT_EQ(runKine("batch plan " + dir + "/manifest.json -o " + dir + "/batch").status, 0);
+  const auto run = runKine("batch run " + dir + "/batch");
+  ASSERT_EQ(run.status, 0) << run.out << run.err;
+  ASSERT_EQ(runKine("batch merge " + dir + "/batch -o " + dir + "/library").status, 0);
+  const nlohmann::json index = readJson(dir + "/library/library.json");
+  ASSERT_TRUE(index.contains("rigs") && index["rigs"].contains("tex")) << index.dump(1);
+  EXPECT_EQ(slurpFile(dir + "/library/" + index["rigs"]["tex"]["file"].get<std::string>()), slurpFile(rig)) << "the rig copied whole";
+
+  const auto r = runKine("crowd " + dir + "/library -n 4 --layout line --max-offset 0 -o " + dir + "/crowd.glb -o " + dir + "/crowd.ms");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const std::vector<Placed> placed = placedLines(r.out);
+  ASSERT_EQ(placed.size(), 4u) << r.out;
+  std::string report;
+  EXPECT_TRUE(validatorAccepts(dir + "/crowd.glb", report)) << report;
+
+  // The texture: one image in the file, the generator's PNG, its bytes once in the whole file.
+  const std::string bytes = slurpFile(dir + "/crowd.glb");
+  const nlohmann::json json = glbJson(bytes);
+  ASSERT_TRUE(json.is_object());
+  const std::string png = base64Decoded(readJson(data + "/character/textured_character.truth.json")["image_png_base64"]);
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(json["images"].size(), 1u);
+  const std::size_t first = bytes.find(png);
+  EXPECT_NE(first, std::string::npos) << "the rig's PNG is in the crowd";
+  EXPECT_EQ(bytes.find(png, first + 1), std::string::npos) << "the rig's PNG is in the crowd once";
+  ASSERT_EQ(json["textures"].size(), 1u);
+  bool textured = false;
+  for (const auto& m : json["materials"]) textured = textured || (m.contains("pbrMetallicRoughness") && m["pbrMetallicRoughness"].contains("baseColorTexture"));
+  EXPECT_TRUE(textured);
+
+  // three.js: the rig itself, and the crowd at rest and as it plays.
+  const nlohmann::json input = threeMeasures(rig, "");
+  ASSERT_TRUE(input.is_object() && input.contains("rest")) << input.dump().substr(0, 300);
+  double inputBody = 0;
+  glm::dvec3 inputCentre(0.0);
+  for (const auto& m : input["rest"]["skinned_meshes"]) {
+    if (m["name"] != "Body") continue;
+    inputBody = m["height"];
+    inputCentre = 0.5 * (glm::dvec3(m["min"][0], m["min"][1], m["min"][2]) + glm::dvec3(m["max"][0], m["max"][1], m["max"][2]));
+  }
+  ASSERT_GT(inputBody, 1.0);
+  std::string times;
+  int rigMembers = 0;
+  for (std::size_t k = 0; k < placed.size(); ++k) {
+    if (placed[k].label.rfind("tex ", 0) != 0) continue;
+    ++rigMembers;
+    for (double t : {0.0, 1.0, 2.0}) times += (times.empty() ? "" : ",") + std::to_string(placed[k].seconds + t);
+  }
+  ASSERT_EQ(rigMembers, 2) << r.out;
+  const nlohmann::json crowd = threeMeasures(dir + "/crowd.glb", "--times " + times);
+  ASSERT_TRUE(crowd.is_object() && crowd.contains("samples")) << crowd.dump().substr(0, 300);
+  int sample = 0;
+  for (std::size_t k = 0; k < placed.size(); ++k) {
+    const Placed& p = placed[k];
+    if (p.label.rfind("tex ", 0) != 0) continue;
+    const std::string suffix = std::string(k + 1 < 10 ? "_0" : "_") + std::to_string(k + 1);
+    // Its own skinned mesh over its own joints, as tall as the rig and at its place.
+    const nlohmann::json* body = nullptr;
+    for (const auto& m : crowd["rest"]["skinned_meshes"]) {
+      if (m["name"] == std::string("Body") + suffix) body = &m;
+    }
+    ASSERT_NE(body, nullptr) << p.root << ": no skinned mesh Body" << suffix;
+    EXPECT_NEAR((*body)["height"].get<double>(), inputBody, 0.01 * inputBody) << p.root;
+    const glm::dvec3 centre = 0.5 * (glm::dvec3((*body)["min"][0], (*body)["min"][1], (*body)["min"][2]) +
+                                     glm::dvec3((*body)["max"][0], (*body)["max"][1], (*body)["max"][2]));
+    EXPECT_LT(glm::length(centre - (inputCentre + p.place)), 0.01) << p.root << ": at its place";
+    const nlohmann::json& skin = json["skins"][(*body)["skin"].get<int>()];
+    EXPECT_EQ(skin["joints"].size(), 25u);
+    for (const auto& j : skin["joints"]) {
+      const std::string name = json["nodes"][j.get<int>()]["name"];
+      EXPECT_TRUE(name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) << p.root << ": joint " << name << " of another member";
+    }
+    // It moves as the rig retargeted alone moves, moved by its place and started at its offset.
+    const std::string variant = p.label.substr(p.label.size() - 2);
+    const std::string alone = dir + "/alone_" + variant + ".glb";
+    const auto retarget = runKine("retarget " + dir + "/library/tex/door-fk/" + variant + ".json --to " + rig + " --contacts -o " + alone);
+    ASSERT_EQ(retarget.status, 0) << retarget.err;
+    const nlohmann::json solo = threeMeasures(alone, "--animation 'open door' --times 0,1,2");
+    ASSERT_TRUE(solo.is_object() && solo.contains("samples")) << solo.dump().substr(0, 300);
+    for (int s = 0; s < 3; ++s, ++sample) {
+      for (const char* joint : {"mixamorig:Hips", "mixamorig:RightHand", "mixamorig:LeftFoot", "HairTip"}) {
+        const glm::dvec3 inCrowd = jointPosition(crowd["samples"][sample]["joints"], std::string(joint) + suffix) - p.place;
+        const glm::dvec3 own = jointPosition(solo["samples"][s]["joints"], joint);
+        EXPECT_LT(glm::length(inCrowd - own), 0.002) << p.root << " " << joint << " at " << s << " s of its action";
+      }
+    }
+  }
+  // The MAXScript: a Biped for every member, the rig's as its job learned it.
+  const std::string ms = slurpFile(dir + "/crowd.ms");
+  std::size_t bipeds = 0;
+  for (std::size_t at = ms.find("biped.createNew"); at != std::string::npos; at = ms.find("biped.createNew", at + 1)) ++bipeds;
+  EXPECT_EQ(bipeds, 4u);
+}
