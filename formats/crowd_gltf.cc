@@ -14,6 +14,7 @@
 #include "formats/atomic_file.h"
 #include "formats/detail/gltf_body.h"
 #include "formats/detail/gltf_character_keys.h"
+#include "formats/detail/gltf_model.h"
 #include "formats/detail/gltf_pack.h"
 #include "formats/detail/gltf_rig_copy.h"
 #include "formats/detail/gltf_scene.h"
@@ -34,6 +35,23 @@ std::string numbered(std::size_t k) {
 }
 
 }  // namespace
+
+bool gltfCharacterHasMesh(const std::string& file) {
+  tinygltf::Model m;
+  detail::loadGltfModel(file, m, false);
+  const int scene = m.defaultScene >= 0 && m.defaultScene < static_cast<int>(m.scenes.size()) ? m.defaultScene : 0;
+  std::vector<int> stack = m.scenes.empty() ? std::vector<int>() : m.scenes[scene].nodes;
+  std::vector<char> seen(m.nodes.size(), 0);
+  while (!stack.empty()) {
+    const int n = stack.back();
+    stack.pop_back();
+    if (n < 0 || n >= static_cast<int>(m.nodes.size()) || seen[n]) continue;
+    seen[n] = 1;
+    if (m.nodes[n].mesh >= 0 && m.nodes[n].mesh < static_cast<int>(m.meshes.size())) return true;
+    stack.insert(stack.end(), m.nodes[n].children.begin(), m.nodes[n].children.end());
+  }
+  return false;
+}
 
 GltfBytes crowdGltfBytes(const std::vector<CrowdMember>& crowd, const std::string& fileName, const GltfWriteOptions& o) {
   checkCrowd(crowd);

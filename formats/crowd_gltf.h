@@ -20,6 +20,11 @@
 
 namespace kine::formats {
 
+// Whether the glTF character in `file` has a mesh in its scene to show (a rig of bones alone
+// has none, and kine crowd shows it as the Biped its job learned on). InputError naming the
+// file when it does not load.
+bool gltfCharacterHasMesh(const std::string& file);
+
 // The bytes (GLB, or .gltf JSON and its .bin) and the atomic write, as gltfBytes/writeGltf.
 // Throws std::invalid_argument for a crowd checkCrowd refuses or a character over 255 joints.
 GltfBytes crowdGltfBytes(const std::vector<CrowdMember>& crowd, const std::string& file_name, const GltfWriteOptions& options = {});

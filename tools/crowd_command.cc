@@ -271,22 +271,31 @@ Runner addCrowdCommand(CLI::App& app) {
       const LibraryEntry& e = entries[order[k]];
       const auto found = libraryRigs.find(e.character);
       if (found == libraryRigs.end()) continue;
-      auto& rig = rigOf[e.character];
       const std::string rigPath = a->library + "/" + found->second.file;
-      RigOptions rigOptions;
-      rigOptions.skin = found->second.skin;
-      if (!rig) {
+      auto known = rigOf.find(e.character);
+      if (known == rigOf.end()) {
         if (sha256Hex(formats::detail::readText(rigPath)) != found->second.sha256) {
           throw formats::InputError(rigPath + ": expected the bytes library.json records (sha256 " + found->second.sha256 +
                                     "), found others (changed after kine batch merge?)");
         }
-        Rig read = loadRig(rigPath, false, rigOptions);
-        rig = std::make_unique<formats::CrowdRig>();
-        rig->file = rigPath;
-        rig->character.skeleton = std::move(read.skeleton);
-        rig->character.clip = std::move(read.clip);
-        rig->character.joint_nodes = std::move(read.joint_nodes);
+        std::unique_ptr<formats::CrowdRig> read;
+        if (formats::gltfCharacterHasMesh(rigPath)) {
+          RigOptions rigOptions;
+          rigOptions.skin = found->second.skin;
+          Rig r = loadRig(rigPath, false, rigOptions);
+          read = std::make_unique<formats::CrowdRig>();
+          read->file = rigPath;
+          read->character.skeleton = std::move(r.skeleton);
+          read->character.clip = std::move(r.clip);
+          read->character.joint_nodes = std::move(r.joint_nodes);
+        } else {
+          // Bones alone: nothing of the rig to show, so the Biped's boxes stand in for it.
+          std::cerr << "kine crowd: " << rigPath << " has no mesh: " << e.character << " is in the glTF as the Biped its jobs learned on\n";
+        }
+        known = rigOf.emplace(e.character, std::move(read)).first;
       }
+      if (!known->second) continue;
+      formats::CrowdRig* rig = known->second.get();
       const Skeleton& source = actions[k].task->skeleton();
       const RoleMap sourceRoles = mapRoles(source), rigRoles = mapRoles(rig->character.skeleton);
       try {
@@ -334,7 +343,7 @@ Runner addCrowdCommand(CLI::App& app) {
       m.label = entries[order[slot]].label();
       m.root_name = crowdRootName(m.skeleton->name(0), k + 1);
       const auto rig = rigOf.find(entries[order[slot]].character);
-      if (rig != rigOf.end()) {
+      if (rig != rigOf.end() && rig->second) {
         m.rig = rig->second.get();
         m.rig_clip = &rigClips[loaded];
       }

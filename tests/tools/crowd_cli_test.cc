@@ -460,13 +460,13 @@ glm::dvec3 jointPosition(const nlohmann::json& joints, const std::string& name) 
 // the joints, as tall as three.js draws the rig itself, at the member's place, and moving as
 // `kine retarget ACTION --to RIG --contacts` moves the rig; the texture image is in the file
 // once (the bytes the generator wrote), shared by the members; the validator finds no error;
-// the MAXScript keeps a Biped for every member.
+// the MAXScript keeps a Biped for every member. A rig of bones alone stays its Biped's boxes.
 TEST(Crowd, AMemberFromTheUsersTexturedRigIsThatRigWithItsMeshAndTexture) {
   const std::string dir = work("rig");
   const std::string data = std::string(KINE_VALIDATOR) + "/../../tests/data";
   const std::string rig = data + "/character/textured_character.glb";
   writeText(dir + "/manifest.json", "{\"characters\": [{\"name\": \"b1\", \"biped\": {\"height\": 1.6}}, {\"name\": \"tex\", \"file\": \"" + rig +
-                                        "\"}], \"actions\": [{\"task\": \"door\", \"control\": \"fk\", \"scene\": \"" + data +
+                                        "\"}, {\"name\": \"bones\", \"file\": \"" + data + "/bones_along_x.glb\"}], \"actions\": [{\"task\": \"door\", \"control\": \"fk\", \"scene\": \"" + data +
                                         "/scenes/near_door.json\"}], \"variants\": 2, \"seed\": 3}\n");
   ASSERT_EQ(runKine("batch plan " + dir + "/manifest.json -o " + dir + "/batch").status, 0);
   const auto run = runKine("batch run " + dir + "/batch");
@@ -476,10 +476,13 @@ TEST(Crowd, AMemberFromTheUsersTexturedRigIsThatRigWithItsMeshAndTexture) {
   ASSERT_TRUE(index.contains("rigs") && index["rigs"].contains("tex")) << index.dump(1);
   EXPECT_EQ(slurpFile(dir + "/library/" + index["rigs"]["tex"]["file"].get<std::string>()), slurpFile(rig)) << "the rig copied whole";
 
-  const auto r = runKine("crowd " + dir + "/library -n 4 --layout line --max-offset 0 -o " + dir + "/crowd.glb -o " + dir + "/crowd.ms");
+  const auto r = runKine("crowd " + dir + "/library -n 6 --layout line --max-offset 0 -o " + dir + "/crowd.glb -o " + dir + "/crowd.ms");
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   const std::vector<Placed> placed = placedLines(r.out);
-  ASSERT_EQ(placed.size(), 4u) << r.out;
+  ASSERT_EQ(placed.size(), 6u) << r.out;
+  // A rig of bones alone (bones_along_x.glb: a skin, no mesh) has nothing to show: its members
+  // are their Bipeds' boxes, as before, and that is said.
+  EXPECT_NE(r.err.find("bones/character.glb has no mesh: bones is in the glTF as the Biped its jobs learned on"), std::string::npos) << r.err;
   std::string report;
   EXPECT_TRUE(validatorAccepts(dir + "/crowd.glb", report)) << report;
 
@@ -555,9 +558,16 @@ TEST(Crowd, AMemberFromTheUsersTexturedRigIsThatRigWithItsMeshAndTexture) {
       }
     }
   }
+  for (std::size_t k = 0; k < placed.size(); ++k) {
+    if (placed[k].label.rfind("bones ", 0) != 0) continue;
+    const std::string body = std::string(k + 1 < 10 ? "body_0" : "body_") + std::to_string(k + 1);
+    bool found = false;
+    for (const auto& m : crowd["rest"]["skinned_meshes"]) found = found || m["name"] == body;
+    EXPECT_TRUE(found) << placed[k].root << ": its Biped's boxes (" << body << ")";
+  }
   // The MAXScript: a Biped for every member, the rig's as its job learned it.
   const std::string ms = slurpFile(dir + "/crowd.ms");
   std::size_t bipeds = 0;
   for (std::size_t at = ms.find("biped.createNew"); at != std::string::npos; at = ms.find("biped.createNew", at + 1)) ++bipeds;
-  EXPECT_EQ(bipeds, 4u);
+  EXPECT_EQ(bipeds, 6u);
 }
