@@ -29,6 +29,7 @@
 #include "learn/bake.h"
 #include "learn/door_task.h"
 #include "kine/roles.h"
+#include "tests/base64_text.h"
 #include "tests/formats/assimp_world.h"
 
 namespace kine::formats {
@@ -46,30 +47,7 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-std::string base64Decoded(const std::string& s) {
-  auto value = [](char c) -> int {
-    if (c >= 'A' && c <= 'Z') return c - 'A';
-    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-    if (c >= '0' && c <= '9') return c - '0' + 52;
-    if (c == '+') return 62;
-    if (c == '/') return 63;
-    return -1;
-  };
-  std::string out;
-  unsigned bits = 0;
-  int count = 0;
-  for (char c : s) {
-    const int v = value(c);
-    if (v < 0) continue;
-    bits = (bits << 6) | static_cast<unsigned>(v);
-    count += 6;
-    if (count >= 8) {
-      count -= 8;
-      out += static_cast<char>((bits >> count) & 0xFF);
-    }
-  }
-  return out;
-}
+using kine_test::base64Decoded;
 
 // A glTF as its JSON and its buffers' bytes, decoded here (GLB chunks, data URIs, files).
 struct Decoded {

@@ -23,6 +23,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/base64_text.h"
 #include "tests/formats/assimp_world.h"
 #include "tests/tools/cli_run.h"
 #include "tools/batch_hash.h"
@@ -416,23 +417,7 @@ TEST(Crowd, BadInputIsExitTwoNamingTheFileOrOptionAndNothingIsWritten) {
 
 namespace {
 
-// Standard base64 (the truth file's PNG).
-std::string base64Decoded(const std::string& text) {
-  const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  int bits = 0, value = 0;
-  for (char c : text) {
-    const std::size_t v = alphabet.find(c);
-    if (v == std::string::npos) continue;  // '=' and line breaks
-    value = (value << 6) | static_cast<int>(v);
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out += static_cast<char>((value >> bits) & 0xff);
-    }
-  }
-  return out;
-}
+using kine_test::base64Decoded;
 
 // A GLB's JSON chunk, parsed (independently of kine's reader).
 nlohmann::json glbJson(const std::string& bytes) {
