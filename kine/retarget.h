@@ -27,8 +27,9 @@ struct HandContact {
 // source's stance feet, found where a foot stays near the floor and nearly still as the clip
 // plays it (its height and its speed: captured feet skate a few centimetres over a stance);
 // each stance foot of the target is held at one point, where the transfer puts it in the
-// middle of the stance, so that it does not skate at all. IK is blended in and out over
-// `blend_frames` outside each contact, so the motion stays smooth.
+// middle of the stance, so that it does not skate at all. Outside each contact the correction
+// IK made at its nearer end fades out over `blend_frames`, so the motion stays smooth and a
+// contact the transfer already keeps (the proportions scaled alike) changes no frame.
 struct ContactOptions {
   bool feet = true;
   std::vector<HandContact> hands;

@@ -55,8 +55,6 @@ std::string decodableImageType(const std::string& bytes) {
   return png ? "image/png" : "image/jpeg";
 }
 
-namespace {
-
 std::string percentDecoded(const std::string& s) {
   const auto hex = [](char c) {
     return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
@@ -72,8 +70,6 @@ std::string percentDecoded(const std::string& s) {
   }
   return out;
 }
-
-}  // namespace
 
 std::string readGltfExternalFile(const std::string& gltf_path, const std::string& uri, const std::string& what, UriForm form) {
   const std::string shown = printable(uri.size() > 200 ? uri.substr(0, 200) + "..." : uri);
