@@ -49,6 +49,22 @@ glm::quat between(const glm::vec3& a, const glm::vec3& b) {
   return glm::normalize(glm::quat(1.0f + d, c.x, c.y, c.z));
 }
 
+// Where a standing rig faces at rest, on the ground plane: left x up, its left taken across
+// the hips and the shoulders (the left thigh and upper arm less the right ones), so the roles'
+// own sides say it whichever way the rig was built. Zero when the rest gives no left (the
+// thighs and arms over one another).
+glm::vec3 restFacing(const Skeleton& s, const RoleMap& roles, const Pose& rest) {
+  glm::vec3 left(0.0f);
+  for (const Role r : {Role::kThigh, Role::kUpperArm}) {
+    const int l = roles.joint(r, Side::kLeft), rt = roles.joint(r, Side::kRight);
+    if (l >= 0 && rt >= 0) left += rest.world[l].translation - rest.world[rt].translation;
+  }
+  left.y = 0.0f;
+  const float size = legLength(s, roles);
+  if (!(glm::length(left) > 0.05f * size)) return glm::vec3(0.0f);
+  return glm::normalize(glm::cross(left, glm::vec3(0.0f, 1.0f, 0.0f)));
+}
+
 struct Interval {
   int first, last;
 };
@@ -217,6 +233,23 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
   requireBodyRoles(src, srcRoles);
   requireBodyRoles(trg, trgRoles);
   const Pose srcRest(src), trgRest(trg);
+  // The source's world turned about +Y so that it faces where the target faces (a rig built
+  // facing -Z walks forward, not backwards): its bones, its root motion and its hand points.
+  // Rests that stand upright only; a rest whose facing is not given (arms and legs over one
+  // another) is not turned.
+  const auto upright = [](const Skeleton& s, const RoleMap& r) {
+    try {
+      return measureBody(s, r).upright;
+    } catch (const std::invalid_argument&) {
+      return false;
+    }
+  };
+  const bool bothStand = upright(src, srcRoles) && upright(trg, trgRoles);
+  const glm::vec3 facingS = restFacing(src, srcRoles, srcRest), facingT = restFacing(trg, trgRoles, trgRest);
+  const float turn = bothStand && glm::length(facingS) > 0.5f && glm::length(facingT) > 0.5f
+                         ? std::atan2(glm::cross(facingS, facingT).y, glm::dot(facingS, facingT))
+                         : 0.0f;
+  const glm::quat yaw = glm::angleAxis(turn, glm::vec3(0.0f, 1.0f, 0.0f)), unyaw = glm::inverse(yaw);
 
   // Source joint for each target joint, and the rest alignment A (world).
   const int n = trg.jointCount();
@@ -241,7 +274,7 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
     const int tj = trgRoles.joint(next), sj = srcRoles.joint(srcNext);
     if (tj >= 0 && sj >= 0 && !(next == k)) {
       const glm::vec3 dt = trgRest.world[tj].translation - trgRest.world[j].translation;
-      const glm::vec3 ds = srcRest.world[sj].translation - srcRest.world[s].translation;
+      const glm::vec3 ds = yaw * (srcRest.world[sj].translation - srcRest.world[s].translation);
       if (glm::length(dt) > 1e-6f && glm::length(ds) > 1e-6f) align[j] = between(glm::normalize(dt), glm::normalize(ds));
     }
   }
@@ -272,14 +305,6 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
   for (int j = 0; j < src.jointCount(); ++j) lowestRestS = std::min(lowestRestS, srcRest.world[j].translation.y);
   const float standS = restHipsS.y - lowestRestS, standT = restHipsT.y - lowestT;
   // Only rests that stand give such heights (a Z-up or lying rest has none along Y): else the legs.
-  const auto upright = [](const Skeleton& s, const RoleMap& r) {
-    try {
-      return measureBody(s, r).upright;
-    } catch (const std::invalid_argument&) {
-      return false;
-    }
-  };
-  const bool bothStand = upright(src, srcRoles) && upright(trg, trgRoles);
   const float heightScale = bothStand && standS > 1e-6f && standT > 1e-6f ? standT / standS : scale;
   const int carrier = options.motion_joint >= 0 && options.motion_joint < n ? options.motion_joint : rootMotionJoint(trg, trgRoles, nullptr);
 
@@ -292,9 +317,9 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
   Pose srcPose(src), trgPose(trg);
   for (int f = 0; f < clip.frameCount(); ++f) {
     poseAtFrame(src, clip, f, srcPose);
-    const glm::vec3 hipsNow = srcPose.world[hipsS].translation;
-    const glm::vec3 goal(restHipsT.x + (hipsNow.x - restHipsS.x) * scale, floorT + (hipsNow.y - floorS) * heightScale,
-                         restHipsT.z + (hipsNow.z - restHipsS.z) * scale);
+    const glm::vec3 travel = yaw * (srcPose.world[hipsS].translation - restHipsS);  // turned; yaw keeps y
+    const glm::vec3 goal(restHipsT.x + travel.x * scale, floorT + (srcPose.world[hipsS].translation.y - floorS) * heightScale,
+                         restHipsT.z + travel.z * scale);
     // Parent before child: each joint's world rotation is set, then its local follows.
     setRestPose(trg, trgPose);
     for (int j = 0; j < n; ++j) {
@@ -304,7 +329,7 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
       if (sourceOf[j] >= 0) {
         const int s = sourceOf[j];
         const glm::quat world =
-            srcPose.world[s].rotation * glm::inverse(srcRest.world[s].rotation) * align[j] * trgRest.world[j].rotation;
+            yaw * srcPose.world[s].rotation * glm::inverse(srcRest.world[s].rotation) * unyaw * align[j] * trgRest.world[j].rotation;
         local = glm::normalize(glm::inverse(parentWorld) * world);
       }
       trgPose.local_rotations[j] = local;
@@ -322,9 +347,12 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
   rep.root_scale = scale;
   rep.mapped_joints = mapped;
   rep.motion_joint = carrier;
+  rep.turn_radians = turn;
   MotionClip built = buildClip(trg, out);
   if (options.contacts) {
-    keepContacts(src, srcRoles, ws, floorS, trg, trgRoles, *options.contacts, built, out, rep);
+    ContactOptions turned = *options.contacts;
+    for (HandContact& h : turned.hands) h.point = yaw * h.point;
+    keepContacts(src, srcRoles, ws, floorS, trg, trgRoles, turned, built, out, rep);
     built = buildClip(trg, std::move(out));
   }
   if (report) *report = rep;

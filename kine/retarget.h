@@ -7,7 +7,12 @@
 // world translation of the source's hips role, whichever joint carries it (the root, or a
 // child of a still root as in Bandai Namco's files), scaled by the ratio of leg lengths
 // (measured along the bones, so any rest pose works) and put on the target joint that
-// carries its own motion (the hips, or the root above them).
+// carries its own motion (the hips, or the root above them). When both rests stand upright and
+// face different ways (each rig's facing is left x up, its left across the thighs and upper
+// arms), the source's world is first turned about +Y through the origin to face the target's
+// way: with D = W_src(t) * inv(W_src_rest) and Y that turn,
+//   W_trg(t) = Y * D * inv(Y) * A * W_trg_rest,  A against the turned source's rest bones,
+// and the root travel and the hand contacts' points are turned by Y too.
 #pragma once
 
 #include "kine/motion_clip.h"
@@ -20,7 +25,7 @@ namespace kine {
 struct HandContact {
   Side side = Side::kRight;
   int first_frame = 0, last_frame = 0;
-  glm::vec3 point{0.0f};  // world, metres: where the source's hand joint is at first_frame
+  glm::vec3 point{0.0f};  // the source's world, metres: where its hand joint is at first_frame (turned with the source)
 };
 
 // Contacts kept by two-bone IK after the transfer: the hands listed, and (if `feet`) the
@@ -53,6 +58,7 @@ struct RetargetReport {
   float root_scale = 1.0f;  // target leg length / source leg length
   int mapped_joints = 0;
   int motion_joint = 0;            // the target joint that carries the root motion
+  float turn_radians = 0.0f;       // the source's world turned by this about +Y, through the origin, to the target's facing
   int stances = 0;                 // foot contacts held
   float max_foot_slide_m = 0.0f;   // largest drift of a held foot within its stance
   float max_hand_error_m = 0.0f;   // largest distance of a held hand from its point

@@ -13,6 +13,7 @@
 #include "formats/gltf_character.h"
 #include "formats/input_error.h"
 #include "kine/retarget.h"
+#include "kine/scene.h"
 #include "kine/roles.h"
 #include "formats/maxscript.h"
 #include "kine/clip_edit.h"
@@ -118,8 +119,9 @@ std::string exportOntoCharacter(const formats::LoadedAction& a, const std::strin
   const ContactOptions contacts = knobContacts(a, clip, report);
   if (options.scene) ro.contacts = &contacts;
   MotionClip moved;
+  RetargetReport retargeted;
   try {
-    moved = retargetClip(biped, bipedRoles, clip, character.skeleton, characterRoles, ro);
+    moved = retargetClip(biped, bipedRoles, clip, character.skeleton, characterRoles, ro, &retargeted);
   } catch (const std::invalid_argument& e) {
     throw formats::InputError(characterPath + ": " + e.what());
   }
@@ -128,6 +130,10 @@ std::string exportOntoCharacter(const formats::LoadedAction& a, const std::strin
   rig.joint_nodes = character.joint_nodes;
   formats::CharacterAnimationOptions inUnits = options;
   inUnits.metres_per_unit = character.metres_per_unit;
+  // A character facing another way than the Biped: the scene turned with the motion.
+  const Scene turned = options.scene && retargeted.turn_radians != 0.0f ? placed(*options.scene, Placement{glm::vec3(0.0f), retargeted.turn_radians})
+                                                                        : Scene{};
+  if (options.scene && retargeted.turn_radians != 0.0f) inUnits.scene = &turned;
   formats::writeCharacterAnimation(characterPath, rig, moved, out, inUnits);
   char buf[256];
   std::snprintf(buf, sizeof buf, "%d frames at %g fps (%.2f s) onto %s as '%s', %s", report.frames, fps, report.duration_seconds,

@@ -19,6 +19,7 @@
 #include "kine/body_measure.h"
 #include "kine/fk.h"
 #include "kine/retarget.h"
+#include "kine/scene.h"
 #include "learn/bake.h"
 #include "tools/commands.h"
 #include "tools/output_path.h"
@@ -248,6 +249,12 @@ Runner addRetargetCommand(CLI::App& app) {
       std::cerr << "kine retarget: nothing written (--force writes it anyway)\n";
       return kExitFailed;
     }
+    // The scene turned with the source, to where the target faces.
+    Scene turnedScene;
+    if (scene && report.turn_radians != 0.0f) {
+      turnedScene = placed(*scene, Placement{glm::vec3(0.0f), report.turn_radians});
+      scene = &turnedScene;
+    }
     try {
       if (gltfTarget) {
         formats::GltfAnimation character;
@@ -293,6 +300,7 @@ Runner addRetargetCommand(CLI::App& app) {
       j["frames"] = out.frameCount();
       j["root_scale"] = report.root_scale;
       j["root_motion_joint"] = target.skeleton.name(report.motion_joint);
+      j["turn_degrees"] = glm::degrees(report.turn_radians);
       nlohmann::ordered_json mapped = nlohmann::ordered_json::array();
       for (int t = 0; t < target.skeleton.jointCount(); ++t) {
         if (!targetRoles.role_of_joint[t]) continue;
@@ -313,6 +321,10 @@ Runner addRetargetCommand(CLI::App& app) {
     } else {
       std::printf("kine retarget: %d target joints mapped by role, root motion on %s scaled by %.3f (leg lengths); wrote %s (%d frames)\n",
                   report.mapped_joints, target.skeleton.name(report.motion_joint).c_str(), report.root_scale, a->out.c_str(), out.frameCount());
+      if (std::fabs(glm::degrees(report.turn_radians)) >= 0.05f) {
+        std::printf("  the source turned %.1f degrees about +Y to face where the target faces (its left x up, at rest)\n",
+                    glm::degrees(report.turn_radians));
+      }
       if (gltfTarget) {
         std::printf("  the character of %s kept whole, animation '%s' %s\n", a->target.c_str(), animationName.c_str(),
                     a->replace.empty() ? "added" : "replaced");

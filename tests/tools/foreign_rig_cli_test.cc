@@ -8,7 +8,9 @@
 // - the character three.js draws keeps its height (joints and skinned mesh) within 1%, and
 //   stands on the floor;
 // - a mocap walk (Blender's BVH) retargeted onto it keeps its size;
-// - glTF -> BVH -> glTF keeps the height within 0.5%.
+// - glTF -> BVH -> glTF keeps the height within 0.5%;
+// - a rig built facing -Z gets the motion turned to its facing: it walks forward, and its hand
+//   reaches the knob of the door scene turned with it.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -67,6 +69,20 @@ const nlohmann::json* jointNamed(const nlohmann::json& joints, const std::string
   return nullptr;
 }
 
+// The way a character faces at rest, as the tool that wrote it places its hands (its truth):
+// left x up, as an angle about +Y from +Z.
+double facingAngle(const nlohmann::json& truth) {
+  const nlohmann::json &l = truth["rest"]["joints"]["left_hand"]["position"], &r = truth["rest"]["joints"]["right_hand"]["position"];
+  const double lx = l[0].get<double>() - r[0].get<double>(), lz = l[2].get<double>() - r[2].get<double>();
+  return std::atan2(-lz, lx);  // forward = left x up = (-lz, 0, lx)
+}
+
+// A point of a world facing +Z (the Biped's, the learned action's) turned about +Y by `angle`.
+nlohmann::json turnedBy(const nlohmann::json& p, double angle) {
+  const double x = p[0].get<double>(), y = p[1].get<double>(), z = p[2].get<double>();
+  return {std::cos(angle) * x + std::sin(angle) * z, y, -std::sin(angle) * x + std::cos(angle) * z};
+}
+
 struct Fixture {
   const char* file;
   const char* left_hand;  // the hand joints' names in the file
@@ -82,6 +98,7 @@ const Fixture kHumanoids[] = {
     {"three_uuid", "5193f0ce-d5ef-4d3c-adc3-7eacd31c568c", "0562be33-ebac-4a44-ab3f-5762e2094264"},
     {"assimp_export", "mixamorig:LeftHand", "mixamorig:RightHand"},
     {"fbx_two_skins", "mixamorig:LeftHand", "mixamorig:RightHand", 0.01},
+    {"facing_back_blender", "Bone.010", "Bone.020"},  // faces -Z: Blender's default names, roles by shape
 };
 
 class ForeignCharacter : public testing::TestWithParam<Fixture> {};
@@ -166,6 +183,9 @@ TEST_P(ForeignCharacter, LearnsRetargetsWithContactsAndKeepsItsHeightAsThreeJsDr
   const nlohmann::json baked = nlohmann::json::parse(runKine("inspect --json " + dir + "/fk/action.json").out);
   const int touchFrame = baked["touch_frame"].get<int>(), openFrame = baked["door_open_frame"].get<int>();
   ASSERT_GE(touchFrame, 0);
+  // The action faces +Z, as the Biped learned it; the character faces its own way, and the
+  // motion (and the knob with it) is turned to it.
+  const double facing = facingAngle(truth);
   int touching = 0;
   for (std::size_t k = 0; k < sampled.size(); ++k) {
     const nlohmann::json& sample = played["samples"][k];
@@ -177,7 +197,7 @@ TEST_P(ForeignCharacter, LearnsRetargetsWithContactsAndKeepsItsHeightAsThreeJsDr
     if (k == 0) {
       EXPECT_NEAR(mesh["height"].get<double>(), meshHeight, 0.01 * meshHeight) << "standing at the start";
     }
-    const nlohmann::json& learnedHand = source["frames"][sampled[k]][sourceHand];
+    const nlohmann::json learnedHand = turnedBy(source["frames"][sampled[k]][sourceHand], facing);
     if (sampled[k] < touchFrame || sampled[k] > openFrame) continue;
     const nlohmann::json* hand = jointNamed(sample["joints"], right ? fx.right_hand : fx.left_hand);
     ASSERT_NE(hand, nullptr);
@@ -187,6 +207,20 @@ TEST_P(ForeignCharacter, LearnsRetargetsWithContactsAndKeepsItsHeightAsThreeJsDr
     ++touching;
   }
   EXPECT_GT(touching, 0) << "no sampled frame of the touch";
+
+  // With the door scene (a character in metres only): three.js finds the knob where the
+  // action had it, turned with the motion to the character's facing, and the hand on it.
+  if (unit != 1.0) return;
+  const std::string withScene = dir + "/with_scene.glb";
+  const CommandResult ws = runKine("retarget " + dir + "/fk/action.json --to " + rig + " -o " + withScene + " --contacts --with-scene");
+  ASSERT_EQ(ws.status, 0) << ws.out << ws.err;
+  const nlohmann::json atTouch = threeReads(withScene, "--nodes --animation 'open door' --times " + std::to_string(touchFrame / 30.0));
+  ASSERT_FALSE(atTouch.is_null());
+  const nlohmann::json* knob = jointNamed(atTouch["samples"][0]["joints"], "knob");
+  const nlohmann::json* hand = jointNamed(atTouch["samples"][0]["joints"], right ? fx.right_hand : fx.left_hand);
+  ASSERT_TRUE(knob && hand) << withScene << ": no knob node or hand joint";
+  EXPECT_LT(distance((*knob)["position"], turnedBy(action["scene"]["knob"], facing)), 0.006) << fx.file << ": the knob where the action had it, turned";
+  EXPECT_LT(distance((*hand)["position"], turnedBy(source["frames"][touchFrame][sourceHand], facing)), 0.02) << fx.file << ": the hand at the touch";
 }
 
 // Blender's walk (a mocap-style BVH: root OFFSET and absolute position channels) onto the
@@ -209,6 +243,17 @@ TEST_P(ForeignCharacter, AMocapWalkKeepsTheCharactersSize) {
   for (const nlohmann::json& sample : played["samples"]) {
     EXPECT_GT(sample["mesh"]["min"][1].get<double>() * fx.units_m, -0.015) << fx.file << " t=" << sample["time"];
   }
+  // Forward in the character's own facing (a rig facing -Z walks towards -Z): the hips' travel
+  // from 0 to 2 s (2.4 m in the source, scaled by the legs) lies along where it faces.
+  const nlohmann::json* hipsEnd = jointNamed(played["samples"][4]["joints"], truth["rest"]["joints"]["hips"]["name"].get<std::string>());
+  ASSERT_NE(hipsEnd, nullptr);
+  const double facing = facingAngle(truth);
+  const double dx = ((*hipsEnd)["position"][0].get<double>() - (*hips)["position"][0].get<double>()) * fx.units_m,
+               dz = ((*hipsEnd)["position"][2].get<double>() - (*hips)["position"][2].get<double>()) * fx.units_m;
+  const double forward = dx * std::sin(facing) + dz * std::cos(facing), travel = std::hypot(dx, dz);
+  EXPECT_GT(travel, 1.5) << fx.file << ": the hips travel " << travel << " m in 2 s";
+  EXPECT_GT(forward, 0.99 * travel) << fx.file << ": the hips go " << forward << " m forward of " << travel << " m (facing " << facing * 180 / M_PI
+                                    << " degrees from +Z)";
   // Each stance Blender's walk plants (its truth: the foot still from one frame to another)
   // is still on the character too: the target's foot joint, as three.js plays it, slides at
   // most 1 cm over the stance.
