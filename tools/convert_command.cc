@@ -113,7 +113,9 @@ Source loadSource(const std::string& path, const ConvertArgs& a) {
     MotionClip clip = learn::bakeRecorded(*action->task, action->recorded, bake, nullptr);
     return {action->task->skeleton(), std::move(clip), action, {}};
   }
-  Rig rig = loadRig(path, false, a.rig);
+  RigOptions rigOptions = a.rig;
+  rigOptions.gltf_units = true;  // a converter's centimetres taken as such, as learn and retarget take them
+  Rig rig = loadRig(path, false, rigOptions);
   return {std::move(rig.skeleton), std::move(rig.clip), nullptr, std::move(rig.notes)};
 }
 

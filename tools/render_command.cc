@@ -210,8 +210,11 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
     o.title = std::string("kine: ") + learn::controlName(a.task_options.control) + " " + learn::taskKindName(a.task->kind()) + " action";
     result.touch_frame = report.touch_frame;
   } else {
-    const Rig rig = loadRig(input, false, request.rig);
+    RigOptions rigOptions = request.rig;
+    rigOptions.gltf_units = true;  // a converter's centimetres taken as such (said), as learn and retarget take them
+    const Rig rig = loadRig(input, false, rigOptions);
     printNotes(input, rig);
+    const float unit = static_cast<float>(rig.metres_per_unit);  // the glTF meshes' unit, metres (the rig is in metres)
     const Skeleton& s = rig.skeleton;
     const MotionClip& clip = rig.clip;
     const std::vector<int> chosen = formats::chooseFrames(clip.frameCount(), request.frames);
@@ -259,8 +262,8 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
           const formats::RenderRole role = name == "wall left" || name == "wall right" || name == "lintel" ? formats::RenderRole::kScenery
                                            : name == "door" || name == "knob"                              ? formats::RenderRole::kTarget
                                                                                                             : formats::RenderRole::kBody;
-          rf.triangles.push_back({{t.p[0], t.p[1], t.p[2]}, t.colour, role, t.node});
-          for (const glm::vec3& p : t.p) floor = std::min(floor, p.y);
+          rf.triangles.push_back({{unit * t.p[0], unit * t.p[1], unit * t.p[2]}, t.colour, role, t.node});
+          for (const glm::vec3& p : t.p) floor = std::min(floor, unit * p.y);
         }
       } else {
         appendBoneBoxes(s, pose, size, bone, rf.triangles);

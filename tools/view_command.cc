@@ -87,7 +87,9 @@ view::PageInput actionPage(const std::string& path, float fps, view::Curve& curv
 view::PageInput rigPage(const std::string& path, const std::string& ext, const RigOptions& rigOptions, const std::string& animation) {
   // kine's own reader first: a clear "file: expected X, found Y" for a malformed file, and every
   // index checked before the browser sees it.
-  const Rig rig = loadRig(path, false, rigOptions);
+  RigOptions options = rigOptions;
+  options.gltf_units = true;  // a converter's centimetres taken as such (said), as learn and retarget take them
+  const Rig rig = loadRig(path, false, options);
   printNotes(path, rig);
   view::PageInput page;
   if (ext == ".bvh") {
@@ -99,6 +101,7 @@ view::PageInput rigPage(const std::string& path, const std::string& ext, const R
     return page;
   }
   page.kind = "glb";
+  page.metres_per_unit = rig.metres_per_unit;  // the page draws the file scaled to metres
   if (ext == ".glb") {
     page.model = formats::detail::readText(path);
     if (!view::looksLikeGlb(page.model)) throw formats::InputError(path + ": expected a GLB (glTF 2.0 binary), found another file");
@@ -133,7 +136,7 @@ std::string writeViewFolder(const ViewRequest& request) {
   if (!isAction && ext != ".glb" && ext != ".gltf" && ext != ".bvh") {
     throw std::invalid_argument("FILE: expected an action.json, .glb, .gltf or .bvh, got '" + request.input + "'");
   }
-  if (ext != ".bvh" && !request.rig.units.empty()) throw std::invalid_argument("--units: expected a .bvh with it, got '" + request.input + "'");
+  if (isAction && !request.rig.units.empty()) throw std::invalid_argument("--units: expected a .bvh, .glb or .gltf with it, got '" + request.input + "'");
   if (!isAction && request.fps > 0) throw std::invalid_argument("--fps: expected an action.json with it, got '" + request.input + "'");
   if (!request.animation.empty() && ext != ".glb" && ext != ".gltf") {
     throw std::invalid_argument("--animation: expected a .glb or .gltf with it (its animations by name), got '" + request.input + "'");
@@ -190,7 +193,8 @@ Runner addViewCommand(CLI::App& app) {
   cmd->add_option("--animation", a->animation, "For a .glb or .gltf: the animation the page opens on, by name (default: the last, "
                                                "the one kine retarget or export added)");
   cmd->add_option("--units", a->rig.units,
-                  "For a .bvh: its units, m, cm, mm, in or metres per unit (default: guessed from a human height, and said)");
+                  "For a .bvh, .glb or .gltf: its units, m, cm, mm, in or metres per unit (default: a BVH's guessed from a human height, a "
+                  "glTF's metres unless it is no human height in metres and a converter's centimetres make it one; said)");
   return [a]() {
     const std::string wrote = writeViewFolder(*a);  // first: nothing is printed when it throws
     std::cout << "kine view: wrote " << wrote << "; open it in a browser, from disk or served\n";

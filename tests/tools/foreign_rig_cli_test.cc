@@ -321,6 +321,55 @@ TEST(ForeignUnits, AnFbxConvertedCharacterIsInCentimetres) {
   EXPECT_EQ(learn.err.find("not a human height"), std::string::npos) << learn.err;
 }
 
+// convert, view and render take the FBX-converted character in its centimetres as learn and
+// retarget do, with the same line on stderr, and --units overrides: converted to BVH (kine
+// writes centimetres) three.js's BVHLoader finds the joints as tall, in units, as in the glTF
+// (168.06); to glTF (metres), 1.6806; view's page scales the file to metres; render says it.
+TEST(ForeignUnits, ConvertViewAndRenderTakeAnFbxConvertedCharacterInCentimetres) {
+  const std::string dir = work("fbx_units_commands"), rig = kForeign + "fbx_two_skins.glb";
+  const std::string note = rig + ": units: cm, not glTF's metres (guessed from a 168.1-unit tall rig, as a converter from FBX leaves it; --units to set)\n";
+  const nlohmann::json original = threeReads(rig);
+  ASSERT_FALSE(original.is_null());
+  const double units = original["rest"]["joints_bounds"]["height"].get<double>();  // 168.06
+  ASSERT_NEAR(units, 168.06, 0.1);
+
+  const CommandResult bvh = runKine("convert " + rig + " -o " + dir + "/x.bvh");
+  ASSERT_EQ(bvh.status, 0) << bvh.err;
+  EXPECT_NE(bvh.err.find(note), std::string::npos) << bvh.err;
+  const CommandResult glb = runKine("convert " + rig + " -o " + dir + "/x.glb");
+  ASSERT_EQ(glb.status, 0) << glb.err;
+  EXPECT_NE(glb.err.find(note), std::string::npos) << glb.err;
+  const nlohmann::json inCm = threeReads(dir + "/x.bvh"), inM = threeReads(dir + "/x.glb");
+  ASSERT_FALSE(inCm.is_null() || inM.is_null());
+  EXPECT_NEAR(inCm["rest"]["joints_bounds"]["height"].get<double>(), units, 0.005 * units) << "BVH in centimetres";
+  EXPECT_NEAR(inM["rest"]["joints_bounds"]["height"].get<double>(), 0.01 * units, 0.005 * 0.01 * units) << "glTF in metres";
+  // --units m: the file's units as glTF's metres, no guess (a 168 m character, as asked).
+  const CommandResult asMetres = runKine("convert " + rig + " --units m -o " + dir + "/m.glb");
+  ASSERT_EQ(asMetres.status, 0) << asMetres.err;
+  EXPECT_EQ(asMetres.err.find("guessed"), std::string::npos) << asMetres.err;
+  const nlohmann::json big = threeReads(dir + "/m.glb");
+  ASSERT_FALSE(big.is_null());
+  EXPECT_NEAR(big["rest"]["joints_bounds"]["height"].get<double>(), units, 0.005 * units);
+
+  const CommandResult view = runKine("view " + rig + " -o " + dir + "/page");
+  ASSERT_EQ(view.status, 0) << view.err;
+  EXPECT_NE(view.err.find(note), std::string::npos) << view.err;
+  const std::string html = slurpFile(dir + "/page/index.html");
+  EXPECT_NE(html.find("\"metres_per_unit\":0.01"), std::string::npos) << "the page scales the file to metres";
+  const CommandResult viewM = runKine("view " + rig + " --units m -o " + dir + "/page_m");
+  ASSERT_EQ(viewM.status, 0) << viewM.err;
+  EXPECT_EQ(viewM.err.find("guessed"), std::string::npos) << viewM.err;
+  EXPECT_NE(slurpFile(dir + "/page_m/index.html").find("\"metres_per_unit\":1.0"), std::string::npos);
+
+  const CommandResult render = runKine("render " + rig + " -o " + dir + "/strip.png");
+  ASSERT_EQ(render.status, 0) << render.err;
+  EXPECT_NE(render.err.find(note), std::string::npos) << render.err;
+  const CommandResult renderCm = runKine("render " + rig + " --units cm -o " + dir + "/strip_cm.png");
+  ASSERT_EQ(renderCm.status, 0) << renderCm.err;
+  EXPECT_NE(renderCm.err.find("units: cm (--units), the character 1.681 m tall"), std::string::npos) << renderCm.err;
+  EXPECT_EQ(slurpFile(dir + "/strip.png"), slurpFile(dir + "/strip_cm.png")) << "the guess draws what --units cm draws";
+}
+
 // A rig whose names say nothing (Blender's Bone, Bone.001, ...) facing -Z: its roles come from
 // its shape, and its left is where up x forward points, forward being where the toes point
 // (ankle to toe): the joints Blender built as the left limbs (the truth's roles_by_key, at

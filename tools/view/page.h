@@ -20,7 +20,7 @@ struct PageInput {
   std::string model;         // the GLB bytes or the BVH text
   std::string model_file;    // its name beside index.html ("model.glb")
   double fps = 0;            // 0: from the animation's keys
-  double metres_per_unit = 1;  // BVH: scale to metres
+  double metres_per_unit = 1;  // the model's unit in metres: the page scales it to metres (BVH, or a glTF in centimetres)
   int touch_frame = -1, door_open_frame = -1;  // marked on the timeline; -1: none
   const Curve* curve = nullptr;
   std::string generator;     // "kine 0.1.0"

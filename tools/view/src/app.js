@@ -129,6 +129,8 @@ async function start() {
   const bytes = decodeBase64(document.getElementById('kine-model').textContent);
   const model = config.kind === 'bvh' ? loadBvh(new TextDecoder().decode(bytes), config.metres_per_unit)
                                       : await loadGlb(bytes);
+  // A glTF in another unit than metres (a converter's centimetres): drawn in metres.
+  if (config.kind !== 'bvh' && config.metres_per_unit && config.metres_per_unit !== 1) model.root.scale.multiplyScalar(config.metres_per_unit);
   scene.add(model.root);
   // A character's own lights (KHR_lights_punctual) come with it; keep ours as well.
 
