@@ -322,9 +322,11 @@ TEST(ForeignUnits, AnFbxConvertedCharacterIsInCentimetres) {
 }
 
 // convert, view and render take the FBX-converted character in its centimetres as learn and
-// retarget do, with the same line on stderr, and --units overrides: converted to BVH (kine
-// writes centimetres) three.js's BVHLoader finds the joints as tall, in units, as in the glTF
-// (168.06); to glTF (metres), 1.6806; view's page scales the file to metres; render says it.
+// retarget do, with the same line on stderr, and --units overrides: converted to glTF (metres)
+// three.js finds the joints 1.6806 tall where they stand 168.06 units in the input, and as
+// 168.06 with --units m; the BVH (kine writes centimetres) is 100 times smaller than with
+// --units m (three.js's BVHLoader reads the BVH's rest: its OFFSETs); view's page scales the
+// file to metres; render draws with --units cm what it draws guessing.
 TEST(ForeignUnits, ConvertViewAndRenderTakeAnFbxConvertedCharacterInCentimetres) {
   const std::string dir = work("fbx_units_commands"), rig = kForeign + "fbx_two_skins.glb";
   const std::string note = rig + ": units: cm, not glTF's metres (guessed from a 168.1-unit tall rig, as a converter from FBX leaves it; --units to set)\n";
@@ -341,15 +343,17 @@ TEST(ForeignUnits, ConvertViewAndRenderTakeAnFbxConvertedCharacterInCentimetres)
   EXPECT_NE(glb.err.find(note), std::string::npos) << glb.err;
   const nlohmann::json inCm = threeReads(dir + "/x.bvh"), inM = threeReads(dir + "/x.glb");
   ASSERT_FALSE(inCm.is_null() || inM.is_null());
-  EXPECT_NEAR(inCm["rest"]["joints_bounds"]["height"].get<double>(), units, 0.005 * units) << "BVH in centimetres";
   EXPECT_NEAR(inM["rest"]["joints_bounds"]["height"].get<double>(), 0.01 * units, 0.005 * 0.01 * units) << "glTF in metres";
   // --units m: the file's units as glTF's metres, no guess (a 168 m character, as asked).
   const CommandResult asMetres = runKine("convert " + rig + " --units m -o " + dir + "/m.glb");
   ASSERT_EQ(asMetres.status, 0) << asMetres.err;
   EXPECT_EQ(asMetres.err.find("guessed"), std::string::npos) << asMetres.err;
-  const nlohmann::json big = threeReads(dir + "/m.glb");
-  ASSERT_FALSE(big.is_null());
+  ASSERT_EQ(runKine("convert " + rig + " --units m -o " + dir + "/m.bvh").status, 0);
+  const nlohmann::json big = threeReads(dir + "/m.glb"), bigBvh = threeReads(dir + "/m.bvh");
+  ASSERT_FALSE(big.is_null() || bigBvh.is_null());
   EXPECT_NEAR(big["rest"]["joints_bounds"]["height"].get<double>(), units, 0.005 * units);
+  const double cm = inCm["rest"]["joints_bounds"]["height"].get<double>(), asM = bigBvh["rest"]["joints_bounds"]["height"].get<double>();
+  EXPECT_NEAR(asM / cm, 100.0, 0.01) << "the BVH of the guessed centimetres against that of --units m";
 
   const CommandResult view = runKine("view " + rig + " -o " + dir + "/page");
   ASSERT_EQ(view.status, 0) << view.err;
