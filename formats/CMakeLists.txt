@@ -22,6 +22,7 @@ add_library(kine_formats
   gltf_pose.cc
   gltf_read.cc
   mesh_read.cc
+  motion_file.cc
   maxscript.cc
   options_json.cc
   render.cc

@@ -121,7 +121,7 @@ endif()
 
 # find_package(kine CONFIG) after cmake --install, from a separate project.
 add_test(NAME Install.FindPackageConsumerBuildsAndRuns
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${KINE_NODE})
 set_tests_properties(Install.FindPackageConsumerBuildsAndRuns PROPERTIES TIMEOUT 300)
 
 if(KINE_BUILD_TOOLS)

@@ -4,9 +4,9 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "formats/detail/json_text.h"
 #include "formats/gltf.h"
 #include "formats/input_error.h"
+#include "formats/motion_file.h"
 #include "kine/body_measure.h"
 #include "kine/clip_edit.h"
 #include "tools/commands.h"
@@ -19,8 +19,8 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 void addRigOptions(CLI::App& cmd, RigOptions& o, const std::string& prefix, const std::string& what) {
   cmd.add_option("--" + prefix + "units", o.units,
-                 "Units of " + what + " (BVH; glTF for learn, retarget and export): m, cm, mm, in or metres per unit (default: guessed from a human "
-                 "height, and said)");
+                 "Units of " + what + " (BVH, or glTF): m, cm, mm, in or metres per unit (default: guessed from a human height for a BVH; glTF's "
+                 "metres unless the rig is no human height in them and a converter's centimetres make it one; said)");
   cmd.add_option("--" + prefix + "skin", o.skin, "glTF skin of " + what + " (default: the first with the body roles)")
       ->check(integerIn(0, 1 << 20));
 }
@@ -29,15 +29,9 @@ Rig loadRig(const std::string& path, bool wantMotion, const RigOptions& options)
   if (endsWith(path, ".bvh")) {
     formats::BvhReadOptions ro;
     if (!options.units.empty()) ro.metres_per_unit = formats::parseRigUnits(options.units);
-    const formats::BvhParseResult r = formats::parseBvh(formats::detail::readText(path), path);
-    if (!r.ok) throw formats::InputError(r.error);
-    formats::BvhAnimation a;
-    try {
-      a = formats::toAnimation(r.file, ro);
-    } catch (const std::invalid_argument& e) {
-      throw formats::InputError(path + ": " + e.what());
-    }
-    Rig rig{std::move(a.skeleton), std::move(a.clip), r.file, a.metres_per_unit, true, {}, {}};
+    formats::BvhFile file;
+    formats::BvhAnimation a = formats::readBvh(path, ro, &file);
+    Rig rig{std::move(a.skeleton), std::move(a.clip), std::move(file), a.metres_per_unit, true, {}, {}};
     if (a.units_guessed) rig.notes.push_back(a.units_note);
     // A motion whose rest stands along Z (Blender's exporter writes an armature built in
     // Blender so) is turned to kine's +Y up; a target keeps its own axes (its file is written
@@ -64,19 +58,17 @@ Rig loadRig(const std::string& path, bool wantMotion, const RigOptions& options)
     if (wantMotion && !a.animated) throw formats::InputError(path + ": expected an animation to retarget, found none");
     Rig rig{std::move(a.skeleton), std::move(a.clip), std::nullopt, 1.0, a.animated, std::move(a.joint_nodes), {}};
     if (options.gltf_units) {
-      const double size = rigSize(rig.skeleton);
       double mpu = 1.0;
       char buf[200] = "";
       if (!options.units.empty()) {
         mpu = formats::parseRigUnits(options.units);
-        if (mpu != 1.0) std::snprintf(buf, sizeof buf, "units: %s (--units), the character %.3f m tall", options.units.c_str(), size * mpu);
-      } else if (size > 0 && (size < formats::kPlausibleHeightMin || size > formats::kPlausibleHeightMax)) {
-        const formats::BvhUnitsGuess g = formats::guessUnitsOfSize(size);
-        if (!g.name.empty() && g.metres_per_unit != 1.0) {
-          mpu = g.metres_per_unit;
-          std::snprintf(buf, sizeof buf, "units: %s, not glTF's metres (guessed from a %.1f-unit tall rig, as a converter from FBX leaves it; --units to set)",
-                        g.name.c_str(), size);
+        if (mpu != 1.0) {
+          std::snprintf(buf, sizeof buf, "units: %s (--units), the character %.3f m tall", options.units.c_str(), rigSize(rig.skeleton) * mpu);
         }
+      } else if (const formats::GltfUnitsGuess g = formats::guessGltfUnits(rig.skeleton); g.metres_per_unit != 1.0) {
+        mpu = g.metres_per_unit;
+        std::snprintf(buf, sizeof buf, "units: %s, not glTF's metres (guessed from a %.1f-unit tall rig, as a converter from FBX leaves it; --units to set)",
+                      g.name.c_str(), g.size_units);
       }
       if (mpu != 1.0) {
         Motion scaled = scaleMotion(rig.skeleton, rig.clip, mpu);

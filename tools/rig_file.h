@@ -24,7 +24,8 @@ struct RigOptions {
   // glTF: its world in metres, as glTF defines it, unless it is no human height in metres and
   // a standard unit makes it one (an FBX converter's centimetres: the character 170 units
   // tall); then scaled to metres (Rig::metres_per_unit) and said. `units` sets the unit.
-  // For the commands that measure and move a body (learn --character, retarget, export).
+  // For every command that reads a glTF rig (learn --character, retarget, export, inspect,
+  // convert, view, render).
   bool gltf_units = false;
 };
 
