@@ -1,6 +1,5 @@
 #include "formats/crowd_gltf.h"
 
-#include <cstdio>
 #include <map>
 #include <utility>
 #include <stdexcept>
@@ -29,9 +28,8 @@ const glm::vec4 kPalette[] = {{0.55f, 0.62f, 0.75f, 1.0f}, {0.78f, 0.52f, 0.42f,
                               {0.75f, 0.50f, 0.62f, 1.0f}, {0.60f, 0.60f, 0.58f, 1.0f}};
 
 std::string numbered(std::size_t k) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "%02zu", k + 1);
-  return buf;
+  const std::string n = std::to_string(k + 1);
+  return n.size() < 2 ? "0" + n : n;  // 01, 02, ..., 10, ...
 }
 
 }  // namespace
