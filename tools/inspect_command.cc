@@ -66,6 +66,44 @@ std::string heightLine(const RigHeight& h, const std::string& units, const std::
   return buf;
 }
 
+// The hips' way over the ground (the plane across the up axis), in metres: the path sums the
+// distances between successive frames, the net displacement is the first frame to the last. A
+// clip whose hips go 0.46 m forward and back has a path of 0.92 m and a net displacement of 0.
+struct HipsTravel {
+  int joint = -1;  // -1: no hips role
+  double path_m = 0.0, net_m = 0.0;
+};
+HipsTravel hipsTravel(const Skeleton& s, const MotionClip& clip, double metresPerUnit, bool zUp) {
+  HipsTravel t;
+  t.joint = mapRoles(s).joint(Role::kHips);
+  if (t.joint < 0 || clip.frameCount() == 0) return t;
+  const auto ground = [zUp](const glm::vec3& p) { return zUp ? glm::dvec2(p.x, p.y) : glm::dvec2(p.x, p.z); };
+  Pose pose(s);
+  poseAtFrame(s, clip, 0, pose);
+  const glm::dvec2 first = ground(pose.world[t.joint].translation);
+  glm::dvec2 previous = first;
+  for (int f = 1; f < clip.frameCount(); ++f) {
+    poseAtFrame(s, clip, f, pose);
+    const glm::dvec2 here = ground(pose.world[t.joint].translation);
+    t.path_m += glm::length(here - previous);
+    previous = here;
+  }
+  t.net_m = glm::length(previous - first) * metresPerUnit;
+  t.path_m *= metresPerUnit;
+  return t;
+}
+std::string hipsLine(const Skeleton& s, const HipsTravel& t) {
+  if (t.joint < 0) return "";
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "  hips (%s) over the ground: path %.2f m, net displacement %.2f m (first frame to last)\n",
+                formats::terminalText(s.name(t.joint)).c_str(), t.path_m, t.net_m);
+  return buf;
+}
+nlohmann::ordered_json hipsJson(const Skeleton& s, const HipsTravel& t) {
+  if (t.joint < 0) return nullptr;
+  return {{"joint", s.name(t.joint)}, {"path_m", round6(t.path_m)}, {"net_displacement_m", round6(t.net_m)}};
+}
+
 // --world --json (only together): world positions per frame; --roles: the role map.
 // Returns true when one of them was asked for and printed.
 nlohmann::ordered_json worldJson(const Skeleton& s, const MotionClip& clip);
@@ -142,6 +180,7 @@ Runner addInspectCommand(CLI::App& app) {
         throw;
       }
       if (printRequested(*a, anim.skeleton, anim.clip)) return kExitOk;
+      const HipsTravel travel = hipsTravel(anim.skeleton, anim.clip, metresPerUnit, bvhUp(anim.skeleton) == "+Z");
       int endSites = 0;
       for (const formats::BvhJoint& j : r.file.joints) endSites += j.end_site;
       if (a->json) {
@@ -161,6 +200,7 @@ Runner addInspectCommand(CLI::App& app) {
           if (anim.clip.hasTranslation(k)) moving.push_back(anim.skeleton.name(k));
         }
         j["translated_joints"] = moving;
+        j["hips"] = hipsJson(anim.skeleton, travel);
         std::cout << j.dump(2) << "\n";
       } else {
         std::printf("%s: BVH, %d joints and %d end sites, %d channels a frame, %d frames at %.6g s (%.2f s), root %s\n",
@@ -169,7 +209,7 @@ Runner addInspectCommand(CLI::App& app) {
                     formats::terminalText(r.file.joints[0].name).c_str());
         std::printf("  %s\n", units.c_str());
         std::printf("%s", heightLine(rigHeight(anim.skeleton, metresPerUnit), "", bvhUp(anim.skeleton)).c_str());
-        // Where the locomotion is: position channels whose values move, and how far the hips travel.
+        // Where the locomotion is: position channels whose values move, and the hips' way.
         const int n = anim.skeleton.jointCount(), last = anim.clip.frameCount() - 1;
         std::string moving;
         int withChannels = 0;
@@ -180,18 +220,9 @@ Runner addInspectCommand(CLI::App& app) {
           for (int f = 1; f <= last && !moves; ++f) moves = glm::distance(anim.clip.translation(f, k), anim.clip.translation(0, k)) > 1e-9f;
           if (moves) moving += (moving.empty() ? "" : ", ") + formats::terminalText(anim.skeleton.name(k));
         }
-        const int hips = mapRoles(anim.skeleton).joint(Role::kHips);
         std::printf("  position channels on %d joint%s; moving: %s\n", withChannels, withChannels == 1 ? "" : "s",
                     moving.empty() ? "none" : moving.c_str());
-        if (hips >= 0) {
-          Pose pose(anim.skeleton);
-          poseAtFrame(anim.skeleton, anim.clip, 0, pose);
-          const glm::vec3 start = pose.world[hips].translation;
-          poseAtFrame(anim.skeleton, anim.clip, last, pose);
-          const glm::vec3 d = pose.world[hips].translation - start;
-          std::printf("  hips (%s) travel %.2f m over the ground\n", formats::terminalText(anim.skeleton.name(hips)).c_str(),
-                      std::sqrt(d.x * d.x + d.z * d.z) * metresPerUnit);
-        }
+        std::printf("%s", hipsLine(anim.skeleton, travel).c_str());
       }
       return kExitOk;
     }
@@ -207,6 +238,7 @@ Runner addInspectCommand(CLI::App& app) {
       // glTF is in metres; a rig that is no human height in them but is one in a standard unit
       // (a converter's centimetres) is said in that unit, as learn, retarget and export take it.
       RigHeight height = rigHeight(anim.skeleton, 1.0);
+      double metresPerUnit = 1.0;
       std::string unitName = "m", units = "metres (glTF)";
       if (height.metres < formats::kPlausibleHeightMin || height.metres > formats::kPlausibleHeightMax) {
         const formats::BvhUnitsGuess g = formats::guessUnitsOfSize(height.metres);
@@ -217,8 +249,10 @@ Runner addInspectCommand(CLI::App& app) {
           units = buf;
           unitName = g.name;
           height.metres *= g.metres_per_unit;
+          metresPerUnit = g.metres_per_unit;
         }
       }
+      const HipsTravel travel = anim.animated ? hipsTravel(anim.skeleton, anim.clip, metresPerUnit, false) : HipsTravel{};
       if (a->json) {
         nlohmann::ordered_json j;
         j["format"] = endsWith(a->file, ".glb") ? "glb" : "gltf";
@@ -232,6 +266,7 @@ Runner addInspectCommand(CLI::App& app) {
         j["units"] = unitName;
         j["up"] = "+Y";
         j["start_time"] = anim.start_time;
+        j["hips"] = hipsJson(anim.skeleton, travel);
         nlohmann::ordered_json list = nlohmann::ordered_json::array();
         for (const formats::GltfAnimationInfo& info : animations) {
           list.push_back({{"name", info.name}, {"duration_seconds", info.duration_s}, {"channels", info.channels}});
@@ -244,6 +279,7 @@ Runner addInspectCommand(CLI::App& app) {
                     anim.animated ? (std::to_string(anim.clip.frameCount()) + " frames at " + std::to_string(anim.clip.frameTime()) + " s").c_str()
                                   : "no animation");
         std::printf("%s", heightLine(height, units, "+Y (glTF)").c_str());
+        std::printf("%s", hipsLine(anim.skeleton, travel).c_str());
         std::printf("  %zu animation%s%s\n", animations.size(), animations.size() == 1 ? "" : "s", animations.empty() ? "" : ":");
         for (std::size_t k = 0; k < animations.size(); ++k) {
           std::printf("    %zu '%s': %.2f s, %d channels\n", k, formats::terminalText(animations[k].name).c_str(), animations[k].duration_s, animations[k].channels);
@@ -256,6 +292,7 @@ Runner addInspectCommand(CLI::App& app) {
       learn::BakeReport report;
       const MotionClip clip = learn::bakeRecorded(*action.task, action.recorded, {}, &report);
       if (printRequested(*a, action.task->skeleton(), clip)) return kExitOk;
+      const HipsTravel travel = hipsTravel(action.task->skeleton(), clip, 1.0, false);
       std::string names;
       for (std::size_t k = 0; k < action.recorded.actions.size(); ++k) {
         names += (k ? ", " : "") + action.task->action(action.recorded.actions[k]).name;
@@ -289,6 +326,7 @@ Runner addInspectCommand(CLI::App& app) {
         j["touch_frame"] = report.touch_frame;
         j["door_open_frame"] = report.door_open_frame;
         j["max_foot_slide_m"] = report.max_foot_slide_m;
+        j["hips"] = hipsJson(action.task->skeleton(), travel);
         if (a->verify) {
           j["verified"] = verified.ok;
           if (!verified.ok && verified.step >= 0) j["verify_step"] = verified.step;
@@ -305,6 +343,7 @@ Runner addInspectCommand(CLI::App& app) {
                         : ("COLLISION at frame " + std::to_string(report.first_collision_frame) + ": " + formats::terminalText(report.first_collision)).c_str(),
                     report.max_foot_slide_m);
         std::printf("%s", heightLine(rigHeight(action.task->skeleton(), 1.0), "metres", "+Y").c_str());
+        std::printf("%s", hipsLine(action.task->skeleton(), travel).c_str());
         if (a->verify && verified.ok) {
           std::printf("  verified: the %zu actions re-simulated on the task give every recorded pose (joints within 0.001 degrees, "
                       "root%s within 0.1 mm)%s\n",

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -30,7 +31,7 @@ TEST(RigCli, InspectSaysTheGuessedUnitsAndWhereTheLocomotionIs) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("units: cm (guessed from a 173.0-unit tall rig; --units to set)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("moving: Hips\n"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("hips (Hips) travel 7.00 m over the ground"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("hips (Hips) over the ground: path 7.00 m, net displacement 7.00 m"), std::string::npos) << r.out;
   const auto in = runKine("inspect --json " + kWorld + "inches_rig.bvh");
   ASSERT_EQ(in.status, 0) << in.err;
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(in.out)["metres_per_unit"].get<double>(), 0.0254);
@@ -89,13 +90,54 @@ TEST(RigCli, AContactMissedBeyondItsPromiseIsExitOneAndSaid) {
   EXPECT_TRUE(nlohmann::json::parse(ok.out)["errors"].empty()) << ok.out;
 }
 
+// cmu_like.bvh's rig (centimetres) with the hips moved through the given ground points (x, z
+// in cm), one frame each, every rotation zero: the hips' world position is the root's.
+std::string hipsThrough(const std::string& name, const std::vector<std::pair<double, double>>& ground) {
+  std::istringstream in(slurpFile(std::string(KINE_TEST_DATA) + "/cmu_like.bvh"));
+  std::string text, line, frame;
+  while (std::getline(in, line) && line.rfind("MOTION", 0) != 0) text += line + "\n";
+  while (std::getline(in, line)) frame = line;  // the last line: one frame of every channel
+  std::istringstream values(frame);
+  int channels = 0;
+  for (std::string v; values >> v;) ++channels;
+  text += "MOTION\nFrames: " + std::to_string(ground.size()) + "\nFrame Time: 0.04\n";
+  for (const auto& [x, z] : ground) {
+    text += std::to_string(x) + " 92 " + std::to_string(z);
+    for (int c = 3; c < channels; ++c) text += " 0";
+    text += "\n";
+  }
+  const std::string path = testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(RigCli, InspectNamesTheHipsPathAndTheirNetDisplacement) {
+  // Forward 46 cm and back: a path of 0.92 m, a net displacement of 0.
+  const std::string there = hipsThrough("hips_there_and_back.bvh", {{0, 0}, {0, 23}, {0, 46}, {0, 23}, {0, 0}});
+  const auto r = runKine("inspect --units cm " + there);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("hips (Hips) over the ground: path 0.92 m, net displacement 0.00 m (first frame to last)\n"), std::string::npos) << r.out;
+  // 30 cm sideways, then 40 cm forward: a path of 0.70 m, 0.50 m from the start (3-4-5).
+  const std::string corner = hipsThrough("hips_round_a_corner.bvh", {{0, 0}, {15, 0}, {30, 0}, {30, 20}, {30, 40}});
+  const auto j = runKine("inspect --json --units cm " + corner);
+  ASSERT_EQ(j.status, 0) << j.err;
+  const nlohmann::json hips = nlohmann::json::parse(j.out)["hips"];
+  EXPECT_EQ(hips["joint"], "Hips");
+  EXPECT_NEAR(hips["path_m"].get<double>(), 0.70, 1e-5);
+  EXPECT_NEAR(hips["net_displacement_m"].get<double>(), 0.50, 1e-5);
+  // Metres said as metres: the same file read in metres travels 100 times as far.
+  const auto m = runKine("inspect --json --units m " + corner);
+  ASSERT_EQ(m.status, 0) << m.err;
+  EXPECT_NEAR(nlohmann::json::parse(m.out)["hips"]["path_m"].get<double>(), 70.0, 1e-3);
+}
+
 TEST(RigCli, RetargetingAWalkBelowTheRootTravels) {
   const std::string out = testing::TempDir() + "walk_cmu.bvh";
   const auto r = runKine("retarget " + kWorld + "bandai_like.bvh --to " + std::string(KINE_TEST_DATA) + "/cmu_like.bvh -o " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("bandai_like.bvh: units: cm (guessed"), std::string::npos) << r.err;
   const auto back = runKine("inspect " + out);
-  EXPECT_NE(back.out.find("hips (Hips) travel 7.0"), std::string::npos) << back.out;  // 7 m times the legs' ratio, 1.012
+  EXPECT_NE(back.out.find("net displacement 7.0"), std::string::npos) << back.out;  // 7 m times the legs' ratio, 1.012
 }
 
 TEST(RigCli, LearningOnARigThatIsNotAHumanHeightScalesItAndSaysSo) {
