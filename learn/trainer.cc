@@ -129,7 +129,7 @@ TrainingResult train(const Task& task, const TrainingOptions& options) {
       stableLength = greedyLength;
       stableSince = epoch;
     }
-    if (options.progress && epoch % 16 == 0) options.progress({epoch, data.evaluations, greedyLength, elapsed});
+    if (options.progress) options.progress({epoch, data.evaluations, greedyLength, elapsed});
   }
   if (result.epochs_run > 0 && (result.curve.empty() || result.curve.back().epoch != result.epochs_run)) {
     if (result.curve.size() == kMaxCurvePoints) result.curve.back() = lastPoint;  // never past the bound

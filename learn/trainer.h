@@ -39,7 +39,7 @@ struct TrainingOptions {
   int average_window = 20;       // moving average of actions per epoch, for the curve, 1 to 10^6
   std::uint64_t seed = 1;        // any value
   TableKind table = TableKind::kAuto;  // the Q table's storage; every kind learns the same values
-  std::function<void(const TrainingProgress&)> progress;  // called every 16 epochs, if set
+  std::function<void(const TrainingProgress&)> progress;  // called after every epoch, if set (the caller limits redraws)
 };
 // Throws std::invalid_argument naming the option when out of range.
 void validate(const TrainingOptions& options);

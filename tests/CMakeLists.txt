@@ -88,7 +88,7 @@ else()
 endif()
 
 if(KINE_BUILD_TOOLS)
-  add_executable(tools_tests tools/cli_test.cc)
+  add_executable(tools_tests tools/cli_test.cc tools/progress_line_test.cc ${PROJECT_SOURCE_DIR}/tools/progress_line.cc)
   target_include_directories(tools_tests PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main kine_warnings)
   target_compile_definitions(tools_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_VERSION="${PROJECT_VERSION}"

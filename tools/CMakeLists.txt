@@ -16,7 +16,7 @@ add_custom_command(
   COMMENT "Bundling the kine view page (esbuild)"
   VERBATIM)
 
-add_executable(kine_cli main.cc batch_command.cc batch_hash.cc batch_lock.cc batch_manifest.cc batch_memory.cc batch_merge.cc batch_run.cc character_file.cc convert_command.cc crowd_command.cc export_command.cc inspect_command.cc learn_command.cc learn_run.cc output_path.cc render_command.cc reproduce_command.cc retarget_command.cc rig_file.cc scene_command.cc skeleton_command.cc
+add_executable(kine_cli main.cc batch_command.cc batch_hash.cc batch_lock.cc batch_manifest.cc batch_memory.cc batch_merge.cc batch_run.cc character_file.cc convert_command.cc crowd_command.cc export_command.cc inspect_command.cc learn_command.cc learn_run.cc output_path.cc render_command.cc reproduce_command.cc progress_line.cc retarget_command.cc rig_file.cc scene_command.cc skeleton_command.cc
   view_command.cc view/glb_pack.cc view/page.cc ${CMAKE_CURRENT_BINARY_DIR}/view_assets.cc)
 set_target_properties(kine_cli PROPERTIES OUTPUT_NAME kine RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(kine_cli PRIVATE KINE_VERSION="${PROJECT_VERSION}")

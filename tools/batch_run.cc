@@ -25,6 +25,7 @@
 #include "tools/batch_memory.h"
 #include "tools/commands.h"
 #include "tools/learn_run.h"
+#include "tools/progress_line.h"
 
 namespace kine::cli {
 
@@ -371,7 +372,6 @@ int runBatch(const std::string& dir, const BatchRunOptions& options) {
 
   const int cpus = options.workers > 0 ? options.workers : availableCpus();
   const int workers = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(cpus), std::max<std::size_t>(todo.size(), 1)));
-  const bool terminal = ::isatty(STDERR_FILENO) != 0;
 
   std::mutex mutex;
   std::condition_variable changed;
@@ -401,14 +401,10 @@ int runBatch(const std::string& dir, const BatchRunOptions& options) {
   // The main thread reports: one line per finished job on stdout, a progress line on a terminal.
   std::size_t reported = 0, failed = 0;
   for (const Outcome& o : outcomes) failed += o.result != "solved";
-  bool progressShown = false;
-  const auto clearProgress = [&] {
-    if (progressShown) std::fprintf(stderr, "\r\033[K");
-    progressShown = false;
-  };
+  ProgressLine progress;
   while (reported < todo.size()) {
     std::unique_lock<std::mutex> lock(mutex);
-    changed.wait_for(lock, std::chrono::milliseconds(250), [&] { return !finished.empty(); });
+    changed.wait_for(lock, std::chrono::milliseconds(100), [&] { return !finished.empty(); });
     std::deque<Outcome> batch;
     batch.swap(finished);
     const int now = running;
@@ -417,22 +413,25 @@ int runBatch(const std::string& dir, const BatchRunOptions& options) {
       ++reported;
       failed += o.result != "solved";
       if (!options.json) {
-        clearProgress();
+        progress.clear();
         std::cout << "  " << describe(plan, o) << ", " << seconds(o.wall_seconds) << ", heap " << megabytes(o.heap_bytes) << "\n"
                   << std::flush;
       }
       outcomes.push_back(std::move(o));
     }
-    if (terminal) {
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr, "\r\033[Kkine batch run: %zu of %zu jobs finished, %zu failed, %d running, %.1f s", reported, todo.size(), failed,
-                   now, elapsed);
-      std::fflush(stderr);
-      progressShown = true;
+    if (progress.enabled()) {
+      ProgressState s;
+      s.label = "kine batch run";
+      s.unit = "jobs finished";
+      s.done = static_cast<long long>(reported);
+      s.total = static_cast<long long>(todo.size());
+      s.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      s.details = std::to_string(failed) + " failed, " + std::to_string(now) + " running";
+      progress.show(s);
     }
   }
   for (std::thread& t : pool) t.join();
-  clearProgress();
+  progress.clear();
 
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::sort(outcomes.begin(), outcomes.end(), [](const Outcome& a, const Outcome& b) { return a.job < b.job; });

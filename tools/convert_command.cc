@@ -31,6 +31,7 @@
 #include "learn/bake.h"
 #include "tools/commands.h"
 #include "tools/output_path.h"
+#include "tools/progress_line.h"
 #include "tools/rig_file.h"
 
 namespace kine::cli {
@@ -313,7 +314,7 @@ int convertMany(const ConvertArgs& a) {
   std::vector<std::vector<std::string>> notes(inputs.size());
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex progressMutex;
-  const bool terminal = ::isatty(STDERR_FILENO) == 1;
+  ProgressLine progress;
   auto work = [&]() {
     for (std::size_t k = next++; k < inputs.size(); k = next++) {
       if (errors[k].empty()) {
@@ -325,10 +326,15 @@ int convertMany(const ConvertArgs& a) {
         }
       }
       const std::size_t n = ++done;
-      if (terminal) {
+      if (progress.enabled()) {
+        ProgressState s;
+        s.label = "kine convert";
+        s.unit = "files";
+        s.done = static_cast<long long>(n);
+        s.total = static_cast<long long>(inputs.size());
+        s.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::lock_guard<std::mutex> lock(progressMutex);
-        std::fprintf(stderr, "\rkine convert: %zu/%zu files", n, inputs.size());
-        std::fflush(stderr);
+        progress.show(s);
       }
     }
   };
@@ -338,7 +344,7 @@ int convertMany(const ConvertArgs& a) {
   for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
   for (std::thread& t : pool) t.join();
-  if (terminal) std::fprintf(stderr, "\r\033[K");
+  progress.clear();
 
   // Guesses: each different one once, with how many files it was made for.
   std::map<std::string, std::pair<std::string, int>> noteFirst;

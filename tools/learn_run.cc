@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "formats/action_json.h"
 #include "formats/atomic_file.h"
@@ -17,11 +16,15 @@
 #include "learn/door_task.h"
 #include "tools/commands.h"
 #include "tools/output_path.h"
+#include "tools/progress_line.h"
 
 namespace kine::cli {
 
 namespace {
-bool progressShown = false;
+ProgressLine& learnProgress() {
+  static ProgressLine line;
+  return line;
+}
 
 std::string actionFileName(std::size_t variant) {
   return variant == 0 ? "action.json" : "action-" + std::to_string(variant + 1) + ".json";
@@ -106,20 +109,25 @@ void OutputsMade::file(const std::string& path) {
 }
 
 learn::TrainingOptions withProgress(learn::TrainingOptions options, const std::string& label) {
-  if (!::isatty(STDERR_FILENO)) return options;
-  options.progress = [label](const learn::TrainingProgress& p) {
-    std::fprintf(stderr, "\r\033[K%s: epoch %d, states visited %zu, best %s, %.2f s", label.c_str(), p.epoch, p.states_visited,
-                 p.best_length > 0 ? std::to_string(p.best_length).c_str() : "none", p.elapsed_seconds);
-    std::fflush(stderr);
-    progressShown = true;
+  if (!learnProgress().enabled()) return options;
+  const int limit = options.max_epochs;
+  options.progress = [label, limit](const learn::TrainingProgress& p) {
+    ProgressState s;
+    s.label = label;
+    s.unit = "epoch";
+    s.unit_first = true;
+    s.done = p.epoch;
+    s.total = limit;
+    s.elapsed_seconds = p.elapsed_seconds;
+    s.details = "states visited " + groupedNumber(static_cast<long long>(p.states_visited)) + ", best " +
+                (p.best_length > 0 ? std::to_string(p.best_length) : std::string("none"));
+    s.may_end_early = true;  // solved stops it
+    learnProgress().show(s);
   };
   return options;
 }
 
-void endProgress() {
-  if (progressShown) std::fprintf(stderr, "\r\033[K");
-  progressShown = false;
-}
+void endProgress() { learnProgress().clear(); }
 
 int runLearnJob(const LearnJob& job) {
   learn::validate(job.training);

@@ -66,7 +66,8 @@ class OutputsMade {
   bool keep_ = false;
 };
 
-// Prints "epoch N, states visited V, best L, T s" on one self-overwriting stderr line when
+// Prints "LABEL: epoch N of LIMIT, states visited V, best L, T s, at most E left" on one
+// self-overwriting stderr line (tools/progress_line.h: at most 10 redraws a second) when
 // stderr is a terminal; nothing otherwise.
 learn::TrainingOptions withProgress(learn::TrainingOptions options, const std::string& label);
 void endProgress();
