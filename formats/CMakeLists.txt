@@ -21,6 +21,7 @@ add_library(kine_formats
   gltf_character.cc
   gltf_pose.cc
   gltf_read.cc
+  interrupt_cleanup.cc
   mesh_read.cc
   maxscript.cc
   options_json.cc

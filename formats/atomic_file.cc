@@ -12,6 +12,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "formats/interrupt_cleanup.h"
+
 namespace kine::formats {
 
 namespace {
@@ -125,9 +127,20 @@ struct Temp {
 Temp createTemp(const std::string& shown, const std::string& target) {
   for (int attempt = 0; attempt < 100; ++attempt) {
     Temp t{siblingName(target, "kine-tmp"), -1};
+    removeOnInterrupt(t.path);  // listed before it exists: a Ctrl-C from here on removes it
     t.fd = ::open(t.path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (t.fd < 0 && errno == EEXIST) continue;
-    if (t.fd < 0) fail(shown, std::strerror(errno));
+    if (t.fd < 0) {
+      const int err = errno;
+      keepOnInterrupt(t.path);
+      if (err == EEXIST) continue;
+      fail(shown, std::strerror(err));
+    }
+    if (interrupted()) {  // made while a Ctrl-C is being handled: the process is ending
+      ::close(t.fd);
+      ::unlink(t.path.c_str());
+      keepOnInterrupt(t.path);
+      fail(shown, "interrupted");
+    }
     struct stat st {};
     if (::stat(target.c_str(), &st) == 0 && S_ISREG(st.st_mode)) (void)::fchmod(t.fd, st.st_mode & 07777);
     return t;
@@ -165,6 +178,7 @@ std::string writeTemp(const std::string& shown, const std::string& target, const
   } catch (...) {
     ::close(t.fd);
     ::unlink(t.path.c_str());
+    keepOnInterrupt(t.path);
     throw;
   }
   // The file must hold every byte produced: checked on the file itself before it replaces
@@ -175,6 +189,7 @@ std::string writeTemp(const std::string& shown, const std::string& target, const
   if (err == 0) err = closeErr;
   if (err != 0 || !sized) {
     ::unlink(t.path.c_str());
+    keepOnInterrupt(t.path);
     if (!sized) {
       fail(shown, "the file holds " + std::to_string(st.st_size) + " bytes where " + std::to_string(written) + " were written");
     }
@@ -190,8 +205,10 @@ void writeOne(const std::string& path, const Producer& produce) {
   if (::rename(temp.c_str(), target.c_str()) != 0) {
     const int err = errno;
     ::unlink(temp.c_str());
+    keepOnInterrupt(temp);
     fail(path, std::strerror(err));
   }
+  keepOnInterrupt(temp);
 }
 
 }  // namespace
@@ -227,12 +244,22 @@ void writeFilesAtomically(const std::vector<FileContents>& files) {
     for (const std::string& n : names)
       if (!n.empty()) ::unlink(n.c_str());
   };
+  // Every temporary and backup name off the interrupt list when this returns or throws: by
+  // then each is renamed into place or removed.
+  std::vector<std::string> listed;
+  struct Unlist {
+    std::vector<std::string>& names;
+    ~Unlist() {
+      for (const std::string& n : names) keepOnInterrupt(n);
+    }
+  } unlist{listed};
   try {
     for (std::size_t k = 0; k < files.size(); ++k) {
       const std::string& contents = files[k].contents;
       temps.push_back(writeTemp(files[k].path, targets[k], [&](std::ostream& out) {
         out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
       }));
+      listed.push_back(temps.back());
     }
   } catch (...) {
     removeAll(temps);
@@ -250,11 +277,15 @@ void writeFilesAtomically(const std::vector<FileContents>& files) {
     if (!S_ISREG(st.st_mode)) continue;
     for (int attempt = 0; attempt < 100; ++attempt) {
       const std::string name = siblingName(targets[k], "kine-old");
+      removeOnInterrupt(name);  // a second name only: the old file keeps its own
       if (::link(targets[k].c_str(), name.c_str()) == 0) {
         backups[k] = name;
+        listed.push_back(name);
         break;
       }
-      if (errno != EEXIST) break;
+      const int err = errno;
+      keepOnInterrupt(name);
+      if (err != EEXIST) break;
     }
   }
   for (std::size_t k = 0; k < files.size(); ++k) {

@@ -48,6 +48,7 @@ struct ConvertArgs {
   RigOptions rig;
   double fps = 0.0;  // 0: the source's rate
   bool in_place = false, mirror = false;
+  bool force = false;  // a folder convert: redo outputs newer than their inputs too
 };
 
 std::string lowerExtension(const std::string& path) {
@@ -311,12 +312,32 @@ int convertMany(const ConvertArgs& a) {
     }
   }
 
+  // A rerun (after Ctrl-C, or with files added) redoes only what is out of date, as make
+  // does: an output whose every file is newer than its input is kept, unless --force.
+  std::vector<bool> upToDate(inputs.size(), false);
+  std::size_t skipped = 0;
+  if (!a.force) {
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      if (!errors[k].empty()) continue;
+      const fs::file_time_type input = fs::last_write_time(inputs[k], ec);
+      if (ec) continue;
+      bool newer = true;
+      for (const std::string& f : filesWritten(outputs[k], a.format)) {
+        const fs::file_time_type output = fs::last_write_time(f, ec);
+        newer = newer && !ec && output > input;
+      }
+      upToDate[k] = newer;
+      skipped += newer;
+    }
+  }
+
   std::vector<std::vector<std::string>> notes(inputs.size());
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex progressMutex;
   ProgressLine progress;
   auto work = [&]() {
     for (std::size_t k = next++; k < inputs.size(); k = next++) {
+      if (upToDate[k]) continue;
       if (errors[k].empty()) {
         try {
           convertOne(inputs[k], outputs[k], a.format, a, notes[k]);
@@ -331,7 +352,7 @@ int convertMany(const ConvertArgs& a) {
         s.label = "kine convert";
         s.unit = "files";
         s.done = static_cast<long long>(n);
-        s.total = static_cast<long long>(inputs.size());
+        s.total = static_cast<long long>(inputs.size() - skipped);
         s.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::lock_guard<std::mutex> lock(progressMutex);
         progress.show(s);
@@ -367,11 +388,15 @@ int convertMany(const ConvertArgs& a) {
     std::cerr << "kine convert: " << e << "\n";
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::size_t wrote = inputs.size() - failed - skipped;
   char buf[200];
-  std::snprintf(buf, sizeof buf, "kine convert: wrote %zu of %zu files to %s in %.2f s (%.0f files/s, %zu threads)%s\n",
-                inputs.size() - failed, inputs.size(), a.out.c_str(), seconds, seconds > 0 ? (inputs.size() - failed) / seconds : 0.0,
-                threads, failed ? (", " + std::to_string(failed) + " failed").c_str() : "");
+  std::snprintf(buf, sizeof buf, "kine convert: wrote %zu of %zu files to %s in %.2f s (%.0f files/s, %zu threads)%s\n", wrote,
+                inputs.size(), a.out.c_str(), seconds, seconds > 0 ? wrote / seconds : 0.0, threads,
+                failed ? (", " + std::to_string(failed) + " failed").c_str() : "");
   std::cout << buf;
+  if (skipped > 0) {
+    std::cout << "kine convert: skipped " << skipped << " up to date (each output newer than its input; --force redoes them)\n";
+  }
   return failed ? kExitFailed : kExitOk;
 }
 
@@ -399,6 +424,7 @@ Runner addConvertCommand(CLI::App& app) {
   cmd->add_option("--rest-from", a->rest_from,
                   "Make the pose at this time the rest pose: seconds (1.5) or a source frame (f0); world motion unchanged");
   cmd->add_option("--rotation-order", a->order, "BVH rotation channel order: ZXY, XYZ, ...")->capture_default_str();
+  cmd->add_flag("--force", a->force, "A folder or glob: convert every file, also those whose output is newer than the input (skipped otherwise)");
   return [a]() {
     parseNameProfile(a->names);
     if (!a->up.empty()) resolvedUp(a->up, "bvh");

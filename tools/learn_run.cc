@@ -12,6 +12,7 @@
 #include "formats/atomic_file.h"
 #include "formats/curve.h"
 #include "formats/input_error.h"
+#include "formats/interrupt_cleanup.h"
 #include "learn/bake.h"
 #include "learn/door_task.h"
 #include "tools/commands.h"
@@ -79,23 +80,42 @@ std::vector<std::string> prepareOutputFolder(const std::string& dir) {
     if (p == p.parent_path()) break;
   }
   std::reverse(made.begin(), made.end());
+  // Listed before they exist, so that a Ctrl-C from here on takes them back; they stay listed
+  // for the caller's OutputsMade (or, in reproduce, until the process ends).
+  for (const std::string& f : made) formats::removeOnInterrupt(f, true);
   OutputsMade undo;  // a folder made here that cannot be written to goes again
   undo.folders(made);
   std::filesystem::create_directories(dir, ec);
   if (ec) throw OutputError("cannot write to " + dir + ": " + ec.message());
   const std::string probe = dir + "/.kine-write-test";
+  formats::removeOnInterrupt(probe);
   try {
     formats::writeFileAtomically(probe, "");
   } catch (const std::runtime_error& e) {
+    formats::keepOnInterrupt(probe);
     throw OutputError(e.what());
   }
   std::filesystem::remove(probe, ec);
-  undo.keep();
+  formats::keepOnInterrupt(probe);
+  undo.handOver();
   return made;
+}
+
+void OutputsMade::folders(std::vector<std::string> made) { folders_ = std::move(made); }
+
+void OutputsMade::keep() {
+  keep_ = true;
+  unlist();
+}
+
+void OutputsMade::unlist() {
+  for (const std::string& f : files_) formats::keepOnInterrupt(f);
+  for (const std::string& f : folders_) formats::keepOnInterrupt(f);
 }
 
 OutputsMade::~OutputsMade() {
   if (keep_) return;
+  unlist();
   std::error_code ec;
   for (const std::string& f : files_) std::filesystem::remove(f, ec);
   for (auto it = folders_.rbegin(); it != folders_.rend(); ++it) {
@@ -105,7 +125,9 @@ OutputsMade::~OutputsMade() {
 
 void OutputsMade::file(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(std::filesystem::symlink_status(path, ec))) files_.push_back(path);
+  if (std::filesystem::exists(std::filesystem::symlink_status(path, ec))) return;
+  files_.push_back(path);
+  formats::removeOnInterrupt(path);
 }
 
 learn::TrainingOptions withProgress(learn::TrainingOptions options, const std::string& label) {

@@ -44,24 +44,32 @@ std::vector<std::string> learnOutputFiles(const LearnJob& job);
 
 // Creates the folder if needed and checks that a file can be written there; throws
 // std::runtime_error("cannot write to DIR: reason") otherwise. Returns the folders it made,
-// outermost first (none when `dir` was there).
+// outermost first (none when `dir` was there), listed to be removed on Ctrl-C if empty
+// (formats/interrupt_cleanup.h) until an OutputsMade given them keeps them.
 std::vector<std::string> prepareOutputFolder(const std::string& dir);
 
 // What a command made, taken back unless it finishes: files it created (not those it
 // replaced, which hold complete new bytes) and then the folders it made, if empty. A learn
-// that fails on a full disk leaves nothing behind.
+// that fails on a full disk, or is interrupted by Ctrl-C (formats/interrupt_cleanup.h),
+// leaves nothing behind.
 class OutputsMade {
  public:
   OutputsMade() = default;
   OutputsMade(const OutputsMade&) = delete;
   OutputsMade& operator=(const OutputsMade&) = delete;
   ~OutputsMade();
-  void folders(std::vector<std::string> made) { folders_ = std::move(made); }
+  // Folders from prepareOutputFolder (already listed for an interrupt).
+  void folders(std::vector<std::string> made);
   // Call before writing `path`: it is removed on failure if it did not exist before.
   void file(const std::string& path);
-  void keep() { keep_ = true; }
+  // Every output complete: nothing is taken back, on failure or on Ctrl-C.
+  void keep();
+  // Nothing taken back by this object, but the paths stay listed for an interrupt (a caller
+  // takes them over).
+  void handOver() { keep_ = true; }
 
  private:
+  void unlist();
   std::vector<std::string> folders_, files_;
   bool keep_ = false;
 };

@@ -1,5 +1,6 @@
 // kine: learn character actions and write them for mocap tools, engines and 3ds Max.
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <new>
 #include <stdexcept>
@@ -7,6 +8,7 @@
 
 #include "formats/atomic_file.h"
 #include "formats/input_error.h"
+#include "formats/interrupt_cleanup.h"
 #include "formats/text.h"
 #include "tools/commands.h"
 
@@ -54,6 +56,31 @@ int fail(const std::string& where, const std::string& message, int status) {
   return status;
 }
 
+// The folder the chosen command writes in (its -o/--out: that folder, or the file's), for
+// the temporaries an earlier, killed run left there; empty when there is none yet.
+std::string outputFolder(const CLI::App& app) {
+  const CLI::App* command = &app;
+  for (bool deeper = true; deeper;) {
+    deeper = false;
+    for (const CLI::App* sub : command->get_subcommands()) {
+      command = sub;
+      deeper = true;
+      break;
+    }
+  }
+  const CLI::Option* out = command == &app ? nullptr : command->get_option_no_throw("--out");
+  if (!out) return "";
+  const std::string value = out->count() > 0 && !out->results().empty() ? out->results().front() : out->get_default_str();
+  if (value.empty()) return "";
+  // A file (out/walk.glb) is written in its folder; a name without an extension is the folder
+  // (kine learn --out runs/fk, convert -o glb/), nothing to clean until it exists.
+  const std::filesystem::path path(value);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return value;
+  if (!path.has_extension()) return "";
+  return path.has_parent_path() ? path.parent_path().string() : ".";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -99,6 +126,8 @@ int main(int argc, char** argv) {
     for (const CLI::App* sub : app.get_subcommands()) where += " " + sub->get_name();
     return fail(where, std::string(e.what()) + " (see " + where + " --help)", kine::cli::kExitBadInput);
   }
+  kine::formats::installInterruptCleanup();
+  if (const std::string folder = outputFolder(app); !folder.empty()) kine::formats::removeStaleTemporaries(folder);
   try {
     for (const auto& [name, run] : commands) {
       if (app.got_subcommand(name)) {

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <sys/mount.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -530,6 +532,26 @@ TEST(Cli, ALearnThatFillsTheDiskLeavesNoFolderBehind) {
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
   EXPECT_EQ(left, (std::vector<std::string>{"keep.txt"})) << "the folders kine learn made are still there";
+}
+
+// Ctrl-C during the learning (a real SIGINT, once the output folder is there): the folders
+// kine learn made go, a folder that was there stays as it was, and the process ends by the
+// signal. --gamma 0 never propagates the goal's reward, so the learning runs until stopped.
+TEST(Cli, ALearnInterruptedByCtrlCRemovesTheFolderItMade) {
+  const std::string dir = testing::TempDir() + "interrupted_learn_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  const RemovedAtEnd cleanup{dir};
+  fs::create_directories(dir + "/mine");
+  std::ofstream(dir + "/mine/keep.txt") << "the user's";
+  for (const std::string& out : {dir + "/runs/fk", dir + "/mine"}) {
+    kine_test::BackgroundKine learn("learn --control fk --gamma 0 --epochs 100000000 --out " + out);
+    const bool learning = learn.waitFor([&] { return fs::exists(out) && !fs::exists(out + "/.kine-write-test"); });
+    ASSERT_TRUE(learning) << "kine learn ended or never made " << out << ": " << learn.err();
+    const int status = learn.interrupt(SIGINT);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) << "status " << status << ": " << learn.err();
+  }
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"mine"})) << "kine learn's folders runs/fk are still there";
+  EXPECT_EQ(listing(dir + "/mine"), (std::vector<std::string>{"keep.txt"}));
 }
 
 TEST(Cli, DemoWritesTheActionAndCurve) {

@@ -2,11 +2,18 @@
 // fixture (written by tests/data/convert/make_convert_fixtures.py, not by kine) and kine's
 // output, and every joint's world position must agree within 1e-4 of the rig's size; the
 // Khronos validator checks every glTF written. Bad input: exit 2 and nothing written.
+#include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -405,6 +412,117 @@ TEST(ConvertCli, AFolderIsConvertedAndABadFileSkippedWithExit1) {
 
 // A link in a folder of inputs is not followed (it may point at a secret, and a reader's error
 // quotes what it found): only the folder's own regular files are converted.
+std::vector<std::string> temporariesIn(const std::string& dir) {
+  std::vector<std::string> found;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename().string().find(".kine-") != std::string::npos) found.push_back(e.path().filename().string());
+  }
+  return found;
+}
+
+// `count` copies of the walk, DIR/walk0.bvh ..., last written an hour ago: an output written
+// now is newer, whatever the filesystem's clock resolution.
+void walksOfAnHourAgo(const std::string& dir, int count) {
+  fs::create_directories(dir);
+  const auto anHourAgo = fs::file_time_type::clock::now() - std::chrono::hours(1);
+  for (int k = 0; k < count; ++k) {
+    const std::string in = dir + "/walk" + std::to_string(k) + ".bvh";
+    fs::copy_file(kData + "walk_120.bvh", in);
+    fs::last_write_time(in, anHourAgo);
+  }
+}
+
+// A rerun redoes only what is out of date, as make does; the times are set, not waited for.
+TEST(ConvertCli, AFolderRerunSkipsOutputsNewerThanTheirInputsUnlessForced) {
+  const std::string dir = tempDir("rerun");
+  walksOfAnHourAgo(dir + "/in", 3);
+  const auto convert = [&](const std::string& more) {
+    const auto r = runKine("convert " + dir + "/in -o " + dir + "/out --format gltf" + more);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.out;
+  };
+  const std::string first = convert("");
+  EXPECT_NE(first.find("wrote 3 of 3 files"), std::string::npos) << first;
+  EXPECT_EQ(first.find("skipped"), std::string::npos) << first;
+  const std::string again = convert("");
+  EXPECT_NE(again.find("wrote 0 of 3 files"), std::string::npos) << again;
+  EXPECT_NE(again.find("kine convert: skipped 3 up to date (each output newer than its input; --force redoes them)"), std::string::npos) << again;
+  // An input changed since (newer than its output), and a .gltf's .bin gone: both redone.
+  fs::last_write_time(dir + "/in/walk1.bvh", fs::file_time_type::clock::now() + std::chrono::hours(1));
+  fs::remove(dir + "/out/walk2.bin");
+  const std::string changed = convert("");
+  EXPECT_NE(changed.find("wrote 2 of 3 files"), std::string::npos) << changed;
+  EXPECT_NE(changed.find("skipped 1 up to date"), std::string::npos) << changed;
+  EXPECT_TRUE(fs::exists(dir + "/out/walk2.bin"));
+  const std::string forced = convert(" --force");
+  EXPECT_NE(forced.find("wrote 3 of 3 files"), std::string::npos) << forced;
+  EXPECT_EQ(forced.find("skipped"), std::string::npos) << forced;
+}
+
+// Temporaries a killed run left (a process that no longer runs) go when kine next writes in
+// that folder; one of a process still running (this test's) stays.
+TEST(ConvertCli, StaleTemporariesOfAKilledRunAreRemovedWhenTheNextRunStarts) {
+  const std::string dir = tempDir("stale");
+  fs::create_directories(dir + "/out");
+  const pid_t gone = [] {  // a process id that was used and is now free
+    const pid_t child = ::fork();
+    if (child == 0) ::_exit(0);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    return child;
+  }();
+  const std::string stale = dir + "/out/.walk.glb.kine-tmp-" + std::to_string(gone) + "-0";
+  const std::string live = dir + "/out/.walk.glb.kine-tmp-" + std::to_string(::getpid()) + "-0";
+  const std::string users = dir + "/out/.notes.kine-tmp";  // not a name kine writes
+  for (const std::string& f : {stale, live, users}) std::ofstream(f) << "half";
+  const auto r = runKine("convert " + kData + "walk_120.bvh -o " + dir + "/out/walk.glb");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(users));
+}
+
+// Ctrl-C (a real SIGINT) in the middle of a folder convert: the process ends by the signal,
+// every output there is complete (readable), and no temporary is left; the rerun converts the
+// rest and skips what was done.
+TEST(ConvertCli, AFolderConvertInterruptedByCtrlCLeavesNoTemporaries) {
+  const std::string dir = tempDir("interrupted");
+  constexpr int kFiles = 400;
+  walksOfAnHourAgo(dir + "/in", kFiles);
+  int done = 0;
+  {
+    kine_test::BackgroundKine convert("convert " + dir + "/in -o " + dir + "/out --format glb");
+    // Interrupted once some outputs are there and a temporary is being written.
+    const bool midway = convert.waitFor([&] {
+      std::error_code ec;
+      if (!fs::is_directory(dir + "/out", ec)) return false;
+      int outputs = 0, temporaries = 0;
+      for (const auto& e : fs::directory_iterator(dir + "/out", ec)) {
+        (e.path().filename().string()[0] == '.' ? temporaries : outputs) += 1;
+      }
+      return outputs >= 4 && temporaries > 0;
+    });
+    if (!midway) GTEST_SKIP() << "the convert finished before it could be interrupted midway: " << convert.err();
+    const int status = convert.interrupt(SIGINT);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) << "status " << status << ": " << convert.err();
+  }
+  EXPECT_EQ(temporariesIn(dir + "/out"), std::vector<std::string>{});
+  // Each output complete: the newest (the likeliest to be cut short) and a few others read back.
+  std::vector<fs::path> outputs;
+  for (const auto& e : fs::directory_iterator(dir + "/out")) outputs.push_back(e.path());
+  done = static_cast<int>(outputs.size());
+  std::sort(outputs.begin(), outputs.end(), [](const fs::path& a, const fs::path& b) { return fs::last_write_time(a) > fs::last_write_time(b); });
+  for (std::size_t k = 0; k < outputs.size() && k < 4; ++k) {
+    const auto inspect = runKine("inspect --json " + outputs[k].string());
+    EXPECT_EQ(inspect.status, 0) << outputs[k] << ": " << inspect.err;
+  }
+  EXPECT_LT(done, kFiles);
+  const auto rerun = runKine("convert " + dir + "/in -o " + dir + "/out --format glb");
+  ASSERT_EQ(rerun.status, 0) << rerun.err;
+  EXPECT_NE(rerun.out.find("wrote " + std::to_string(kFiles - done) + " of " + std::to_string(kFiles) + " files"), std::string::npos) << rerun.out;
+  EXPECT_NE(rerun.out.find("skipped " + std::to_string(done) + " up to date"), std::string::npos) << rerun.out;
+}
+
 TEST(ConvertCli, AFolderConvertNeverFollowsALinkOutOfIt) {
   const std::string dir = tempDir("links");
   fs::create_directories(dir + "/in");
