@@ -40,7 +40,7 @@ std::string progressText(const ProgressState& p) {
   line += elapsed;
   if (p.done > 0 && p.done < p.total && p.elapsed_seconds >= kEstimateAfterSeconds) {
     const double left = p.elapsed_seconds / static_cast<double>(p.done) * static_cast<double>(p.total - p.done);
-    line += (p.may_end_early ? ", at most " : ", about ") + durationText(left) + " left";
+    line += left < 1.0 ? std::string(", under a second left") : (p.may_end_early ? ", at most " : ", about ") + durationText(left) + " left";
   }
   return line;
 }

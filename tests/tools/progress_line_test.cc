@@ -32,6 +32,7 @@ TEST(ProgressLine, LearningShowsTheEpochLimitAndABoundOnTheTimeLeft) {
 TEST(ProgressLine, FilesShowTheLimitAndTheTimeLeft) {
   // 58 files a second: 426 more take 7.3 s.
   EXPECT_EQ(progressText({"kine convert", "files", false, 174, 600, 3.0, "", false}), "kine convert: 174 of 600 files, 3.0 s, about 7 s left");
+  EXPECT_EQ(progressText({"kine convert", "files", false, 599, 600, 3.0, "", false}), "kine convert: 599 of 600 files, 3.0 s, under a second left");
 }
 
 TEST(ProgressLine, NoEstimateInTheFirstSecondBeforeTheFirstUnitOrAfterTheLast) {
