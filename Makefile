@@ -1,19 +1,26 @@
 # kine: the README's two commands. Both install what is missing (Debian packages and npm
 # only), configure and build Release into build/, then run the demo or the whole test suite.
+# make demo installs and builds only the CLI (scripts/install-deps.sh demo, target kine_cli);
+# make test the rest too (install-deps.sh test: the tests, benchmarks and fixture tools).
 BUILD_DIR ?= build
 MAKEFLAGS += --no-print-directory
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test demo pictures bench sanitize fuzz clean fixtures
+.PHONY: all deps deps-demo configure build test demo pictures bench sanitize fuzz clean fixtures
 
 all: build
 
 deps:
-	@bash scripts/install-deps.sh
+	@bash scripts/install-deps.sh test
+
+deps-demo:
+	@bash scripts/install-deps.sh demo
+
+CONFIGURE = cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DKINE_WARNINGS_AS_ERRORS=ON
 
 configure: deps
-	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DKINE_WARNINGS_AS_ERRORS=ON $(CMAKE_FLAGS) > $(BUILD_DIR).configure.log 2>&1 || (cat $(BUILD_DIR).configure.log; exit 1)
+	@$(CONFIGURE) -DKINE_BUILD_TESTS=ON -DKINE_BUILD_BENCH=ON $(CMAKE_FLAGS) > $(BUILD_DIR).configure.log 2>&1 || (cat $(BUILD_DIR).configure.log; exit 1)
 
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
@@ -21,7 +28,10 @@ build: configure
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
-demo: build
+# A build/ configured already (by make test) is kept as it is; a fresh one gets only the CLI.
+demo: deps-demo
+	@test -f $(BUILD_DIR)/CMakeCache.txt || $(CONFIGURE) -DKINE_BUILD_TESTS=OFF -DKINE_BUILD_BENCH=OFF $(CMAKE_FLAGS) > $(BUILD_DIR).configure.log 2>&1 || (cat $(BUILD_DIR).configure.log; exit 1)
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target kine_cli
 	@./$(BUILD_DIR)/kine demo
 
 # The README's pictures (docs/images), from the demo's seeded run: regenerate after a change
@@ -67,7 +77,7 @@ FUZZ_SECONDS ?= 60
 FUZZ_TARGETS ?=
 
 fuzz: configure
-	@bash scripts/install-deps.sh --fuzz
+	@bash scripts/install-deps.sh fuzz
 	@cmake --build $(BUILD_DIR) -j $(JOBS) --target kine_cli
 	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 -DKINE_FUZZ=ON \
 	  -DKINE_BUILD_TESTS=OFF -DKINE_BUILD_TOOLS=OFF -DKINE_BUILD_BENCH=OFF > $(FUZZ_DIR).configure.log 2>&1 || (cat $(FUZZ_DIR).configure.log; exit 1)
