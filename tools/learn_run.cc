@@ -7,21 +7,25 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "formats/action_json.h"
 #include "formats/atomic_file.h"
 #include "formats/curve.h"
 #include "formats/input_error.h"
+#include "formats/interrupt_cleanup.h"
 #include "learn/bake.h"
 #include "learn/door_task.h"
 #include "tools/commands.h"
 #include "tools/output_path.h"
+#include "tools/progress_line.h"
 
 namespace kine::cli {
 
 namespace {
-bool progressShown = false;
+ProgressLine& learnProgress() {
+  static ProgressLine line;
+  return line;
+}
 
 std::string actionFileName(std::size_t variant) {
   return variant == 0 ? "action.json" : "action-" + std::to_string(variant + 1) + ".json";
@@ -76,23 +80,42 @@ std::vector<std::string> prepareOutputFolder(const std::string& dir) {
     if (p == p.parent_path()) break;
   }
   std::reverse(made.begin(), made.end());
+  // Listed before they exist, so that a Ctrl-C from here on takes them back; they stay listed
+  // for the caller's OutputsMade (or, in reproduce, until the process ends).
+  for (const std::string& f : made) formats::removeOnInterrupt(f, true);
   OutputsMade undo;  // a folder made here that cannot be written to goes again
   undo.folders(made);
   std::filesystem::create_directories(dir, ec);
   if (ec) throw OutputError("cannot write to " + dir + ": " + ec.message());
   const std::string probe = dir + "/.kine-write-test";
+  formats::removeOnInterrupt(probe);
   try {
     formats::writeFileAtomically(probe, "");
   } catch (const std::runtime_error& e) {
+    formats::keepOnInterrupt(probe);
     throw OutputError(e.what());
   }
   std::filesystem::remove(probe, ec);
-  undo.keep();
+  formats::keepOnInterrupt(probe);
+  undo.handOver();
   return made;
+}
+
+void OutputsMade::folders(std::vector<std::string> made) { folders_ = std::move(made); }
+
+void OutputsMade::keep() {
+  keep_ = true;
+  unlist();
+}
+
+void OutputsMade::unlist() {
+  for (const std::string& f : files_) formats::keepOnInterrupt(f);
+  for (const std::string& f : folders_) formats::keepOnInterrupt(f);
 }
 
 OutputsMade::~OutputsMade() {
   if (keep_) return;
+  unlist();
   std::error_code ec;
   for (const std::string& f : files_) std::filesystem::remove(f, ec);
   for (auto it = folders_.rbegin(); it != folders_.rend(); ++it) {
@@ -102,24 +125,31 @@ OutputsMade::~OutputsMade() {
 
 void OutputsMade::file(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(std::filesystem::symlink_status(path, ec))) files_.push_back(path);
+  if (std::filesystem::exists(std::filesystem::symlink_status(path, ec))) return;
+  files_.push_back(path);
+  formats::removeOnInterrupt(path);
 }
 
 learn::TrainingOptions withProgress(learn::TrainingOptions options, const std::string& label) {
-  if (!::isatty(STDERR_FILENO)) return options;
-  options.progress = [label](const learn::TrainingProgress& p) {
-    std::fprintf(stderr, "\r\033[K%s: epoch %d, states visited %zu, best %s, %.2f s", label.c_str(), p.epoch, p.states_visited,
-                 p.best_length > 0 ? std::to_string(p.best_length).c_str() : "none", p.elapsed_seconds);
-    std::fflush(stderr);
-    progressShown = true;
+  if (!learnProgress().enabled()) return options;
+  const int limit = options.max_epochs;
+  options.progress = [label, limit](const learn::TrainingProgress& p) {
+    ProgressState s;
+    s.label = label;
+    s.unit = "epoch";
+    s.unit_first = true;
+    s.done = p.epoch;
+    s.total = limit;
+    s.elapsed_seconds = p.elapsed_seconds;
+    s.details = "states visited " + groupedNumber(static_cast<long long>(p.states_visited)) + ", best " +
+                (p.best_length > 0 ? std::to_string(p.best_length) : std::string("none"));
+    s.may_end_early = true;  // solved stops it
+    learnProgress().show(s);
   };
   return options;
 }
 
-void endProgress() {
-  if (progressShown) std::fprintf(stderr, "\r\033[K");
-  progressShown = false;
-}
+void endProgress() { learnProgress().clear(); }
 
 int runLearnJob(const LearnJob& job) {
   learn::validate(job.training);
