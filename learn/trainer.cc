@@ -50,6 +50,9 @@ void greedyRollout(const Task& task, TaskData& data, const QTable& q, int stepCa
   for (int k = 0; k < stepCap; ++k) {
     const int a = greedyAction(q, s, nullptr);
     const StepResult r = step(task, data, s, a);
+    // A move past a joint's range is a state of the table, not a pose: it is not played, so
+    // a best attempt ends on the last pose it reached (and its file reads back).
+    if (r.outcome == Outcome::kForbidden) break;
     sol.actions.push_back(a);
     sol.states.push_back(r.next);
     sol.event.push_back(data.event ? 1 : 0);

@@ -193,6 +193,21 @@ TEST(Cli, UnsolvedExitsOneAndStillWritesTheBestAttempt) {
   EXPECT_FALSE(slurp(dir + "/curve.svg").empty());
 }
 
+// An unsolved greedy attempt often ends by moving a joint past its range (a forbidden state
+// of the table, not a pose). The best attempt written ends on the last pose it reached, so
+// kine's own readers take the file: before, export and inspect refused it (exit 2, a joint
+// outside its limits) and the user could not look at what was learned.
+TEST(Cli, AnUnsolvedBestAttemptReadsBackAndExports) {
+  const std::string dir = testing::TempDir() + "learn_unsolved_fk6";
+  const CommandResult r = run("learn --task grab --scene " + std::string(KINE_TEST_DATA) + "/../../scenes/grab.json --control fk6 --out " + dir);
+  ASSERT_EQ(r.status, 1) << r.err;
+  const CommandResult e = run("export " + dir + "/action.json --format bvh -o " + dir + "/attempt.bvh");
+  EXPECT_NE(e.status, 2) << e.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/attempt.bvh")) << e.err;
+  const CommandResult v = run("inspect " + dir + "/action.json --verify");
+  EXPECT_NE(v.status, 2) << v.err;
+}
+
 // --arm both: both arms under fk6 (4.5 x 10^11 states, 22 actions) learn the door with a
 // fixed seed in more epochs; action.json records both arms' joints at every step and reads
 // back, verifies and exports. ik or the grab task with both arms, or another --arm, is bad usage.
