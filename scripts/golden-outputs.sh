@@ -89,4 +89,11 @@ run crowd-gltf "$kine" crowd "$b/library" -n 4 -o "$b/crowd.gltf" --no-scene --l
 find "$b/plan" -name 'result.json' -o -name '*.log' -o -name 'curve.*' | xargs rm -f
 run view "$kine" view "$out/door-fk/action.json" -o "$out/view"
 
+# What differs from run to run and is no output: the folder's own path (in messages, jobs.json
+# and library.json), the lock files' process ids, the order in which parallel jobs finish and
+# their throughput, and done.json's digests of the curves (which hold times).
+find "$out" \( -name '*.lock' -o -name 'done.json' \) -delete
+sort -o "$out/batch.run.stdout" "$out/batch.run.stdout"
+sed -i -E "s/[0-9.]+ jobs per (minute|second)/T/g" "$out/batch.run.stdout"
+grep -rlIF "$out" "$out" | xargs -r sed -i "s#$out#OUT#g"
 echo "wrote $out ($(find "$out" -type f | wc -l) files)"
