@@ -81,7 +81,7 @@ endif()
 
 # An installed sanitized build needs its consumers to link the sanitizer runtimes too.
 if(KINE_SANITIZE OR KINE_FUZZ)
-  foreach(lib kine_kine kine_learn kine_formats)
+  foreach(lib kine_kine kine_rig kine_mesh kine_learn kine_formats)
     target_link_options(${lib} INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>)
   endforeach()
 endif()
@@ -89,7 +89,7 @@ endif()
 # Installation and find_package(kine CONFIG).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS kine_kine kine_learn kine_formats EXPORT kineTargets
+install(TARGETS kine_kine kine_rig kine_mesh kine_learn kine_formats EXPORT kineTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

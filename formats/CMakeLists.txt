@@ -35,7 +35,7 @@ set_target_properties(kine_formats PROPERTIES EXPORT_NAME formats OUTPUT_NAME ki
 target_include_directories(kine_formats PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(kine_formats PUBLIC kine_learn kine_kine nlohmann_json::nlohmann_json
+target_link_libraries(kine_formats PUBLIC kine_learn kine_rig kine_mesh kine_kine nlohmann_json::nlohmann_json
   PRIVATE OpenMeshCore assimp::assimp Threads::Threads PkgConfig::CAIRO $<BUILD_INTERFACE:kine_warnings>)
 # tinygltf is header-only and used inside gltf.cc only. Assimp (Debian's libassimp-dev) writes
 # FBX inside fbx.cc only.

@@ -8,6 +8,7 @@
 #include "formats/detail/scene_json.h"
 #include "formats/input_error.h"
 #include "formats/options_json.h"
+#include "kine/rig/biped_names.h"
 
 namespace kine::formats {
 

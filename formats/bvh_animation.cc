@@ -12,7 +12,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "formats/detail/two_threads.h"
-#include "kine/body_measure.h"
+#include "kine/rig/body_measure.h"
 
 namespace kine::formats {
 

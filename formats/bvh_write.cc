@@ -17,7 +17,7 @@
 
 #include "formats/detail/number_text.h"
 #include "formats/detail/two_threads.h"
-#include "kine/biped_names.h"
+#include "kine/rig/biped_names.h"
 #include "kine/rotation.h"
 
 namespace kine::formats {

@@ -28,7 +28,7 @@
 namespace kine::formats {
 
 // The FBX bytes for `skeleton` and `clip` (the clip must belong to the skeleton). Joints with a
-// body box get its 8 corners in the body mesh (kine/clip_edit.h's withBoneBoxes gives a rig
+// body box get its 8 corners in the body mesh (kine/rig/clip_edit.h's withBoneBoxes gives a rig
 // without boxes a thin one along each bone). Throws std::runtime_error when Assimp fails.
 std::string fbxBytes(const Skeleton& skeleton, const MotionClip& clip);
 

@@ -27,7 +27,7 @@
 #include "formats/detail/json_text.h"
 #include "formats/gltf.h"
 #include "formats/input_error.h"
-#include "kine/roles.h"
+#include "kine/rig/roles.h"
 
 namespace kine::formats {
 

@@ -1,7 +1,7 @@
 #include "formats/maxscript.h"
 
 #include "formats/detail/maxscript_character.h"
-#include "kine/biped_names.h"
+#include "kine/rig/biped_names.h"
 
 #include <charconv>
 #include <cmath>

@@ -1,11 +1,11 @@
 // Reading a user's scene mesh (a chair.obj) as a triangle mesh for kine's collision boxes
-// (kine/obb_fit.h, kine/obb_tree.h): OBJ, OFF, PLY (ASCII and binary) and STL (ASCII and
+// (kine/mesh/obb_fit.h, kine/mesh/obb_tree.h): OBJ, OFF, PLY (ASCII and binary) and STL (ASCII and
 // binary), through OpenMesh, polygons fan-triangulated. Coordinates as in the file.
 #pragma once
 
 #include <string>
 
-#include "kine/obb_fit.h"
+#include "kine/mesh/obb_fit.h"
 
 namespace kine::formats {
 

@@ -6,8 +6,8 @@
 #include "formats/action_json.h"
 #include "formats/detail/input_file.h"
 #include "formats/input_error.h"
-#include "kine/body_measure.h"
-#include "kine/clip_edit.h"
+#include "kine/rig/body_measure.h"
+#include "kine/rig/clip_edit.h"
 #include "learn/bake.h"
 
 namespace kine::formats {

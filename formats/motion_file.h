@@ -10,7 +10,7 @@
 #include "formats/bvh.h"
 #include "formats/gltf.h"
 #include "kine/motion_clip.h"
-#include "kine/roles.h"
+#include "kine/rig/roles.h"
 #include "kine/skeleton.h"
 
 namespace kine::formats {

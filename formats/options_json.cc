@@ -13,8 +13,8 @@
 #include "formats/detail/json_text.h"
 #include "formats/detail/scene_json.h"
 #include "formats/mesh_read.h"
-#include "kine/obb_fit.h"
-#include "kine/obb_tree.h"
+#include "kine/mesh/obb_fit.h"
+#include "kine/mesh/obb_tree.h"
 
 namespace kine::formats {
 

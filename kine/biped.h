@@ -6,7 +6,6 @@
 
 #include <string>
 
-#include "kine/roles.h"
 #include "kine/skeleton.h"
 
 namespace kine {
@@ -75,16 +74,5 @@ void validate(const BipedOptions& options);
 // angles mean the same motion on both sides (e.g. upper arm "abduction" raises either arm).
 RawSkeleton bipedDescription(const BipedOptions& options = {});
 Skeleton makeBiped(const BipedOptions& options = {});
-
-// A Biped with another rig's height and proportions, measured along its bones by joint role
-// (measureBody: the height the bones imply, knee, hip, shoulder and chin heights stacked from
-// the standard ankle height by shin, thigh, trunk and hips-to-head lengths, arm segment
-// lengths, shoulder and hip widths), so any rest pose works: what the door task learns on for
-// that character. The height is the rig's as measured, even one no Biped may have (the caller
-// rescales it). Throws std::invalid_argument when the rig lacks the body roles or gives
-// impossible proportions.
-BipedOptions bipedLike(const Skeleton& rig, const RoleMap& roles);
-
-
 
 }  // namespace kine

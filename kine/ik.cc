@@ -1,6 +1,5 @@
 #include "kine/ik.h"
 
-#include "kine/biped_names.h"
 
 #include <algorithm>
 #include <cmath>
@@ -179,33 +178,6 @@ void validateChain(const Skeleton& s, const TwoBoneChain& c) {
       }
     }
   }
-}
-
-namespace {
-// The Biped's chain of three roles on one side, by the vocabulary's names.
-TwoBoneChain namedChain(const Skeleton& s, const std::string& root, Side side, Role a, Role b, Role c) {
-  std::string names[3];
-  int joints[3];
-  const Role roles[3] = {a, b, c};
-  for (int k = 0; k < 3; ++k) {
-    names[k] = bipedJointName(root, *bipedPartFor({roles[k], side, 0}));
-    joints[k] = s.find(names[k]);
-  }
-  const TwoBoneChain chain{joints[0], joints[1], joints[2]};
-  if (chain.upper < 0 || chain.middle < 0 || chain.end < 0) {
-    throw std::invalid_argument("two-bone chain: expected joints '" + names[0] + "', '" + names[1] + "', '" + names[2] + "' in the skeleton");
-  }
-  validateChain(s, chain);
-  return chain;
-}
-}  // namespace
-
-TwoBoneChain armChain(const Skeleton& s, Side side, const std::string& root) {
-  return namedChain(s, root, side, Role::kUpperArm, Role::kForearm, Role::kHand);
-}
-
-TwoBoneChain legChain(const Skeleton& s, Side side, const std::string& root) {
-  return namedChain(s, root, side, Role::kThigh, Role::kCalf, Role::kFoot);
 }
 
 void jointAngles(const Skeleton& s, const Pose& pose, int joint, float* radians) {

@@ -21,11 +21,6 @@ struct TwoBoneChain {
   int end = -1;
 };
 
-// The arm (UpperArm > Forearm > Hand) or leg (Thigh > Calf > Foot) of a Biped-named skeleton
-// whose root is `root_name`. Throws std::invalid_argument if the joints are missing or not
-// chained.
-TwoBoneChain armChain(const Skeleton& skeleton, Side side, const std::string& root_name = "Bip01");
-TwoBoneChain legChain(const Skeleton& skeleton, Side side, const std::string& root_name = "Bip01");
 // Checks the chain's structure as described above; throws std::invalid_argument otherwise.
 void validateChain(const Skeleton& skeleton, const TwoBoneChain& chain);
 

@@ -17,4 +17,4 @@ set_target_properties(kine_learn PROPERTIES EXPORT_NAME learn OUTPUT_NAME kine_l
 target_include_directories(kine_learn PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(kine_learn PUBLIC kine_kine PRIVATE $<BUILD_INTERFACE:kine_warnings>)
+target_link_libraries(kine_learn PUBLIC kine_rig kine_kine PRIVATE $<BUILD_INTERFACE:kine_warnings>)

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "kine/ik.h"
+#include "kine/rig/biped_names.h"
 #include "learn/door_task.h"
 #include "learn/grab_task.h"
 #include "learn/perform.h"

@@ -9,6 +9,7 @@
 #include "kine/biped.h"
 #include "kine/fk.h"
 #include "kine/ik.h"
+#include "kine/rig/biped_names.h"
 #include "learn/door_task.h"
 #include "learn/trainer.h"
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "kine/rig/biped_names.h"
 #include "kine/scene.h"
 #include "kine/side.h"
 #include "kine/skeleton.h"

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "kine/rig/biped_names.h"
 #include "learn/door_task.h"
 #include "learn/grab_task.h"
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "kine/rig/biped_names.h"
 #include "learn/perform.h"
 
 namespace kine::learn {

@@ -2,25 +2,29 @@ include(GoogleTest)
 
 add_executable(kine_tests
   kine/biped_test.cc
-  kine/clip_edit_test.cc
   kine/collision_world_test.cc
   kine/contact_test.cc
   kine/fk_test.cc
   kine/ik_test.cc
-  kine/obb_fit_test.cc
+  kine/motion_clip_test.cc
   kine/obb_test.cc
-  kine/obb_tree_test.cc
-  kine/roles_test.cc
   kine/rotation_test.cc
+  kine/scene_test.cc
   kine/skeleton_test.cc
+  kine/mesh/obb_fit_test.cc
+  kine/mesh/obb_tree_test.cc
+  kine/rig/body_measure_test.cc
+  kine/rig/clip_edit_test.cc
+  kine/rig/roles_test.cc
 )
-target_link_libraries(kine_tests PRIVATE kine::kine GTest::gtest_main kine_warnings)
+target_link_libraries(kine_tests PRIVATE kine::kine kine::rig kine::mesh GTest::gtest_main kine_warnings)
 gtest_discover_tests(kine_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(learn_tests
   learn/bake_test.cc
   learn/door_task_test.cc
   learn/door_task_two_arms_test.cc
+  learn/exploration_test.cc
   learn/pulled_door_test.cc
   learn/grab_task_test.cc
   learn/q_table_test.cc

@@ -6,7 +6,8 @@
 #include "formats/input_error.h"
 #include "formats/options_json.h"
 #include "formats/bvh.h"
-#include "kine/roles.h"
+#include "kine/rig/body_measure.h"
+#include "kine/rig/roles.h"
 
 namespace kine::cli {
 

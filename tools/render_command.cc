@@ -17,7 +17,7 @@
 #include "formats/gltf_pose.h"
 #include "formats/render.h"
 #include "kine/fk.h"
-#include "kine/roles.h"
+#include "kine/rig/roles.h"
 #include "learn/bake.h"
 #include "tools/commands.h"
 #include "tools/output_path.h"

@@ -7,8 +7,8 @@
 #include "formats/gltf.h"
 #include "formats/input_error.h"
 #include "formats/motion_file.h"
-#include "kine/body_measure.h"
-#include "kine/clip_edit.h"
+#include "kine/rig/body_measure.h"
+#include "kine/rig/clip_edit.h"
 #include "tools/commands.h"
 
 namespace kine::cli {

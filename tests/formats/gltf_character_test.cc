@@ -25,10 +25,11 @@
 #include "formats/input_error.h"
 #include "kine/biped.h"
 #include "kine/ik.h"
-#include "kine/retarget.h"
+#include "kine/rig/biped_names.h"
+#include "kine/rig/retarget.h"
 #include "learn/bake.h"
 #include "learn/door_task.h"
-#include "kine/roles.h"
+#include "kine/rig/roles.h"
 #include "tests/base64_text.h"
 #include "tests/formats/assimp_world.h"
 

@@ -17,7 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "formats/input_error.h"
-#include "kine/obb_fit.h"
+#include "kine/mesh/obb_fit.h"
 
 namespace kine::formats {
 namespace {

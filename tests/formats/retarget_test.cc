@@ -1,6 +1,6 @@
 // Retargeting the baked door action onto a scaled Biped and onto the fixture rigs in
 // tests/data (a CMU-like rig, a Mixamo-like rig in an A-pose, a rig with bones along X).
-#include "kine/retarget.h"
+#include "kine/rig/retarget.h"
 
 #include <fstream>
 #include <sstream>

@@ -18,8 +18,9 @@
 #include "tests/formats/assimp_world.h"
 #include "formats/gltf.h"
 #include "kine/biped.h"
-#include "kine/body_measure.h"
-#include "kine/retarget.h"
+#include "kine/rig/biped_names.h"
+#include "kine/rig/body_measure.h"
+#include "kine/rig/retarget.h"
 #include "learn/bake.h"
 #include "learn/door_task.h"
 

@@ -167,7 +167,7 @@ TEST(Biped, EveryBoneButTheEndNodesCarriesABox) {
   }
 }
 
-TEST(Biped, ProportionsChangeTheSegmentsAndARigCanBeMeasuredIntoThem) {
+TEST(Biped, ProportionsChangeTheSegments) {
   BipedOptions o;
   o.height = 1.6f;
   o.proportions.upper_arm = 0.2f;
@@ -177,14 +177,6 @@ TEST(Biped, ProportionsChangeTheSegmentsAndARigCanBeMeasuredIntoThem) {
   EXPECT_NEAR(glm::distance(pose.world[s.find("Bip01 L UpperArm")].translation, pose.world[s.find("Bip01 L Forearm")].translation),
               0.2f * 1.6f, 1e-5f);
   EXPECT_NEAR(pose.world[s.find("Bip01 R Thigh")].translation.y, 0.56f * 1.6f, 1e-5f);
-  // Measuring a Biped gives its proportions back, up to the toes standing 1% of the height
-  // above the floor (the rig's lowest joint is all a measurement can see).
-  const BipedOptions m = bipedLike(s, mapRoles(s));
-  EXPECT_NEAR(m.height, 0.99f * 1.6f, 1e-3f);
-  EXPECT_NEAR(m.proportions.upper_arm * m.height, 0.2f * 1.6f, 1e-4f);
-  EXPECT_NEAR(m.proportions.forearm * m.height, kForearm * 1.6f, 1e-4f);
-  EXPECT_NEAR(m.proportions.hip_height * m.height, (0.56f - 0.01f) * 1.6f, 1e-4f);
-  EXPECT_NEAR(m.proportions.shoulder_width * m.height, kShoulderWidth * 1.6f, 1e-4f);
   BipedOptions bad;
   bad.proportions.knee_height = 0.6f;  // above the hips
   EXPECT_THROW(makeBiped(bad), std::invalid_argument);

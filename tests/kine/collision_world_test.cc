@@ -10,6 +10,7 @@
 #include "kine/biped.h"
 #include "kine/ik.h"
 #include "kine/obb.h"
+#include "kine/rig/biped_names.h"
 
 namespace kine {
 namespace {

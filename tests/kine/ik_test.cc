@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "kine/biped.h"
+#include "kine/rig/biped_names.h"
 
 namespace kine {
 namespace {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "kine/biped.h"
+#include "kine/rig/biped_names.h"
 #include "learn/perform.h"
 #include "learn/trainer.h"
 

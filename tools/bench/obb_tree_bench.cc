@@ -9,8 +9,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "kine/obb_fit.h"
-#include "kine/obb_tree.h"
+#include "kine/mesh/obb_fit.h"
+#include "kine/mesh/obb_tree.h"
 #include "tools/bench/bench_pairs.h"
 
 namespace kine::bench {

@@ -16,7 +16,7 @@
 #pragma once
 
 #include "kine/motion_clip.h"
-#include "kine/roles.h"
+#include "kine/rig/roles.h"
 #include "kine/skeleton.h"
 
 namespace kine {

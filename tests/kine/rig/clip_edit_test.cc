@@ -1,4 +1,4 @@
-#include "kine/clip_edit.h"
+#include "kine/rig/clip_edit.h"
 
 #include <numbers>
 #include <random>

@@ -1,4 +1,4 @@
-#include "kine/body_measure.h"
+#include "kine/rig/body_measure.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -138,6 +138,56 @@ glm::vec3 restExtent(const Skeleton& s) {
 bool restStandsAlongZ(const Skeleton& s) {
   const glm::vec3 d = restExtent(s);
   return d.z > 1.5f * d.y;
+}
+
+namespace {
+// The proportions of a measured rig, whatever its height (the caller rescales a rig that is
+// not a human height before building a Biped from it).
+void validateProportions(const BipedOptions& measured) {
+  BipedOptions o = measured;
+  o.height = 1.75f;
+  validate(o);
+}
+}  // namespace
+
+BipedOptions bipedLike(const Skeleton& rig, const RoleMap& roles) {
+  const BodyMeasure m = measureBody(rig, roles);
+  BipedOptions o;
+  o.height = m.height;
+  if (!(o.height > 0.05f) || !std::isfinite(o.height)) {
+    throw std::invalid_argument("character: expected legs that make a rig taller than 5 cm, measured " + std::to_string(o.height) +
+                                " m (thigh " + std::to_string(m.thigh) + " m, shin " + std::to_string(m.shin) + " m)");
+  }
+  const float H = o.height;
+  BipedProportions& p = o.proportions;
+  if (m.upright) {
+    // Standing at rest: the landmark heights as they are, above the lowest joint.
+    const Pose rest(rig);
+    auto at = [&](Role r, Side side = Side::kCenter) { return rest.world[roles.joint(r, side)].translation; };
+    auto both = [&](Role r) { return 0.5f * (at(r, Side::kLeft) + at(r, Side::kRight)); };
+    p.shoulder_height = (both(Role::kUpperArm).y - m.ground) / H;
+    p.hip_height = (both(Role::kThigh).y - m.ground) / H;
+    p.knee_height = (both(Role::kCalf).y - m.ground) / H;
+    p.ankle_height = std::max(0.01f, (both(Role::kFoot).y - m.ground) / H);
+    p.chin_height = roles.joint(Role::kHead) >= 0 ? (at(Role::kHead).y - m.ground) / H : p.shoulder_height + 0.052f;
+  } else {
+    // Any other rest (lying, bones along X): heights stacked along the bones from the standard
+    // ankle height.
+    p.ankle_height = anthropometry::kAnkleHeight;
+    p.knee_height = p.ankle_height + m.shin / H;
+    p.hip_height = p.knee_height + m.thigh / H;
+    p.shoulder_height = p.hip_height + m.trunk / H;
+    p.chin_height = m.hips_to_head > 0 ? p.hip_height + m.hips_to_head / H : p.shoulder_height + 0.052f;
+  }
+  p.chin_height = std::max(p.chin_height, p.shoulder_height + 0.01f);
+  // Lengths and widths along the bones, whatever the rest.
+  p.upper_arm = m.upper_arm / H;
+  p.forearm = m.forearm / H;
+  p.shoulder_width = m.shoulder_width / H;
+  p.hip_width = m.hip_width / H;
+  if (m.hand > 0) p.hand = std::max(0.02f, m.hand / H);
+  validateProportions(o);
+  return o;
 }
 
 }  // namespace kine

@@ -1,4 +1,4 @@
-#include "kine/obb_fit.h"
+#include "kine/mesh/obb_fit.h"
 
 #include <algorithm>
 #include <cmath>

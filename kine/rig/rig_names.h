@@ -1,12 +1,12 @@
 // Joint vocabularies of other rig families, by role, for renaming a rig so that another tool
 // recognises it (kine convert --names). Today: Mixamo's ("mixamorig:LeftArm"), the names its
 // auto-rigger gives every character and that Blender, Unity and Unreal retargeting presets
-// expect. The Biped and Character Studio words live in kine/biped_names.h.
+// expect. The Biped and Character Studio words live in kine/rig/biped_names.h.
 #pragma once
 
 #include <string>
 
-#include "kine/roles.h"
+#include "kine/rig/roles.h"
 
 namespace kine {
 

@@ -1,4 +1,4 @@
-#include "kine/obb_tree.h"
+#include "kine/mesh/obb_tree.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "kine/roles.h"
+#include "kine/rig/roles.h"
 
 #include <algorithm>
 #include <cctype>

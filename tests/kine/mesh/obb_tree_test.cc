@@ -1,7 +1,7 @@
 // The box-triangle SAT and the OBB tree against an independent oracle (the triangle clipped
 // by the box's six slabs in double: it meets the box iff something is left), named cases, an
 // L-shaped mesh whose hollow the tree sees and a single box does not, and random poses.
-#include "kine/obb_tree.h"
+#include "kine/mesh/obb_tree.h"
 
 #include <cmath>
 #include <random>

@@ -1,4 +1,4 @@
-#include "kine/rig_names.h"
+#include "kine/rig/rig_names.h"
 
 namespace kine {
 

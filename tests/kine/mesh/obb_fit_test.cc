@@ -1,7 +1,7 @@
 // Tight boxes, hull volumes and connected parts against analytic values: a cube's, a
 // tetrahedron's and a sphere's volume, a rotated cuboid's box, a triangle's least rectangle
 // (twice its area), and containment of every point of random clouds under random rotations.
-#include "kine/obb_fit.h"
+#include "kine/mesh/obb_fit.h"
 
 #include <cmath>
 #include <random>

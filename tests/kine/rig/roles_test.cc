@@ -1,5 +1,5 @@
 // Joint roles from the names of the common rig families.
-#include "kine/roles.h"
+#include "kine/rig/roles.h"
 
 #include <glm/vec3.hpp>
 #include <gtest/gtest.h>

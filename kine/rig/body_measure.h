@@ -6,7 +6,8 @@
 
 #include <glm/vec3.hpp>
 
-#include "kine/roles.h"
+#include "kine/biped.h"
+#include "kine/rig/roles.h"
 #include "kine/skeleton.h"
 
 namespace kine {
@@ -40,5 +41,14 @@ glm::vec3 restExtent(const Skeleton& skeleton);
 // The rest stands along Z rather than Y (a Z-up file, as Blender's exporter writes an
 // armature built in Blender): its Z extent is over 1.5 times its Y extent.
 bool restStandsAlongZ(const Skeleton& skeleton);
+
+// A Biped with another rig's height and proportions, measured along its bones by joint role
+// (measureBody: the height the bones imply, knee, hip, shoulder and chin heights stacked from
+// the standard ankle height by shin, thigh, trunk and hips-to-head lengths, arm segment
+// lengths, shoulder and hip widths), so any rest pose works: what the door task learns on for
+// that character. The height is the rig's as measured, even one no Biped may have (the caller
+// rescales it). Throws std::invalid_argument when the rig lacks the body roles or gives
+// impossible proportions.
+BipedOptions bipedLike(const Skeleton& rig, const RoleMap& roles);
 
 }  // namespace kine

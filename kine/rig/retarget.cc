@@ -1,6 +1,6 @@
-#include "kine/retarget.h"
+#include "kine/rig/retarget.h"
 
-#include "kine/body_measure.h"
+#include "kine/rig/body_measure.h"
 
 #include "kine/ik.h"
 

@@ -1,4 +1,4 @@
-#include "kine/clip_edit.h"
+#include "kine/rig/clip_edit.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,9 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat3x3.hpp>
 
-#include "kine/biped_names.h"
+#include "kine/rig/biped_names.h"
 #include "kine/fk.h"
-#include "kine/rig_names.h"
+#include "kine/rig/rig_names.h"
 
 namespace kine {
 

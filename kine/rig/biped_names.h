@@ -8,7 +8,8 @@
 #include <string>
 #include <string_view>
 
-#include "kine/roles.h"
+#include "kine/ik.h"
+#include "kine/rig/roles.h"
 
 namespace kine {
 
@@ -27,5 +28,11 @@ const BipedPart* findBipedPart(std::string_view part);
 const BipedPart* bipedPartFor(const RoleKey& role);
 // The full joint name of a part under a root: "Bip01" + " " + "L UpperArm".
 std::string bipedJointName(const std::string& root_name, const BipedPart& part);
+
+// The arm (UpperArm > Forearm > Hand) or leg (Thigh > Calf > Foot) of a Biped-named skeleton
+// whose root is `root_name`. Throws std::invalid_argument if the joints are missing or not
+// chained.
+TwoBoneChain armChain(const Skeleton& skeleton, Side side, const std::string& root_name = "Bip01");
+TwoBoneChain legChain(const Skeleton& skeleton, Side side, const std::string& root_name = "Bip01");
 
 }  // namespace kine

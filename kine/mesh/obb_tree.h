@@ -13,7 +13,7 @@
 
 #include "kine/fk.h"  // kine::Transform
 #include "kine/obb.h"
-#include "kine/obb_fit.h"
+#include "kine/mesh/obb_fit.h"
 
 namespace kine {
 

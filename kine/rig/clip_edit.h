@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "kine/motion_clip.h"
-#include "kine/roles.h"
+#include "kine/rig/roles.h"
 #include "kine/skeleton.h"
 
 namespace kine {
@@ -64,7 +64,7 @@ enum class NameProfile {
   kKeep,              // names as they are
   kBiped,             // 3ds Max Biped names: "Bip01 Pelvis", "Bip01 L UpperArm"; a root without a role "Bip01"
   kCharacterStudio,   // Character Studio BVH words: Hips, LeftHip, LeftShoulder, ...
-  kMixamo,            // Mixamo's: "mixamorig:Hips", "mixamorig:LeftArm" (kine/rig_names.h)
+  kMixamo,            // Mixamo's: "mixamorig:Hips", "mixamorig:LeftArm" (kine/rig/rig_names.h)
 };
 // "keep", "biped", "cs" or "mixamo"; throws std::invalid_argument.
 NameProfile parseNameProfile(const std::string& name);
