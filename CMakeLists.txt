@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.21)
 project(kine VERSION 0.1.0 LANGUAGES CXX)
 
 # kine: learned character actions on a Biped-compatible skeleton (see README.md).
-# Modules and their one-way dependencies: tools -> formats -> learn -> kine.
+# Modules and their one-way dependencies: tools -> render -> formats -> learn -> kine.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -43,7 +43,7 @@ find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)  # formats/fbx.cc: FBX through Assimp's exporter
 find_package(Threads REQUIRED)
-# cairo draws the PNG filmstrips (formats/render.cc); Debian ships it with a pkg-config file.
+# cairo draws the PNG pictures (render/png.cc, private to kine::render); Debian ships it with a pkg-config file.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
@@ -57,6 +57,7 @@ target_compile_options(kine_warnings INTERFACE -Wall -Wextra -Wpedantic
 add_subdirectory(kine modules/kine)  # build/kine is the executable
 add_subdirectory(learn modules/learn)
 add_subdirectory(formats modules/formats)
+add_subdirectory(render modules/render)
 
 if(KINE_BUILD_TOOLS)
   find_package(CLI11 CONFIG REQUIRED)
@@ -81,7 +82,7 @@ endif()
 
 # An installed sanitized build needs its consumers to link the sanitizer runtimes too.
 if(KINE_SANITIZE OR KINE_FUZZ)
-  foreach(lib kine_kine kine_learn kine_formats)
+  foreach(lib kine_kine kine_learn kine_formats kine_render)
     target_link_options(${lib} INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>)
   endforeach()
 endif()
@@ -89,11 +90,11 @@ endif()
 # Installation and find_package(kine CONFIG).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS kine_kine kine_learn kine_formats EXPORT kineTargets
+install(TARGETS kine_kine kine_learn kine_formats kine_render EXPORT kineTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY kine learn formats DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+install(DIRECTORY kine learn formats render DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.h" PATTERN "detail" EXCLUDE)
 install(EXPORT kineTargets NAMESPACE kine:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kine)
 configure_package_config_file(cmake/kineConfig.cmake.in

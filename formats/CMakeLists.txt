@@ -26,7 +26,6 @@ add_library(kine_formats
   motion_file.cc
   maxscript.cc
   options_json.cc
-  render.cc
   skeleton_json.cc
   text.cc
 )
@@ -36,7 +35,7 @@ target_include_directories(kine_formats PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(kine_formats PUBLIC kine_learn kine_kine nlohmann_json::nlohmann_json
-  PRIVATE OpenMeshCore assimp::assimp Threads::Threads PkgConfig::CAIRO $<BUILD_INTERFACE:kine_warnings>)
+  PRIVATE OpenMeshCore assimp::assimp Threads::Threads $<BUILD_INTERFACE:kine_warnings>)
 # tinygltf is header-only and used inside gltf.cc only. Assimp (Debian's libassimp-dev) writes
 # FBX inside fbx.cc only.
 target_compile_definitions(kine_formats PRIVATE _USE_MATH_DEFINES)

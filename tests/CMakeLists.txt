@@ -50,12 +50,23 @@ add_executable(formats_tests
   formats/maxscript_test.cc
   formats/mesh_read_test.cc
   formats/options_json_test.cc
-  formats/render_test.cc
   formats/skeleton_json_test.cc
   formats/text_test.cc
 )
-target_link_libraries(formats_tests PRIVATE kine::formats PkgConfig::CAIRO GTest::gtest_main kine_warnings)
+target_link_libraries(formats_tests PRIVATE kine::formats GTest::gtest_main kine_warnings)
 target_compile_definitions(formats_tests PRIVATE KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# Pictures: the camera and raster against worked values, the filmstrip and the curve's plot,
+# their PNGs decoded back by cairo (tests/render/png_image.h).
+add_executable(render_tests
+  render/camera_test.cc
+  render/filmstrip_test.cc
+  render/raster_test.cc
+  render/scene_triangles_test.cc
+)
+target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(render_tests PRIVATE kine::render PkgConfig::CAIRO GTest::gtest_main kine_warnings)
+gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)
 
 # Independent readers of our files.
 find_package(assimp CONFIG REQUIRED)

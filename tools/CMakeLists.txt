@@ -20,4 +20,4 @@ add_executable(kine_cli main.cc batch_command.cc batch_hash.cc batch_lock.cc bat
   view_command.cc view/glb_pack.cc view/page.cc ${CMAKE_CURRENT_BINARY_DIR}/view_assets.cc)
 set_target_properties(kine_cli PROPERTIES OUTPUT_NAME kine RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(kine_cli PRIVATE KINE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(kine_cli PRIVATE kine::formats kine::kine CLI11::CLI11 kine_warnings)
+target_link_libraries(kine_cli PRIVATE kine::render kine::formats kine::kine CLI11::CLI11 kine_warnings)

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "formats/render.h"
+#include "render/camera.h"
 #include "tools/rig_file.h"
 
 namespace kine::cli {
@@ -12,7 +12,7 @@ namespace kine::cli {
 struct RenderRequest {
   int frames = 6;
   int width = 1800, height = 460;
-  formats::RenderView view = formats::RenderView::kThreeQuarter;
+  render::View view = render::View::kThreeQuarter;
   bool svg = false;  // else PNG
   RigOptions rig;    // for a BVH or glTF input
 };

@@ -10,7 +10,7 @@
 #include <glm/common.hpp>
 #include <gtest/gtest.h>
 
-#include "tests/formats/png_image.h"
+#include "tests/render/png_image.h"
 #include "tests/tools/cli_run.h"
 
 namespace {

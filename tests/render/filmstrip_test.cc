@@ -1,6 +1,6 @@
-// The filmstrip renderer: boxes as triangles, frame choice, camera fitting, depth order,
-// see-through scenery, and the PNG as cairo decodes it back.
-#include "formats/render.h"
+// The filmstrip: frame choice, camera fitting, depth order, see-through scenery, and the PNG
+// as cairo decodes it back.
+#include "render/filmstrip.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,15 +14,18 @@
 #include <glm/common.hpp>
 #include <gtest/gtest.h>
 
-#include "tests/formats/png_image.h"
+#include "render/png.h"
+#include "render/scene_triangles.h"
+#include "render/svg.h"
+#include "tests/render/png_image.h"
 
-namespace kine::formats {
+namespace kine::render {
 namespace {
 
 const glm::vec3 kAxes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
 
-std::vector<RenderTriangle> box(glm::vec3 centre, glm::vec3 half, glm::vec3 colour, RenderRole role = RenderRole::kBody, int object = -1) {
-  std::vector<RenderTriangle> out;
+std::vector<Triangle> box(glm::vec3 centre, glm::vec3 half, glm::vec3 colour, Role role = Role::kBody, int object = -1) {
+  std::vector<Triangle> out;
   appendBoxTriangles(centre, kAxes, half, colour, role, out, object);
   return out;
 }
@@ -35,28 +38,7 @@ char dominant(const glm::vec3& c) {
   return '?';
 }
 
-TEST(Render, BoxTrianglesCoverTheBoxWithOutwardFaces) {
-  const glm::vec3 centre(1, 2, 3), half(0.5f, 0.25f, 1.0f);
-  const std::vector<RenderTriangle> t = box(centre, half, {1, 0, 0});
-  ASSERT_EQ(t.size(), 12u);
-  float area = 0;
-  for (const RenderTriangle& tri : t) {
-    const glm::vec3 n = glm::cross(tri.p[1] - tri.p[0], tri.p[2] - tri.p[0]);
-    area += 0.5f * glm::length(n);
-    const glm::vec3 mid = (tri.p[0] + tri.p[1] + tri.p[2]) / 3.0f;
-    EXPECT_GT(glm::dot(n, mid - centre), 0.0f) << "an inward face";
-    for (const glm::vec3& p : tri.p) {
-      const glm::vec3 d = glm::abs(p - centre);
-      EXPECT_NEAR(d.x, half.x, 1e-6f);
-      EXPECT_NEAR(d.y, half.y, 1e-6f);
-      EXPECT_NEAR(d.z, half.z, 1e-6f);
-    }
-  }
-  // The surface of a 1 x 0.5 x 2 box: 2 (0.5 + 2 + 1) = 7.
-  EXPECT_NEAR(area, 7.0f, 1e-5f);
-}
-
-TEST(Render, ChooseFramesSpreadsKeepsKeyFramesAndIsSorted) {
+TEST(Filmstrip, ChooseFramesSpreadsKeepsKeyFramesAndIsSorted) {
   EXPECT_EQ(chooseFrames(105, 6), (std::vector<int>{0, 21, 42, 62, 83, 104}));
   EXPECT_EQ(chooseFrames(105, 6, {33}), (std::vector<int>{0, 21, 33, 62, 83, 104}));
   EXPECT_EQ(chooseFrames(3, 10), (std::vector<int>{0, 1, 2}));
@@ -72,13 +54,13 @@ TEST(Render, ChooseFramesSpreadsKeepsKeyFramesAndIsSorted) {
   EXPECT_TRUE(std::is_sorted(both.begin(), both.end()));
 }
 
-TEST(Render, EveryPanelShowsTheWholeBodyWhereverItIs) {
+TEST(Filmstrip, EveryPanelShowsTheWholeBodyWhereverItIs) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> u(-3.0f, 3.0f);
-  for (RenderView view : {RenderView::kFront, RenderView::kSide, RenderView::kThreeQuarter}) {
-    std::vector<RenderFrame> frames;
+  for (View view : {View::kFront, View::kSide, View::kThreeQuarter}) {
+    std::vector<Frame> frames;
     for (int k = 0; k < 5; ++k) {
-      RenderFrame f;
+      Frame f;
       f.frame = k;
       const glm::vec3 at(u(rng), 0.9f, u(rng));
       f.triangles = box(at, {0.2f, 0.9f, 0.15f}, {0.3f, 0.4f, 0.8f});
@@ -86,13 +68,13 @@ TEST(Render, EveryPanelShowsTheWholeBodyWhereverItIs) {
       f.triangles.insert(f.triangles.end(), arm.begin(), arm.end());
       frames.push_back(f);
     }
-    RenderOptions o;
+    FilmstripOptions o;
     o.view = view;
     o.width = 1000;
     o.height = 300;
-    const Picture p = renderFilmstrip(frames, o);
+    const Filmstrip p = renderFilmstrip(frames, o);
     ASSERT_EQ(p.panels.size(), 5u);
-    for (const Picture::Panel& panel : p.panels) {
+    for (const Filmstrip::Panel& panel : p.panels) {
       // Inside the panel's picture area (above the caption band), not cut off at any side.
       EXPECT_GE(panel.image_min.x, panel.origin.x);
       EXPECT_GE(panel.image_min.y, panel.origin.y);
@@ -104,21 +86,21 @@ TEST(Render, EveryPanelShowsTheWholeBodyWhereverItIs) {
   }
 }
 
-TEST(Render, TheNearerBoxHidesTheFartherInEitherOrder) {
+TEST(Filmstrip, TheNearerBoxHidesTheFartherInEitherOrder) {
   // Seen from the front (the character faces +Z, the camera is on +Z): the red box is nearer.
   const auto red = box({0, 1, 0.6f}, {0.3f, 0.3f, 0.1f}, {0.9f, 0.05f, 0.05f});
   const auto blue = box({0, 1, -0.6f}, {0.6f, 0.6f, 0.1f}, {0.05f, 0.05f, 0.9f});
   for (bool redFirst : {true, false}) {
-    RenderFrame f;
+    Frame f;
     f.triangles = redFirst ? red : blue;
     const auto& second = redFirst ? blue : red;
     f.triangles.insert(f.triangles.end(), second.begin(), second.end());
-    RenderOptions o;
-    o.view = RenderView::kFront;
+    FilmstripOptions o;
+    o.view = View::kFront;
     o.width = 400;
     o.height = 440;
-    const Picture p = renderFilmstrip({f}, o);
-    const kine_test::Image img = kine_test::decodePng(picturePng(p));
+    const Filmstrip p = renderFilmstrip({f}, o);
+    const kine_test::Image img = kine_test::decodePng(picturePng(p.picture));
     ASSERT_EQ(img.width, 400);
     ASSERT_EQ(img.height, 440);
     // The centre of the scene is the red box's; a point inside the blue box's border but
@@ -130,35 +112,35 @@ TEST(Render, TheNearerBoxHidesTheFartherInEitherOrder) {
   }
 }
 
-TEST(Render, SceneryBetweenTheCameraAndTheBodyIsSeeThroughAndBehindItIsNot) {
-  RenderFrame f;
+TEST(Filmstrip, SceneryBetweenTheCameraAndTheBodyIsSeeThroughAndBehindItIsNot) {
+  Frame f;
   f.triangles = box({0, 0.9f, 0}, {0.2f, 0.9f, 0.15f}, {0.3f, 0.4f, 0.8f});
-  const auto wall = box({0, 1.2f, 1.0f}, {2.0f, 1.2f, 0.07f}, {0.8f, 0.8f, 0.7f}, RenderRole::kScenery, 1);
+  const auto wall = box({0, 1.2f, 1.0f}, {2.0f, 1.2f, 0.07f}, {0.8f, 0.8f, 0.7f}, Role::kScenery, 1);
   f.triangles.insert(f.triangles.end(), wall.begin(), wall.end());
-  auto wallOpacities = [&](RenderView view) {
-    RenderOptions o;
+  auto wallOpacities = [&](View view) {
+    FilmstripOptions o;
     o.view = view;
-    const Picture p = renderFilmstrip({f}, o);
+    const Filmstrip p = renderFilmstrip({f}, o);
     // The wall's colour, lit, is a grey-beige: the polygons whose fill is not the body's blue
     // and not the floor's.
     std::vector<float> seen;
-    for (const Shape& s : p.shapes) {
+    for (const Shape& s : p.picture.shapes) {
       if (s.kind == Shape::kPolygon && s.fill.r > 0.5f && std::fabs(s.fill.r - s.fill.b) > 0.02f && s.fill.r > s.fill.b) seen.push_back(s.opacity);
     }
     return seen;
   };
   // From the front, the wall (at z = 1) stands between the camera and the body: see-through.
-  const std::vector<float> front = wallOpacities(RenderView::kFront);
+  const std::vector<float> front = wallOpacities(View::kFront);
   ASSERT_FALSE(front.empty());
   for (float a : front) EXPECT_LT(a, 0.5f);
   // From behind (three-quarter), it is beyond the body: solid.
-  const std::vector<float> behind = wallOpacities(RenderView::kThreeQuarter);
+  const std::vector<float> behind = wallOpacities(View::kThreeQuarter);
   ASSERT_FALSE(behind.empty());
   for (float a : behind) EXPECT_EQ(a, 1.0f);
 }
 
-TEST(Render, PngAndSvgHaveTheAskedSizeAndCaptions) {
-  RenderFrame a, b;
+TEST(Filmstrip, PngAndSvgHaveTheAskedSizeAndCaptions) {
+  Frame a, b;
   a.triangles = box({0, 0.9f, 0}, {0.2f, 0.9f, 0.15f}, {0.3f, 0.4f, 0.8f});
   b = a;
   a.frame = 0;
@@ -167,15 +149,15 @@ TEST(Render, PngAndSvgHaveTheAskedSizeAndCaptions) {
   b.note = "touch";
   b.highlight = true;
   b.marks.push_back({{}, glm::vec3(0.3f, 1.0f, 0.4f), "touch", {0.85f, 0.15f, 0.1f}});
-  RenderOptions o;
+  FilmstripOptions o;
   o.width = 640;
   o.height = 240;
   o.title = "a <title> & more";
-  const Picture p = renderFilmstrip({a, b}, o);
-  const kine_test::Image img = kine_test::decodePng(picturePng(p));
+  const Filmstrip p = renderFilmstrip({a, b}, o);
+  const kine_test::Image img = kine_test::decodePng(picturePng(p.picture));
   EXPECT_EQ(img.width, 640);
   EXPECT_EQ(img.height, 240);
-  const std::string svg = pictureSvg(p);
+  const std::string svg = pictureSvg(p.picture);
   EXPECT_NE(svg.find("width=\"640\" height=\"240\""), std::string::npos);
   EXPECT_NE(svg.find(">frame 33  1.10 s  touch</text>"), std::string::npos);
   EXPECT_NE(svg.find(">frame 0  0.00 s</text>"), std::string::npos);
@@ -187,10 +169,10 @@ TEST(Render, PngAndSvgHaveTheAskedSizeAndCaptions) {
   EXPECT_LT(std::fabs(grey.r - grey.b), 0.02f);
 }
 
-TEST(Render, BadInputIsRefused) {
-  RenderOptions o;
+TEST(Filmstrip, BadInputIsRefused) {
+  FilmstripOptions o;
   EXPECT_THROW(renderFilmstrip({}, o), std::invalid_argument);
-  RenderFrame f;
+  Frame f;
   f.triangles = box({0, 1, 0}, {0.1f, 0.1f, 0.1f}, {1, 1, 1});
   f.triangles[3].p[1].x = std::nanf("");
   EXPECT_THROW(renderFilmstrip({f}, o), std::invalid_argument);
@@ -199,9 +181,9 @@ TEST(Render, BadInputIsRefused) {
   o.width = 800;
   o.heading = {0, 1, 0};
   EXPECT_THROW(validate(o), std::invalid_argument);
-  EXPECT_THROW(parseRenderView("top"), std::invalid_argument);
-  EXPECT_EQ(parseRenderView("side"), RenderView::kSide);
+  EXPECT_THROW(parseView("top"), std::invalid_argument);
+  EXPECT_EQ(parseView("side"), View::kSide);
 }
 
 }  // namespace
-}  // namespace kine::formats
+}  // namespace kine::render
