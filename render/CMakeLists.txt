@@ -1,8 +1,9 @@
-# kine::render: pictures (camera, raster, filmstrip, SVG and PNG).
+# kine::render: pictures (camera, raster, filmstrip, the learning curve's plot, SVG and PNG).
 # Above formats: it draws what formats read (a glTF's posed meshes) and keeps formats' text
 # rules; cairo is private to it (only render/png.cc includes it).
 add_library(kine_render
   camera.cc
+  curve_plot.cc
   filmstrip.cc
   png.cc
   raster.cc

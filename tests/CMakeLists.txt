@@ -60,6 +60,7 @@ target_compile_definitions(formats_tests PRIVATE KINE_TEST_DATA="${CMAKE_CURRENT
 # their PNGs decoded back by cairo (tests/render/png_image.h).
 add_executable(render_tests
   render/camera_test.cc
+  render/curve_plot_test.cc
   render/filmstrip_test.cc
   render/raster_test.cc
   render/scene_triangles_test.cc

@@ -11,6 +11,7 @@
 #include "formats/action_json.h"
 #include "formats/atomic_file.h"
 #include "formats/curve.h"
+#include "render/curve_plot.h"
 #include "formats/input_error.h"
 #include "formats/interrupt_cleanup.h"
 #include "learn/bake.h"
@@ -251,11 +252,11 @@ int runLearnJob(const LearnJob& job) {
   made.file(job.out + "/curve.svg");
   formats::writeFileAtomically(job.out + "/curve.csv", formats::curveCsv(main.curve));
   files.push_back(job.out + "/curve.csv");
-  std::vector<formats::CurveSeries> series{{std::string(learn::controlName(taskOptions.control)) + ", seed " + std::to_string(main.seed),
-                                            &main.curve, main.solved ? main.epochs_to_solution : -1,
-                                            main.solved ? main.solution_length : -1}};
+  std::vector<render::CurveSeries> series{{std::string(learn::controlName(taskOptions.control)) + ", seed " + std::to_string(main.seed),
+                                           &main.curve, main.solved ? main.epochs_to_solution : -1,
+                                           main.solved ? main.solution_length : -1}};
   formats::writeFileAtomically(job.out + "/curve.svg",
-                               formats::curveSvg(series, taskTitle(task) + " (" + std::string(learn::controlName(taskOptions.control)) + " control)"));
+                               render::curveSvg(series, taskTitle(task) + " (" + std::string(learn::controlName(taskOptions.control)) + " control)"));
   files.push_back(job.out + "/curve.svg");
   made.keep();  // every file complete: from here on the outputs stay
 

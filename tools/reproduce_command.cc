@@ -7,6 +7,7 @@
 
 #include "formats/atomic_file.h"
 #include "formats/curve.h"
+#include "render/curve_plot.h"
 #include "kine/biped.h"
 #include "learn/trainer.h"
 #include "learn/body_grid.h"
@@ -76,10 +77,10 @@ Runner addReproduceCommand(CLI::App& app) {
       endProgress();
       allSolved = allSolved && r.solved;
       formats::writeFileAtomically(a->out + "/curve-" + p.control + ".csv", formats::curveCsv(r.curve));
-      const std::vector<formats::CurveSeries> series{{std::string(p.control) + ", seed " + std::to_string(a->seed), &r.curve,
-                                                      r.solved ? r.epochs_to_solution : -1, r.solved ? r.solution_length : -1}};
+      const std::vector<render::CurveSeries> series{{std::string(p.control) + ", seed " + std::to_string(a->seed), &r.curve,
+                                                     r.solved ? r.epochs_to_solution : -1, r.solved ? r.solution_length : -1}};
       formats::writeFileAtomically(a->out + "/curve-" + p.control + ".svg",
-                                   formats::curveSvg(series, std::string("Door action, ") + p.control + " control"));
+                                   render::curveSvg(series, std::string("Door action, ") + p.control + " control"));
       nlohmann::ordered_json row;
       row["control"] = p.control;
       row["states"] = task.stateCount();

@@ -25,24 +25,5 @@ TEST(CurveCsv, OneRowPerEpochWithTheDocumentedColumns) {
   EXPECT_NE(csv.find("\n120,5,4.7000,5,0.012000\n"), std::string::npos);
 }
 
-TEST(CurveSvg, HasAxesLabelsLegendAndOneLinePerSeries) {
-  const std::vector<learn::CurvePoint> a = sample(), b = sample();
-  const std::string svg = curveSvg({{"fk, seed 1", &a, 100, 5}, {"ik <seed 2>", &b, -1, -1}}, "Door & curves");
-  EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u);
-  EXPECT_EQ(count(svg, "<svg"), 1);
-  EXPECT_EQ(count(svg, "</svg>"), 1);
-  EXPECT_EQ(count(svg, "<polyline"), 2);
-  EXPECT_NE(svg.find(">epoch (one trial"), std::string::npos);
-  EXPECT_NE(svg.find("low-level actions per epoch"), std::string::npos);
-  EXPECT_NE(svg.find("Door &amp; curves"), std::string::npos);  // text is escaped
-  EXPECT_NE(svg.find("ik &lt;seed 2&gt;: not solved"), std::string::npos);
-  EXPECT_NE(svg.find("fk, seed 1: solved at epoch 100, 5 actions"), std::string::npos);
-  // Tick labels run from 0 past the last epoch.
-  EXPECT_NE(svg.find(">0</text>"), std::string::npos);
-  EXPECT_NE(svg.find(">120</text>"), std::string::npos);
-  // Every opened element is closed or self-closing: < and > balance.
-  EXPECT_EQ(count(svg, "<"), count(svg, ">"));
-}
-
 }  // namespace
 }  // namespace kine::formats
