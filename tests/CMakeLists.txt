@@ -1,5 +1,25 @@
 include(GoogleTest)
 
+# A test executable that runs the kine binary: it knows where kine is (KINE_BINARY, built
+# first), its version, the test data, Node.js and the glTF validator, links GoogleTest and
+# nlohmann-json plus LIBS, and its tests run with TIMEOUT seconds each (ctest's default if none).
+function(kine_cli_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main ${ARG_LIBS} kine_warnings)
+  target_compile_definitions(${name} PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_VERSION="${PROJECT_VERSION}"
+    KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" KINE_NODE="${KINE_NODE}"
+    KINE_VALIDATOR="${PROJECT_SOURCE_DIR}/tools/gltf-validator")
+  add_dependencies(${name} kine_cli)
+  if(ARG_TIMEOUT)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
+
 add_executable(kine_tests
   kine/biped_test.cc
   kine/collision_world_test.cc
@@ -104,35 +124,13 @@ else()
 endif()
 
 if(KINE_BUILD_TOOLS)
-  add_executable(tools_tests tools/cli_test.cc tools/progress_line_test.cc ${PROJECT_SOURCE_DIR}/tools/progress_line.cc)
-  target_include_directories(tools_tests PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main kine_warnings)
-  target_compile_definitions(tools_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_VERSION="${PROJECT_VERSION}"
-                                                KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  add_dependencies(tools_tests kine_cli)
-  gtest_discover_tests(tools_tests DISCOVERY_TIMEOUT 60)
-  add_executable(rig_cli_tests tools/rig_cli_test.cc tools/character_cli_test.cc tools/foreign_rig_cli_test.cc)
-  target_include_directories(rig_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(rig_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main kine_warnings)
-  target_compile_definitions(rig_cli_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-                                                   KINE_NODE="${KINE_NODE}")
-  add_dependencies(rig_cli_tests kine_cli)
-  gtest_discover_tests(rig_cli_tests DISCOVERY_TIMEOUT 60)
+  kine_cli_test(tools_tests SOURCES tools/cli_test.cc tools/progress_line_test.cc LIBS kine_tools_core)
+  kine_cli_test(rig_cli_tests SOURCES tools/rig_cli_test.cc tools/character_cli_test.cc tools/foreign_rig_cli_test.cc)
 endif()
 
 if(KINE_BUILD_TOOLS)
-  add_executable(scene_cli_tests tools/scene_cli_test.cc)
-  target_link_libraries(scene_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main kine_warnings)
-  target_include_directories(scene_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(scene_cli_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  add_dependencies(scene_cli_tests kine_cli)
-  gtest_discover_tests(scene_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
-  add_executable(render_cli_tests tools/render_cli_test.cc)
-  target_include_directories(render_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(render_cli_tests PRIVATE glm::glm PkgConfig::CAIRO GTest::gtest_main kine_warnings)
-  target_compile_definitions(render_cli_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  add_dependencies(render_cli_tests kine_cli)
-  gtest_discover_tests(render_cli_tests DISCOVERY_TIMEOUT 60)
+  kine_cli_test(scene_cli_tests SOURCES tools/scene_cli_test.cc TIMEOUT 120)
+  kine_cli_test(render_cli_tests SOURCES tools/render_cli_test.cc LIBS glm::glm PkgConfig::CAIRO)
 endif()
 
 # find_package(kine CONFIG) after cmake --install, from a separate project.
@@ -174,56 +172,28 @@ target_link_libraries(kine_make_fixtures PRIVATE kine::formats kine_warnings)
 
 if(KINE_BUILD_TOOLS)
   # kine convert, checked with Assimp (independent reader) and the Khronos validator.
-  add_executable(convert_cli_tests tools/convert_cli_test.cc)
-  target_include_directories(convert_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(convert_cli_tests PRIVATE nlohmann_json::nlohmann_json assimp::assimp glm::glm GTest::gtest_main kine_warnings)
-  target_compile_definitions(convert_cli_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-                                                       KINE_NODE="${KINE_NODE}" KINE_VALIDATOR="${PROJECT_SOURCE_DIR}/tools/gltf-validator")
-  add_dependencies(convert_cli_tests kine_cli)
-  gtest_discover_tests(convert_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+  kine_cli_test(convert_cli_tests SOURCES tools/convert_cli_test.cc LIBS assimp::assimp glm::glm TIMEOUT 120)
 endif()
 
 if(KINE_BUILD_TOOLS)
   # kine convert to FBX, read back by Assimp and (when it is on PATH) Blender.
-  add_executable(convert_fbx_tests tools/convert_fbx_test.cc)
-  target_include_directories(convert_fbx_tests PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(convert_fbx_tests PRIVATE assimp::assimp glm::glm GTest::gtest_main kine_warnings)
-  target_compile_definitions(convert_fbx_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  add_dependencies(convert_fbx_tests kine_cli)
-  gtest_discover_tests(convert_fbx_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180)
+  kine_cli_test(convert_fbx_tests SOURCES tools/convert_fbx_test.cc LIBS assimp::assimp glm::glm TIMEOUT 180)
 endif()
 
 if(KINE_BUILD_TOOLS)
   # kine batch: manifests, the thread pool, idempotent reruns, and a real single-node Slurm
   # (started by the test in a temporary folder; skipped only where its daemons cannot start).
-  add_executable(batch_cli_tests tools/batch_cli_test.cc ${PROJECT_SOURCE_DIR}/tools/batch_hash.cc)
-  target_include_directories(batch_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(batch_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main kine_warnings)
-  target_compile_definitions(batch_cli_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_VERSION="${PROJECT_VERSION}"
-                                                     KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  add_dependencies(batch_cli_tests kine_cli)
-  gtest_discover_tests(batch_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  kine_cli_test(batch_cli_tests SOURCES tools/batch_cli_test.cc LIBS kine_tools_core TIMEOUT 600)
 endif()
 
 if(KINE_BUILD_TOOLS)
   # kine view of hostile .gltf files: links, files outside the folder, images that are not images.
-  add_executable(view_cli_tests tools/view_cli_test.cc)
-  target_include_directories(view_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  kine_cli_test(view_cli_tests SOURCES tools/view_cli_test.cc TIMEOUT 120)
   target_include_directories(view_cli_tests SYSTEM PRIVATE ${KINE_STB_INCLUDE_DIR})
-  target_link_libraries(view_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main kine_warnings)
-  target_compile_definitions(view_cli_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  add_dependencies(view_cli_tests kine_cli)
-  gtest_discover_tests(view_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 endif()
 
 if(KINE_BUILD_TOOLS)
   # kine batch merge and kine crowd: the library's index, the crowd read back by Assimp against
   # each variant exported alone, the Khronos validator, and bad input.
-  add_executable(crowd_cli_tests tools/crowd_cli_test.cc ${PROJECT_SOURCE_DIR}/tools/batch_hash.cc)
-  target_include_directories(crowd_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(crowd_cli_tests PRIVATE nlohmann_json::nlohmann_json assimp::assimp glm::glm GTest::gtest_main kine_warnings)
-  target_compile_definitions(crowd_cli_tests PRIVATE KINE_BINARY="$<TARGET_FILE:kine_cli>" KINE_NODE="${KINE_NODE}"
-                                                     KINE_VALIDATOR="${PROJECT_SOURCE_DIR}/tools/gltf-validator")
-  add_dependencies(crowd_cli_tests kine_cli)
-  gtest_discover_tests(crowd_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  kine_cli_test(crowd_cli_tests SOURCES tools/crowd_cli_test.cc LIBS assimp::assimp glm::glm kine_tools_core TIMEOUT 300)
 endif()

@@ -16,8 +16,14 @@ add_custom_command(
   COMMENT "Bundling the kine view page (esbuild)"
   VERBATIM)
 
-add_executable(kine_cli main.cc batch_command.cc batch_hash.cc batch_lock.cc batch_manifest.cc batch_memory.cc batch_merge.cc batch_run.cc character_file.cc convert_command.cc crowd_command.cc export_command.cc inspect_command.cc learn_command.cc learn_run.cc output_path.cc render_command.cc reproduce_command.cc progress_line.cc retarget_command.cc rig_file.cc scene_command.cc skeleton_command.cc
+# The command line's parts that stand on their own, shared with the tests: a batch job's
+# content hash and the progress line.
+add_library(kine_tools_core STATIC batch_hash.cc progress_line.cc)
+target_include_directories(kine_tools_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(kine_tools_core PRIVATE kine_warnings)
+
+add_executable(kine_cli main.cc batch_command.cc batch_lock.cc batch_manifest.cc batch_memory.cc batch_merge.cc batch_run.cc character_file.cc convert_command.cc crowd_command.cc export_command.cc inspect_command.cc learn_command.cc learn_run.cc output_path.cc render_command.cc reproduce_command.cc retarget_command.cc rig_file.cc scene_command.cc skeleton_command.cc
   view_command.cc view/glb_pack.cc view/page.cc ${CMAKE_CURRENT_BINARY_DIR}/view_assets.cc)
 set_target_properties(kine_cli PROPERTIES OUTPUT_NAME kine RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(kine_cli PRIVATE KINE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(kine_cli PRIVATE kine::render kine::formats kine::kine CLI11::CLI11 kine_warnings)
+target_link_libraries(kine_cli PRIVATE kine_tools_core kine::render kine::formats kine::kine CLI11::CLI11 kine_warnings)
