@@ -199,22 +199,13 @@ std::string writeBvh(const Skeleton& s, const MotionClip& clip, const BvhWriteOp
   return std::move(text).str();
 }
 
-void writeBvh(std::ostream& sink, const Skeleton& s, const MotionClip& clip, const BvhWriteOptions& o) {
-  if (clip.jointCount() != s.jointCount() || clip.frameCount() < 1) {
-    throw std::invalid_argument("BVH: expected a motion of the skeleton's " + std::to_string(s.jointCount()) + " joints");
-  }
-  const std::string& order = o.rotation_order;
-  const bool validOrder = order.size() == 3 && order.find('X') != std::string::npos && order.find('Y') != std::string::npos &&
-                          order.find('Z') != std::string::npos;
-  if (!validOrder) throw std::invalid_argument("rotation order: expected one of XYZ, XZY, YXZ, YZX, ZXY, ZYX, got '" + order + "'");
-  const std::vector<OutJoint> joints = planJoints(s, o.names);
-  const bool identity = o.names == BvhNames::kBiped;
-  // Joints with position channels: the root, and (our names) every joint with a translation track.
-  auto moves = [&](const OutJoint& j) { return !j.end_site && (j.parent < 0 || (identity && clip.hasTranslation(j.source))); };
-  const double scale = o.units == BvhUnits::kCentimetres ? 100.0 : 1.0;
-  const FastEulerOrder euler = fastEulerOrder(order.c_str());
-  const std::string rotationChannels = std::string(1, order[0]) + "rotation " + order[1] + "rotation " + order[2] + "rotation";
+namespace {
 
+// The HIERARCHY section and the MOTION header: each joint's OFFSET (scaled to the output
+// units) and CHANNELS, six on the joints `moves` says carry positions.
+template <class Moves>
+std::string hierarchyText(const std::vector<OutJoint>& joints, const Moves& moves, double scale, const std::string& rotationChannels,
+                          const MotionClip& clip) {
   std::string out = "HIERARCHY\n";
   std::vector<int> depth(joints.size(), 0);
   auto indent = [&](int d) { out.append(static_cast<std::size_t>(d), '\t'); };
@@ -254,114 +245,134 @@ void writeBvh(std::ostream& sink, const Skeleton& s, const MotionClip& clip, con
 
   const int frames = clip.frameCount();
   out += "MOTION\nFrames: " + std::to_string(frames) + "\nFrame Time: ";
-  {
-    char buf[48];
-    const auto r = std::to_chars(buf, buf + sizeof buf, static_cast<double>(clip.frameTime()), std::chars_format::fixed, 7);
-    out.append(buf, r.ptr);
-    out += '\n';
+  char buf[48];
+  const auto r = std::to_chars(buf, buf + sizeof buf, static_cast<double>(clip.frameTime()), std::chars_format::fixed, 7);
+  out.append(buf, r.ptr);
+  out += '\n';
+  return out;
+}
+
+double wrapAngle(double d) {
+  while (d > std::numbers::pi) d -= 2.0 * std::numbers::pi;
+  while (d <= -std::numbers::pi) d += 2.0 * std::numbers::pi;
+  return d;
+}
+
+// The motion lines of writeBvh, written in blocks of frames: (A) both Euler branches of every
+// joint, in parallel; (B) the branch nearer the previous frame and each angle unwrapped next to
+// its previous value, in order, so curves stay continuous in the reader's editor; (C) the
+// text, in parallel. A and C are nearly all the work and split over two threads for long
+// clips; the bytes do not depend on the split.
+class MotionWriter {
+ public:
+  static constexpr int kBlock = 2048;
+
+  MotionWriter(const Skeleton& s, const MotionClip& clip, const std::vector<OutJoint>& joints, const std::vector<int>& rotated,
+               const std::vector<int>& moverOf, int np, bool identity, const FastEulerOrder& euler, double scale)
+      : s_(s), clip_(clip), joints_(joints), rotated_(rotated), mover_of_(moverOf), np_(np), nr_(static_cast<int>(rotated.size())),
+        identity_(identity), euler_(euler), scale_(scale), pose_(s) {
+    const int frames = clip.frameCount();
+    branches_.resize(static_cast<std::size_t>(std::min(frames, kBlock)) * nr_ * 6);
+    chosen_.resize(static_cast<std::size_t>(std::min(frames, kBlock)) * nr_ * 3);
+    previous_.assign(nr_, glm::dvec3(0.0));
+    positions_.resize(static_cast<std::size_t>(std::min(frames, kBlock)) * np_);
+    const std::size_t frameBytes = static_cast<std::size_t>(3 * np_ + 3 * nr_) * 40 + 2;
+    // Each thread's text for a block goes to a buffer of its own, allocated once and never
+    // zero-filled (a std::string resize would clear it every block).
+    const std::size_t partBytes = frameBytes * static_cast<std::size_t>(std::min(frames, kBlock));
+    parts_[0] = std::unique_ptr<char[]>(new char[partBytes]);
+    parts_[1] = std::unique_ptr<char[]>(new char[partBytes]);
   }
-  std::vector<int> rotated;  // output joints with rotation channels
-  std::vector<int> moverOf;  // per rotated joint: its index among the joints with positions, or -1
-  int np = 0;
-  for (std::size_t k = 0; k < joints.size(); ++k) {
-    if (joints[k].end_site) continue;
-    rotated.push_back(static_cast<int>(k));
-    moverOf.push_back(moves(joints[k]) ? np++ : -1);
+
+  // Frames b0 to b0 + bn - 1 (bn at most kBlock), after those before them.
+  void writeBlock(std::ostream& sink, int b0, int bn) {
+    eulerBranches(b0, bn);
+    chooseBranches(b0, bn);
+    motionText(bn);
+    sink.write(parts_[0].get(), static_cast<std::streamsize>(part_length_[0]));
+    if (bn >= 256) sink.write(parts_[1].get(), static_cast<std::streamsize>(part_length_[1]));
   }
-  const int nr = static_cast<int>(rotated.size());
-  // Frames go in blocks: (A) both Euler branches of every joint, in parallel; (B) the branch
-  // nearer the previous frame and each angle unwrapped next to its previous value, in order,
-  // so curves stay continuous in the reader's editor; (C) the text, in parallel. A and C are
-  // nearly all the work and split over two threads for long clips; the bytes do not depend
-  // on the split.
-  constexpr int kBlock = 2048;
-  std::vector<float> branches(static_cast<std::size_t>(std::min(frames, kBlock)) * nr * 6);
-  std::vector<double> chosen(static_cast<std::size_t>(std::min(frames, kBlock)) * nr * 3);
-  std::vector<glm::dvec3> previous(nr, glm::dvec3(0.0));
-  std::vector<glm::vec3> positions(static_cast<std::size_t>(std::min(frames, kBlock)) * np);
-  Pose pose(s);
-  const std::size_t frameBytes = static_cast<std::size_t>(3 * np + 3 * nr) * 40 + 2;
-  // Each thread's text for a block goes to a buffer of its own, allocated once and never
-  // zero-filled (a std::string resize would clear it every block).
-  const std::size_t partBytes = frameBytes * static_cast<std::size_t>(std::min(frames, kBlock));
-  std::unique_ptr<char[]> parts[2] = {std::unique_ptr<char[]>(new char[partBytes]), std::unique_ptr<char[]>(new char[partBytes])};
-  std::size_t partLength[2] = {0, 0};
-  // The hierarchy, then the motion block by block: the whole file is never held in memory.
-  sink.write(out.data(), static_cast<std::streamsize>(out.size()));
-  auto runSplit = [](int count, const auto& work) { detail::splitInTwo(count, 256, work); };
-  for (int b0 = 0; b0 < frames; b0 += kBlock) {
-    const int bn = std::min(kBlock, frames - b0);
-    // A.
-    if (identity) {
+
+ private:
+  static void runSplit(int count, const auto& work) { detail::splitInTwo(count, 256, work); }
+
+  // A.
+  void eulerBranches(int b0, int bn) {
+    const int nr = nr_, np = np_;
+    if (identity_) {
       runSplit(bn, [&](int, int lo, int hi) {
         for (int i = lo; i < hi; ++i) {
           for (int r = 0; r < nr; ++r) {
-            float* e = &branches[(static_cast<std::size_t>(i) * nr + r) * 6];
+            float* e = &branches_[(static_cast<std::size_t>(i) * nr + r) * 6];
             float e1[3], e2[3];
-            fastEuler(euler, glm::normalize(clip.rotation(b0 + i, joints[rotated[r]].source)), e1, e2);
+            fastEuler(euler_, glm::normalize(clip_.rotation(b0 + i, joints_[rotated_[r]].source)), e1, e2);
             std::copy(e1, e1 + 3, e);
             std::copy(e2, e2 + 3, e + 3);
-            if (moverOf[r] >= 0) positions[static_cast<std::size_t>(i) * np + moverOf[r]] = clip.translation(b0 + i, joints[rotated[r]].source);
+            if (mover_of_[r] >= 0) positions_[static_cast<std::size_t>(i) * np + mover_of_[r]] = clip_.translation(b0 + i, joints_[rotated_[r]].source);
           }
         }
       });
-    } else {
-      for (int i = 0; i < bn; ++i) {
-        poseAtFrame(s, clip, b0 + i, pose);
-        for (int r = 0; r < nr; ++r) {
-          const OutJoint& j = joints[rotated[r]];
-          const glm::quat q = glm::normalize(j.parent < 0 ? pose.world[j.source].rotation
-                                                          : glm::inverse(pose.world[joints[j.parent].source].rotation) *
-                                                                pose.world[j.source].rotation);
-          float* e = &branches[(static_cast<std::size_t>(i) * nr + r) * 6];
-          float e1[3], e2[3];
-          fastEuler(euler, q, e1, e2);
-          std::copy(e1, e1 + 3, e);
-          std::copy(e2, e2 + 3, e + 3);
-        }
-        positions[static_cast<std::size_t>(i) * np] = pose.world[joints[0].source].translation;  // cs: the root alone
-      }
+      return;
     }
-    // B.
-    auto wrap = [](double d) {
-      while (d > std::numbers::pi) d -= 2.0 * std::numbers::pi;
-      while (d <= -std::numbers::pi) d += 2.0 * std::numbers::pi;
-      return d;
-    };
+    for (int i = 0; i < bn; ++i) {
+      poseAtFrame(s_, clip_, b0 + i, pose_);
+      for (int r = 0; r < nr; ++r) {
+        const OutJoint& j = joints_[rotated_[r]];
+        const glm::quat q = glm::normalize(j.parent < 0 ? pose_.world[j.source].rotation
+                                                        : glm::inverse(pose_.world[joints_[j.parent].source].rotation) *
+                                                              pose_.world[j.source].rotation);
+        float* e = &branches_[(static_cast<std::size_t>(i) * nr + r) * 6];
+        float e1[3], e2[3];
+        fastEuler(euler_, q, e1, e2);
+        std::copy(e1, e1 + 3, e);
+        std::copy(e2, e2 + 3, e + 3);
+      }
+      positions_[static_cast<std::size_t>(i) * np] = pose_.world[joints_[0].source].translation;  // cs: the root alone
+    }
+  }
+
+  // B.
+  void chooseBranches(int b0, int bn) {
+    const int nr = nr_;
     for (int i = 0; i < bn; ++i) {
       const int f = b0 + i;
       for (int r = 0; r < nr; ++r) {
-        const float* e = &branches[(static_cast<std::size_t>(i) * nr + r) * 6];
-        glm::dvec3& prev = previous[r];
+        const float* e = &branches_[(static_cast<std::size_t>(i) * nr + r) * 6];
+        glm::dvec3& prev = previous_[r];
         double d1 = 0, d2 = 0;
         for (int c = 0; c < 3; ++c) {
-          d1 += std::fabs(wrap(e[c] - prev[c]));
-          d2 += std::fabs(wrap(e[3 + c] - prev[c]));
+          d1 += std::fabs(wrapAngle(e[c] - prev[c]));
+          d2 += std::fabs(wrapAngle(e[3 + c] - prev[c]));
         }
         const float* pick = f > 0 && d2 < d1 ? e + 3 : e;
         glm::dvec3 a(pick[0], pick[1], pick[2]);
         if (f > 0) {
-          for (int c = 0; c < 3; ++c) a[c] = prev[c] + wrap(a[c] - prev[c]);
+          for (int c = 0; c < 3; ++c) a[c] = prev[c] + wrapAngle(a[c] - prev[c]);
         }
         prev = a;
-        double* dst = &chosen[(static_cast<std::size_t>(i) * nr + r) * 3];
+        double* dst = &chosen_[(static_cast<std::size_t>(i) * nr + r) * 3];
         dst[0] = a[0];
         dst[1] = a[1];
         dst[2] = a[2];
       }
     }
-    // C. Numbers straight into each part's storage: at most 40 bytes a value.
+  }
+
+  // C. Numbers straight into each part's storage: at most 40 bytes a value.
+  void motionText(int bn) {
+    const int nr = nr_, np = np_;
+    const double scale = scale_;
     runSplit(bn, [&](int t, int lo, int hi) {
-      char* const begin = parts[t].get();
+      char* const begin = parts_[t].get();
       char* p = begin;
       for (int i = lo; i < hi; ++i) {
-        const double* a = &chosen[static_cast<std::size_t>(i) * nr * 3];
+        const double* a = &chosen_[static_cast<std::size_t>(i) * nr * 3];
         for (int r = 0; r < nr; ++r) {
-          if (moverOf[r] >= 0) {
-            const glm::vec3& t = positions[static_cast<std::size_t>(i) * np + moverOf[r]];
+          if (mover_of_[r] >= 0) {
+            const glm::vec3& position = positions_[static_cast<std::size_t>(i) * np + mover_of_[r]];
             for (int c = 0; c < 3; ++c) {
               if (r > 0 || c > 0) *p++ = ' ';
-              p = writeNumber(p, t[c] * scale);
+              p = writeNumber(p, position[c] * scale);
             }
           }
           for (int c = 0; c < 3; ++c) {
@@ -371,11 +382,60 @@ void writeBvh(std::ostream& sink, const Skeleton& s, const MotionClip& clip, con
         }
         *p++ = '\n';
       }
-      partLength[t] = static_cast<std::size_t>(p - begin);
+      part_length_[t] = static_cast<std::size_t>(p - begin);
     });
-    sink.write(parts[0].get(), static_cast<std::streamsize>(partLength[0]));
-    if (bn >= 256) sink.write(parts[1].get(), static_cast<std::streamsize>(partLength[1]));
   }
+
+  const Skeleton& s_;
+  const MotionClip& clip_;
+  const std::vector<OutJoint>& joints_;
+  const std::vector<int>& rotated_;   // output joints with rotation channels
+  const std::vector<int>& mover_of_;  // per rotated joint: its index among the joints with positions, or -1
+  const int np_, nr_;
+  const bool identity_;
+  const FastEulerOrder euler_;
+  const double scale_;
+  Pose pose_;
+  std::vector<float> branches_;
+  std::vector<double> chosen_;
+  std::vector<glm::dvec3> previous_;
+  std::vector<glm::vec3> positions_;
+  std::unique_ptr<char[]> parts_[2];
+  std::size_t part_length_[2] = {0, 0};
+};
+
+}  // namespace
+
+void writeBvh(std::ostream& sink, const Skeleton& s, const MotionClip& clip, const BvhWriteOptions& o) {
+  if (clip.jointCount() != s.jointCount() || clip.frameCount() < 1) {
+    throw std::invalid_argument("BVH: expected a motion of the skeleton's " + std::to_string(s.jointCount()) + " joints");
+  }
+  const std::string& order = o.rotation_order;
+  const bool validOrder = order.size() == 3 && order.find('X') != std::string::npos && order.find('Y') != std::string::npos &&
+                          order.find('Z') != std::string::npos;
+  if (!validOrder) throw std::invalid_argument("rotation order: expected one of XYZ, XZY, YXZ, YZX, ZXY, ZYX, got '" + order + "'");
+  const std::vector<OutJoint> joints = planJoints(s, o.names);
+  const bool identity = o.names == BvhNames::kBiped;
+  // Joints with position channels: the root, and (our names) every joint with a translation track.
+  auto moves = [&](const OutJoint& j) { return !j.end_site && (j.parent < 0 || (identity && clip.hasTranslation(j.source))); };
+  const double scale = o.units == BvhUnits::kCentimetres ? 100.0 : 1.0;
+  const FastEulerOrder euler = fastEulerOrder(order.c_str());
+  const std::string rotationChannels = std::string(1, order[0]) + "rotation " + order[1] + "rotation " + order[2] + "rotation";
+  const std::string out = hierarchyText(joints, moves, scale, rotationChannels, clip);
+
+  std::vector<int> rotated;  // output joints with rotation channels
+  std::vector<int> moverOf;  // per rotated joint: its index among the joints with positions, or -1
+  int np = 0;
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    if (joints[k].end_site) continue;
+    rotated.push_back(static_cast<int>(k));
+    moverOf.push_back(moves(joints[k]) ? np++ : -1);
+  }
+  MotionWriter motion(s, clip, joints, rotated, moverOf, np, identity, euler, scale);
+  // The hierarchy, then the motion block by block: the whole file is never held in memory.
+  sink.write(out.data(), static_cast<std::streamsize>(out.size()));
+  const int frames = clip.frameCount();
+  for (int b0 = 0; b0 < frames; b0 += MotionWriter::kBlock) motion.writeBlock(sink, b0, std::min(MotionWriter::kBlock, frames - b0));
   if (!sink) throw std::runtime_error("BVH: writing the motion failed");
 }
 

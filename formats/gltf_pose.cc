@@ -89,19 +89,17 @@ struct GltfScenePose::Impl {
   mutable std::vector<glm::vec3> posed;
 
   void load(const std::string& path, const GltfPoseOptions& options);
+
+ private:
+  struct Loader;
 };
 
-void GltfScenePose::Impl::load(const std::string& path, const GltfPoseOptions& options) {
-  tinygltf::Model m;
-  detail::loadGltfModel(path, m, detail::GltfImages::kDecodeRgba8);
-  const GltfReader r(m, path);
-  tree = detail::checkedNodeTree(r);
-  detail::checkSkins(r);
-  const int nodeCount = tree.nodeCount();
-  names.resize(nodeCount);
-  for (int n = 0; n < nodeCount; ++n) names[n] = m.nodes[n].name;
+namespace {
 
-  // The scene's nodes: its roots and everything under them, each once.
+// The scene's nodes: its roots (the default scene's, scene 0's, or every root node of a file
+// without scenes) and everything under them, each once, depth first.
+std::vector<int> sceneNodesOf(const tinygltf::Model& m, const GltfReader& r, const detail::NodeTree& tree) {
+  const int nodeCount = tree.nodeCount();
   std::vector<int> roots;
   if (m.scenes.empty()) {
     for (int n = 0; n < nodeCount; ++n) {
@@ -127,219 +125,276 @@ void GltfScenePose::Impl::load(const std::string& path, const GltfPoseOptions& o
     const std::vector<int>& kids = m.nodes[n].children;
     for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.push_back(*it);
   }
+  return sceneNodes;
+}
+
+// How a primitive's triangles are coloured: baseColorFactor x COLOR_0 x the texture at the centroid UV.
+struct Colouring {
+  glm::vec3 factor{1.0f};
+  const tinygltf::Image* image = nullptr;  // an image that decoded to 8-bit RGBA, else none
+  int tex_coord = 0;
+  std::vector<float> vertex_colours, uvs;
+  int colour_width = 0;  // 3 or 4 with COLOR_0, else 0
+};
+
+}  // namespace
+
+// One load: the file, and what the primitives read so far share (skins in use, totals).
+struct GltfScenePose::Impl::Loader {
+  Loader(Impl& impl, const tinygltf::Model& model, const GltfReader& reader) : out(impl), m(model), r(reader), skin_slot(model.skins.size(), -1) {}
+
+  Impl& out;
+  const tinygltf::Model& m;
+  const GltfReader& r;
+  std::vector<int> skin_slot;  // per skin of the file: its index in out.skins, -1 until used
+  std::size_t matrices = 0;
+  std::size_t triangle_total = 0;
+  std::vector<std::uint32_t> vertex_list, triangle_corners;
+
+  int capped(int accessor, const std::string& what) const;
+  int useSkin(int k);
+  void addPrimitive(int n, std::size_t pi);
+  void needVertices(std::size_t have, std::size_t vertexCount, const std::string& what, const std::string& where) const;
+  void addInfluences(const tinygltf::Node& node, int jointsAccessor, int weightsAccessor, Part& part, const std::string& where);
+  Colouring colouring(const tinygltf::Primitive& prim, const std::string& where) const;
+  void addTriangles(int mode, std::size_t triangles, const Colouring& paint, const Part& part);
+};
+
+// An accessor of vertex data within the vertex cap before it is read (one without a buffer
+// view reads as zeros, so its count alone would size the allocation).
+int GltfScenePose::Impl::Loader::capped(int accessor, const std::string& what) const {
+  r.componentsOf(accessor, what);
+  if (m.accessors[accessor].count > kMaxPosedVertices) {
+    r.fail("expected at most " + std::to_string(kMaxPosedVertices) + " elements in " + what + " (accessor " + std::to_string(accessor) + "), found " +
+           std::to_string(m.accessors[accessor].count));
+  }
+  return accessor;
+}
+
+// Skins as meshes of the scene use them: joint nodes and inverse bind matrices.
+int GltfScenePose::Impl::Loader::useSkin(int k) {
+  if (skin_slot[k] >= 0) return skin_slot[k];
+  const tinygltf::Skin& sk = m.skins[k];
+  Skin s;
+  s.joint_nodes = sk.joints;
+  s.inverse_bind.assign(sk.joints.size(), glm::dmat4(1.0));
+  if (sk.inverseBindMatrices >= 0) {
+    const std::vector<float> ibm = r.floats(capped(sk.inverseBindMatrices, "the inverse bind matrices of skin " + std::to_string(k)), 16, "the inverse bind matrices of skin " + std::to_string(k));
+    if (ibm.size() < sk.joints.size() * 16) {
+      r.fail("expected " + std::to_string(sk.joints.size()) + " inverse bind matrices in skin " + std::to_string(k) + ", found " + std::to_string(ibm.size() / 16));
+    }
+    for (std::size_t j = 0; j < sk.joints.size(); ++j) s.inverse_bind[j] = glm::dmat4(glm::make_mat4(&ibm[j * 16]));
+  }
+  s.first_matrix = matrices;
+  matrices += sk.joints.size();
+  skin_slot[k] = static_cast<int>(out.skins.size());
+  out.skins.push_back(std::move(s));
+  return skin_slot[k];
+}
+
+void GltfScenePose::Impl::Loader::needVertices(std::size_t have, std::size_t vertexCount, const std::string& what, const std::string& where) const {
+  if (have < vertexCount) r.fail("expected " + std::to_string(vertexCount) + " values of " + what + " in " + where + " (one per position), found " + std::to_string(have));
+}
+
+// Primitive `pi` of node n's mesh: its positions, influences, triangles and their colours.
+void GltfScenePose::Impl::Loader::addPrimitive(int n, std::size_t pi) {
+  const tinygltf::Node& node = m.nodes[n];
+  const tinygltf::Primitive& prim = m.meshes[node.mesh].primitives[pi];
+  const std::string where = "mesh " + std::to_string(node.mesh) + " primitive " + std::to_string(pi);
+  const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+  if (mode > TINYGLTF_MODE_TRIANGLE_FAN) r.fail("expected a primitive mode from 0 to 6 in " + where + ", found " + std::to_string(mode));
+  if (mode < TINYGLTF_MODE_TRIANGLES) return;  // points and lines
+  auto attribute = [&](const std::string& name) {
+    const auto it = prim.attributes.find(name);
+    return it == prim.attributes.end() ? -1 : it->second;
+  };
+  const int positionAccessor = attribute("POSITION");
+  if (positionAccessor < 0) return;
+  const std::vector<float> pos = r.floats(capped(positionAccessor, where + " POSITION"), 3, where + " POSITION");
+  const std::size_t vertexCount = pos.size() / 3;
+  if (prim.indices >= 0) {
+    vertex_list = r.unsignedInts(capped(prim.indices, where + " indices"), 1, where + " indices");
+    for (std::size_t i = 0; i < vertex_list.size(); ++i) {
+      if (vertex_list[i] >= vertexCount) {
+        r.fail("expected indices below the " + std::to_string(vertexCount) + " positions in " + where + ", found " + std::to_string(vertex_list[i]) + " at element " + std::to_string(i));
+      }
+    }
+  } else {
+    vertex_list.resize(vertexCount);
+    for (std::size_t i = 0; i < vertexCount; ++i) vertex_list[i] = static_cast<std::uint32_t>(i);
+  }
+  const std::size_t triangles = trianglesOf(mode, vertex_list.size());
+  if (triangles == 0) return;
+  if (triangle_total + triangles > kMaxPosedTriangles || out.positions.size() + vertexCount > kMaxPosedVertices) {
+    r.fail("expected at most " + std::to_string(kMaxPosedTriangles) + " triangles (and " + std::to_string(kMaxPosedVertices) +
+           " vertices) over the scene's meshes, found more at node " + std::to_string(n) + " " + where);
+  }
+
+  Part part;
+  part.node = n;
+  part.first_vertex = out.positions.size();
+  part.vertex_count = vertexCount;
+  part.first_triangle = triangle_total;
+  part.triangle_count = triangles;
+  for (std::size_t v = 0; v < vertexCount; ++v) out.positions.emplace_back(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]);
+
+  // Skinning: JOINTS_0 / WEIGHTS_0 on a node with a skin (else the node places it).
+  out.influences.resize(out.positions.size());
+  addInfluences(node, attribute("JOINTS_0"), attribute("WEIGHTS_0"), part, where);
+
+  Colouring colour = colouring(prim, where);
+  const int colourAccessor = attribute("COLOR_0");
+  if (colourAccessor >= 0) {
+    colour.colour_width = r.componentsOf(colourAccessor, where + " COLOR_0");
+    if (colour.colour_width != 3 && colour.colour_width != 4) r.fail("expected a VEC3 or VEC4 COLOR_0 in " + where + ", found " + std::to_string(colour.colour_width) + " components");
+    colour.vertex_colours = r.floats(capped(colourAccessor, where + " COLOR_0"), colour.colour_width, where + " COLOR_0");
+    needVertices(colour.vertex_colours.size() / colour.colour_width, vertexCount, "COLOR_0", where);
+  }
+  const std::string texCoord = "TEXCOORD_" + std::to_string(colour.tex_coord);
+  const int uvAccessor = colour.image ? attribute(texCoord) : -1;
+  if (uvAccessor >= 0) {
+    colour.uvs = r.floats(capped(uvAccessor, where + " " + texCoord), 2, where + " " + texCoord);
+    needVertices(colour.uvs.size() / 2, vertexCount, texCoord, where);
+  }
+  addTriangles(mode, triangles, colour, part);
+  triangle_total += triangles;
+  out.parts.push_back(part);
+}
+
+void GltfScenePose::Impl::Loader::addInfluences(const tinygltf::Node& node, int jointsAccessor, int weightsAccessor, Part& part, const std::string& where) {
+  if (node.skin < 0 || jointsAccessor < 0 || weightsAccessor < 0) return;
+  const std::size_t vertexCount = part.vertex_count;
+  const Skin& skin = out.skins[static_cast<std::size_t>(useSkin(node.skin))];
+  const std::vector<std::uint32_t> joints = r.unsignedInts(capped(jointsAccessor, where + " JOINTS_0"), 4, where + " JOINTS_0");
+  const std::vector<float> weights = r.floats(capped(weightsAccessor, where + " WEIGHTS_0"), 4, where + " WEIGHTS_0");
+  needVertices(joints.size() / 4, vertexCount, "JOINTS_0", where);
+  needVertices(weights.size() / 4, vertexCount, "WEIGHTS_0", where);
+  const std::size_t jointCount = skin.joint_nodes.size();
+  for (std::size_t v = 0; v < vertexCount; ++v) {
+    Influence& in = out.influences[part.first_vertex + v];
+    float sum = 0;
+    for (int c = 0; c < 4; ++c) {
+      std::uint32_t j = joints[4 * v + c];
+      float w = weights[4 * v + c];
+      if (w < 0) r.fail("expected weights of at least 0 in " + where + " WEIGHTS_0, found " + std::to_string(w) + " at element " + std::to_string(v));
+      if (j >= jointCount) {
+        // A joint slot past the skin only matters if it carries weight.
+        if (w > 0) {
+          r.fail("expected joint indices below the " + std::to_string(jointCount) + " joints of skin " + std::to_string(node.skin) + " in " + where +
+                 " JOINTS_0, found " + std::to_string(j) + " at element " + std::to_string(v));
+        }
+        j = 0;
+      }
+      in.matrix[c] = static_cast<std::uint32_t>(skin.first_matrix + j);
+      in.weight[c] = w;
+      sum += w;
+    }
+    // Weights renormalised; none at all binds to the first slot (as three.js does).
+    if (sum > 0) {
+      for (float& w : in.weight) w /= sum;
+    } else {
+      in.weight[0] = 1;
+      in.weight[1] = in.weight[2] = in.weight[3] = 0;
+    }
+  }
+  part.skinned = true;
+}
+
+// The primitive's material: its baseColorFactor and base colour texture (checked).
+Colouring GltfScenePose::Impl::Loader::colouring(const tinygltf::Primitive& prim, const std::string& where) const {
+  Colouring result;
+  if (prim.material >= static_cast<int>(m.materials.size())) r.fail("expected a material index below " + std::to_string(m.materials.size()) + " in " + where + ", found " + std::to_string(prim.material));
+  if (prim.material < 0) return result;
+  const tinygltf::PbrMetallicRoughness& pbr = m.materials[prim.material].pbrMetallicRoughness;
+  const std::vector<double>& f = pbr.baseColorFactor;
+  if (f.size() != 4) r.fail("expected 4 numbers in material " + std::to_string(prim.material) + "'s baseColorFactor, found " + std::to_string(f.size()));
+  for (int c = 0; c < 3; ++c) {
+    if (!std::isfinite(f[c])) r.fail("expected finite numbers in material " + std::to_string(prim.material) + "'s baseColorFactor, found " + std::to_string(f[c]));
+    result.factor[c] = static_cast<float>(std::clamp(f[c], 0.0, 1.0));
+  }
+  const int texture = pbr.baseColorTexture.index;
+  if (texture >= static_cast<int>(m.textures.size())) r.fail("expected a texture index below " + std::to_string(m.textures.size()) + " in material " + std::to_string(prim.material) + ", found " + std::to_string(texture));
+  if (texture < 0) return result;
+  const int source = m.textures[texture].source;
+  if (source >= static_cast<int>(m.images.size())) r.fail("expected an image index below " + std::to_string(m.images.size()) + " in texture " + std::to_string(texture) + ", found " + std::to_string(source));
+  if (source >= 0) {
+    const tinygltf::Image& im = m.images[source];
+    if (im.width > 0 && im.height > 0 && im.component == 4 && im.bits == 8 &&
+        im.image.size() == static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) * 4) {
+      result.image = &im;
+    }
+  }
+  result.tex_coord = pbr.baseColorTexture.texCoord;
+  if (result.tex_coord < 0 || result.tex_coord > 31) r.fail("expected a texCoord from 0 to 31 in material " + std::to_string(prim.material) + ", found " + std::to_string(result.tex_coord));
+  return result;
+}
+
+// The primitive's triangles (vertex_list by its mode): their corners and colours.
+void GltfScenePose::Impl::Loader::addTriangles(int mode, std::size_t triangles, const Colouring& paint, const Part& part) {
+  const tinygltf::Image* image = paint.image;
+  const int colourWidth = paint.colour_width;
+  const std::vector<float>& vertexColours = paint.vertex_colours;
+  const std::vector<float>& uvs = paint.uvs;
+  triangle_corners.clear();
+  appendTriangles(mode, vertex_list, triangle_corners);
+  for (std::size_t t = 0; t < triangles; ++t) {
+    const std::uint32_t* c = &triangle_corners[3 * t];
+    glm::vec3 colour = paint.factor;
+    if (colourWidth > 0) {
+      glm::vec3 mean(0.0f);
+      for (int k = 0; k < 3; ++k) {
+        for (int ch = 0; ch < 3; ++ch) mean[ch] += vertexColours[static_cast<std::size_t>(c[k]) * colourWidth + ch] / 3.0f;
+      }
+      colour *= glm::clamp(mean, 0.0f, 1.0f);
+    }
+    if (image) {
+      double u = 0, v = 0;  // a missing TEXCOORD reads as (0, 0), as in three.js
+      if (!uvs.empty()) {
+        for (int k = 0; k < 3; ++k) {
+          u += uvs[2 * static_cast<std::size_t>(c[k])] / 3.0;
+          v += uvs[2 * static_cast<std::size_t>(c[k]) + 1] / 3.0;
+        }
+      }
+      u -= std::floor(u);
+      v -= std::floor(v);
+      const int x = std::clamp(static_cast<int>(u * image->width), 0, image->width - 1);
+      const int y = std::clamp(static_cast<int>(v * image->height), 0, image->height - 1);
+      const unsigned char* texel = &image->image[(static_cast<std::size_t>(y) * image->width + x) * 4];
+      colour *= glm::vec3(srgbToLinear(texel[0]), srgbToLinear(texel[1]), srgbToLinear(texel[2]));
+    }
+    out.colours.push_back(colour);
+    for (int k = 0; k < 3; ++k) out.corners.push_back(static_cast<std::uint32_t>(part.first_vertex + c[k]));
+  }
+}
+
+void GltfScenePose::Impl::load(const std::string& path, const GltfPoseOptions& options) {
+  tinygltf::Model m;
+  detail::loadGltfModel(path, m, detail::GltfImages::kDecodeRgba8);
+  const GltfReader r(m, path);
+  tree = detail::checkedNodeTree(r);
+  detail::checkSkins(r);
+  const int nodeCount = tree.nodeCount();
+  names.resize(nodeCount);
+  for (int n = 0; n < nodeCount; ++n) names[n] = m.nodes[n].name;
+  const std::vector<int> sceneNodes = sceneNodesOf(m, r, tree);
 
   const int animation = detail::chosenAnimation(r, options.animation, options.animation_name);
   if (animation >= 0) animator = detail::NodeAnimator(m, detail::readChannels(r, animation));
   start = animator.startTime();
   duration = animator.endTime() - animator.startTime();
 
-  // Accessors of vertex data within the vertex cap before they are read (one without a
-  // buffer view reads as zeros, so its count alone would size the allocation).
-  auto capped = [&](int accessor, const std::string& what) {
-    r.componentsOf(accessor, what);
-    if (m.accessors[accessor].count > kMaxPosedVertices) {
-      r.fail("expected at most " + std::to_string(kMaxPosedVertices) + " elements in " + what + " (accessor " + std::to_string(accessor) + "), found " +
-             std::to_string(m.accessors[accessor].count));
-    }
-    return accessor;
-  };
-
-  // Skins as meshes of the scene use them: joint nodes and inverse bind matrices.
-  std::vector<int> skinSlot(m.skins.size(), -1);
-  std::size_t matrices = 0;
-  auto useSkin = [&](int k) {
-    if (skinSlot[k] >= 0) return skinSlot[k];
-    const tinygltf::Skin& sk = m.skins[k];
-    Skin s;
-    s.joint_nodes = sk.joints;
-    s.inverse_bind.assign(sk.joints.size(), glm::dmat4(1.0));
-    if (sk.inverseBindMatrices >= 0) {
-      const std::vector<float> ibm = r.floats(capped(sk.inverseBindMatrices, "the inverse bind matrices of skin " + std::to_string(k)), 16, "the inverse bind matrices of skin " + std::to_string(k));
-      if (ibm.size() < sk.joints.size() * 16) {
-        r.fail("expected " + std::to_string(sk.joints.size()) + " inverse bind matrices in skin " + std::to_string(k) + ", found " + std::to_string(ibm.size() / 16));
-      }
-      for (std::size_t j = 0; j < sk.joints.size(); ++j) s.inverse_bind[j] = glm::dmat4(glm::make_mat4(&ibm[j * 16]));
-    }
-    s.first_matrix = matrices;
-    matrices += sk.joints.size();
-    skinSlot[k] = static_cast<int>(skins.size());
-    skins.push_back(std::move(s));
-    return skinSlot[k];
-  };
-
-  std::size_t triangleTotal = 0;
-  std::vector<std::uint32_t> vertexList, triangleCorners;
+  Loader loader(*this, m, r);
   for (int n : sceneNodes) {
     const tinygltf::Node& node = m.nodes[n];
     if (node.mesh < 0) continue;
     if (node.mesh >= static_cast<int>(m.meshes.size())) r.fail("expected a mesh index below " + std::to_string(m.meshes.size()) + " in node " + std::to_string(n) + ", found " + std::to_string(node.mesh));
     if (node.skin >= static_cast<int>(m.skins.size())) r.fail("expected a skin index below " + std::to_string(m.skins.size()) + " in node " + std::to_string(n) + ", found " + std::to_string(node.skin));
-    const tinygltf::Mesh& mesh = m.meshes[node.mesh];
-    for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
-      const tinygltf::Primitive& prim = mesh.primitives[pi];
-      const std::string where = "mesh " + std::to_string(node.mesh) + " primitive " + std::to_string(pi);
-      const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-      if (mode > TINYGLTF_MODE_TRIANGLE_FAN) r.fail("expected a primitive mode from 0 to 6 in " + where + ", found " + std::to_string(mode));
-      if (mode < TINYGLTF_MODE_TRIANGLES) continue;  // points and lines
-      auto attribute = [&](const std::string& name) {
-        const auto it = prim.attributes.find(name);
-        return it == prim.attributes.end() ? -1 : it->second;
-      };
-      const int positionAccessor = attribute("POSITION");
-      if (positionAccessor < 0) continue;
-      const std::vector<float> pos = r.floats(capped(positionAccessor, where + " POSITION"), 3, where + " POSITION");
-      const std::size_t vertexCount = pos.size() / 3;
-      auto needVertices = [&](std::size_t have, const std::string& what) {
-        if (have < vertexCount) r.fail("expected " + std::to_string(vertexCount) + " values of " + what + " in " + where + " (one per position), found " + std::to_string(have));
-      };
-      if (prim.indices >= 0) {
-        vertexList = r.unsignedInts(capped(prim.indices, where + " indices"), 1, where + " indices");
-        for (std::size_t i = 0; i < vertexList.size(); ++i) {
-          if (vertexList[i] >= vertexCount) {
-            r.fail("expected indices below the " + std::to_string(vertexCount) + " positions in " + where + ", found " + std::to_string(vertexList[i]) + " at element " + std::to_string(i));
-          }
-        }
-      } else {
-        vertexList.resize(vertexCount);
-        for (std::size_t i = 0; i < vertexCount; ++i) vertexList[i] = static_cast<std::uint32_t>(i);
-      }
-      const std::size_t triangles = trianglesOf(mode, vertexList.size());
-      if (triangles == 0) continue;
-      if (triangleTotal + triangles > kMaxPosedTriangles || positions.size() + vertexCount > kMaxPosedVertices) {
-        r.fail("expected at most " + std::to_string(kMaxPosedTriangles) + " triangles (and " + std::to_string(kMaxPosedVertices) +
-               " vertices) over the scene's meshes, found more at node " + std::to_string(n) + " " + where);
-      }
-
-      Part part;
-      part.node = n;
-      part.first_vertex = positions.size();
-      part.vertex_count = vertexCount;
-      part.first_triangle = triangleTotal;
-      part.triangle_count = triangles;
-      for (std::size_t v = 0; v < vertexCount; ++v) positions.emplace_back(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]);
-
-      // Skinning: JOINTS_0 / WEIGHTS_0 on a node with a skin (else the node places it).
-      const int jointsAccessor = attribute("JOINTS_0"), weightsAccessor = attribute("WEIGHTS_0");
-      influences.resize(positions.size());
-      if (node.skin >= 0 && jointsAccessor >= 0 && weightsAccessor >= 0) {
-        const Skin& skin = skins[static_cast<std::size_t>(useSkin(node.skin))];
-        const std::vector<std::uint32_t> joints = r.unsignedInts(capped(jointsAccessor, where + " JOINTS_0"), 4, where + " JOINTS_0");
-        const std::vector<float> weights = r.floats(capped(weightsAccessor, where + " WEIGHTS_0"), 4, where + " WEIGHTS_0");
-        needVertices(joints.size() / 4, "JOINTS_0");
-        needVertices(weights.size() / 4, "WEIGHTS_0");
-        const std::size_t jointCount = skin.joint_nodes.size();
-        for (std::size_t v = 0; v < vertexCount; ++v) {
-          Influence& in = influences[part.first_vertex + v];
-          float sum = 0;
-          for (int c = 0; c < 4; ++c) {
-            std::uint32_t j = joints[4 * v + c];
-            float w = weights[4 * v + c];
-            if (w < 0) r.fail("expected weights of at least 0 in " + where + " WEIGHTS_0, found " + std::to_string(w) + " at element " + std::to_string(v));
-            if (j >= jointCount) {
-              // A joint slot past the skin only matters if it carries weight.
-              if (w > 0) {
-                r.fail("expected joint indices below the " + std::to_string(jointCount) + " joints of skin " + std::to_string(node.skin) + " in " + where +
-                       " JOINTS_0, found " + std::to_string(j) + " at element " + std::to_string(v));
-              }
-              j = 0;
-            }
-            in.matrix[c] = static_cast<std::uint32_t>(skin.first_matrix + j);
-            in.weight[c] = w;
-            sum += w;
-          }
-          // Weights renormalised; none at all binds to the first slot (as three.js does).
-          if (sum > 0) {
-            for (float& w : in.weight) w /= sum;
-          } else {
-            in.weight[0] = 1;
-            in.weight[1] = in.weight[2] = in.weight[3] = 0;
-          }
-        }
-        part.skinned = true;
-      }
-
-      // Colour: baseColorFactor x COLOR_0 x the texture at the centroid UV.
-      glm::vec3 factor(1.0f);
-      const tinygltf::Image* image = nullptr;
-      int texCoord = 0;
-      if (prim.material >= static_cast<int>(m.materials.size())) r.fail("expected a material index below " + std::to_string(m.materials.size()) + " in " + where + ", found " + std::to_string(prim.material));
-      if (prim.material >= 0) {
-        const tinygltf::PbrMetallicRoughness& pbr = m.materials[prim.material].pbrMetallicRoughness;
-        const std::vector<double>& f = pbr.baseColorFactor;
-        if (f.size() != 4) r.fail("expected 4 numbers in material " + std::to_string(prim.material) + "'s baseColorFactor, found " + std::to_string(f.size()));
-        for (int c = 0; c < 3; ++c) {
-          if (!std::isfinite(f[c])) r.fail("expected finite numbers in material " + std::to_string(prim.material) + "'s baseColorFactor, found " + std::to_string(f[c]));
-          factor[c] = static_cast<float>(std::clamp(f[c], 0.0, 1.0));
-        }
-        const int texture = pbr.baseColorTexture.index;
-        if (texture >= static_cast<int>(m.textures.size())) r.fail("expected a texture index below " + std::to_string(m.textures.size()) + " in material " + std::to_string(prim.material) + ", found " + std::to_string(texture));
-        if (texture >= 0) {
-          const int source = m.textures[texture].source;
-          if (source >= static_cast<int>(m.images.size())) r.fail("expected an image index below " + std::to_string(m.images.size()) + " in texture " + std::to_string(texture) + ", found " + std::to_string(source));
-          if (source >= 0) {
-            const tinygltf::Image& im = m.images[source];
-            if (im.width > 0 && im.height > 0 && im.component == 4 && im.bits == 8 &&
-                im.image.size() == static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) * 4) {
-              image = &im;
-            }
-          }
-          texCoord = pbr.baseColorTexture.texCoord;
-          if (texCoord < 0 || texCoord > 31) r.fail("expected a texCoord from 0 to 31 in material " + std::to_string(prim.material) + ", found " + std::to_string(texCoord));
-        }
-      }
-      std::vector<float> vertexColours, uvs;
-      const int colourAccessor = attribute("COLOR_0");
-      int colourWidth = 0;
-      if (colourAccessor >= 0) {
-        colourWidth = r.componentsOf(colourAccessor, where + " COLOR_0");
-        if (colourWidth != 3 && colourWidth != 4) r.fail("expected a VEC3 or VEC4 COLOR_0 in " + where + ", found " + std::to_string(colourWidth) + " components");
-        vertexColours = r.floats(capped(colourAccessor, where + " COLOR_0"), colourWidth, where + " COLOR_0");
-        needVertices(vertexColours.size() / colourWidth, "COLOR_0");
-      }
-      const int uvAccessor = image ? attribute("TEXCOORD_" + std::to_string(texCoord)) : -1;
-      if (uvAccessor >= 0) {
-        uvs = r.floats(capped(uvAccessor, where + " TEXCOORD_" + std::to_string(texCoord)), 2, where + " TEXCOORD_" + std::to_string(texCoord));
-        needVertices(uvs.size() / 2, "TEXCOORD_" + std::to_string(texCoord));
-      }
-
-      triangleCorners.clear();
-      appendTriangles(mode, vertexList, triangleCorners);
-      for (std::size_t t = 0; t < triangles; ++t) {
-        const std::uint32_t* c = &triangleCorners[3 * t];
-        glm::vec3 colour = factor;
-        if (colourWidth > 0) {
-          glm::vec3 mean(0.0f);
-          for (int k = 0; k < 3; ++k) {
-            for (int ch = 0; ch < 3; ++ch) mean[ch] += vertexColours[static_cast<std::size_t>(c[k]) * colourWidth + ch] / 3.0f;
-          }
-          colour *= glm::clamp(mean, 0.0f, 1.0f);
-        }
-        if (image) {
-          double u = 0, v = 0;  // a missing TEXCOORD reads as (0, 0), as in three.js
-          if (!uvs.empty()) {
-            for (int k = 0; k < 3; ++k) {
-              u += uvs[2 * static_cast<std::size_t>(c[k])] / 3.0;
-              v += uvs[2 * static_cast<std::size_t>(c[k]) + 1] / 3.0;
-            }
-          }
-          u -= std::floor(u);
-          v -= std::floor(v);
-          const int x = std::clamp(static_cast<int>(u * image->width), 0, image->width - 1);
-          const int y = std::clamp(static_cast<int>(v * image->height), 0, image->height - 1);
-          const unsigned char* texel = &image->image[(static_cast<std::size_t>(y) * image->width + x) * 4];
-          colour *= glm::vec3(srgbToLinear(texel[0]), srgbToLinear(texel[1]), srgbToLinear(texel[2]));
-        }
-        colours.push_back(colour);
-        for (int k = 0; k < 3; ++k) corners.push_back(static_cast<std::uint32_t>(part.first_vertex + c[k]));
-      }
-      triangleTotal += triangles;
-      parts.push_back(part);
-    }
+    for (std::size_t pi = 0; pi < m.meshes[node.mesh].primitives.size(); ++pi) loader.addPrimitive(n, pi);
   }
   influences.resize(positions.size());
   local = tree.static_local;
   tree.worlds(local, world);
-  skin_matrices.resize(matrices);
+  skin_matrices.resize(loader.matrices);
   posed.resize(positions.size());
 }
 
