@@ -4,6 +4,7 @@ add_library(kine_formats
   bvh_animation.cc
   bvh_read.cc
   bvh_write.cc
+  character_json.cc
   crowd.cc
   crowd_gltf.cc
   crowd_maxscript.cc
@@ -13,20 +14,21 @@ add_library(kine_formats
   detail/gltf_image.cc
   detail/gltf_model.cc
   detail/gltf_rig_copy.cc
-  detail/input_file.cc
-  detail/json_text.cc
+  detail/json_fields.cc
   detail/number_text.cc
   fbx.cc
   gltf.cc
   gltf_character.cc
   gltf_pose.cc
   gltf_read.cc
+  input_file.cc
   interrupt_cleanup.cc
+  json_input.cc
   mesh_read.cc
   motion_file.cc
   maxscript.cc
-  options_json.cc
   render.cc
+  scene_json.cc
   skeleton_json.cc
   text.cc
 )

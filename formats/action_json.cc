@@ -4,10 +4,11 @@
 #include <optional>
 #include <sstream>
 
-#include "formats/detail/json_text.h"
+#include "formats/character_json.h"
 #include "formats/detail/scene_json.h"
 #include "formats/input_error.h"
-#include "formats/options_json.h"
+#include "formats/json_input.h"
+#include "formats/scene_json.h"
 
 namespace kine::formats {
 
@@ -210,9 +211,7 @@ namespace kine::formats {
 
 namespace {
 
-using detail::JsonNode;
-
-std::string quoted(const std::string& s) { return detail::describeJson(s); }
+std::string quoted(const std::string& s) { return describeJson(s); }
 std::string number(double v) {
   std::ostringstream s;
   s << v;
@@ -473,7 +472,7 @@ void readRecorded(const JsonNode& j, const learn::Task& task, LoadedAction& a) {
   r.reaches_goal = j["reaches_goal"].boolean();
 }
 
-LoadedAction readAction(const detail::JsonDocument& document) {
+LoadedAction readAction(const JsonDocument& document) {
   const JsonNode j = document.root();
   j.expectObject("a kine-action JSON object");
   const JsonNode format = j["format"];
@@ -487,7 +486,7 @@ LoadedAction readAction(const detail::JsonDocument& document) {
   const std::int64_t fileVersion = version.json().get<std::int64_t>();
   if (fileVersion != 1 && fileVersion != kActionFormatVersion) version.fail("version 1 or " + std::to_string(kActionFormatVersion), version.describe());
 
-  detail::OptionFields options(document);
+  OptionFields options(document);
   LoadedAction a;
   const JsonNode ch = j["character"];
   ch.expectObject("an object describing the Biped");
@@ -651,10 +650,10 @@ LoadedAction readAction(const detail::JsonDocument& document) {
 
 LoadedAction readActionJson(const std::string& path) {
   try {
-    const detail::JsonDocument document(path);
+    const JsonDocument document(path);
     return readAction(document);
   } catch (const nlohmann::json::exception& e) {  // not expected: every value is checked before use
-    throw InputError(path + ": expected a kine-action file, found an error (" + detail::describeJson(e.what()) + ")");
+    throw InputError(path + ": expected a kine-action file, found an error (" + describeJson(e.what()) + ")");
   }
 }
 

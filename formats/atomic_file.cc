@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-[[noreturn]] void fail(const std::string& path, const std::string& why) { throw WriteError("cannot write " + path + ": " + why); }
+[[noreturn]] void fail(const std::string& path, const std::string& why) { throw OutputError("cannot write " + path + ": " + why); }
 
 // Writes all of `data`, retrying short writes and interruptions; 0 or the errno.
 int writeAll(int fd, const char* data, std::size_t size) {

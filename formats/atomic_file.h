@@ -7,29 +7,23 @@
 
 #include <functional>
 #include <iosfwd>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace kine::formats {
+#include "formats/output_error.h"
 
-// An output that could not be written: "cannot write PATH: reason". Bad input from the
-// user's side (a full disk, a missing folder, no permission); the CLI exits 2.
-class WriteError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace kine::formats {
 
 // The file a write to `path` lands in: `path` with the symlinks of its last component
 // followed (relative links from the link's folder, at most 40 of them). `path` itself when
-// it is not a link or does not exist. Throws WriteError for a loop of links.
+// it is not a link or does not exist. Throws OutputError for a loop of links.
 std::string resolveOutputPath(const std::string& path);
 
 // True when `path` (links followed) exists and is neither a regular file nor a folder: a
 // character or block device, a FIFO or a socket. Such outputs are written through.
 bool isSpecialFile(const std::string& path);
 
-// Throws WriteError on failure; a regular target is then untouched and no temporary file is
+// Throws OutputError on failure; a regular target is then untouched and no temporary file is
 // left behind (a device or FIFO may have received part of the bytes).
 void writeFileAtomically(const std::string& path, const std::string& contents);
 // The same for contents produced by `write` into a stream (for outputs too large to build in
@@ -44,7 +38,7 @@ struct FileContents {
 // first, then all are renamed into place in the order given. On any failure none of the new
 // files is left and the old ones are as they were (a rename that fails midway puts back the
 // files already replaced). Every target must be a regular file or absent: a device or FIFO
-// is refused with WriteError before anything is written.
+// is refused with OutputError before anything is written.
 void writeFilesAtomically(const std::vector<FileContents>& files);
 
 }  // namespace kine::formats

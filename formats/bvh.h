@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "formats/input_error.h"
 #include "kine/motion_clip.h"
 #include "kine/skeleton.h"
 
@@ -60,17 +61,12 @@ struct BvhFile {
   std::vector<double> values;        // frames * channel_count
 };
 
-struct BvhParseResult {
-  bool ok = false;
-  std::string error;  // "name:line:column: expected X, found Y"
-  BvhFile file;
-};
-
 // Parses what real files contain: tabs, CRLF, leading-dot floats, exponents, names with
 // spaces or colons, "{" on the joint line, 0 to 6 channels in any order, End Site with or
 // without a name. Rejects truncated frames, non-finite numbers, Frame Time <= 0, unbalanced
-// braces, a frame count that does not match the motion lines, unknown channels.
-BvhParseResult parseBvh(std::string_view text, const std::string& name);
+// braces, a frame count that does not match the motion lines, unknown channels: each an
+// InputError "name:line:column: expected X, found Y", as every reader throws.
+BvhFile parseBvh(std::string_view text, const std::string& name);
 
 // A motion written in the shape of an existing BVH: its names, offsets, channels (in their
 // order) and units (`metres_per_unit`), so that the tools that made the file accept it back.

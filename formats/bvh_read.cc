@@ -12,7 +12,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "formats/detail/json_text.h"
+#include "formats/input_error.h"
+#include "formats/input_file.h"
 
 namespace kine::formats {
 
@@ -31,7 +32,7 @@ class Parser {
 
   // Cold and out of line: the motion loop calls it on every error path.
   [[noreturn]] [[gnu::cold]] [[gnu::noinline]] void fail(std::size_t at, const std::string& expected, const std::string& found) const {
-    throw std::runtime_error(name_ + ":" + detail::position(std::string(t_.substr(0, std::min(at, t_.size()))), at) + ": expected " +
+    throw std::runtime_error(name_ + ":" + lineColumn(std::string(t_.substr(0, std::min(at, t_.size()))), at) + ": expected " +
                              expected + ", found " + found);
   }
   std::string describe(std::size_t at) const {
@@ -282,11 +283,10 @@ int parseMotionLines(const Parser& in, const char* from, const char* to, int max
 
 }  // namespace
 
-BvhParseResult parseBvh(std::string_view text, const std::string& name) {
-  BvhParseResult result;
+BvhFile parseBvh(std::string_view text, const std::string& name) {
   try {
     Parser in(text, name);
-    BvhFile& f = result.file;
+    BvhFile f;
     in.expect("HIERARCHY");
     const std::size_t rootAt = in.at();
     if (!in.peekIs("ROOT")) in.fail(rootAt, "ROOT", in.describe(rootAt));
@@ -362,13 +362,12 @@ BvhParseResult parseBvh(std::string_view text, const std::string& name) {
     }
     f.values.resize(static_cast<std::size_t>(lines) * f.channel_count);
     if (lines != f.frames) in.fail(t.size(), std::to_string(f.frames) + " motion lines (Frames:)", std::to_string(lines));
-    result.ok = true;
-  } catch (const std::runtime_error& e) {
-    result.ok = false;
-    result.error = e.what();
-    result.file = {};
+    return f;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {  // the parser's errors, and a thread that could not start
+    throw InputError(e.what());
   }
-  return result;
 }
 
 }  // namespace kine::formats

@@ -260,11 +260,11 @@ std::string checkedTinygltfBytes(tinygltf::TinyGLTF& writer, tinygltf::Model& m,
   try {
     ok = binary ? writer.WriteGltfSceneToStream(&m, stream, false, true) : writer.WriteGltfSceneToStream(&m, stream, true, false);
   } catch (const std::bad_alloc&) {
-    throw WriteError("cannot write " + shown_path + ": out of memory while serialising the glTF");
+    throw OutputError("cannot write " + shown_path + ": out of memory while serialising the glTF");
   }
-  if (!ok) throw WriteError("cannot write " + shown_path + ": tinygltf could not serialise the model");
+  if (!ok) throw OutputError("cannot write " + shown_path + ": tinygltf could not serialise the model");
   if (stream.fail()) {
-    throw WriteError("cannot write " + shown_path + ": out of memory while serialising the glTF (nothing written)");
+    throw OutputError("cannot write " + shown_path + ": out of memory while serialising the glTF (nothing written)");
   }
   std::string bytes = stream.str();
   if (binary) {
@@ -274,7 +274,7 @@ std::string checkedTinygltfBytes(tinygltf::TinyGLTF& writer, tinygltf::Model& m,
       for (int k = 0; k < 4; ++k) length |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[8 + k])) << (8 * k);
     }
     if (bytes.size() < 12 || bytes.compare(0, 4, "glTF") != 0 || length != bytes.size()) {
-      throw WriteError("cannot write " + shown_path + ": the GLB came out " + std::to_string(bytes.size()) +
+      throw OutputError("cannot write " + shown_path + ": the GLB came out " + std::to_string(bytes.size()) +
                        " bytes long where its header says " + std::to_string(length) + " (out of memory?)");
     }
   }

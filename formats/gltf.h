@@ -78,4 +78,8 @@ struct GltfAnimationInfo {
 };
 std::vector<GltfAnimationInfo> listGltfAnimations(const std::string& path);
 
+// "image/png" or "image/jpeg" when `bytes` start with that format's signature and decode
+// whole (at most 8192 x 8192 pixels); empty otherwise. The image types a glTF may embed.
+std::string decodableImageType(const std::string& bytes);
+
 }  // namespace kine::formats

@@ -2,7 +2,6 @@
 
 #include "formats/detail/gltf_body.h"
 #include "formats/detail/gltf_character_keys.h"
-#include "formats/detail/gltf_image.h"
 #include "formats/detail/gltf_pack.h"
 #include "formats/detail/gltf_scene.h"
 
@@ -26,8 +25,8 @@
 #include <tiny_gltf.h>
 
 #include "formats/detail/gltf_model.h"
-#include "formats/detail/input_file.h"
 #include "formats/input_error.h"
+#include "formats/input_file.h"
 
 namespace kine::formats {
 
@@ -314,7 +313,7 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character, 
     } else if (!uri.empty()) {
       j["buffers"][k]["uri"] = uri;
       if (outFolder != inFolder) {
-        beside.push_back({(outFolder / detail::percentDecoded(uri)).string(), std::string(m.buffers[k].data.begin(), m.buffers[k].data.end())});
+        beside.push_back({(outFolder / percentDecoded(uri)).string(), std::string(m.buffers[k].data.begin(), m.buffers[k].data.end())});
       }
     }
   }
@@ -323,12 +322,12 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character, 
     for (std::size_t k = 0; k < m.images.size(); ++k) {
       const tinygltf::Image& image = m.images[k];
       if (image.uri.empty() || isDataUri(image.uri)) continue;
-      const fs::path rel = fs::path(detail::percentDecoded(image.uri)).lexically_normal();
+      const fs::path rel = fs::path(percentDecoded(image.uri)).lexically_normal();
       if (rel.is_absolute() || rel.empty() || *rel.begin() == "..") continue;  // outside the folder: left as the file had it
       std::error_code ec;
       if (!fs::exists(fs::symlink_status(inFolder / rel, ec))) continue;  // a missing image stays missing
       // The one rule for a glTF's external files (no symbolic link, inside the folder, regular).
-      beside.push_back({(outFolder / rel).string(), detail::readGltfExternalFile(character, image.uri, "image " + std::to_string(k) + "'s URI")});
+      beside.push_back({(outFolder / rel).string(), readGltfExternalFile(character, image.uri, "image " + std::to_string(k) + "'s URI")});
     }
   }
   files.push_back({outPath, binary ? serialised : j.dump(2) + "\n"});

@@ -50,7 +50,7 @@ std::vector<FileContents> characterAnimationFiles(const std::string& character_p
 // Throws InputError for a character that does not fit (an animation name that exists without
 // `replace`, or is missing with it; a joint node given by a matrix, which no channel can
 // drive), std::invalid_argument for a clip that is not of rig.skeleton or an output that is
-// neither .glb nor .gltf, WriteError when writing fails. Nothing is written on any error.
+// neither .glb nor .gltf, OutputError when writing fails. Nothing is written on any error.
 void writeCharacterAnimation(const std::string& character_path, const GltfAnimation& rig, const MotionClip& clip,
                              const std::string& out_path, const CharacterAnimationOptions& options);
 

@@ -18,8 +18,8 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
-#include "formats/detail/input_file.h"
 #include "formats/input_error.h"
+#include "formats/input_file.h"
 
 namespace kine::formats {
 
@@ -99,8 +99,8 @@ void rejectNonFiniteText(const std::string& path, const std::string& text, const
         const double value = std::strtod(token.c_str(), &stop);
         // Finite as a float: OpenMesh reads floats, and skips a vertex whose number overflows one.
         if (stop != token.c_str() && !(std::isfinite(value) && std::fabs(value) <= 3.0e38)) {
-          throw InputError(path + ":" + detail::position(text, line + i) + ": expected a finite number, found '" +
-                           detail::printable(token.substr(0, 40)) + "'");
+          throw InputError(path + ":" + lineColumn(text, line + i) + ": expected a finite number, found '" +
+                           printable(token.substr(0, 40)) + "'");
         }
       }
       i = j;
@@ -157,8 +157,8 @@ std::vector<std::pair<std::size_t, std::string_view>> wordsOf(std::string_view l
 void rejectBadFaceIndices(const std::string& path, const std::string& text, const std::string& extension) {
   const std::vector<TextLine> lines = linesOf(text);
   const auto fail = [&](const TextLine& l, std::size_t at, const std::string& expected, std::string_view found) {
-    throw InputError(path + ":" + detail::position(text, l.start + at) + ": expected " + expected + ", found '" +
-                     detail::printable(std::string(found.substr(0, 40))) + "'");
+    throw InputError(path + ":" + lineColumn(text, l.start + at) + ": expected " + expected + ", found '" +
+                     printable(std::string(found.substr(0, 40))) + "'");
   };
   const auto integer = [](std::string_view w, long long& value) {
     const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), value);
@@ -288,9 +288,9 @@ kine::TriangleMesh readMesh(const std::string& path) {
   const std::string extension = lowercase(std::filesystem::path(path).extension().string());
   if (extension != ".obj" && extension != ".off" && extension != ".ply" && extension != ".stl") {
     throw InputError(path + ": expected a mesh file ending in .obj, .off, .ply or .stl, found " +
-                     (extension.empty() ? std::string("no extension") : "'" + detail::printable(extension) + "'"));
+                     (extension.empty() ? std::string("no extension") : "'" + printable(extension) + "'"));
   }
-  std::string text = detail::readText(path);  // regular files only, size cap
+  std::string text = readText(path);  // regular files only, size cap
   const std::string format = extension.substr(1);
   if (text.empty()) throw InputError(path + ": expected a " + format + " mesh, found an empty file");
   OpenMesh::IO::Options options;

@@ -4,8 +4,8 @@
 #include <stdexcept>
 
 #include "formats/action_json.h"
-#include "formats/detail/input_file.h"
 #include "formats/input_error.h"
+#include "formats/input_file.h"
 #include "kine/body_measure.h"
 #include "kine/clip_edit.h"
 #include "learn/bake.h"
@@ -21,15 +21,14 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 }  // namespace
 
 BvhAnimation readBvh(const std::string& path, const BvhReadOptions& options, BvhFile* file) {
-  BvhParseResult r = parseBvh(detail::readText(path), path);
-  if (!r.ok) throw InputError(r.error);
+  BvhFile parsed = parseBvh(readText(path), path);
   BvhAnimation a;
   try {
-    a = toAnimation(r.file, options);
+    a = toAnimation(parsed, options);
   } catch (const std::invalid_argument& e) {
     throw InputError(path + ": " + e.what());
   }
-  if (file) *file = std::move(r.file);
+  if (file) *file = std::move(parsed);
   return a;
 }
 

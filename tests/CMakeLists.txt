@@ -41,6 +41,7 @@ add_executable(formats_tests
   formats/action_json_test.cc
   formats/atomic_file_test.cc
   formats/bvh_test.cc
+  formats/character_json_test.cc
   formats/crowd_test.cc
   formats/curve_test.cc
   formats/gltf_pose_test.cc
@@ -49,8 +50,8 @@ add_executable(formats_tests
   formats/json_input_test.cc
   formats/maxscript_test.cc
   formats/mesh_read_test.cc
-  formats/options_json_test.cc
   formats/render_test.cc
+  formats/scene_json_test.cc
   formats/skeleton_json_test.cc
   formats/text_test.cc
 )

@@ -6,9 +6,10 @@
 #include <map>
 
 #include "formats/bvh.h"
-#include "formats/detail/json_text.h"
+#include "formats/character_json.h"
 #include "formats/input_error.h"
-#include "formats/options_json.h"
+#include "formats/json_input.h"
+#include "formats/scene_json.h"
 #include "learn/trainer.h"
 #include "tools/batch_hash.h"
 #include "tools/character_file.h"
@@ -18,8 +19,8 @@ namespace kine::cli {
 namespace {
 
 using formats::InputError;
-using formats::detail::JsonDocument;
-using formats::detail::JsonNode;
+using formats::JsonDocument;
+using formats::JsonNode;
 
 constexpr std::array<std::pair<const char*, BatchTask>, 2> kTasks = {{{"door", BatchTask::kDoor}, {"grab", BatchTask::kGrab}}};
 
@@ -29,7 +30,7 @@ void checkKeys(const JsonNode& node, const std::vector<std::string>& allowed) {
     std::string names;
     for (const std::string& a : allowed) names += (names.empty() ? "" : ", ") + a;
     throw InputError(node[key].keyWhere() + ": expected one of " + names + " in " + (node.name().empty() ? "the file" : node.name()) +
-                     ", found " + formats::detail::describeJson(key));
+                     ", found " + formats::describeJson(key));
   }
 }
 
@@ -212,7 +213,7 @@ auto guarded(const std::string& path, Read read) {
   try {
     return read();
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": expected a valid file, found an error (" + formats::detail::describeJson(e.what()) + ")");
+    throw InputError(path + ": expected a valid file, found an error (" + formats::describeJson(e.what()) + ")");
   }
 }
 

@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "formats/atomic_file.h"
-#include "formats/detail/gltf_image.h"
-#include "formats/detail/input_file.h"
 #include "formats/input_error.h"
+#include "formats/input_file.h"
+#include "formats/json_input.h"
 #include "tools/batch_hash.h"
 #include "tools/batch_lock.h"
 #include "tools/batch_manifest.h"
@@ -36,26 +36,21 @@ bool endsWithLower(const std::string& s, const std::string& tail) {
 // buffers and images it names beside it (their relative paths kept). Paths relative to LIBRARY.
 std::vector<std::pair<std::string, std::string>> rigCopy(const BatchCharacter& c) {
   std::vector<std::pair<std::string, std::string>> out;
-  const std::string bytes = formats::detail::readText(c.file);
+  const std::string bytes = formats::readText(c.file);
   if (endsWithLower(c.file, ".glb")) {
     out.push_back({c.name + "/character.glb", bytes});
     return out;
   }
   out.push_back({c.name + "/character.gltf", bytes});
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(bytes);
-  } catch (const nlohmann::json::exception&) {
-    throw formats::InputError(c.file + ": expected a glTF's JSON, found text that does not parse");
-  }
+  const nlohmann::json j = formats::parseJson(bytes, c.file);  // an edited file: file:line:column
   for (const char* list : {"buffers", "images"}) {
     if (!j.contains(list) || !j[list].is_array()) continue;
     for (const nlohmann::json& item : j[list]) {
       if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
       const std::string uri = item["uri"];
       if (uri.rfind("data:", 0) == 0) continue;
-      const std::string bytesOf = formats::detail::readGltfExternalFile(c.file, uri, std::string(list) + "' URI");
-      out.push_back({c.name + "/" + std::filesystem::path(formats::detail::percentDecoded(uri)).lexically_normal().generic_string(), bytesOf});
+      const std::string bytesOf = formats::readGltfExternalFile(c.file, uri, std::string(list) + "' URI");
+      out.push_back({c.name + "/" + std::filesystem::path(formats::percentDecoded(uri)).lexically_normal().generic_string(), bytesOf});
     }
   }
   return out;
@@ -105,7 +100,7 @@ int mergeBatch(const std::string& dir, const std::string& library) {
     std::string bytes;
     if (st.kind == BatchJobState::kDone) {
       try {
-        bytes = formats::detail::readText(source);
+        bytes = formats::readText(source);
       } catch (const std::exception&) {
         bytes.clear();
       }

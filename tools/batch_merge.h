@@ -12,7 +12,7 @@ inline constexpr const char* kLibraryIndexName = "library.json";
 
 // Returns the exit status: 0 every job merged, 1 some were not done (failed or pending: listed
 // on stderr and in the index's "left_out"; the others are merged). Throws formats::InputError
-// for a bad DIR or a batch with no job done (nothing written), formats::WriteError when the
+// for a bad DIR or a batch with no job done (nothing written), formats::OutputError when the
 // library cannot be written (nothing of it left half-written).
 int mergeBatch(const std::string& dir, const std::string& library);
 

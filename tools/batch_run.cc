@@ -17,9 +17,10 @@
 #include <unistd.h>
 
 #include "formats/atomic_file.h"
-#include "formats/detail/input_file.h"
 #include "formats/input_error.h"
-#include "formats/options_json.h"
+#include "formats/input_file.h"
+#include "formats/json_input.h"
+#include "formats/scene_json.h"
 #include "tools/batch_hash.h"
 #include "tools/batch_lock.h"
 #include "tools/batch_memory.h"
@@ -40,7 +41,7 @@ class InputHasher {
  public:
   std::string file(const std::string& path) {
     auto it = files_.find(path);
-    if (it == files_.end()) it = files_.emplace(path, sha256Hex(formats::detail::readText(path))).first;
+    if (it == files_.end()) it = files_.emplace(path, sha256Hex(formats::readText(path))).first;
     return it->second;
   }
   // A scene file and the mesh files it names (relative to its folder).
@@ -89,7 +90,7 @@ std::optional<Marker> readMarker(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
   try {
-    const nlohmann::json j = nlohmann::json::parse(formats::detail::readText(path));
+    const nlohmann::json j = formats::parseJson(formats::readText(path), path);
     if (j.value("format", "") != "kine-batch-done") return std::nullopt;
     Marker m{j.at("inputs_hash").get<std::string>(), j.at("result").get<std::string>(), j.value("solution_length", nlohmann::json()), std::nullopt};
     if (j.contains("outputs")) {
@@ -109,7 +110,7 @@ std::optional<Marker> readMarker(const std::string& path) {
 }
 
 OutputRecord recordOutput(const std::string& folder, const std::string& name) {
-  const std::string bytes = formats::detail::readText(folder + "/" + name);
+  const std::string bytes = formats::readText(folder + "/" + name);
   return OutputRecord{name, bytes.size(), sha256Hex(bytes)};
 }
 
@@ -132,7 +133,7 @@ std::string outputsProblem(const std::string& dir, const std::string& out, const
     if (!std::filesystem::is_regular_file(status)) return shown + r.file + " is not a regular file";
     std::string bytes;
     try {
-      bytes = formats::detail::readText(path);
+      bytes = formats::readText(path);
     } catch (const std::exception&) {
       return shown + r.file + " cannot be read";
     }
@@ -240,7 +241,7 @@ Outcome runJob(const std::string& dir, const BatchPlan& plan, const BatchJob& jo
     const std::string action = folder + "/action.json";
     o.result = status == 0 ? "solved" : std::filesystem::exists(action, ec) ? "not solved" : "unsolvable";
     if (status == 0) {
-      o.solution_length = nlohmann::json::parse(formats::detail::readText(action)).at("stats").at("solution_length");
+      o.solution_length = formats::parseJson(formats::readText(action), action).at("stats").at("solution_length");
     }
     nlohmann::ordered_json marker;
     marker["format"] = "kine-batch-done";

@@ -3,9 +3,9 @@
 #include <cstdio>
 #include <iostream>
 
-#include "formats/input_error.h"
-#include "formats/options_json.h"
 #include "formats/bvh.h"
+#include "formats/character_json.h"
+#include "formats/input_error.h"
 #include "kine/roles.h"
 
 namespace kine::cli {

@@ -12,6 +12,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "formats/output_error.h"
+
 namespace kine::cli {
 
 inline constexpr int kExitOk = 0;
@@ -21,11 +23,8 @@ inline constexpr int kExitBadInput = 2;
 using Runner = std::function<int()>;
 
 // An output that cannot be written (a folder that cannot be made, a file that cannot be
-// renamed into place): bad input from the user's side, exit 2.
-class OutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// renamed into place): bad input from the user's side, exit 2. One type for every writer.
+using formats::OutputError;
 
 // Ranges of number options, checked on the text before CLI11 converts it (so that "-1" never
 // wraps into an unsigned and "300000000" never overflows an int), before any work starts.

@@ -21,9 +21,9 @@
 #include "formats/atomic_file.h"
 #include "formats/crowd_gltf.h"
 #include "formats/crowd_maxscript.h"
-#include "formats/detail/input_file.h"
-#include "formats/detail/json_text.h"
 #include "formats/input_error.h"
+#include "formats/input_file.h"
+#include "formats/json_input.h"
 #include "kine/retarget.h"
 #include "kine/roles.h"
 #include "learn/bake.h"
@@ -71,13 +71,14 @@ std::string insideLibrary(const std::string& where, const std::string& file) {
 // LIBRARY/library.json's "rigs" (libraries merged before rigs were copied have none): character -> rig.
 std::map<std::string, LibraryRig> readLibraryRigs(const std::string& library) {
   const std::string path = library + "/" + kLibraryIndexName;
-  const nlohmann::json j = formats::detail::parseJson(formats::detail::readText(path), path);
+  const formats::JsonDocument document(path);  // a file that does not parse: file:line:column
+  const nlohmann::json& j = document.root().json();
   std::map<std::string, LibraryRig> out;
   if (!j.is_object() || !j.contains("rigs")) return out;
-  if (!j["rigs"].is_object()) throw formats::InputError(path + ": expected \"rigs\" to be an object {character: rig}, found " + j["rigs"].dump());
+  if (!j["rigs"].is_object()) throw formats::InputError(document.root()["rigs"].where() + ": expected \"rigs\" to be an object {character: rig}, found " + j["rigs"].dump());
   for (auto it = j["rigs"].begin(); it != j["rigs"].end(); ++it) {
     const nlohmann::json& r = it.value();
-    const std::string where = path + ": rigs." + it.key();
+    const std::string where = document.root()["rigs"][it.key()].where() + ": rigs." + it.key();
     if (!r.is_object() || !r.contains("file") || !r["file"].is_string() || !r.contains("sha256") || !r["sha256"].is_string() ||
         (r.contains("skin") && !r["skin"].is_number_integer())) {
       throw formats::InputError(where + ": expected an object with \"file\" and \"sha256\" (and an integer \"skin\"), found " + r.dump());
@@ -90,8 +91,8 @@ std::map<std::string, LibraryRig> readLibraryRigs(const std::string& library) {
 // LIBRARY/library.json, checked: every entry's keys typed, its file inside the library.
 std::vector<LibraryEntry> readLibrary(const std::string& library, const std::string& onlyAction) {
   const std::string path = library + "/" + kLibraryIndexName;
-  const std::string text = formats::detail::readText(path);
-  const nlohmann::json j = formats::detail::parseJson(text, path);  // positions, duplicate keys
+  const formats::JsonDocument document(path);  // a file that does not parse: file:line:column
+  const nlohmann::json& j = document.root().json();
   if (!j.is_object() || j.value("format", "") != "kine-crowd-library") {
     throw formats::InputError(path + ": expected \"format\": \"kine-crowd-library\" (kine batch merge's index), found another file");
   }
@@ -100,7 +101,7 @@ std::vector<LibraryEntry> readLibrary(const std::string& library, const std::str
   std::vector<LibraryEntry> entries;
   for (std::size_t k = 0; k < j["entries"].size(); ++k) {
     const nlohmann::json& e = j["entries"][k];
-    const std::string where = path + ": entries[" + std::to_string(k) + "]";
+    const std::string where = document.root()["entries"][k].where() + ": entries[" + std::to_string(k) + "]";
     if (!e.is_object() || !e.contains("character") || !e["character"].is_string() || !e.contains("action") || !e["action"].is_string() ||
         !e.contains("variant") || !e["variant"].is_number_integer() || !e.contains("file") || !e["file"].is_string() || !e.contains("sha256") ||
         !e["sha256"].is_string()) {
@@ -250,7 +251,7 @@ Runner addCrowdCommand(CLI::App& app) {
     for (std::size_t k = 0; k < used; ++k) {
       const LibraryEntry& e = entries[order[k]];
       const std::string path = a->library + "/" + e.file;
-      const std::string bytes = formats::detail::readText(path);
+      const std::string bytes = formats::readText(path);
       if (sha256Hex(bytes) != e.sha256) {
         throw formats::InputError(path + ": expected the bytes library.json records (sha256 " + e.sha256 + "), found others (changed after kine batch merge?)");
       }
@@ -274,7 +275,7 @@ Runner addCrowdCommand(CLI::App& app) {
       const std::string rigPath = a->library + "/" + found->second.file;
       auto known = rigOf.find(e.character);
       if (known == rigOf.end()) {
-        if (sha256Hex(formats::detail::readText(rigPath)) != found->second.sha256) {
+        if (sha256Hex(formats::readText(rigPath)) != found->second.sha256) {
           throw formats::InputError(rigPath + ": expected the bytes library.json records (sha256 " + found->second.sha256 +
                                     "), found others (changed after kine batch merge?)");
         }

@@ -14,8 +14,8 @@
 #include "formats/action_json.h"
 #include "formats/bvh.h"
 #include "formats/gltf.h"
-#include "formats/detail/json_text.h"
 #include "formats/input_error.h"
+#include "formats/input_file.h"
 #include "formats/text.h"
 #include "kine/body_measure.h"
 #include "kine/roles.h"
@@ -158,20 +158,19 @@ Runner addInspectCommand(CLI::App& app) {
   return [a]() {
     if (a->verify && !endsWith(a->file, ".json")) throw std::invalid_argument("--verify: expected an action.json, got '" + a->file + "'");
     if (endsWith(a->file, ".bvh")) {
-      const formats::BvhParseResult r = formats::parseBvh(formats::detail::readText(a->file), a->file);
-      if (!r.ok) throw formats::InputError(r.error);
+      const formats::BvhFile bvh = formats::parseBvh(formats::readText(a->file), a->file);
       formats::BvhReadOptions o;
       o.metres_per_unit = 1.0;  // --world: the file's own units
       formats::BvhAnimation anim;
       std::string units;
       double metresPerUnit = 0;
       try {
-        anim = formats::toAnimation(r.file, o);
+        anim = formats::toAnimation(bvh, o);
         if (!a->rig.units.empty()) {
           metresPerUnit = formats::parseRigUnits(a->rig.units);
           units = "units: " + a->rig.units + " (--units)";
         } else {
-          const formats::BvhUnitsGuess g = formats::guessBvhUnits(r.file);
+          const formats::BvhUnitsGuess g = formats::guessBvhUnits(bvh);
           metresPerUnit = g.metres_per_unit;
           units = formats::describeUnits(g);
         }
@@ -182,15 +181,15 @@ Runner addInspectCommand(CLI::App& app) {
       if (printRequested(*a, anim.skeleton, anim.clip)) return kExitOk;
       const HipsTravel travel = hipsTravel(anim.skeleton, anim.clip, metresPerUnit, bvhUp(anim.skeleton) == "+Z");
       int endSites = 0;
-      for (const formats::BvhJoint& j : r.file.joints) endSites += j.end_site;
+      for (const formats::BvhJoint& j : bvh.joints) endSites += j.end_site;
       if (a->json) {
         nlohmann::ordered_json j;
         j["format"] = "bvh";
         j["joints"] = anim.skeleton.names();
         j["end_sites"] = endSites;
-        j["channels"] = r.file.channel_count;
-        j["frames"] = r.file.frames;
-        j["frame_time"] = r.file.frame_time;
+        j["channels"] = bvh.channel_count;
+        j["frames"] = bvh.frames;
+        j["frame_time"] = bvh.frame_time;
         j["metres_per_unit"] = metresPerUnit;
         j["units"] = units;
         j["height_m"] = round6(rigHeight(anim.skeleton, metresPerUnit).metres);
@@ -204,9 +203,9 @@ Runner addInspectCommand(CLI::App& app) {
         std::cout << j.dump(2) << "\n";
       } else {
         std::printf("%s: BVH, %d joints and %d end sites, %d channels a frame, %d frames at %.6g s (%.2f s), root %s\n",
-                    a->file.c_str(), static_cast<int>(r.file.joints.size()) - endSites, endSites, r.file.channel_count,
-                    r.file.frames, r.file.frame_time, r.file.frames > 0 ? (r.file.frames - 1) * r.file.frame_time : 0.0,
-                    formats::terminalText(r.file.joints[0].name).c_str());
+                    a->file.c_str(), static_cast<int>(bvh.joints.size()) - endSites, endSites, bvh.channel_count,
+                    bvh.frames, bvh.frame_time, bvh.frames > 0 ? (bvh.frames - 1) * bvh.frame_time : 0.0,
+                    formats::terminalText(bvh.joints[0].name).c_str());
         std::printf("  %s\n", units.c_str());
         std::printf("%s", heightLine(rigHeight(anim.skeleton, metresPerUnit), "", bvhUp(anim.skeleton)).c_str());
         // Where the locomotion is: position channels whose values move, and the hips' way.

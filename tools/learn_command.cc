@@ -6,7 +6,7 @@
 
 #include "formats/action_json.h"
 #include "formats/atomic_file.h"
-#include "formats/options_json.h"
+#include "formats/scene_json.h"
 #include "kine/biped.h"
 #include "tools/character_file.h"
 #include "tools/commands.h"

@@ -9,6 +9,7 @@
 #include "formats/atomic_file.h"
 #include "formats/input_error.h"
 #include "formats/interrupt_cleanup.h"
+#include "formats/output_error.h"
 #include "formats/text.h"
 #include "tools/commands.h"
 
@@ -139,9 +140,7 @@ int main(int argc, char** argv) {
     return fail(where, e.what(), kine::cli::kExitBadInput);
   } catch (const kine::formats::InputError& e) {
     return fail(where, e.what(), kine::cli::kExitBadInput);
-  } catch (const kine::formats::WriteError& e) {
-    return fail(where, e.what(), kine::cli::kExitBadInput);
-  } catch (const kine::cli::OutputError& e) {
+  } catch (const kine::formats::OutputError& e) {
     return fail(where, e.what(), kine::cli::kExitBadInput);
   } catch (const std::bad_alloc&) {
     return fail(where, "ran out of memory: the machine refused more (a smaller job, or more memory, or a higher ulimit -v)",

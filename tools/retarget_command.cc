@@ -10,10 +10,10 @@
 #include "formats/action_json.h"
 #include "formats/atomic_file.h"
 #include "formats/bvh.h"
-#include "formats/detail/json_text.h"
 #include "formats/gltf.h"
 #include "formats/gltf_character.h"
 #include "formats/input_error.h"
+#include "formats/json_input.h"
 #include "learn/door_task.h"
 #include "kine/biped.h"
 #include "kine/body_measure.h"
@@ -32,13 +32,13 @@ namespace kine::cli {
 namespace {
 
 std::vector<std::pair<std::string, std::string>> readMapping(const std::string& path) {
-  const std::string text = formats::detail::readText(path);
-  const nlohmann::json j = formats::detail::parseJson(text, path);
+  const std::string text = formats::readText(path);
+  const nlohmann::json j = formats::parseJson(text, path);
   if (!j.is_object()) throw formats::InputError(path + ":1:1: expected an object {\"joint name\": \"role\"}, found " + std::string(j.type_name()));
   std::vector<std::pair<std::string, std::string>> out;
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (!it.value().is_string()) {
-      throw formats::InputError(path + ":" + formats::detail::keyPosition(text, it.key()) + ": expected a role name for '" + it.key() +
+      throw formats::InputError(path + ":" + formats::keyPosition(text, it.key()) + ": expected a role name for '" + it.key() +
                                 "', found " + it.value().type_name());
     }
     out.emplace_back(it.key(), it.value().get<std::string>());
@@ -278,7 +278,7 @@ Runner addRetargetCommand(CLI::App& app) {
       }
     } catch (const formats::InputError&) {
       throw;  // the character does not take the animation (its name): bad input, nothing written
-    } catch (const formats::WriteError&) {
+    } catch (const formats::OutputError&) {
       throw;
     } catch (const std::runtime_error& e) {
       throw OutputError(e.what());

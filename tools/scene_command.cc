@@ -8,7 +8,7 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
-#include "formats/options_json.h"
+#include "formats/scene_json.h"
 #include "kine/scene.h"
 #include "tools/commands.h"
 

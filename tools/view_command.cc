@@ -11,9 +11,9 @@
 
 #include "formats/action_json.h"
 #include "formats/atomic_file.h"
-#include "formats/detail/input_file.h"
 #include "formats/gltf.h"
 #include "formats/input_error.h"
+#include "formats/input_file.h"
 #include "learn/bake.h"
 #include "learn/door_task.h"
 #include "tools/commands.h"
@@ -75,7 +75,7 @@ view::PageInput actionPage(const std::string& path, float fps, view::Curve& curv
     std::cerr << "kine view: " << curvePath << ": expected the curve.csv kine learn wrote, found a symbolic link; the page shows no learning curve\n";
   } else if (!ec && fs::exists(curveStatus)) {
     try {
-      curve = view::parseCurveCsv(formats::detail::readText(curvePath));
+      curve = view::parseCurveCsv(formats::readText(curvePath));
       page.curve = &curve;
     } catch (const std::exception& e) {
       std::cerr << "kine view: " << curvePath << ": " << e.what() << "; the page shows no learning curve\n";
@@ -94,7 +94,7 @@ view::PageInput rigPage(const std::string& path, const std::string& ext, const R
   view::PageInput page;
   if (ext == ".bvh") {
     page.kind = "bvh";
-    page.model = formats::detail::readText(path);
+    page.model = formats::readText(path);
     page.metres_per_unit = rig.metres_per_unit;
     page.fps = rig.bvh && rig.bvh->frame_time > 0 ? 1.0 / rig.bvh->frame_time : 0.0;
     page.summary = "BVH, " + std::to_string(rig.skeleton.jointCount()) + " joints; " + frameSummary(rig.bvh ? rig.bvh->frames : 0, page.fps);
@@ -103,7 +103,7 @@ view::PageInput rigPage(const std::string& path, const std::string& ext, const R
   page.kind = "glb";
   page.metres_per_unit = rig.metres_per_unit;  // the page draws the file scaled to metres
   if (ext == ".glb") {
-    page.model = formats::detail::readText(path);
+    page.model = formats::readText(path);
     if (!view::looksLikeGlb(page.model)) throw formats::InputError(path + ": expected a GLB (glTF 2.0 binary), found another file");
   } else {
     page.model = view::packGltfAsGlb(path);

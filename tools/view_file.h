@@ -16,7 +16,7 @@ struct ViewRequest {
 
 // Writes out/index.html, the model beside it and three.js's LICENSE, whole or not at all;
 // returns "PATH (what it plays; ...)". Throws InputError / std::invalid_argument for bad
-// input, OutputError or WriteError when the folder cannot be written.
+// input, OutputError or OutputError when the folder cannot be written.
 std::string writeViewFolder(const ViewRequest& request);
 
 }  // namespace kine::cli

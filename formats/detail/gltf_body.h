@@ -75,7 +75,7 @@ void addCharacterChannels(tinygltf::Animation& anim, GltfPacker& pack, int input
 // tinygltf's serialisation of `m` (embedded buffers for .gltf JSON, or a GLB), checked: a stream
 // that failed on the way (out of memory: std::ostringstream swallows std::bad_alloc and stops
 // growing, at a power of two) or a GLB whose bytes are not the length its header gives throws
-// WriteError naming `shown_path`, never returns a truncated file.
+// OutputError naming `shown_path`, never returns a truncated file.
 std::string checkedTinygltfBytes(tinygltf::TinyGLTF& writer, tinygltf::Model& m, bool binary, const std::string& shown_path);
 
 GltfBytes serialiseModel(tinygltf::Model& m, const std::string& file_name, bool binary);

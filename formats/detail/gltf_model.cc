@@ -13,8 +13,8 @@
 #include <tiny_gltf.h>
 
 #include "formats/detail/gltf_image.h"
-#include "formats/detail/input_file.h"
 #include "formats/input_error.h"
+#include "formats/input_file.h"
 
 namespace kine::formats::detail {
 

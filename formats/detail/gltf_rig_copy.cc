@@ -11,10 +11,10 @@
 #include <tiny_gltf.h>
 
 #include "formats/detail/gltf_character_keys.h"
-#include "formats/detail/gltf_image.h"
 #include "formats/detail/gltf_model.h"
 #include "formats/detail/gltf_pack.h"
 #include "formats/input_error.h"
+#include "formats/input_file.h"
 
 namespace kine::formats::detail {
 

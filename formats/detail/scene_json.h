@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "formats/detail/json_text.h"
-#include "formats/options_json.h"
+#include "formats/json_input.h"
+#include "formats/scene_json.h"
 
 namespace kine::formats::detail {
 

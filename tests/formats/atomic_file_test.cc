@@ -108,13 +108,13 @@ TEST_F(AtomicFile, AFullDiskLeavesTheOldFileAndNoTemporary) {
   try {
     writeFileAtomically(disk + "/out.bvh", kBig);
     FAIL() << "writing 1 MiB to a 64 KiB disk succeeded";
-  } catch (const WriteError& e) {
+  } catch (const OutputError& e) {
     EXPECT_EQ(std::string(e.what()), "cannot write " + disk + "/out.bvh: " + std::strerror(ENOSPC));
   }
   EXPECT_EQ(slurp(disk + "/out.bvh"), "old");
   EXPECT_EQ(listing(disk), Names{"out.bvh"});
   // The streamed form, and a file that did not exist before: nothing is left.
-  EXPECT_THROW(writeFileAtomically(disk + "/new.bvh", [](std::ostream& out) { out << kBig; }), WriteError);
+  EXPECT_THROW(writeFileAtomically(disk + "/new.bvh", [](std::ostream& out) { out << kBig; }), OutputError);
   EXPECT_EQ(slurp(disk + "/out.bvh"), "old");
   EXPECT_EQ(listing(disk), Names{"out.bvh"});
 }
@@ -123,7 +123,7 @@ TEST_F(AtomicFile, AMissingFolderNamesThePath) {
   try {
     writeFileAtomically(path("no/such/folder/out.txt"), "x");
     FAIL();
-  } catch (const WriteError& e) {
+  } catch (const OutputError& e) {
     EXPECT_EQ(std::string(e.what()), "cannot write " + path("no/such/folder/out.txt") + ": " + std::strerror(ENOENT));
   }
   EXPECT_EQ(listing(dir_), Names{});
@@ -140,10 +140,10 @@ TEST_F(AtomicFile, WritesThroughDevicesAndReportsTheirErrors) {
     try {
       writeFileAtomically(path(name), "bytes");
       FAIL() << name << ": writing to /dev/full succeeded";
-    } catch (const WriteError& e) {
+    } catch (const OutputError& e) {
       EXPECT_EQ(std::string(e.what()), "cannot write " + path(name) + ": " + std::strerror(ENOSPC)) << name;
     }
-    EXPECT_THROW(writeFileAtomically(path(name), [](std::ostream& out) { out << "x"; }), WriteError) << name;
+    EXPECT_THROW(writeFileAtomically(path(name), [](std::ostream& out) { out << "x"; }), OutputError) << name;
   }
   writeFileAtomically(path("null"), kBig);
   writeFileAtomically(path("null"), [](std::ostream& out) { out << kBig; });
@@ -187,7 +187,7 @@ TEST_F(AtomicFile, FollowsSymlinksAndTheLinksStayLinks) {
   // A loop of links is an error, not a hang.
   fs::create_symlink("loop-b", path("loop-a"));
   fs::create_symlink("loop-a", path("loop-b"));
-  EXPECT_THROW(writeFileAtomically(path("loop-a"), "x"), WriteError);
+  EXPECT_THROW(writeFileAtomically(path("loop-a"), "x"), OutputError);
 }
 
 TEST_F(AtomicFile, FilesWrittenTogetherAllAppear) {
@@ -204,37 +204,37 @@ TEST_F(AtomicFile, FilesWrittenTogetherOnAFullDiskLeaveTheOldOnesAndNothingNew) 
   spit(disk + "/door.bin", "old bin");
   spit(disk + "/door.gltf", "old json");
   // The small .bin fits; the .gltf after it does not.
-  EXPECT_THROW(writeFilesAtomically({{disk + "/door.bin", "new bin"}, {disk + "/door.gltf", kBig}}), WriteError);
+  EXPECT_THROW(writeFilesAtomically({{disk + "/door.bin", "new bin"}, {disk + "/door.gltf", kBig}}), OutputError);
   EXPECT_EQ(slurp(disk + "/door.bin"), "old bin");
   EXPECT_EQ(slurp(disk + "/door.gltf"), "old json");
   EXPECT_EQ(listing(disk), (Names{"door.bin", "door.gltf"}));
   // Neither existed: neither appears.
-  EXPECT_THROW(writeFilesAtomically({{disk + "/x.bin", "bin"}, {disk + "/x.gltf", kBig}}), WriteError);
+  EXPECT_THROW(writeFilesAtomically({{disk + "/x.bin", "bin"}, {disk + "/x.gltf", kBig}}), OutputError);
   EXPECT_EQ(listing(disk), (Names{"door.bin", "door.gltf"}));
 }
 
 TEST_F(AtomicFile, FilesWrittenTogetherUndoARenameThatFailsMidway) {
   spit(path("door.bin"), "old bin");
   fs::create_directories(path("door.gltf"));  // the second rename fails: a folder is in the way
-  EXPECT_THROW(writeFilesAtomically({{path("door.bin"), "new bin"}, {path("door.gltf"), "new json"}}), WriteError);
+  EXPECT_THROW(writeFilesAtomically({{path("door.bin"), "new bin"}, {path("door.gltf"), "new json"}}), OutputError);
   EXPECT_EQ(slurp(path("door.bin")), "old bin");
   EXPECT_TRUE(fs::is_directory(path("door.gltf")));
   EXPECT_EQ(listing(dir_), (Names{"door.bin", "door.gltf"}));
   // A first file that did not exist is removed again.
-  EXPECT_THROW(writeFilesAtomically({{path("new.bin"), "new bin"}, {path("door.gltf"), "new json"}}), WriteError);
+  EXPECT_THROW(writeFilesAtomically({{path("new.bin"), "new bin"}, {path("door.gltf"), "new json"}}), OutputError);
   EXPECT_EQ(listing(dir_), (Names{"door.bin", "door.gltf"}));
 }
 
 TEST_F(AtomicFile, FilesWrittenTogetherWithAMissingFolderWriteNothing) {
   spit(path("door.bin"), "old bin");
-  EXPECT_THROW(writeFilesAtomically({{path("door.bin"), "new bin"}, {path("no/such/door.gltf"), "new json"}}), WriteError);
+  EXPECT_THROW(writeFilesAtomically({{path("door.bin"), "new bin"}, {path("no/such/door.gltf"), "new json"}}), OutputError);
   EXPECT_EQ(slurp(path("door.bin")), "old bin");
   EXPECT_EQ(listing(dir_), Names{"door.bin"});
 }
 
 TEST_F(AtomicFile, FilesWrittenTogetherRefuseAFifo) {
   ASSERT_EQ(::mkfifo(path("door.bin").c_str(), 0600), 0) << std::strerror(errno);
-  EXPECT_THROW(writeFilesAtomically({{path("door.bin"), "bin"}, {path("door.gltf"), "json"}}), WriteError);
+  EXPECT_THROW(writeFilesAtomically({{path("door.bin"), "bin"}, {path("door.gltf"), "json"}}), OutputError);
   EXPECT_TRUE(fs::is_fifo(fs::symlink_status(path("door.bin"))));
   EXPECT_EQ(listing(dir_), Names{"door.bin"});
 }

@@ -41,12 +41,21 @@ std::string withUnderscores(std::string n) {
   return n;
 }
 
+// parseBvh's InputError message, or "no error" for a file it reads.
+std::string parseError(std::string_view text, const std::string& name) {
+  try {
+    (void)parseBvh(text, name);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 BvhAnimation readBack(const std::string& text, double metresPerUnit) {
-  const BvhParseResult r = parseBvh(text, "test.bvh");
-  EXPECT_TRUE(r.ok) << r.error;
+  const BvhFile r = parseBvh(text, "test.bvh");
   BvhReadOptions o;
   o.metres_per_unit = metresPerUnit;
-  return toAnimation(r.file, o);
+  return toAnimation(r, o);
 }
 
 TEST(Bvh, RoundTripInEveryRotationOrderAndUnit) {
@@ -172,19 +181,18 @@ TEST(Bvh, ReaderToleratesWhatRealFilesContain) {
       "\tJOINT Left Up Leg {\r\n\t\tOFFSET .5 -1E1 +0\r\n\t\tCHANNELS 3 Xrotation Zrotation Yrotation\r\n"
       "\t\tJOINT Bare\r\n\t\t{\r\n\t\t\tOFFSET 0 -10 0\r\n\t\t\tEnd Site Toe\r\n\t\t\t{\r\n\t\t\t\tOFFSET 0 0 5\r\n\t\t\t}\r\n\t\t}\r\n\t}\r\n}\r\n"
       "MOTION\r\nFrames:\t2\r\nFrame Time: .0083333\r\n1 2 3 0 90 0 0 0 1E-16\r\n-1 2 3 0 0 45 .5 0 0\r\n";
-  const BvhParseResult r = parseBvh(text, "real.bvh");
-  ASSERT_TRUE(r.ok) << r.error;
-  ASSERT_EQ(r.file.joints.size(), 4u);
-  EXPECT_EQ(r.file.joints[0].name, "mixamorig:Hips");
-  EXPECT_EQ(r.file.joints[1].name, "Left Up Leg");
-  EXPECT_EQ(r.file.joints[2].channels.size(), 0u);
-  EXPECT_EQ(r.file.joints[3].name, "Toe");
-  EXPECT_TRUE(r.file.joints[3].end_site);
-  EXPECT_DOUBLE_EQ(r.file.joints[1].offset.x, 0.5);
-  EXPECT_DOUBLE_EQ(r.file.joints[1].offset.y, -10.0);
-  EXPECT_EQ(r.file.frames, 2);
-  EXPECT_NEAR(r.file.frame_time, 0.0083333, 1e-12);
-  const BvhAnimation a = toAnimation(r.file, {0.01, false});
+  const BvhFile r = parseBvh(text, "real.bvh");
+  ASSERT_EQ(r.joints.size(), 4u);
+  EXPECT_EQ(r.joints[0].name, "mixamorig:Hips");
+  EXPECT_EQ(r.joints[1].name, "Left Up Leg");
+  EXPECT_EQ(r.joints[2].channels.size(), 0u);
+  EXPECT_EQ(r.joints[3].name, "Toe");
+  EXPECT_TRUE(r.joints[3].end_site);
+  EXPECT_DOUBLE_EQ(r.joints[1].offset.x, 0.5);
+  EXPECT_DOUBLE_EQ(r.joints[1].offset.y, -10.0);
+  EXPECT_EQ(r.frames, 2);
+  EXPECT_NEAR(r.frame_time, 0.0083333, 1e-12);
+  const BvhAnimation a = toAnimation(r, {0.01, false});
   EXPECT_NEAR(a.clip.translation(1, 0).x, -0.01f, 1e-7f);
   // Y then X then Z: frame 0 turns 90 degrees about X.
   const glm::vec3 down = a.clip.rotation(0, 0) * glm::vec3(0, 1, 0);
@@ -193,7 +201,7 @@ TEST(Bvh, ReaderToleratesWhatRealFilesContain) {
   BvhReadOptions add;
   add.metres_per_unit = 0.01;
   add.positions_add_to_offset = true;
-  EXPECT_NEAR(toAnimation(r.file, add).clip.translation(0, 0).x, 0.01f, 1e-7f);
+  EXPECT_NEAR(toAnimation(r, add).clip.translation(0, 0).x, 0.01f, 1e-7f);
 }
 
 struct Malformed {
@@ -226,10 +234,10 @@ TEST(Bvh, MalformedFilesAreRejectedWithLineAndColumn) {
        "bad.bvh:5:24: expected each channel once in Hips, found a repeated Xrotation"},
   };
   for (const Malformed& c : cases) {
-    const BvhParseResult r = parseBvh(c.text, "bad.bvh");
-    EXPECT_FALSE(r.ok) << c.name;
-    EXPECT_NE(r.error.find(c.expected), std::string::npos) << c.name << ": " << r.error;
-    EXPECT_EQ(r.error.find('\n'), std::string::npos) << c.name << ": one line";
+    const std::string error = parseError(c.text, "bad.bvh");
+    EXPECT_NE(error, "no error") << c.name;
+    EXPECT_NE(error.find(c.expected), std::string::npos) << c.name << ": " << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << c.name << ": one line";
   }
 }
 
@@ -247,14 +255,13 @@ TEST(Bvh, MotionValuesEqualFromChars) {
   std::string text = "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 1 Xposition\n}\nMOTION\nFrames: " + std::to_string(words.size()) +
                      "\nFrame Time: 0.1\n";
   for (const std::string& w : words) text += w + "\n";
-  const BvhParseResult r = parseBvh(text, "values.bvh");
-  ASSERT_TRUE(r.ok) << r.error;
+  const BvhFile r = parseBvh(text, "values.bvh");
   for (std::size_t k = 0; k < words.size(); ++k) {
     const char* b = words[k].data() + (words[k][0] == '+');
     double expected = 0;
     std::from_chars(b, words[k].data() + words[k].size(), expected);
-    ASSERT_EQ(r.file.values[k], expected) << words[k] << " (seed 31)";
-    ASSERT_EQ(std::signbit(r.file.values[k]), std::signbit(expected)) << words[k];
+    ASSERT_EQ(r.values[k], expected) << words[k] << " (seed 31)";
+    ASSERT_EQ(std::signbit(r.values[k]), std::signbit(expected)) << words[k];
   }
 }
 
@@ -265,24 +272,23 @@ TEST(Bvh, LongFilesParseTheSameOnTwoThreads) {
   const int frames = 300000;  // about 6 MB, past the two-thread threshold
   text += "Frames: " + std::to_string(frames) + "\nFrame Time: 0.01\n";
   for (int f = 0; f < frames; ++f) text += std::to_string(f) + " " + std::to_string(f % 7) + ".5 -" + std::to_string(f % 13) + "\n";
-  const BvhParseResult r = parseBvh(text, "long.bvh");
-  ASSERT_TRUE(r.ok) << r.error;
-  ASSERT_EQ(r.file.values.size(), static_cast<std::size_t>(frames) * 3);
+  const BvhFile r = parseBvh(text, "long.bvh");
+  ASSERT_EQ(r.values.size(), static_cast<std::size_t>(frames) * 3);
   for (int f = 0; f < frames; f += 997) {
-    ASSERT_EQ(r.file.values[static_cast<std::size_t>(f) * 3], f);
-    ASSERT_EQ(r.file.values[static_cast<std::size_t>(f) * 3 + 1], f % 7 + 0.5);
-    ASSERT_EQ(r.file.values[static_cast<std::size_t>(f) * 3 + 2], -(f % 13));
+    ASSERT_EQ(r.values[static_cast<std::size_t>(f) * 3], f);
+    ASSERT_EQ(r.values[static_cast<std::size_t>(f) * 3 + 1], f % 7 + 0.5);
+    ASSERT_EQ(r.values[static_cast<std::size_t>(f) * 3 + 2], -(f % 13));
   }
   // A bad value in the second half and another in the first: the first is reported.
   std::string bad = text;
   const std::size_t late = bad.rfind("\n", bad.size() - 100);
   bad.insert(late + 1, "x");
-  const BvhParseResult second = parseBvh(bad, "long.bvh");
-  EXPECT_NE(second.error.find("long.bvh:300003:1: expected a number, found 'x299993'"), std::string::npos) << second.error;  // frame f on line 10 + f
+  const std::string second = parseError(bad, "long.bvh");
+  EXPECT_NE(second.find("long.bvh:300003:1: expected a number, found 'x299993'"), std::string::npos) << second;  // frame f on line 10 + f
   const std::size_t early = bad.find("\n100 ");
   bad.insert(early + 1, "y");
-  const BvhParseResult first = parseBvh(bad, "long.bvh");
-  EXPECT_NE(first.error.find("long.bvh:110:1: expected a number, found 'y100'"), std::string::npos) << first.error;
+  const std::string first = parseError(bad, "long.bvh");
+  EXPECT_NE(first.find("long.bvh:110:1: expected a number, found 'y100'"), std::string::npos) << first;
 }
 
 // Names from a glTF may hold anything: braces, newlines, tabs, nothing, or become equal once
@@ -305,10 +311,9 @@ Skeleton hostileNamedChain() {
 TEST(Bvh, HostileJointNamesAreWrittenSoTheFileReadsBack) {
   const Skeleton s = hostileNamedChain();
   const std::string text = writeBvh(s, randomClip(s, 3, 7));
-  const BvhParseResult r = parseBvh(text, "hostile.bvh");
-  ASSERT_TRUE(r.ok) << r.error << "\n" << text.substr(0, 600);
+  const BvhFile r = parseBvh(text, "hostile.bvh");
   std::vector<std::string> names;
-  for (const BvhJoint& j : r.file.joints) {
+  for (const BvhJoint& j : r.joints) {
     if (!j.end_site) names.push_back(j.name);
   }
   ASSERT_EQ(static_cast<int>(names.size()), s.jointCount() - 1);  // the last joint is an End Site

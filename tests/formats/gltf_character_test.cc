@@ -416,9 +416,8 @@ INSTANTIATE_TEST_SUITE_P(Containers, CharacterRoundTrip,
 // A motion from elsewhere (a walk in the shape of Bandai Namco's BVH files) retargeted by role onto the character and written
 // into it: Assimp's right hand is where kine's FK of the retargeted clip says.
 TEST(CharacterRetarget, ABvhMotionOnTheCharacterPlaysWhereKineSays) {
-  const BvhParseResult r = parseBvh(slurp(std::string(KINE_TEST_DATA) + "/world/bandai_like.bvh"), "bandai_like.bvh");
-  ASSERT_TRUE(r.ok) << r.error;
-  const BvhAnimation source = toAnimation(r.file, {});
+  const BvhFile r = parseBvh(slurp(std::string(KINE_TEST_DATA) + "/world/bandai_like.bvh"), "bandai_like.bvh");
+  const BvhAnimation source = toAnimation(r, {});
   const GltfAnimation rig = readGltf(kCharacter + "textured_character.glb");
   const RoleMap sourceRoles = mapRoles(source.skeleton), targetRoles = mapRoles(rig.skeleton);
   RetargetOptions ro;

@@ -1,6 +1,6 @@
 // Opening input files (regular files only, a size cap) and the JSON layer every JSON reader
 // stands on: syntax and range errors at their line and column, values that know their field.
-#include "formats/detail/json_text.h"
+#include "formats/json_input.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -18,7 +18,7 @@
 
 #include "formats/input_error.h"
 
-namespace kine::formats::detail {
+namespace kine::formats {
 namespace {
 
 namespace fs = std::filesystem;
@@ -258,4 +258,4 @@ TEST(OptionFields, AValidatorsMessageLandsOnItsField) {
 }
 
 }  // namespace
-}  // namespace kine::formats::detail
+}  // namespace kine::formats

@@ -19,9 +19,10 @@
 
 #include "formats/action_json.h"
 #include "formats/bvh.h"
+#include "formats/character_json.h"
 #include "formats/gltf.h"
 #include "formats/input_error.h"
-#include "formats/options_json.h"
+#include "formats/scene_json.h"
 
 namespace kine::formats {
 namespace {
@@ -67,8 +68,7 @@ std::string readAll(const fs::path& path) {
 void readWith(const RegressCase& c) {
   const std::string path = c.file.string();
   if (c.reader == "bvh") {
-    const BvhParseResult parsed = parseBvh(readAll(c.file), c.file.filename().string());
-    if (parsed.ok) (void)toAnimation(parsed.file);
+    (void)toAnimation(parseBvh(readAll(c.file), c.file.filename().string()));
   } else if (c.reader == "gltf") {
     (void)readGltf(path);  // .glb or .gltf by the file's extension, as the CLI does
   } else if (c.reader == "action_json") {

@@ -35,9 +35,8 @@ Target loadFixture(const std::string& name) {
   std::ifstream in(path);
   std::stringstream ss;
   ss << in.rdbuf();
-  const formats::BvhParseResult r = formats::parseBvh(ss.str(), path);
-  EXPECT_TRUE(r.ok) << r.error;
-  return {formats::toAnimation(r.file, {0.01, false}).skeleton, name};
+  const formats::BvhFile r = formats::parseBvh(ss.str(), path);
+  return {formats::toAnimation(r, {0.01, false}).skeleton, name};
 }
 
 TEST(Retarget, OntoAUniformlyScaledBipedReproducesTheScaledMotion) {

@@ -72,11 +72,10 @@ int expectAssimpAgrees(const std::string& file, const Skeleton& s, const MotionC
 }
 
 BvhAnimation readBvhFixture(const std::string& name, double metresPerUnit = 0.0) {
-  const BvhParseResult r = parseBvh(slurp(kWorld + name), name);
-  EXPECT_TRUE(r.ok) << r.error;
+  const BvhFile r = parseBvh(slurp(kWorld + name), name);
   BvhReadOptions o;
   o.metres_per_unit = metresPerUnit;
-  return toAnimation(r.file, o);
+  return toAnimation(r, o);
 }
 
 TEST(WorldBvh, LocomotionBelowTheRootWithSixChannelsOnEveryJoint) {
@@ -95,7 +94,7 @@ TEST(WorldBvh, LocomotionBelowTheRootWithSixChannelsOnEveryJoint) {
   EXPECT_NEAR(w[0].z, 0.0f, 1e-6f);  // joint_Root stays put
   BvhReadOptions own;
   own.metres_per_unit = 1.0;
-  const BvhAnimation units = toAnimation(parseBvh(slurp(kWorld + "bandai_like.bvh"), "b").file, own);
+  const BvhAnimation units = toAnimation(parseBvh(slurp(kWorld + "bandai_like.bvh"), "b"), own);
   EXPECT_EQ(expectAssimpAgrees("bandai_like.bvh", units.skeleton, units.clip), 22);  // every joint but the end sites
   // Retargeting that walk onto the Biped travels the walk, scaled by the legs.
   const Skeleton biped = makeBiped();
@@ -113,7 +112,7 @@ TEST(WorldBvh, BonesAlongXMeasureByTheirLengths) {
   EXPECT_DOUBLE_EQ(a.metres_per_unit, 0.01) << a.units_note;
   BvhReadOptions own;
   own.metres_per_unit = 1.0;
-  const BvhAnimation units = toAnimation(parseBvh(slurp(kWorld + "bones_along_x.bvh"), "b").file, own);
+  const BvhAnimation units = toAnimation(parseBvh(slurp(kWorld + "bones_along_x.bvh"), "b"), own);
   EXPECT_EQ(expectAssimpAgrees("bones_along_x.bvh", units.skeleton, units.clip), 21);
   // The generator's bone lengths: thigh 44, shin 41, upper arm 29, forearm 24 (cm).
   const Skeleton& s = a.skeleton;
@@ -147,14 +146,13 @@ TEST(WorldBvh, MetresAndInchesAreGuessedAndSaid) {
 TEST(WorldBvh, AScaleNoUnitExplainsIsAFactorToAHumanHeight) {
   // A CMU-sized rig (about 26 units tall): no standard unit makes it human.
   std::string text = slurp(kWorld + "metres_rig.bvh");
-  const BvhParseResult r = parseBvh(text, "m.bvh");
-  ASSERT_TRUE(r.ok);
-  BvhFile f = r.file;
+  const BvhFile r = parseBvh(text, "m.bvh");
+  BvhFile f = r;
   for (BvhJoint& j : f.joints) j.offset *= 15.0;  // 1.75 m -> about 26 units
   const BvhUnitsGuess g = guessBvhUnits(f);
   EXPECT_NEAR(g.rig_size_units * g.metres_per_unit, 1.75, 1e-9);
   EXPECT_NE(describeUnits(g).find("no standard unit"), std::string::npos) << describeUnits(g);
-  BvhFile point = r.file;
+  BvhFile point = r;
   for (BvhJoint& j : point.joints) j.offset = glm::dvec3(0.0);
   for (double& v : point.values) v = 0.0;
   EXPECT_THROW(guessBvhUnits(point), std::invalid_argument);

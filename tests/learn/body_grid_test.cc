@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "formats/options_json.h"
+#include "formats/scene_json.h"
 #include "kine/biped.h"
 #include "learn/bake.h"
 #include "learn/body_grid.h"

@@ -72,9 +72,7 @@ BENCHMARK(BM_BvhWriteToString)->Unit(benchmark::kMillisecond)->Iterations(3)->Us
 static void BM_BvhRead(benchmark::State& state) {
   const std::string& t = text();
   for (auto _ : state) {
-    const formats::BvhParseResult r = formats::parseBvh(t, "bench.bvh");
-    if (!r.ok) state.SkipWithError(r.error.c_str());
-    const formats::BvhAnimation a = formats::toAnimation(r.file, {0.01, false});
+    const formats::BvhAnimation a = formats::toAnimation(formats::parseBvh(t, "bench.bvh"), {0.01, false});
     benchmark::DoNotOptimize(&a.clip.rotation(0, 0));
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(t.size()) * state.iterations());

@@ -11,8 +11,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   kine::fuzz::expectCleanRejection([&] {
-    const kine::formats::BvhParseResult parsed = kine::formats::parseBvh(text, "fuzz.bvh");
-    if (parsed.ok) (void)kine::formats::toAnimation(parsed.file);
+    (void)kine::formats::toAnimation(kine::formats::parseBvh(text, "fuzz.bvh"));
   });
   return 0;
 }

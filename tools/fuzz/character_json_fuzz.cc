@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "formats/options_json.h"
+#include "formats/character_json.h"
 #include "tools/fuzz/fuzz_input.h"
 #include "tools/fuzz/json_mutator.h"
 

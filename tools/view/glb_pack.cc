@@ -6,9 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "formats/detail/gltf_image.h"
-#include "formats/detail/input_file.h"
+#include "formats/gltf.h"
 #include "formats/input_error.h"
+#include "formats/input_file.h"
+#include "formats/json_input.h"
 
 namespace kine::cli::view {
 
@@ -33,7 +34,7 @@ bool isDataUri(const std::string& uri) { return uri.rfind("data:", 0) == 0; }
 std::string dataUriBytes(const std::string& path, const std::string& uri) {
   const std::size_t comma = uri.find(',');
   if (comma == std::string::npos || uri.substr(0, comma).find(";base64") == std::string::npos) {
-    throw formats::InputError(path + ": expected a base64 data URI, found '" + formats::detail::printable(uri.substr(0, 40)) + "'");
+    throw formats::InputError(path + ": expected a base64 data URI, found '" + formats::printable(uri.substr(0, 40)) + "'");
   }
   std::string out;
   std::uint32_t acc = 0;
@@ -47,7 +48,7 @@ std::string dataUriBytes(const std::string& path, const std::string& uri) {
     else if (c == '+' || c == '-') v = 62;
     else if (c == '/' || c == '_') v = 63;
     else if (c == '=') break;
-    else throw formats::InputError(path + ": expected base64 in a data URI, found '" + formats::detail::printable(std::string(1, c)) + "'");
+    else throw formats::InputError(path + ": expected base64 in a data URI, found '" + formats::printable(std::string(1, c)) + "'");
     acc = (acc << 6) | static_cast<std::uint32_t>(v);
     bits += 6;
     if (bits >= 8) {
@@ -78,10 +79,10 @@ std::string packDocument(const std::string& path, json& doc) {
       const std::string uri = buffer.value("uri", std::string());
       if (uri.empty()) throw formats::InputError(path + ": expected every buffer of a .gltf to have a uri, found one without");
       const std::string what = "buffer " + std::to_string(index++) + "'s URI";
-      std::string bytes = isDataUri(uri) ? dataUriBytes(path, uri) : formats::detail::readGltfExternalFile(path, uri, what);
+      std::string bytes = isDataUri(uri) ? dataUriBytes(path, uri) : formats::readGltfExternalFile(path, uri, what);
       const auto length = buffer.value("byteLength", std::uint64_t{0});
       if (bytes.size() < length) {
-        throw formats::InputError(path + ": expected " + std::to_string(length) + " bytes in buffer '" + formats::detail::printable(uri.substr(0, 60)) +
+        throw formats::InputError(path + ": expected " + std::to_string(length) + " bytes in buffer '" + formats::printable(uri.substr(0, 60)) +
                                   "', found " + std::to_string(bytes.size()));
       }
       bytes.resize(length);
@@ -106,10 +107,10 @@ std::string packDocument(const std::string& path, json& doc) {
       if (uri.empty() || isDataUri(uri)) continue;
       // The rule of buffers, and the bytes must be the image they claim to be: a PNG or JPEG
       // that decodes, whose type (not the name's extension) the page is told.
-      const std::string bytes = formats::detail::readGltfExternalFile(path, uri, what);
-      const std::string type = formats::detail::decodableImageType(bytes);
+      const std::string bytes = formats::readGltfExternalFile(path, uri, what);
+      const std::string type = formats::decodableImageType(bytes);
       if (type.empty()) {
-        throw formats::InputError(path + ": expected " + what + " '" + formats::detail::printable(uri.substr(0, 200)) +
+        throw formats::InputError(path + ": expected " + what + " '" + formats::printable(uri.substr(0, 200)) +
                                   "' to name a PNG or JPEG image that decodes, found a file of " + std::to_string(bytes.size()) +
                                   " bytes that is not one");
       }
@@ -148,11 +149,11 @@ std::string packDocument(const std::string& path, json& doc) {
 }  // namespace
 
 std::string packGltfAsGlb(const std::string& path) {
+  json doc = formats::parseJson(formats::readText(path), path);  // one that does not parse: file:line:column
   try {
-    json doc = json::parse(formats::detail::readText(path));
     return packDocument(path, doc);
   } catch (const json::exception& e) {
-    throw formats::InputError(path + ": expected glTF JSON, found an error: " + formats::detail::printable(e.what()));
+    throw formats::InputError(path + ": expected glTF JSON, found an error: " + formats::printable(e.what()));
   }
 }
 

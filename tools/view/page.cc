@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "formats/detail/input_file.h"
+#include "formats/input_file.h"
 #include "tools/view/view_assets.h"
 
 namespace kine::cli::view {
@@ -64,7 +64,7 @@ double number(const std::string& cell, int line, const char* column) {
   double v = 0;
   const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
   if (ec != std::errc() || end != cell.data() + cell.size() || !std::isfinite(v)) {
-    throw std::invalid_argument("line " + std::to_string(line) + ": expected a number in column " + column + ", found '" + formats::detail::printable(cell.substr(0, 40)) + "'");
+    throw std::invalid_argument("line " + std::to_string(line) + ": expected a number in column " + column + ", found '" + formats::printable(cell.substr(0, 40)) + "'");
   }
   return v;
 }

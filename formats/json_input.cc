@@ -1,4 +1,4 @@
-#include "formats/detail/json_text.h"
+#include "formats/json_input.h"
 
 #include <map>
 
@@ -12,12 +12,12 @@
 
 #include "formats/input_error.h"
 
-namespace kine::formats::detail {
+namespace kine::formats {
 
 
 std::string keyPosition(const std::string& text, const std::string& key) {
   const std::size_t at = text.find("\"" + key + "\"");
-  return position(text, at == std::string::npos ? 0 : at);
+  return lineColumn(text, at == std::string::npos ? 0 : at);
 }
 
 namespace {
@@ -162,17 +162,17 @@ nlohmann::json parseJson(const std::string& text, const std::string& path) {
   }
   if (ok) return std::move(dom.root);
   if (dom.too_deep) {
-    throw InputError(path + ":" + position(text, tooDeepAt(text)) + ": expected at most " + std::to_string(kMaxJsonDepth) +
+    throw InputError(path + ":" + lineColumn(text, tooDeepAt(text)) + ": expected at most " + std::to_string(kMaxJsonDepth) +
                      " nested arrays and objects, found more");
   }
   if (dom.duplicate) {
     const KeyPlace place = nthKey(text, dom.keys_seen);
-    throw InputError(path + ":" + position(text, place.at) + ": expected each key once in an object, found \"" + printable(place.key) +
-                     "\" again (first at " + position(text, place.first) + ")");
+    throw InputError(path + ":" + lineColumn(text, place.at) + ": expected each key once in an object, found \"" + printable(place.key) +
+                     "\" again (first at " + lineColumn(text, place.first) + ")");
   }
   if (dom.errored && dom.error_id == 406) {  // a number past the range of a double (1e400)
     const std::size_t start = dom.error_position >= dom.error_token.size() ? dom.error_position - dom.error_token.size() : 0;
-    throw InputError(path + ":" + position(text, start) + ": expected a number a double can hold, found " +
+    throw InputError(path + ":" + lineColumn(text, start) + ": expected a number a double can hold, found " +
                      printable(dom.error_token.substr(0, 40)));
   }
   // "[json.exception.parse_error.101] parse error at line 3, column 14: syntax error ..."
@@ -181,7 +181,7 @@ nlohmann::json parseJson(const std::string& text, const std::string& path) {
   std::string reason = cut == std::string::npos ? what : what.substr(cut + 2);
   // nlohmann quotes all it read of the last token ("last read: '...'"): at most a short excerpt.
   if (reason.size() > 160) reason = reason.substr(0, 160) + "...";
-  throw InputError(path + ":" + position(text, dom.error_position == 0 ? 0 : dom.error_position - 1) +
+  throw InputError(path + ":" + lineColumn(text, dom.error_position == 0 ? 0 : dom.error_position - 1) +
                    ": expected valid JSON, found a syntax error (" + printable(reason) + ")");
 }
 
@@ -366,11 +366,11 @@ std::string JsonNode::name() const {
 }
 
 std::string JsonNode::where() const {
-  return document_->path() + ":" + position(document_->text(), document_->offsetOf(steps_));
+  return document_->path() + ":" + lineColumn(document_->text(), document_->offsetOf(steps_));
 }
 
 std::string JsonNode::keyWhere() const {
-  return document_->path() + ":" + position(document_->text(), document_->offsetOf(steps_, true));
+  return document_->path() + ":" + lineColumn(document_->text(), document_->offsetOf(steps_, true));
 }
 
 std::string JsonNode::describe() const { return describeJson(*value_); }
@@ -493,4 +493,4 @@ void OptionFields::rethrow(const std::exception& error) const {
   throw InputError(document_->path() + ": " + message);
 }
 
-}  // namespace kine::formats::detail
+}  // namespace kine::formats

@@ -1,6 +1,8 @@
-// JSON for the readers of user files: strict parsing, and documents whose values know where
-// they are written, so that every error reads "file:line:column: expected X for "field",
-// found Y" on one line. Reading the file itself is input_file.h's job.
+// The one JSON input layer: every JSON file kine reads (scene, character, action, batch manifest
+// and jobs, done markers, crowd library, a glTF's JSON, a retarget map) is parsed here, strictly,
+// into documents whose values know where they are written, so that every error reads
+// "file:line:column: expected X for "field", found Y" on one line (an InputError, exit 2 in the
+// CLI). Reading the file itself is formats/input_file.h's job.
 #pragma once
 
 #include <cstddef>
@@ -12,9 +14,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "formats/detail/input_file.h"
+#include "formats/input_file.h"
 
-namespace kine::formats::detail {
+namespace kine::formats {
 
 std::string keyPosition(const std::string& text, const std::string& key);   // where "key" is first written
 // Parses strictly (nothing after the value, at most kMaxJsonDepth nested arrays and objects);
@@ -119,4 +121,4 @@ class OptionFields {
   std::vector<std::pair<std::string, JsonNode>> fields_;
 };
 
-}  // namespace kine::formats::detail
+}  // namespace kine::formats

@@ -1,120 +1,28 @@
-#include "formats/options_json.h"
+#include "formats/scene_json.h"
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
-#include <optional>
 #include <map>
+#include <optional>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
-#include <nlohmann/json.hpp>
 
-#include "formats/detail/json_text.h"
+#include "formats/detail/json_fields.h"
 #include "formats/detail/scene_json.h"
+#include "formats/json_input.h"
 #include "formats/mesh_read.h"
 #include "kine/obb_fit.h"
 #include "kine/obb_tree.h"
 
 namespace kine::formats {
 
-namespace {
-
-using detail::JsonNode;
-using Setter = std::function<void(const JsonNode&)>;
-
-std::string known(const std::map<std::string, Setter>& fields) {
-  std::string names;
-  for (const auto& [k, _] : fields) names += (names.empty() ? "" : ", ") + k;
-  return names;
-}
-
-// Applies each member of the object to its setter; a member without one is an error.
-void readObject(const JsonNode& object, const std::string& what, const std::map<std::string, Setter>& fields,
-                detail::OptionFields& options, const std::string& prefix = "") {
-  object.expectObject("a JSON object describing " + what);
-  for (const std::string& key : object.keys()) {
-    const JsonNode value = object[key];
-    const auto f = fields.find(key);
-    if (f == fields.end()) {
-      throw InputError(value.keyWhere() + ": expected one of " + known(fields) + ", found " + detail::describeJson(key));
-    }
-    f->second(value);
-    options.add(prefix + key, value);
-  }
-}
-
-Setter number(float& out) {
-  return [&out](const JsonNode& v) { out = v.real(); };
-}
-Setter integer(int& out) {
-  return [&out](const JsonNode& v) { out = v.integer(); };
-}
-Setter boolean(bool& out) {
-  return [&out](const JsonNode& v) { out = v.boolean(); };
-}
-Setter text(std::string& out) {
-  return [&out](const JsonNode& v) { out = v.string(); };
-}
-
-// The JSON library's own exceptions should not get here; if one does, it is still bad input.
-template <class Read>
-auto guarded(const std::string& path, Read read) {
-  try {
-    return read();
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": expected a valid file, found an error (" + detail::describeJson(e.what()) + ")");
-  }
-}
-
-}  // namespace
-
-BipedOptions readBipedJson(const std::string& path) {
-  return guarded(path, [&] {
-    const detail::JsonDocument document(path);
-    return readBipedJson(document, document.root());
-  });
-}
-
-BipedOptions readBipedJson(const detail::JsonDocument& document, const detail::JsonNode& object) {
-  return guarded(document.path(), [&] {
-    detail::OptionFields options(document);
-    BipedOptions o;
-    std::string type = "biped";
-    BipedProportions& p = o.proportions;
-    const std::map<std::string, Setter> proportions = {
-        {"shoulder_height", number(p.shoulder_height)}, {"chin_height", number(p.chin_height)},
-        {"hip_height", number(p.hip_height)},           {"knee_height", number(p.knee_height)},
-        {"ankle_height", number(p.ankle_height)},       {"upper_arm", number(p.upper_arm)},
-        {"forearm", number(p.forearm)},                 {"hand", number(p.hand)},
-        {"shoulder_width", number(p.shoulder_width)},   {"hip_width", number(p.hip_width)},
-        {"foot_length", number(p.foot_length)}};
-    readObject(object, "a Biped character",
-               {{"type", [&](const JsonNode& v) {
-                   type = v.string();
-                   if (type != "biped") v.fail("\"biped\"", v.describe());
-                 }},
-                {"height", [&](const JsonNode& v) { o.height = v.real(kMinCharacterHeightM, kMaxCharacterHeightM, "metres"); }},
-                {"spine_links", integer(o.spine_links)},
-                {"neck_links", integer(o.neck_links)},
-                {"fingers", integer(o.fingers)},
-                {"finger_links", integer(o.finger_links)},
-                {"toes", integer(o.toes)},
-                {"toe_links", integer(o.toe_links)},
-                {"root_name", text(o.root_name)},
-                {"proportions", [&](const JsonNode& v) {
-                   readObject(v, "fractions of the height (shoulder_height, hip_height, upper_arm, ...)", proportions, options,
-                              "proportions.");
-                 }}},
-               options);
-    try {
-      validate(o);
-    } catch (const std::invalid_argument& e) {
-      options.rethrow(e);
-    }
-    return o;
-  });
-}
+using detail::boolean;
+using detail::guarded;
+using detail::number;
+using detail::readObject;
+using detail::Setter;
+using detail::text;
 
 namespace {
 
@@ -193,7 +101,7 @@ std::vector<Obb> fitCollisionBoxes(const TriangleMesh& part) {
 
 }  // namespace
 
-Obb detail::readGoal(const JsonNode& node, detail::OptionFields& options) {
+Obb detail::readGoal(const JsonNode& node, OptionFields& options) {
   node.expectObject("a goal region: {\"box\": [w, h, d], \"position\": [x, y, z], \"rotation_degrees\"}");
   glm::vec3 position(0.0f), rotation(0.0f), size(0.0f);
   const std::map<std::string, Setter> fields = {
@@ -206,7 +114,7 @@ Obb detail::readGoal(const JsonNode& node, detail::OptionFields& options) {
   return Obb{position, rotationXyz(rotation), 0.5f * size};
 }
 
-void detail::readWalls(const JsonNode& list, DoorSceneOptions& scene, detail::OptionFields& options) {
+void detail::readWalls(const JsonNode& list, DoorSceneOptions& scene, OptionFields& options) {
   list.expectArray("a list of walls");
   options.add("door scene walls", list);  // "door scene walls: expected at most 64"
   for (std::size_t i = 0; i < list.size(); ++i) {
@@ -241,7 +149,7 @@ void detail::readWalls(const JsonNode& list, DoorSceneOptions& scene, detail::Op
   }
 }
 
-void detail::readStart(const JsonNode& node, DoorSceneOptions& scene, detail::OptionFields& options) {
+void detail::readStart(const JsonNode& node, DoorSceneOptions& scene, OptionFields& options) {
   node.expectObject("the start: {\"position\": [x, y, z], \"heading_degrees\": h}");
   const std::map<std::string, Setter> fields = {
       {"position", [&](const JsonNode& v) { scene.start_position = vec3(v, "[x, y, z] in metres", -1000, 1000, "metres"); }},
@@ -252,7 +160,7 @@ void detail::readStart(const JsonNode& node, DoorSceneOptions& scene, detail::Op
 
 namespace {
 
-void readObstacle(const JsonNode& node, const std::string& folder, bool meshes, SceneFile& out, detail::OptionFields& options) {
+void readObstacle(const JsonNode& node, const std::string& folder, bool meshes, SceneFile& out, OptionFields& options) {
   node.expectObject("an obstacle: {\"name\", \"box\": [w, h, d] or \"mesh\": FILE, \"position\", \"rotation_degrees\", \"scale\"}");
   std::string name;
   std::optional<JsonNode> box, mesh;
@@ -341,8 +249,8 @@ void detail::readObstacles(const JsonNode& list, const std::string& folder, bool
 
 SceneFile readSceneFile(const std::string& path) {
   return guarded(path, [&] {
-    const detail::JsonDocument document(path);
-    detail::OptionFields options(document);
+    const JsonDocument document(path);
+    OptionFields options(document);
     SceneFile out;
     DoorSceneOptions& o = out.options;
     const JsonNode root = document.root();
