@@ -47,6 +47,7 @@ add_executable(formats_tests
   formats/gltf_pose_test.cc
   formats/gltf_read_test.cc
   formats/gltf_test.cc
+  formats/input_file_test.cc
   formats/json_input_test.cc
   formats/maxscript_test.cc
   formats/mesh_read_test.cc

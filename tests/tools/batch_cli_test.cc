@@ -16,6 +16,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -45,6 +46,22 @@ nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(
 void writeText(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
+}
+
+// `text` with its "@" removed, and the "line:column" where the "@" stood (counted here,
+// independently of kine's reader).
+std::pair<std::string, std::string> markedText(const std::string& text) {
+  const std::size_t at = text.find('@');
+  int line = 1, column = 1;
+  for (std::size_t k = 0; k < at; ++k) {
+    if (text[k] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {text.substr(0, at) + text.substr(at + 1), std::to_string(line) + ":" + std::to_string(column)};
 }
 
 // Every job's output bytes, by job folder, for comparing runs.
@@ -373,6 +390,27 @@ TEST(BatchCli, BadManifestsAreRefusedNamingTheFileAndKeyAndNothingIsWritten) {
   EXPECT_NE(r.err.find("broken_rig.json:1:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("\"characters[0].file\": " + dir + "/broken.bvh:"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir + "/broken_out"));
+}
+
+// kine batch merge copies a glTF rig with the files its JSON names, read through kine's JSON
+// reader: a .gltf that glTF readers take but that is not strict JSON (a key twice) is exit 2,
+// naming the file, the line and the column, and no library is written.
+TEST(BatchCli, MergeNamesARigsJsonAtItsLineAndColumn) {
+  const std::string dir = work("merge_hostile_rig");
+  const std::string character = std::string(KINE_TEST_DATA) + "/character/";
+  fs::copy_file(character + "textured_character.bin", dir + "/textured_character.bin");
+  const std::string gltf = slurpFile(character + "textured_character.gltf");
+  ASSERT_EQ(gltf[0], '{');
+  const auto [text, at] = markedText("{\"extras\": {\"note\": 1},\n@\"extras\": {\"note\": 2},\n" + gltf.substr(1));
+  writeText(dir + "/rig.gltf", text);
+  writeText(dir + "/manifest.json", "{\"characters\": [{\"name\": \"tex\", \"file\": \"rig.gltf\"}], \"actions\": [{\"task\": \"door\", \"control\": \"fk\"}]}\n");
+  const auto plan = runKine("batch plan " + dir + "/manifest.json -o " + dir + "/batch");
+  ASSERT_EQ(plan.status, 0) << plan.err;
+  const auto r = runKine("batch merge " + dir + "/batch -o " + dir + "/library");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find(dir + "/rig.gltf:" + at + ": expected each key once in an object, found \"extras\" again (first at 1:2)"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/library/library.json"));
 }
 
 TEST(BatchCli, RunRefusesAMissingPlanABadIndexOrShardBeforeAnyJob) {

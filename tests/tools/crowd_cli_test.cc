@@ -14,6 +14,7 @@
 #include <regex>
 #include <set>
 #include <string>
+#include <utility>
 
 #include <sys/wait.h>
 
@@ -46,6 +47,22 @@ nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(
 void writeText(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
+}
+
+// `text` with its "@" removed, and the "line:column" where the "@" stood (counted here,
+// independently of kine's reader).
+std::pair<std::string, std::string> markedText(const std::string& text) {
+  const std::size_t at = text.find('@');
+  int line = 1, column = 1;
+  for (std::size_t k = 0; k < at; ++k) {
+    if (text[k] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {text.substr(0, at) + text.substr(at + 1), std::to_string(line) + ":" + std::to_string(column)};
 }
 
 // 8 Bipeds of different heights x the door under fk x `variants` variants, learned and merged
@@ -378,6 +395,35 @@ TEST(Crowd, UnderMemoryPressureAGlbThatExistsIsComplete) {
                                  static_cast<std::uint32_t>(static_cast<unsigned char>(glb[10])) << 16 |
                                  static_cast<std::uint32_t>(static_cast<unsigned char>(glb[11])) << 24;
     EXPECT_EQ(length, glb.size()) << limit << ": the GLB's header and its size disagree";
+  }
+}
+
+// library.json goes through kine's JSON reader: a library damaged or edited by hand is exit 2,
+// naming the file, the line and the column (and nothing is written).
+TEST(Crowd, AHostileLibraryIsNamedAtItsLineAndColumn) {
+  struct Case {
+    const char* name;
+    std::string text;  // "@" where the error must point
+    std::string said;
+  };
+  const std::string head = "{\"format\": \"kine-crowd-library\", \"version\": 1,\n";
+  const std::string entry = "{\"character\": \"a\", \"action\": \"door-fk\", \"variant\": 1, \"file\": \"a/door-fk/v1.json\", \"sha256\": \"00\"}";
+  const Case cases[] = {
+      {"does not parse", head + " \"entries\": [@}\n", "expected valid JSON, found a syntax error"},
+      {"a key twice", head + " \"entries\": [],\n @\"entries\": []}\n", "expected each key once in an object, found \"entries\" again (first at 2:2)"},
+      {"an entry that is not an object", head + " \"entries\": [\n   @7\n ]}\n", "entries[0]: expected an object with \"character\""},
+      {"rigs that are not an object", head + " \"entries\": [" + entry + "],\n \"rigs\": @[]}\n", "expected \"rigs\" to be an object"},
+      {"a rig without its hash", head + " \"entries\": [" + entry + "],\n \"rigs\": {\"a\": @{\"file\": \"a/character.glb\"}}}\n",
+       "rigs.a: expected an object with \"file\" and \"sha256\""},
+  };
+  for (const Case& c : cases) {
+    const std::string dir = work(std::string("hostile_library_") + std::to_string(&c - cases));
+    const auto [text, at] = markedText(c.text);
+    writeText(dir + "/library.json", text);
+    const auto r = runKine("crowd " + dir + " -n 3 -o " + dir + "/out.glb");
+    EXPECT_EQ(r.status, 2) << c.name << "\n" << r.err;
+    EXPECT_NE(r.err.find(dir + "/library.json:" + at + ": " + c.said), std::string::npos) << c.name << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/out.glb")) << c.name;
   }
 }
 

@@ -89,6 +89,24 @@ struct Refused {
   const char* expected;  // in the message
 };
 
+// The page's model is packed from the .gltf's JSON read through kine's JSON reader: a .gltf
+// that glTF readers take but that is not strict JSON (a key twice) is exit 2, naming the
+// file, the line and the column, and nothing is written.
+TEST(ViewCli, AGltfsJsonIsNamedAtItsLineAndColumn) {
+  const std::string dir = work("duplicate_key");
+  fs::copy_file(kCharacter + "textured_character.bin", dir + "/textured_character.bin", fs::copy_options::overwrite_existing);
+  const std::string gltf = slurpFile(kCharacter + "textured_character.gltf");
+  ASSERT_EQ(gltf[0], '{');
+  const std::string text = "{\"extras\": {\"note\": 1},\n  \"extras\": {\"note\": 2},\n" + gltf.substr(1);
+  writeText(dir + "/character.gltf", text);
+  const auto r = runKine("view " + dir + "/character.gltf -o " + dir + "/out");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(errorLine(r.err).find(dir + "/character.gltf:2:3: expected each key once in an object, found \"extras\" again (first at 1:2)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/out/model.glb"));
+}
+
 TEST(ViewCli, AGltfsImageFilesArePackedAsTheImagesTheyAre) {
   for (const char* format : {"png", "jpg"}) {
     const std::string dir = work(std::string("good_") + format);
