@@ -83,7 +83,7 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
   const learn::TrainingOptions& tr = *r.training;
   const learn::TrainingResult& res = *r.result;
   const BipedOptions& ch = *r.character;
-  const DoorSceneOptions& sc = *r.scene;
+  const learn::DoorSceneOptions& sc = *r.scene;
   const Scene& scene = task.world().scene();
 
   nlohmann::ordered_json j;
@@ -118,11 +118,11 @@ nlohmann::ordered_json actionToJson(const ActionRecord& r) {
                 {"hinge_on_left", sc.hinge_on_left},
                 {"open_degrees", round6(to.open_degrees)}};
   // Written only where they differ from the defaults, so files without them stay as they were.
-  if (sc.max_open_degrees != DoorSceneOptions{}.max_open_degrees) j["scene"]["max_open_degrees"] = round6(sc.max_open_degrees);
+  if (sc.max_open_degrees != learn::DoorSceneOptions{}.max_open_degrees) j["scene"]["max_open_degrees"] = round6(sc.max_open_degrees);
   if (sc.swing_toward) j["scene"]["swing"] = "toward";
   if (!sc.obstacles.empty()) j["scene"]["obstacles"] = sceneToJson(sc)["obstacles"];
   if (sc.goal) j["scene"]["goal"] = sceneToJson(sc)["goal"];
-  if (!startPlacement(sc).identity()) j["scene"]["start"] = sceneToJson(sc)["start"];
+  if (!learn::startPlacement(sc).identity()) j["scene"]["start"] = sceneToJson(sc)["start"];
   if (!sc.walls.empty()) j["scene"]["walls"] = sceneToJson(sc)["walls"];
   j["task"] = {{"door_model", learn::doorModelName(to.door)},
                {"step_degrees", round6(to.step_degrees)},

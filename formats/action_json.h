@@ -13,6 +13,7 @@
 
 #include "kine/biped.h"
 #include "kine/scene.h"
+#include "learn/door_scene.h"
 #include "learn/door_task.h"
 #include "learn/grab_task.h"
 #include "learn/recorded.h"
@@ -29,7 +30,7 @@ float radiansFromDegrees(double degrees);
 struct ActionRecord {
   const learn::Task* task = nullptr;  // a DoorTask or a GrabTask
   const BipedOptions* character = nullptr;
-  const DoorSceneOptions* scene = nullptr;
+  const learn::DoorSceneOptions* scene = nullptr;
   const learn::TrainingOptions* training = nullptr;
   const learn::TrainingResult* result = nullptr;
   int variant = 1;          // 1 for action.json, 2 for action-2.json, ...
@@ -48,7 +49,7 @@ nlohmann::ordered_json actionToJson(const ActionRecord& record);
 struct LoadedAction {
   int version = kActionFormatVersion;
   BipedOptions character;
-  DoorSceneOptions scene;
+  learn::DoorSceneOptions scene;
   learn::TaskOptions task_options;
   std::unique_ptr<learn::Task> task;  // a DoorTask or a GrabTask (task_options.kind)
   learn::RecordedAction recorded;

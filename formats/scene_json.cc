@@ -29,7 +29,7 @@ namespace {
 constexpr float kPiF = 3.14159265358979323846f;
 
 // The door's fields, shared by the flat form (at the root) and the versioned one ("door").
-std::map<std::string, Setter> doorFields(DoorSceneOptions& o, bool versioned) {
+std::map<std::string, Setter> doorFields(learn::DoorSceneOptions& o, bool versioned) {
   std::map<std::string, Setter> fields = {
       {"wall_distance", number(o.wall_distance)},
       {"wall_thickness", number(o.wall_thickness)},
@@ -114,13 +114,13 @@ Obb detail::readGoal(const JsonNode& node, OptionFields& options) {
   return Obb{position, rotationXyz(rotation), 0.5f * size};
 }
 
-void detail::readWalls(const JsonNode& list, DoorSceneOptions& scene, OptionFields& options) {
+void detail::readWalls(const JsonNode& list, learn::DoorSceneOptions& scene, OptionFields& options) {
   list.expectArray("a list of walls");
   options.add("door scene walls", list);  // "door scene walls: expected at most 64"
   for (std::size_t i = 0; i < list.size(); ++i) {
     const JsonNode node = list[i];
     node.expectObject("a wall: {\"name\", \"distance\", \"thickness\", \"width\", \"height\", \"doorway\"}");
-    SceneWall w;
+    learn::SceneWall w;
     std::optional<JsonNode> doorway;
     const std::map<std::string, Setter> fields = {{"name", text(w.name)},           {"distance", number(w.distance)},
                                                   {"thickness", number(w.thickness)}, {"width", number(w.width)},
@@ -149,7 +149,7 @@ void detail::readWalls(const JsonNode& list, DoorSceneOptions& scene, OptionFiel
   }
 }
 
-void detail::readStart(const JsonNode& node, DoorSceneOptions& scene, OptionFields& options) {
+void detail::readStart(const JsonNode& node, learn::DoorSceneOptions& scene, OptionFields& options) {
   node.expectObject("the start: {\"position\": [x, y, z], \"heading_degrees\": h}");
   const std::map<std::string, Setter> fields = {
       {"position", [&](const JsonNode& v) { scene.start_position = vec3(v, "[x, y, z] in metres", -1000, 1000, "metres"); }},
@@ -252,7 +252,7 @@ SceneFile readSceneFile(const std::string& path) {
     const JsonDocument document(path);
     OptionFields options(document);
     SceneFile out;
-    DoorSceneOptions& o = out.options;
+    learn::DoorSceneOptions& o = out.options;
     const JsonNode root = document.root();
     root.expectObject("a JSON object describing a door scene");
     if (!root.has("format")) {
@@ -280,7 +280,7 @@ SceneFile readSceneFile(const std::string& path) {
     }
     out.wall_distance_given = root.has("format") ? root.has("door") && root["door"].has("wall_distance") : root.has("wall_distance");
     try {
-      makeDoorScene(o);
+      learn::makeDoorScene(o);
     } catch (const std::invalid_argument& e) {
       options.rethrow(e);
     }
@@ -288,9 +288,9 @@ SceneFile readSceneFile(const std::string& path) {
   });
 }
 
-DoorSceneOptions readSceneJson(const std::string& path) { return readSceneFile(path).options; }
+learn::DoorSceneOptions readSceneJson(const std::string& path) { return readSceneFile(path).options; }
 
-nlohmann::ordered_json sceneToJson(const DoorSceneOptions& o) {
+nlohmann::ordered_json sceneToJson(const learn::DoorSceneOptions& o) {
   auto r6 = [](double v) { return std::round(v * 1e6) / 1e6 + 0.0; };  // + 0.0: no "-0.0"
   nlohmann::ordered_json j;
   j["format"] = "kine-scene";
@@ -318,7 +318,7 @@ nlohmann::ordered_json sceneToJson(const DoorSceneOptions& o) {
                                   {"rotation_degrees", {r6(rxd * d), r6(ryd * d), r6(rzd * d)}}};
   };
   nlohmann::ordered_json obstacles = nlohmann::ordered_json::array();
-  for (const SceneBox& b : o.obstacles) {
+  for (const learn::SceneBox& b : o.obstacles) {
     nlohmann::ordered_json entry{{"name", b.name}};
     entry.update(boxJson(b.box));
     obstacles.push_back(entry);
@@ -327,7 +327,7 @@ nlohmann::ordered_json sceneToJson(const DoorSceneOptions& o) {
   if (o.goal) j["goal"] = boxJson(*o.goal);
   if (!o.walls.empty()) {
     nlohmann::ordered_json walls = nlohmann::ordered_json::array();
-    for (const SceneWall& w : o.walls) {
+    for (const learn::SceneWall& w : o.walls) {
       nlohmann::ordered_json e = {{"name", w.name},         {"distance", r6(w.distance)}, {"thickness", r6(w.thickness)},
                                   {"width", r6(w.width)},   {"height", r6(w.height)}};
       if (w.doorway) {
@@ -340,7 +340,7 @@ nlohmann::ordered_json sceneToJson(const DoorSceneOptions& o) {
     j["walls"] = walls;
   }
   // Written only for a start other than the origin facing +Z, so files without one stay as they were.
-  if (!startPlacement(o).identity()) {
+  if (!learn::startPlacement(o).identity()) {
     j["start"] = {{"position", {r6(o.start_position.x), r6(o.start_position.y), r6(o.start_position.z)}},
                   {"heading_degrees", r6(o.start_heading_degrees)}};
   }

@@ -11,18 +11,19 @@
 
 #include "formats/input_error.h"
 #include "kine/scene.h"
+#include "learn/door_scene.h"
 
 namespace kine::formats {
 
 // A scene file: {"format": "kine-scene", "version": 1, "door": {the fields of
-// DoorSceneOptions, "hinge": "left" or "right"}, "obstacles": [{"name", "box": [width,
+// learn::DoorSceneOptions, "hinge": "left" or "right"}, "obstacles": [{"name", "box": [width,
 // height, depth] or "mesh": "chair.obj", "position": [x, y, z], "rotation_degrees": [x, y, z],
 // "scale": s}]}, in metres, in the frame the character starts in (at the origin, facing +Z).
 // A mesh (OBJ, OFF, PLY, STL; its path relative to the scene file) becomes one fitted box per
 // connected part, several for a concave part (an OBB tree's leaves). The flat form of earlier
 // versions ({"wall_distance": 0.5, ...}) still reads. Every field is optional (the defaults of
-// DoorSceneOptions); unknown fields, numbers a float cannot hold, whole numbers past an int
-// and values outside the ranges of makeDoorScene() are InputErrors.
+// learn::DoorSceneOptions); unknown fields, numbers a float cannot hold, whole numbers past an int
+// and values outside the ranges of learn::makeDoorScene() are InputErrors.
 inline constexpr int kSceneFormatVersion = 1;
 
 struct SceneMeshReport {
@@ -39,7 +40,7 @@ struct SceneMeshReport {
   std::vector<Part> parts;
 };
 struct SceneFile {
-  DoorSceneOptions options;
+  learn::DoorSceneOptions options;
   int version = 0;  // 0: the flat form
   // The file gives the door's wall_distance; otherwise the start follows the body that learns
   // (learn::followBody).
@@ -47,9 +48,9 @@ struct SceneFile {
   std::vector<SceneMeshReport> meshes;
 };
 SceneFile readSceneFile(const std::string& path);
-DoorSceneOptions readSceneJson(const std::string& path);  // readSceneFile(path).options
+learn::DoorSceneOptions readSceneJson(const std::string& path);  // readSceneFile(path).options
 // The versioned form of `options`, obstacles as boxes (a mesh's fitted boxes by value); reads
 // back to the same options.
-nlohmann::ordered_json sceneToJson(const DoorSceneOptions& options);
+nlohmann::ordered_json sceneToJson(const learn::DoorSceneOptions& options);
 
 }  // namespace kine::formats

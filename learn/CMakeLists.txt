@@ -1,6 +1,7 @@
 add_library(kine_learn
   bake.cc
   body_grid.cc
+  door_scene.cc
   door_task.cc
   grab_task.cc
   perform.cc

@@ -13,6 +13,7 @@
 #include "kine/scene.h"
 #include "kine/side.h"
 #include "kine/skeleton.h"
+#include "learn/door_scene.h"
 #include "learn/task.h"
 
 namespace kine::learn {

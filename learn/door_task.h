@@ -18,6 +18,7 @@
 
 #include "kine/fk.h"
 #include "kine/scene.h"
+#include "learn/door_scene.h"
 #include "learn/task.h"
 
 namespace kine::learn {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "kine/scene.h"
+#include "learn/door_scene.h"
 #include "learn/task.h"
 
 namespace kine::learn {

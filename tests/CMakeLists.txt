@@ -37,7 +37,8 @@ add_executable(kine_tests
   kine/rig/clip_edit_test.cc
   kine/rig/roles_test.cc
 )
-target_link_libraries(kine_tests PRIVATE kine::kine kine::rig kine::mesh GTest::gtest_main kine_warnings)
+# The collision tests take the door scene (learn/door_scene.h) as their fixture.
+target_link_libraries(kine_tests PRIVATE kine::kine kine::rig kine::mesh kine::learn GTest::gtest_main kine_warnings)
 gtest_discover_tests(kine_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(learn_tests

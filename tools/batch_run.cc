@@ -21,6 +21,7 @@
 #include "formats/input_file.h"
 #include "formats/json_input.h"
 #include "formats/scene_json.h"
+#include "learn/door_scene.h"
 #include "tools/batch_hash.h"
 #include "tools/batch_lock.h"
 #include "tools/batch_memory.h"
@@ -174,7 +175,7 @@ struct Outcome {
 
 struct JobInputs {
   BipedOptions character;
-  DoorSceneOptions scene;
+  learn::DoorSceneOptions scene;
   bool wall_distance_given = false;  // the scene file gives it; otherwise it follows the body
 };
 

@@ -18,6 +18,7 @@
 #include "formats/maxscript.h"
 #include "kine/rig/clip_edit.h"
 #include "learn/bake.h"
+#include "learn/door_scene.h"
 #include "tools/commands.h"
 #include "tools/output_path.h"
 #include "tools/rig_file.h"
@@ -56,11 +57,11 @@ void refuseNonAction(const std::string& path) {
 }  // namespace
 
 MotionClip inRoom(const formats::LoadedAction& a, const MotionClip& clip) {
-  const Placement start = startPlacement(a.scene);
+  const Placement start = learn::startPlacement(a.scene);
   return start.identity() ? clip : placeClip(a.task->skeleton(), clip, start.rotation(), start.position);
 }
 
-Scene roomScene(const formats::LoadedAction& a) { return placed(a.task->world().scene(), startPlacement(a.scene)); }
+Scene roomScene(const formats::LoadedAction& a) { return placed(a.task->world().scene(), learn::startPlacement(a.scene)); }
 
 std::string exportAction(const formats::LoadedAction& a, const std::string& format, const std::string& out, float fps,
                          const std::string& names, const std::string& units, const std::string& order) {

@@ -175,7 +175,7 @@ int runLearnJob(const LearnJob& job) {
     grid.scene = job.scene;
   }
   taskOptions = grid.task;
-  const DoorSceneOptions& scene = grid.scene;
+  const learn::DoorSceneOptions& scene = grid.scene;
   std::unique_ptr<learn::Task> built;
   try {
     if (taskOptions.kind == learn::TaskKind::kGrab) built = std::make_unique<learn::GrabTask>(skeleton, taskOptions, scene);

@@ -8,6 +8,7 @@
 #include "kine/biped.h"
 #include "kine/scene.h"
 #include "learn/body_grid.h"
+#include "learn/door_scene.h"
 #include "learn/door_task.h"
 #include "learn/grab_task.h"
 #include "learn/trainer.h"
@@ -16,7 +17,7 @@ namespace kine::cli {
 
 struct LearnJob {
   BipedOptions character;
-  DoorSceneOptions scene;
+  learn::DoorSceneOptions scene;
   learn::TaskOptions task;          // task.kind: the door or grab
   learn::TrainingOptions training;
   int variants = 1;                 // 1 to learn::kMaxVariants

@@ -17,6 +17,7 @@
 #include "kine/fk.h"
 #include "kine/rig/roles.h"
 #include "learn/bake.h"
+#include "learn/door_scene.h"
 #include "render/filmstrip.h"
 #include "render/png.h"
 #include "render/scene_triangles.h"
@@ -85,7 +86,7 @@ std::vector<render::Frame> actionFrames(const std::string& input, int frameCount
     render::appendSceneTriangles(scene, angles, offsets, framed, rf.triangles);
     const float degrees = hinge >= 0 ? glm::degrees(angles[hinge]) : 0.0f;
     // The goal region's outline on the floor (drawn, as everything here, in the character's frame).
-    if (const std::optional<Obb> goal = inCharacterFrame(a.scene).goal) rf.marks.push_back(render::goalOutline(*goal));
+    if (const std::optional<Obb> goal = learn::inCharacterFrame(a.scene).goal) rf.marks.push_back(render::goalOutline(*goal));
     if (f == report.touch_frame) {
       rf.note = a.task->kind() == learn::TaskKind::kGrab ? "grasp" : "touch";
       rf.highlight = true;

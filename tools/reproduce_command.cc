@@ -7,6 +7,7 @@
 
 #include "formats/atomic_file.h"
 #include "formats/curve.h"
+#include "learn/door_scene.h"
 #include "render/curve_plot.h"
 #include "kine/biped.h"
 #include "learn/trainer.h"
@@ -69,7 +70,7 @@ Runner addReproduceCommand(CLI::App& app) {
       learn::DoorTaskOptions to;
       to.control = learn::parseControl(p.control);
       // The paper's body: its grid is the paper's (followBody changes nothing at 1.75 m).
-      const learn::BodyGrid grid = learn::followBody(biped, to, DoorSceneOptions{});
+      const learn::BodyGrid grid = learn::followBody(biped, to, learn::DoorSceneOptions{});
       const learn::DoorTask task(biped, grid.task, grid.scene);
       learn::TrainingOptions tr;
       tr.seed = a->seed;

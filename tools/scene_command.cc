@@ -10,6 +10,7 @@
 
 #include "formats/scene_json.h"
 #include "kine/scene.h"
+#include "learn/door_scene.h"
 #include "tools/commands.h"
 
 namespace kine::cli {
@@ -44,8 +45,8 @@ Runner addSceneCommand(CLI::App& app) {
   return [a] {
     const formats::SceneFile file = formats::readSceneFile(a->file);
     // In the room's frame: where the file puts the start, the door stands wall_distance ahead of it.
-    const Placement start = startPlacement(file.options);
-    const Scene scene = placed(makeDoorScene(file.options), start);
+    const Placement start = learn::startPlacement(file.options);
+    const Scene scene = placed(learn::makeDoorScene(file.options), start);
     if (a->json) {
       nlohmann::ordered_json j;
       j["file"] = a->file;
@@ -80,7 +81,7 @@ Runner addSceneCommand(CLI::App& app) {
       std::cout << j.dump(2) << "\n";
       return kExitOk;
     }
-    const DoorSceneOptions& d = file.options;
+    const learn::DoorSceneOptions& d = file.options;
     std::cout << a->file << ": kine scene" << (file.version ? ", version " + std::to_string(file.version) : std::string(" (flat form)")) << "\n";
     std::cout << "  wall " << text("%.2f m ahead, %.2f m thick, %.2f m wide", d.wall_distance, d.wall_thickness, d.wall_width) << ", "
               << text("%.2f m high", d.wall_height) << "\n";

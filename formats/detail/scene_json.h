@@ -6,6 +6,7 @@
 
 #include "formats/json_input.h"
 #include "formats/scene_json.h"
+#include "learn/door_scene.h"
 
 namespace kine::formats::detail {
 
@@ -17,9 +18,9 @@ void readObstacles(const JsonNode& list, const std::string& folder, bool meshes,
 Obb readGoal(const JsonNode& node, OptionFields& options);
 // Walls with doorways (or solid), appended to scene.walls:
 // [{"name", "distance", "thickness", "width", "height", "doorway": {"width", "height", "offset"} or false}].
-void readWalls(const JsonNode& list, DoorSceneOptions& scene, OptionFields& options);
+void readWalls(const JsonNode& list, learn::DoorSceneOptions& scene, OptionFields& options);
 // Where the character starts in the room, {"position": [x, y, z], "heading_degrees": h}, into
 // the options' start_position and start_heading_degrees.
-void readStart(const JsonNode& node, DoorSceneOptions& scene, OptionFields& options);
+void readStart(const JsonNode& node, learn::DoorSceneOptions& scene, OptionFields& options);
 
 }  // namespace kine::formats::detail

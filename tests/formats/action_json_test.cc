@@ -22,9 +22,9 @@ learn::DoorTaskOptions withControl(learn::Control control) {
 }
 
 struct Learned {
-  explicit Learned(learn::Control control = learn::Control::kFk) : task{makeBiped(), withControl(control), DoorSceneOptions{}} {}
+  explicit Learned(learn::Control control = learn::Control::kFk) : task{makeBiped(), withControl(control), learn::DoorSceneOptions{}} {}
   BipedOptions character;
-  DoorSceneOptions scene;
+  learn::DoorSceneOptions scene;
   learn::TrainingOptions training;
   learn::DoorTask task;
   learn::TrainingResult result = learn::train(task, training);

@@ -350,13 +350,13 @@ bool anyTwoMeet(const std::vector<CrowdMember>& crowd, std::string& which) {
 TEST(CrowdLayout, NoTwoMembersScenesOrBodiesOverlapInKinesObbs) {
   // Three door scenes of different sizes (the default; a wider wall, a door pulled open toward
   // the character; a narrow wall further away), each walked through by a body of its own.
-  DoorSceneOptions wide, narrow;
+  learn::DoorSceneOptions wide, narrow;
   wide.wall_width = 6.0f;
   wide.swing_toward = true;
   wide.door_width = 1.1f;
   narrow.wall_width = 1.6f;
   narrow.wall_distance = 0.8f;
-  const Scene scenes[3] = {makeDoorScene({}), makeDoorScene(wide), makeDoorScene(narrow)};
+  const Scene scenes[3] = {learn::makeDoorScene({}), learn::makeDoorScene(wide), learn::makeDoorScene(narrow)};
   const Skeleton bodies[3] = {makeBiped(bipedOf(1.75f)), makeBiped(bipedOf(1.5f)), makeBiped(bipedOf(1.95f))};
   const MotionClip clips[3] = {walkThrough(bodies[0], scenes[0], 60, 1), walkThrough(bodies[1], scenes[1], 45, 2), walkThrough(bodies[2], scenes[2], 70, 3)};
   for (const char* layout : {"grid", "line"}) {

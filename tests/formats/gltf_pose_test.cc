@@ -74,7 +74,7 @@ std::vector<glm::vec3> verticesOf(const GltfScenePose& pose, const std::vector<P
 
 TEST(GltfPose, KineExportMatchesFkBodyBoxesAndTheDoorHinge) {
   const Skeleton s = makeBiped();
-  const Scene scene = makeDoorScene();
+  const Scene scene = learn::makeDoorScene();
   const int frames = 5;
   const float frameTime = 0.25f;
   RawClip raw = makeRestClip(s, frames, frameTime, static_cast<int>(scene.hinges.size()));

@@ -22,7 +22,7 @@ using test::expectErrors;
 using test::write;
 
 TEST(SceneJson, ReadsAFlatSceneFile) {
-  const DoorSceneOptions s = readSceneJson(write("s.json", R"({"wall_distance": 0.5, "knob_height": 0.95})"));
+  const learn::DoorSceneOptions s = readSceneJson(write("s.json", R"({"wall_distance": 0.5, "knob_height": 0.95})"));
   EXPECT_FLOAT_EQ(s.wall_distance, 0.5f);
   EXPECT_FLOAT_EQ(s.knob_height, 0.95f);
 }
@@ -66,7 +66,7 @@ const std::string kExamples = std::string(KINE_TEST_DATA) + "/../../scenes/";  /
 TEST(SceneFile, TheShippedDefaultIsTheBuiltInScene) {
   const SceneFile f = readSceneFile(std::string(KINE_TEST_DATA) + "/../../scenes/door.json");
   EXPECT_EQ(f.version, 1);
-  const Scene shipped = makeDoorScene(f.options), builtIn = makeDoorScene(DoorSceneOptions{});
+  const Scene shipped = learn::makeDoorScene(f.options), builtIn = learn::makeDoorScene(learn::DoorSceneOptions{});
   ASSERT_EQ(shipped.objects.size(), builtIn.objects.size());
   for (std::size_t i = 0; i < shipped.objects.size(); ++i) {
     EXPECT_EQ(shipped.objects[i].name, builtIn.objects[i].name);
@@ -74,7 +74,7 @@ TEST(SceneFile, TheShippedDefaultIsTheBuiltInScene) {
     EXPECT_EQ(shipped.objects[i].box.half_extents, builtIn.objects[i].box.half_extents) << shipped.objects[i].name;
   }
   EXPECT_EQ(shipped.hinges[0].pivot, builtIn.hinges[0].pivot);
-  EXPECT_EQ(f.options.max_open_degrees, DoorSceneOptions{}.max_open_degrees);
+  EXPECT_EQ(f.options.max_open_degrees, learn::DoorSceneOptions{}.max_open_degrees);
 }
 
 TEST(SceneFile, BoxesAndAMeshBecomeObstaclesThatCoverTheMesh) {
@@ -119,7 +119,7 @@ TEST(SceneFile, BoxesAndAMeshBecomeObstaclesThatCoverTheMesh) {
 
 TEST(SceneFile, RoundTripsThroughItsJson) {
   const SceneFile f = readSceneFile(kExamples + "furnished.json");
-  DoorSceneOptions changed = f.options;
+  learn::DoorSceneOptions changed = f.options;
   changed.hinge_on_left = false;
   changed.max_open_degrees = 75.0f;
   changed.knob_height = 0.95f;
@@ -130,11 +130,11 @@ TEST(SceneFile, RoundTripsThroughItsJson) {
     changed.obstacles.push_back({"tilted " + std::to_string(changed.obstacles.size()), Obb{{3, 1, 2}, glm::mat3_cast(q), {0.5f, 1.0f, 1.5f}}});
   }
   changed.goal = Obb{{0.2f, 0.0f, 2.1f}, glm::mat3_cast(glm::angleAxis(glm::radians(30.0f), glm::vec3(0, 1, 0))), {0.5f, 0.05f, 0.4f}};
-  SceneWall hall;
+  learn::SceneWall hall;
   hall.name = "hall";
   hall.distance = 2.5f;
   hall.doorway_offset = -0.25f;
-  SceneWall solid;
+  learn::SceneWall solid;
   solid.name = "back";
   solid.distance = 5.0f;
   solid.doorway = false;

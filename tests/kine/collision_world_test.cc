@@ -11,6 +11,7 @@
 #include "kine/ik.h"
 #include "kine/obb.h"
 #include "kine/rig/biped_names.h"
+#include "learn/door_scene.h"
 
 namespace kine {
 namespace {
@@ -18,8 +19,8 @@ namespace {
 float degrees(float d) { return d * 3.14159265f / 180.0f; }
 
 TEST(DoorScene, GeometryMatchesTheSpecification) {
-  const DoorSceneOptions o;
-  const Scene scene = makeDoorScene(o);
+  const learn::DoorSceneOptions o;
+  const Scene scene = learn::makeDoorScene(o);
   const int door = scene.findObject("door"), knob = scene.findObject("knob");
   ASSERT_GE(door, 0);
   ASSERT_GE(knob, 0);
@@ -39,7 +40,7 @@ TEST(DoorScene, GeometryMatchesTheSpecification) {
 }
 
 TEST(DoorScene, OpeningSwingsThePanelAndKnobAwayFromTheCharacter) {
-  const Scene scene = makeDoorScene();
+  const Scene scene = learn::makeDoorScene();
   const int door = scene.findObject("door"), knob = scene.findObject("knob");
   const SceneHinge& h = scene.hinges[0];
   const float closed[1] = {0.0f}, open[1] = {degrees(90)};
@@ -60,10 +61,10 @@ TEST(DoorScene, OpeningSwingsThePanelAndKnobAwayFromTheCharacter) {
 
 TEST(DoorScene, AStartInTheRoomPlacesTheCharactersFrameAndObstaclesComeBackIntoIt) {
   // Heading 90: the character faces +X; its left (+X in its frame) is the room's -Z.
-  DoorSceneOptions o;
+  learn::DoorSceneOptions o;
   o.start_position = glm::vec3(3.0f, 0.0f, -2.0f);
   o.start_heading_degrees = 90.0f;
-  const Placement p = startPlacement(o);
+  const Placement p = learn::startPlacement(o);
   const glm::vec3 ahead = p.direction(glm::vec3(0, 0, 1)), left = p.direction(glm::vec3(1, 0, 0));
   EXPECT_NEAR(ahead.x, 1.0f, 1e-6f);
   EXPECT_NEAR(ahead.z, 0.0f, 1e-6f);
@@ -77,10 +78,10 @@ TEST(DoorScene, AStartInTheRoomPlacesTheCharactersFrameAndObstaclesComeBackIntoI
   // The same crate given in the room (with the start) and in the character's frame (without):
   // the same scene, which placed() puts back in the room.
   const Obb local{{-0.9f, 0.25f, 0.2f}, glm::mat3(glm::angleAxis(glm::radians(30.0f), glm::vec3(0, 1, 0))), {0.2f, 0.25f, 0.2f}};
-  DoorSceneOptions plain;
+  learn::DoorSceneOptions plain;
   plain.obstacles.push_back({"crate", local});
   o.obstacles.push_back({"crate", p.box(local)});
-  const Scene a = makeDoorScene(plain), b = makeDoorScene(o);
+  const Scene a = learn::makeDoorScene(plain), b = learn::makeDoorScene(o);
   ASSERT_EQ(a.objects.size(), b.objects.size());
   for (std::size_t i = 0; i < a.objects.size(); ++i) {
     EXPECT_NEAR(glm::distance(a.objects[i].box.center, b.objects[i].box.center), 0.0f, 1e-5f) << a.objects[i].name;
@@ -91,36 +92,36 @@ TEST(DoorScene, AStartInTheRoomPlacesTheCharactersFrameAndObstaclesComeBackIntoI
   EXPECT_NEAR(glm::distance(room.objects[crate].box.center, p.box(local).center), 0.0f, 1e-5f);
   EXPECT_NEAR(glm::distance(room.objects[knob].box.center, p.point(a.objects[knob].box.center)), 0.0f, 1e-6f);
   EXPECT_NEAR(glm::distance(room.hinges[0].pivot, p.point(a.hinges[0].pivot)), 0.0f, 1e-6f);
-  // inCharacterFrame moves the goal too, and leaves a scene without a start as it is.
+  // learn::inCharacterFrame moves the goal too, and leaves a scene without a start as it is.
   o.goal = p.box(Obb{{0.0f, 0.0f, 1.9f}, glm::mat3(1.0f), {0.5f, 0.05f, 0.3f}});
-  EXPECT_NEAR(glm::distance(inCharacterFrame(o).goal->center, glm::vec3(0.0f, 0.0f, 1.9f)), 0.0f, 1e-5f);
-  EXPECT_TRUE(startPlacement(inCharacterFrame(o)).identity());
-  EXPECT_EQ(inCharacterFrame(plain).obstacles[0].box.center, local.center);
+  EXPECT_NEAR(glm::distance(learn::inCharacterFrame(o).goal->center, glm::vec3(0.0f, 0.0f, 1.9f)), 0.0f, 1e-5f);
+  EXPECT_TRUE(learn::startPlacement(learn::inCharacterFrame(o)).identity());
+  EXPECT_EQ(learn::inCharacterFrame(plain).obstacles[0].box.center, local.center);
   o.start_heading_degrees = 400.0f;
-  EXPECT_THROW(makeDoorScene(o), std::invalid_argument);
+  EXPECT_THROW(learn::makeDoorScene(o), std::invalid_argument);
   // A whole turn is no turn.
-  DoorSceneOptions turned;
+  learn::DoorSceneOptions turned;
   turned.start_heading_degrees = 360.0f;
-  EXPECT_TRUE(startPlacement(turned).identity());
+  EXPECT_TRUE(learn::startPlacement(turned).identity());
   turned.start_heading_degrees = -360.0f;
-  EXPECT_TRUE(startPlacement(turned).identity());
+  EXPECT_TRUE(learn::startPlacement(turned).identity());
 }
 
 TEST(DoorScene, WallsBeyondTheDoorHaveTheirDoorwayWhereTheyAreTold) {
-  DoorSceneOptions o;
-  SceneWall hall;
+  learn::DoorSceneOptions o;
+  learn::SceneWall hall;
   hall.name = "hall";
   hall.distance = 1.9f;
   hall.thickness = 0.2f;
   hall.doorway_width = 1.0f;
   hall.doorway_height = 2.1f;
   hall.doorway_offset = 0.3f;
-  SceneWall back;
+  learn::SceneWall back;
   back.name = "back";
   back.distance = 4.0f;
   back.doorway = false;
   o.walls = {hall, back};
-  const Scene s = makeDoorScene(o);
+  const Scene s = learn::makeDoorScene(o);
   const int left = s.findObject("hall left"), right = s.findObject("hall right"), lintel = s.findObject("hall lintel"), solid = s.findObject("back");
   ASSERT_GE(left, 0);
   ASSERT_GE(right, 0);
@@ -141,37 +142,37 @@ TEST(DoorScene, WallsBeyondTheDoorHaveTheirDoorwayWhereTheyAreTold) {
   EXPECT_TRUE(contains(l, glm::vec3(0.9f, 1.0f, 2.0f), 0.0f));
   EXPECT_TRUE(contains(s.objects[solid].box, glm::vec3(0.0f, 1.0f, 4.1f), 0.0f));
 
-  DoorSceneOptions bad = o;
+  learn::DoorSceneOptions bad = o;
   bad.walls[0].distance = 0.5f;  // inside the door's wall (0.44 to 0.59)
-  EXPECT_THROW(makeDoorScene(bad), std::invalid_argument);
+  EXPECT_THROW(learn::makeDoorScene(bad), std::invalid_argument);
   bad = o;
   bad.walls[0].doorway_offset = 1.8f;  // off the wall's edge
-  EXPECT_THROW(makeDoorScene(bad), std::invalid_argument);
+  EXPECT_THROW(learn::makeDoorScene(bad), std::invalid_argument);
   bad = o;
   bad.walls[1].name = "hall";
   bad.walls[1].doorway = true;  // "hall left" twice
-  EXPECT_THROW(makeDoorScene(bad), std::invalid_argument);
+  EXPECT_THROW(learn::makeDoorScene(bad), std::invalid_argument);
   bad = o;
   bad.walls[0].thickness = 0.0f;
-  EXPECT_THROW(makeDoorScene(bad), std::invalid_argument);
+  EXPECT_THROW(learn::makeDoorScene(bad), std::invalid_argument);
 }
 
 TEST(DoorScene, BadOptionsAreRejected) {
-  DoorSceneOptions o;
+  learn::DoorSceneOptions o;
   o.door_width = -1;
-  EXPECT_THROW(makeDoorScene(o), std::invalid_argument);
+  EXPECT_THROW(learn::makeDoorScene(o), std::invalid_argument);
   o = {};
   o.knob_inset = 0.95f;
-  EXPECT_THROW(makeDoorScene(o), std::invalid_argument);
+  EXPECT_THROW(learn::makeDoorScene(o), std::invalid_argument);
   o = {};
   o.door_thickness = 0.3f;
-  EXPECT_THROW(makeDoorScene(o), std::invalid_argument);
+  EXPECT_THROW(learn::makeDoorScene(o), std::invalid_argument);
 }
 
 class CollisionWorldTest : public ::testing::Test {
  protected:
   Skeleton skeleton = makeBiped();
-  CollisionWorld world{skeleton, makeDoorScene()};
+  CollisionWorld world{skeleton, learn::makeDoorScene()};
 };
 
 TEST_F(CollisionWorldTest, RestPoseInFrontOfTheDoorIsFree) {

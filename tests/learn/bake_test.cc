@@ -42,8 +42,8 @@ TEST(Bake, EveryControlsSolutionIsCollisionFreeAtEveryFrame) {
 // the touch is at its end. (A room with a hall wall beyond the door and a crate, where seed 10
 // learns such a step.)
 TEST(Bake, ADoorOpenedByAStepIsCollisionFreeWithItsTouchAtTheStepsEnd) {
-  DoorSceneOptions scene;
-  SceneWall hall;
+  learn::DoorSceneOptions scene;
+  learn::SceneWall hall;
   hall.name = "hall";
   hall.distance = 1.9f;
   hall.doorway_offset = 0.1f;

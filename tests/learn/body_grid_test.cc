@@ -31,7 +31,7 @@ Skeleton biped(float height) {
 
 float heightAt(int k) { return 1.40f + 0.05f * static_cast<float>(k); }  // k = 0..12: 1.40 to 2.00 m
 
-TaskOptions door(Control control, const DoorSceneOptions& scene = {}) {
+TaskOptions door(Control control, const learn::DoorSceneOptions& scene = {}) {
   TaskOptions o;
   o.control = control;
   o.arm = scene.hinge_on_left ? Side::kRight : Side::kLeft;
@@ -41,7 +41,7 @@ TaskOptions door(Control control, const DoorSceneOptions& scene = {}) {
 TEST(BodyGrid, TheDefaultBipedKeepsThePapersGridOnEveryShippedDoor) {
   const Skeleton b = biped(1.75f);
   for (const char* file : {"", "door.json", "furnished.json", "pull.json", "two_rooms.json"}) {
-    const DoorSceneOptions scene = *file ? formats::readSceneJson(std::string(kScenes) + "/" + file) : DoorSceneOptions{};
+    const learn::DoorSceneOptions scene = *file ? formats::readSceneJson(std::string(kScenes) + "/" + file) : learn::DoorSceneOptions{};
     for (Control c : {Control::kFk, Control::kIk, Control::kFk6}) {
       const BodyGrid g = followBody(b, door(c, scene), scene);
       SCOPED_TRACE(std::string(file) + " " + controlName(c));
@@ -90,7 +90,7 @@ TEST(BodyGrid, ValuesTheUserGaveAreKept) {
   o.step_degrees = 15.0f;
   o.walk_step_m = 0.30f;
   o.palm_grid = 12;
-  DoorSceneOptions scene;
+  learn::DoorSceneOptions scene;
   scene.wall_distance = 0.5f;
   GridGiven given;
   given.step_degrees = given.walk_step = given.palm_grid = given.wall_distance = true;
@@ -129,13 +129,13 @@ bool solvesAsFk6(const Skeleton& s, const BodyGrid& g, const Task& fk, const Sol
 
 TEST(BodyGrid, EveryHeightSolvesEveryControlOnTheShippedDoors) {
   // door.json is the default scene.
-  const DoorSceneOptions shipped = formats::readSceneJson(std::string(kScenes) + "/door.json");
-  EXPECT_EQ(formats::sceneToJson(shipped), formats::sceneToJson(DoorSceneOptions{}));
+  const learn::DoorSceneOptions shipped = formats::readSceneJson(std::string(kScenes) + "/door.json");
+  EXPECT_EQ(formats::sceneToJson(shipped), formats::sceneToJson(learn::DoorSceneOptions{}));
   // The ends of the range and 1.95 m on the default door, one end on each other shipped door:
   // the search over every frame the bake plays makes each a few seconds (the sweep of every
   // 5 cm is a table in the commit that added this test, not part of the suite).
   for (const char* file : {"", "furnished.json", "pull.json", "two_rooms.json"}) {
-    const DoorSceneOptions scene = *file ? formats::readSceneJson(std::string(kScenes) + "/" + file) : DoorSceneOptions{};
+    const learn::DoorSceneOptions scene = *file ? formats::readSceneJson(std::string(kScenes) + "/" + file) : learn::DoorSceneOptions{};
     const bool pull = std::string(file) == "pull.json";
     const std::vector<int> heights = !*file ? std::vector<int>{0, 11, 12}
                                      : pull ? std::vector<int>{0, 12}

@@ -214,7 +214,7 @@ TEST(DoorTaskOptions, PerControlDefaultsAreResolvedInOnePlace) {
 // A goal region beyond the wall: the route grows to reach it and the goal is the first
 // position whose root stands in it; one off the way or before the wall is refused.
 TEST(DoorTask, AGoalRegionIsWhereTheWalkEnds) {
-  DoorSceneOptions scene;
+  learn::DoorSceneOptions scene;
   scene.goal = Obb{{0.0f, 0.0f, 1.9f}, glm::mat3(1.0f), {0.5f, 0.05f, 0.3f}};
   const DoorTask task(makeBiped(), DoorTaskOptions{}, scene);
   const StateSpace& space = task.space();
@@ -234,10 +234,10 @@ TEST(DoorTask, AGoalRegionIsWhereTheWalkEnds) {
   const glm::vec3 end = task.rootPosition(best.states.back());
   EXPECT_GE(end.z, 1.6f - 1e-4f);
   EXPECT_LE(end.z, 2.2f + 1e-4f);
-  DoorSceneOptions off = scene;
+  learn::DoorSceneOptions off = scene;
   off.goal->center.x = 2.0f;  // beside the way
   EXPECT_THROW(DoorTask(makeBiped(), DoorTaskOptions{}, off), std::invalid_argument);
-  DoorSceneOptions before = scene;
+  learn::DoorSceneOptions before = scene;
   before.goal->center.z = 0.2f;  // this side of the wall
   EXPECT_THROW(DoorTask(makeBiped(), DoorTaskOptions{}, before), std::invalid_argument);
 }

@@ -122,7 +122,7 @@ TEST(DoorTaskTwoArms, StateIndicesPast2To31RoundTrip) {
 // The knob on the character's left (the hinge on its right) with the right arm acting: only
 // the other, left, hand can reach it, and its palm alone unlatches the door.
 TEST(DoorTaskTwoArms, TheOtherPalmAloneOpensTheDoor) {
-  DoorSceneOptions scene;
+  learn::DoorSceneOptions scene;
   scene.hinge_on_left = false;
   DoorTaskOptions o = twoArms(Control::kFk);
   o.arm = Side::kRight;

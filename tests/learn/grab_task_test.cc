@@ -15,11 +15,11 @@
 namespace kine::learn {
 namespace {
 
-DoorSceneOptions grabScene() {
-  DoorSceneOptions s;
+learn::DoorSceneOptions grabScene() {
+  learn::DoorSceneOptions s;
   s.wall_distance = 2.0f;
   auto box = [](const char* name, glm::vec3 size, glm::vec3 at) {
-    SceneBox b;
+    learn::SceneBox b;
     b.name = name;
     b.box.center = at;
     b.box.half_extents = 0.5f * size;
@@ -118,7 +118,7 @@ TEST(GrabTask, ALiftTheClosingHandAloneCouldReachIsRefused) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("--lift: expected more than 0.11 m"), std::string::npos) << e.what();
   }
-  DoorSceneOptions withGoal = grabScene();
+  learn::DoorSceneOptions withGoal = grabScene();
   withGoal.goal = Obb{{0, 0, 2}, glm::mat3(1.0f), {1, 1, 1}};
   EXPECT_THROW(GrabTask(makeBiped(), grabOptions(Control::kIk), withGoal), std::invalid_argument);
   o = grabOptions(Control::kIk);
@@ -127,14 +127,14 @@ TEST(GrabTask, ALiftTheClosingHandAloneCouldReachIsRefused) {
 }
 
 TEST(GrabTask, ASceneWithoutTheObjectOrWithOneTooBigToHoldIsRefused) {
-  DoorSceneOptions empty;
+  learn::DoorSceneOptions empty;
   try {
     const GrabTask task(makeBiped(), grabOptions(Control::kIk), empty);
     FAIL() << "expected an error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("expected an obstacle named 'cup'"), std::string::npos) << e.what();
   }
-  DoorSceneOptions big = grabScene();
+  learn::DoorSceneOptions big = grabScene();
   big.obstacles[1].box.half_extents = glm::vec3(0.3f);
   EXPECT_THROW(GrabTask(makeBiped(), grabOptions(Control::kIk), big), std::invalid_argument);
   TaskOptions other = grabOptions(Control::kIk);

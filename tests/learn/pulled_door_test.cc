@@ -23,8 +23,8 @@ constexpr float kPi = 3.14159265358979323846f;
 
 // The paper's room with the door swinging toward the character and its knob at 1.1 m (the
 // 1.75 m Biped cannot hold a 1.0 m knob two steps back: see PulledDoor.ALowKnobOutOfReachTwoStepsBackIsUnsolvable).
-DoorSceneOptions pulledScene(float knobHeight = 1.1f) {
-  DoorSceneOptions s;
+learn::DoorSceneOptions pulledScene(float knobHeight = 1.1f) {
+  learn::DoorSceneOptions s;
   s.swing_toward = true;
   s.knob_height = knobHeight;
   return s;
@@ -37,8 +37,8 @@ DoorTaskOptions withControl(Control c) {
 }
 
 TEST(PulledDoor, ThePanelSitsInTheNearFaceAndTurnsTowardTheCharacter) {
-  const DoorSceneOptions o = pulledScene();
-  const Scene scene = makeDoorScene(o);
+  const learn::DoorSceneOptions o = pulledScene();
+  const Scene scene = learn::makeDoorScene(o);
   const Obb door = scene.objects[scene.findObject("door")].box;
   EXPECT_NEAR(door.center.z - door.half_extents.z, o.wall_distance, 1e-5f);
   EXPECT_NEAR(door.center.z + door.half_extents.z, o.wall_distance + o.door_thickness, 1e-5f);
@@ -55,9 +55,9 @@ TEST(PulledDoor, ThePanelSitsInTheNearFaceAndTurnsTowardTheCharacter) {
   EXPECT_LT(open.z, o.wall_distance - 0.8f);  // toward the character
   EXPECT_NEAR(open.y, closed.y, 1e-5f);
   // The right-hinged door turns the other way about its own hinge, also toward the character.
-  DoorSceneOptions right = o;
+  learn::DoorSceneOptions right = o;
   right.hinge_on_left = false;
-  const Scene r = makeDoorScene(right);
+  const Scene r = learn::makeDoorScene(right);
   EXPECT_LT(worldBox(r, r.findObject("knob"), std::span<const float>(angles, 1)).center.z, o.wall_distance - 0.8f);
 }
 
@@ -154,7 +154,7 @@ TEST(PulledDoor, TheShortestWayThroughStepsBackFirst) {
     EXPECT_TRUE(validateSolution(task, best.actions, &why)) << why;
   }
   // The same room with the door swinging away: no step back is needed (or shorter).
-  DoorSceneOptions away = pulledScene();
+  learn::DoorSceneOptions away = pulledScene();
   away.swing_toward = false;
   const DoorTask push(makeBiped(), withControl(Control::kFk), away);
   const DoorTask pull(makeBiped(), withControl(Control::kFk), pulledScene());

@@ -8,6 +8,7 @@
 #include <sys/resource.h>
 
 #include "kine/biped.h"
+#include "learn/door_scene.h"
 #include "learn/trainer.h"
 #include "learn/door_task.h"
 
@@ -155,7 +156,7 @@ const learn::DoorTask& pulledTask(learn::Control c) {
   auto make = [](learn::Control control) {
     learn::DoorTaskOptions o;
     o.control = control;
-    DoorSceneOptions scene;
+    learn::DoorSceneOptions scene;
     scene.swing_toward = true;
     scene.knob_height = 1.1f;
     return learn::DoorTask(biped, o, scene);
