@@ -21,6 +21,7 @@
 #include "kine/fk.h"
 #include "kine/obb.h"
 #include "kine/scene.h"
+#include "learn/door_scene.h"
 
 namespace kine::formats {
 namespace {

@@ -26,6 +26,7 @@
 #include "kine/fk.h"
 #include "kine/motion_clip.h"
 #include "kine/scene.h"
+#include "learn/door_scene.h"
 
 #ifndef KINE_TEST_DATA
 #error "KINE_TEST_DATA must name tests/data"
