@@ -1,5 +1,7 @@
 add_library(kine_formats
   action_json.cc
+  action_json_read.cc
+  action_task.cc
   atomic_file.cc
   bvh_animation.cc
   bvh_read.cc

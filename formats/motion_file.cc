@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "formats/action_json.h"
+#include "formats/action_task.h"
 #include "formats/detail/input_file.h"
 #include "formats/input_error.h"
 #include "kine/body_measure.h"
@@ -80,10 +80,10 @@ MotionFile readMotion(const std::string& path) {
       m.notes.push_back(buf);
     }
   } else if (endsWith(path, ".json")) {
-    const LoadedAction action = readActionJson(path);
+    const LoadedAction action = loadAction(path);
     m.skeleton = action.task->skeleton();
     try {
-      m.clip = learn::bakeRecorded(*action.task, action.recorded);
+      m.clip = learn::bakeRecorded(*action.task, action.file.recorded);
     } catch (const std::invalid_argument& e) {
       throw InputError(path + ": " + e.what());
     }

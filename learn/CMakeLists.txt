@@ -3,6 +3,7 @@ add_library(kine_learn
   body_grid.cc
   door_task.cc
   grab_task.cc
+  make_task.cc
   perform.cc
   task.cc
   exploration.cc

@@ -9,6 +9,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "kine/ik.h"
+#include "learn/body_grid.h"
 #include "learn/perform.h"
 
 namespace kine::learn {
@@ -371,6 +372,70 @@ Outcome DoorTask::evaluateEventPlay(TaskData& data, StateIndex state) const {
       },
       open * hinge_reach_);
   return clear ? Outcome::kFree : Outcome::kCollision;
+}
+
+}  // namespace kine::learn
+
+namespace kine::learn {
+
+EventStage DoorTask::eventStage(StateIndex state, bool door_open) const {
+  if (!pulled_) return Task::eventStage(state, door_open);
+  const int level = doorLevel(state);
+  return level == 0 ? EventStage::kBefore : level == 1 ? EventStage::kHeld : EventStage::kAfter;
+}
+
+std::string DoorTask::eventWord(EventStage was, EventStage is, bool start) const {
+  if (start || is == EventStage::kBefore) return "closed";
+  if (pulled_ && is == EventStage::kHeld) return was == EventStage::kBefore ? "opens" : "held";
+  if (pulled_) return was != EventStage::kAfter ? "swings open" : "open";
+  return was == EventStage::kBefore ? "opens" : "open";
+}
+
+Task::EventWordRead DoorTask::readEventWord(EventStage was, const std::string& v, bool start) const {
+  if (!pulled_ || start) return Task::readEventWord(was, v, start);
+  // "opens" and "swings open" where the door's state changes, "closed", "held", "open" where it stays.
+  const int level = was == EventStage::kBefore ? 0 : was == EventStage::kHeld ? 1 : 2;
+  EventWordRead r;
+  r.expected = level == 0 ? "\"closed\", \"opens\" or \"swings open\"" : level == 1 ? "\"held\" or \"swings open\"" : "\"open\"";
+  r.note = ", the door pulled open";
+  const int next = v == "closed" ? 0 : v == "opens" || v == "held" ? 1 : v == "swings open" || v == "open" ? 2 : -1;
+  const bool changes = v == "opens" || v == "swings open";
+  if (next < 0 || next < level || (next != level) != changes || (v == "opens" && level != 0)) return r;
+  r.ok = true;
+  r.stage = next == 0 ? EventStage::kBefore : next == 1 ? EventStage::kHeld : EventStage::kAfter;
+  return r;
+}
+
+std::string DoorTask::stepNote(EventStage was, EventStage is) const {
+  if (!pulled_) return Task::stepNote(was, is);
+  // Pulled open: the touch takes hold of the door, a later move lets go of it.
+  if (was == EventStage::kBefore && is == EventStage::kHeld) return " (takes hold of the door)";
+  if (was != EventStage::kAfter && is == EventStage::kAfter) {
+    return was == EventStage::kBefore ? " (door opens, let go of)" : " (lets go, the door swings open)";
+  }
+  return {};
+}
+
+std::string DoorTask::unsolvableHint() const {
+  return pulled_ ? "The door swings toward the character: the hand must hold its knob from where the body is clear of its swing "
+                   "(the paper's Biped pulls open a 0.9 m door with its knob at 1.1 m; docs/scene-file.md says why others fail)"
+                 : "Try another --control, or a --scene with the knob within reach and the way through the door clear";
+}
+
+std::string DoorTask::reachReason(const DoorSceneOptions& scene) const {
+  return learn::reachReason(skeleton_, options_, scene, knobPosition());
+}
+
+bool DoorTask::bakedFrameCollides(CollisionState& cs, const BakeContact& contact, const glm::vec3& /*object_offset*/,
+                                  std::string& what) const {
+  updateSceneBoxes(world_, cs);
+  // A pulled door: the hand reaching for, holding or letting go of the knob, the forearm along it may rest on it.
+  const DoorPhase phase = pulled_ && (contact.holding || contact.may_touch) ? DoorPhase::kHeld
+                          : contact.may_touch                              ? DoorPhase::kSwinging
+                                                                           : DoorPhase::kOpen;
+  const ContactReport r = queryContacts(world_, cs, contactRules(phase));
+  if (r.collision) what = describe(world_, r.first);
+  return r.collision;
 }
 
 }  // namespace kine::learn

@@ -57,6 +57,26 @@ class DoorTask final : public Task {
   bool eventOnTouch() const override { return true; }
   void prepare(TaskData& data) const override;
 
+  // Pulled: closed, held, open (the door's level); otherwise closed or open.
+  EventStage eventStage(StateIndex state, bool door_open) const override;
+  const char* eventField() const override { return "door"; }
+  // "closed", "opens", "open"; pulled: "opens" (unlatched and taken hold of), "held", "swings
+  // open" (let go of), "open".
+  std::string eventWord(EventStage was, EventStage is, bool start) const override;
+  EventWordRead readEventWord(EventStage was, const std::string& word, bool start) const override;
+  std::string stepNote(EventStage was, EventStage is) const override;
+  std::string unsolvableHint() const override;
+  std::string reachReason(const DoorSceneOptions& scene) const override;
+  bool eventHeld() const override { return pulled_; }
+  int eventHinge() const override { return 0; }
+  float eventHingeRadians() const override { return doorOpenRadians(); }
+  glm::vec3 heldPoint() const override { return knobPosition(); }
+  glm::vec3 heldGrip() const override { return grip_; }
+  // The door closed (the knob a sensor), swinging (the hand may stay on the knob), held (a
+  // pulled door: the hand and the forearm may rest on it) or open.
+  bool bakedFrameCollides(CollisionState& cs, const BakeContact& contact, const glm::vec3& object_offset,
+                          std::string& what) const override;
+
   int knob() const { return knob_; }
   int door() const { return door_; }
   int doorDimension() const { return eventDimension(); }  // -1 when the door is external
@@ -92,7 +112,7 @@ class DoorTask final : public Task {
   // where the hand pulls it (heldAngle), but opening past `previous` only as far as it clears
   // the body but the holding arm (a foot still planted where it swings; by bisection). Returns
   // the door's angle. `cs`: scratch (its body boxes may be overwritten). No allocation.
-  float holdFrame(Pose& pose, CollisionState& cs, const glm::vec3& grip, float hold, float previous, float fixed = -1.0f) const;
+  float holdFrame(Pose& pose, CollisionState& cs, const glm::vec3& grip, float hold, float previous, float fixed = -1.0f) const override;
   // A pulled door held at `radians` by the wrist at `grip`, let go of in `state` (whose root and
   // arm the bake plays) as the bake plays it at its default timing: the arm dropping from the
   // knob to hang, the door swinging on to open_degrees past it, the arm taking the state's pose

@@ -279,3 +279,26 @@ bool GrabTask::frameClear(TaskData& data, float h, bool holding, bool touchEnd) 
 }
 
 }  // namespace kine::learn
+
+namespace kine::learn {
+
+std::string GrabTask::eventWord(EventStage was, EventStage is, bool start) const {
+  if (start || is == EventStage::kBefore) return "open";
+  return was == EventStage::kBefore ? "closes" : "holding";
+}
+
+std::string GrabTask::unsolvableHint() const {
+  return "Try another --control, or a --scene with the " + options_.object + " within reach and room above it to lift it";
+}
+
+bool GrabTask::bakedFrameCollides(CollisionState& cs, const BakeContact& contact, const glm::vec3& object_offset, std::string& what) const {
+  updateSceneBoxes(world_, cs);
+  // Reaching, the hand may touch the object where it then closes on it: the frames of the move
+  // that brings it there (kTouching).
+  const GrabPhase phase = contact.holding ? GrabPhase::kHolding : contact.may_touch ? GrabPhase::kTouching : GrabPhase::kReaching;
+  const Contacts c = contacts(cs, phase, &object_offset);
+  if (c.collision) what = describe(c);
+  return c.collision;
+}
+
+}  // namespace kine::learn

@@ -43,6 +43,15 @@ class GrabTask final : public Task {
   void curlFingers(Pose& pose, float amount) const;
   bool eventOnTouch() const override { return false; }
   void prepare(TaskData& data) const override;
+  const char* eventField() const override { return "hand"; }
+  // "open", "closes", "holding".
+  std::string eventWord(EventStage was, EventStage is, bool start) const override;
+  std::string unsolvableHint() const override;
+  int movedObject() const override { return object_; }
+  // Reaching (the hand may touch the object only where it may close on it), touching (the
+  // frames of the move that brings the hand there) or holding, the object at `object_offset`.
+  bool bakedFrameCollides(CollisionState& cs, const BakeContact& contact, const glm::vec3& object_offset,
+                          std::string& what) const override;
 
   int object() const { return object_; }
   int handBox() const { return hand_box_; }
@@ -54,10 +63,10 @@ class GrabTask final : public Task {
   // sides and between its base and top.
   bool canClose(const CollisionState& state) const;
   // The mover's offset for a held object, from world body boxes that are up to date.
-  glm::vec3 carriedOffset(const CollisionState& state) const;
+  glm::vec3 carriedOffset(const CollisionState& state) const override;
   // Where the object's centre is in `state`: where it stands, or in the hand when held (poses
   // the body in data.pose and data.after).
-  glm::vec3 objectAt(TaskData& data, StateIndex state, bool held) const;
+  glm::vec3 objectAt(TaskData& data, StateIndex state, bool held) const override;
   const ContactRules& contactRules(GrabPhase phase) const { return rules_[static_cast<int>(phase)]; }
   std::uint64_t objectSensed() const { return object_bit_; }
   struct Contacts {

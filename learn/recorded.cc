@@ -1,11 +1,10 @@
 #include "learn/recorded.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-#include "learn/door_task.h"
-#include "learn/grab_task.h"
 
 namespace kine::learn {
 
@@ -44,35 +43,62 @@ RecordedPose poseOf(const Task& task, TaskData* data, StateIndex state, bool eve
   p.root = task.rootPosition(state);
   p.joints = armJoints(task, state);
   p.event = event;
-  if (const auto* door = dynamic_cast<const DoorTask*>(&task)) p.held = door->pulled() && door->doorLevel(state) == 1;
-  if (const auto* grab = dynamic_cast<const GrabTask*>(&task)) {
+  p.held = task.eventStage(state, event) == EventStage::kHeld;
+  if (task.movedObject() >= 0) {
     p.has_object = true;
-    p.object = grab->objectAt(*data, state, event);
+    p.object = task.objectAt(*data, state, event);
   }
   return p;
 }
 
 }  // namespace
 
+EventStage eventStage(const RecordedPose& pose) {
+  return pose.held ? EventStage::kHeld : pose.event ? EventStage::kAfter : EventStage::kBefore;
+}
+
 RecordedAction recordSolution(const Task& task, const Solution& sol) {
   if (sol.states.size() != sol.actions.size() + 1 || sol.event.size() != sol.states.size()) {
     throw std::invalid_argument("record: expected one more state than actions, and an event flag per state");
   }
   RecordedAction r;
-  // The other arm hangs, as poseFor puts it.
-  const Skeleton& s = task.skeleton();
-  const TwoBoneChain other = armChain(s, task.options().arm == Side::kLeft ? Side::kRight : Side::kLeft, task.options().root_name);
-  JointAngles hanging;
-  hanging.joint = other.upper;
-  hanging.count = static_cast<int>(s.dofs(other.upper).size());
-  for (int k = 0; k < hanging.count; ++k) {
-    if (s.dofs(other.upper)[k].name == "abduction") hanging.radians[k] = s.dofs(other.upper)[k].min_radians;
+  // The other arm hangs, as poseFor puts it (both arms driven: none fixed).
+  if (!task.options().both_arms) {
+    float upper[3], middle, hand[3];
+    task.otherArmAngles(-1, upper, middle, hand);
+    JointAngles hanging;
+    hanging.joint = task.otherArm().upper;
+    hanging.count = static_cast<int>(task.skeleton().dofs(hanging.joint).size());
+    std::copy(upper, upper + hanging.count, hanging.radians);
+    r.fixed.push_back(hanging);
   }
-  if (!task.options().both_arms) r.fixed.push_back(hanging);  // both arms driven: none fixed
   r.actions = sol.actions;
   TaskData data(task);
   for (std::size_t k = 0; k < sol.states.size(); ++k) r.poses.push_back(poseOf(task, &data, sol.states[k], sol.event[k] != 0));
   r.reaches_goal = sol.reaches_goal;
+  return r;
+}
+
+Replay replayActions(const Task& task, const std::vector<int>& actions) {
+  Replay r;
+  TaskData data(task);
+  StateIndex state = reset(task, data, task.startState());
+  r.solution.states.push_back(state);
+  r.solution.event.push_back(0);
+  for (std::size_t k = 0; k < actions.size(); ++k) {
+    const StepResult step = learn::step(task, data, state, actions[k]);
+    const bool last = k + 1 == actions.size();
+    if (step.terminal && (step.outcome != Outcome::kGoal || !last)) {
+      r.failed = static_cast<int>(k);
+      r.goal_before_end = step.outcome == Outcome::kGoal;
+      return r;
+    }
+    state = step.next;
+    r.solution.actions.push_back(actions[k]);
+    r.solution.states.push_back(state);
+    r.solution.event.push_back(data.event ? 1 : 0);
+    if (last) r.solution.reaches_goal = step.outcome == Outcome::kGoal;
+  }
   return r;
 }
 
@@ -96,6 +122,40 @@ void checkShape(const Task& task, const RecordedAction& r) {
     }
   }
 }
+
+namespace {
+// The fixed joints hold what the task holds them at; any other recorded there is at rest.
+// Returns what differs, or "".
+std::string checkFixed(const Task& task, const RecordedAction& r, double degrees) {
+  const Skeleton& s = task.skeleton();
+  const RecordedAction expected = recordSolution(task, Solution{{}, {task.startState()}, {0}, false});
+  for (const JointAngles& got : r.fixed) {
+    bool held = false;
+    for (const JointAngles& want : expected.fixed) held = held || want.joint == got.joint;
+    for (int d = 0; d < got.count && !held; ++d) {
+      const double g = got.radians[d] * 180.0 / kPi;
+      if (std::fabs(g) > degrees) {
+        return "in the fixed joints: " + s.name(got.joint) + " " + s.dofs(got.joint)[d].name + " is " + number(g) +
+               " degrees; the task does not move it (0)";
+      }
+    }
+  }
+  for (const JointAngles& want : expected.fixed) {
+    const JointAngles* got = nullptr;
+    for (const JointAngles& j : r.fixed) {
+      if (j.joint == want.joint) got = &j;
+    }
+    for (int d = 0; d < want.count; ++d) {
+      const double w = want.radians[d] * 180.0 / kPi, g = got ? got->radians[d] * 180.0 / kPi : 0.0;
+      if (!got || std::fabs(g - w) > degrees) {
+        return "in the fixed joints: " + s.name(want.joint) + " " + s.dofs(want.joint)[d].name + " is " +
+               (got ? number(g) + " degrees" : std::string("not recorded")) + "; the task holds it at " + number(w);
+      }
+    }
+  }
+  return {};
+}
+}  // namespace
 
 Verification verifyRecorded(const Task& task, const RecordedAction& r, double degrees, double metres) {
   Verification v;
@@ -160,33 +220,7 @@ Verification verifyRecorded(const Task& task, const RecordedAction& r, double de
     }
     return {};
   };
-  // The fixed joints hold what the task holds them at; any other recorded there is at rest.
-  const RecordedAction expected = recordSolution(task, Solution{{}, {task.startState()}, {0}, false});
-  for (const JointAngles& got : r.fixed) {
-    bool held = false;
-    for (const JointAngles& want : expected.fixed) held = held || want.joint == got.joint;
-    for (int d = 0; d < got.count && !held; ++d) {
-      const double g = got.radians[d] * 180.0 / kPi;
-      if (std::fabs(g) > degrees) {
-        return fail(0, "in the fixed joints: " + s.name(got.joint) + " " + s.dofs(got.joint)[d].name + " is " + number(g) +
-                           " degrees; the task does not move it (0)");
-      }
-    }
-  }
-  // The fixed joints hold what the task holds them at.
-  for (const JointAngles& want : expected.fixed) {
-    const JointAngles* got = nullptr;
-    for (const JointAngles& j : r.fixed) {
-      if (j.joint == want.joint) got = &j;
-    }
-    for (int d = 0; d < want.count; ++d) {
-      const double w = want.radians[d] * 180.0 / kPi, g = got ? got->radians[d] * 180.0 / kPi : 0.0;
-      if (!got || std::fabs(g - w) > degrees) {
-        return fail(0, "in the fixed joints: " + s.name(want.joint) + " " + s.dofs(want.joint)[d].name + " is " +
-                           (got ? number(g) + " degrees" : std::string("not recorded")) + "; the task holds it at " + number(w));
-      }
-    }
-  }
+  if (std::string why = checkFixed(task, r, degrees); !why.empty()) return fail(0, why);
   StateIndex state = reset(task, data, task.startState());
   v.solution.states.push_back(state);
   v.solution.event.push_back(0);

@@ -34,6 +34,9 @@ struct RecordedPose {
   glm::vec3 object{0.0f};
 };
 
+// The event's stage a recorded pose says.
+EventStage eventStage(const RecordedPose& pose);
+
 struct RecordedAction {
   std::vector<JointAngles> fixed;   // joints held for the whole action (the hanging arm)
   std::vector<int> actions;         // the task's action indices
@@ -48,6 +51,17 @@ RecordedAction recordSolution(const Task& task, const Solution& solution);
 // Throws std::invalid_argument when `recorded` cannot be baked on `task`: not one more pose
 // than actions, an action index out of range, or poses whose joints differ.
 void checkShape(const Task& task, const RecordedAction& recorded);
+
+// The recorded actions replayed on the task from its start with fresh data: the states and
+// event flags as far as they go. `failed`: the first action that is not a legal move (a
+// forbidden state, a collision, leaving the route) or that reaches the goal with more actions
+// after it (`goal_before_end`), -1 when every action plays; the solution then ends before it.
+struct Replay {
+  Solution solution;
+  int failed = -1;
+  bool goal_before_end = false;
+};
+Replay replayActions(const Task& task, const std::vector<int>& actions);
 
 struct Verification {
   bool ok = false;

@@ -384,6 +384,38 @@ void Task::buildIkGrid() {
   }
 }
 
+std::string Task::stepNote(EventStage was, EventStage is) const {
+  return was == EventStage::kBefore && is != EventStage::kBefore ? " (" + eventName() + ")" : std::string();
+}
+
+Task::EventWordRead Task::readEventWord(EventStage was, const std::string& word, bool start) const {
+  const std::string before = eventWord(EventStage::kBefore, EventStage::kBefore, start);
+  const std::string happens = eventWord(EventStage::kBefore, EventStage::kAfter, false);
+  const std::string after = eventWord(EventStage::kAfter, EventStage::kAfter, false);
+  EventWordRead r;
+  if (start) {
+    r.expected = "\"" + before + "\"";
+    r.ok = word == before;
+    return r;
+  }
+  if (was == EventStage::kBefore && word != before && word != happens) {
+    r.expected = "\"" + before + "\" or \"" + happens + "\"";
+    return r;
+  }
+  if (was != EventStage::kBefore && word != after) {
+    r.expected = "\"" + after + "\" once it has happened";
+    return r;
+  }
+  r.ok = true;
+  r.stage = word != before ? EventStage::kAfter : EventStage::kBefore;
+  return r;
+}
+
+int Task::palmGridPoint(StateIndex state) const {
+  const int n = options_.palm_grid;
+  return space_.coordinate(state, palm_dim_) + n * (space_.coordinate(state, palm_dim_ + 1) + n * space_.coordinate(state, palm_dim_ + 2));
+}
+
 glm::vec3 Task::palmTarget(StateIndex state) const {
   glm::vec3 local(0.0f);
   for (int k = 0; k < 3; ++k) {
@@ -420,9 +452,7 @@ void Task::armAngles(StateIndex state, float (&upper)[3], float& middle, float (
   chainAngles(state, arm_, abduction_acting_, upper, middle, hand);
   if (state < 0) return;
   if (palm_dim_ >= 0) {
-    const int n = options_.palm_grid;
-    const int p = space_.coordinate(state, palm_dim_) +
-                  n * (space_.coordinate(state, palm_dim_ + 1) + n * space_.coordinate(state, palm_dim_ + 2));
+    const int p = palmGridPoint(state);
     const float* cached = &ik_angles_[static_cast<std::size_t>(p) * 4];
     std::copy(cached, cached + 3, upper);
     middle = cached[3];
@@ -443,8 +473,8 @@ void Task::placeArms(Pose& pose, const Angles& acting, const Angles* other, cons
     pose.local_rotations[c.end] = dofRotation(skeleton_, c.end, std::span<const float>(other->hand, skeleton_.dofs(c.end).size()));
   } else {
     // The other arm hangs relaxed.
-    float otherUpper[3] = {0, 0, 0};
-    otherUpper[abduction_other_] = skeleton_.dofs(other_upper_arm_)[abduction_other_].min_radians;
+    float otherUpper[3], otherMiddle, otherHand[3];
+    chainAngles(-1, other_arm_, abduction_other_, otherUpper, otherMiddle, otherHand);
     pose.local_rotations[other_upper_arm_] =
         dofRotation(skeleton_, other_upper_arm_, std::span<const float>(otherUpper, skeleton_.dofs(other_upper_arm_).size()));
   }
@@ -461,9 +491,7 @@ bool Task::poseFor(StateIndex state, Pose& pose) const {
   if (options_.both_arms) otherArmAngles(state, other.upper, other.middle, other.hand);
   bool legal = true;
   if (state >= 0 && palm_dim_ >= 0) {
-    const int n = options_.palm_grid;
-    const int p = space_.coordinate(state, palm_dim_) +
-                  n * (space_.coordinate(state, palm_dim_ + 1) + n * space_.coordinate(state, palm_dim_ + 2));
+    const int p = palmGridPoint(state);
     legal = ik_reachable_[p] != 0;
   }
   placeArms(pose, acting, options_.both_arms ? &other : nullptr, rootPosition(state));
@@ -485,11 +513,7 @@ bool Task::poseBetween(StateIndex from, StateIndex to, float t, Pose& pose) cons
   // The ends' legality (an IK grid point the arm cannot reach) as poseFor says it.
   bool legal = true;
   if (palm_dim_ >= 0) {
-    const int n = options_.palm_grid;
-    for (StateIndex s : {from, to}) {
-      const int p = space_.coordinate(s, palm_dim_) + n * (space_.coordinate(s, palm_dim_ + 1) + n * space_.coordinate(s, palm_dim_ + 2));
-      legal = legal && ik_reachable_[p] != 0;
-    }
+    for (StateIndex s : {from, to}) legal = legal && ik_reachable_[palmGridPoint(s)] != 0;
   }
   Angles a0, a1, acting, o0, o1, other;
   armAngles(from, a0.upper, a0.middle, a0.hand);

@@ -106,6 +106,18 @@ struct TaskAction {
 
 struct TaskData;
 
+// Where the task's event stands: not happened, held (a pulled door unlatched and held, the door
+// following the hand), happened.
+enum class EventStage { kBefore, kHeld, kAfter };
+
+// A frame the bake plays, as the task's contact rules see it: the hand may touch what the event
+// is about (the knob and its panel, the object it closes on), or it holds it (a pulled door held,
+// the object in the hand).
+struct BakeContact {
+  bool may_touch = false;  // the frames of a move that ends touching, or of the event playing
+  bool holding = false;    // a pulled door held by the hand, an object closed on
+};
+
 class Task {
  public:
   virtual ~Task() = default;
@@ -136,6 +148,58 @@ class Task {
   virtual bool eventOnTouch() const = 0;
   // Sets up one learner's collision states (the door's open angle).
   virtual void prepare(TaskData& data) const = 0;
+
+  // The event as callers describe it (the recording, action.json, the learn summary).
+  // Its stage in `state` with the event flag `event`: kHeld only where the task holds (a pulled door).
+  virtual EventStage eventStage(StateIndex /*state*/, bool event) const { return event ? EventStage::kAfter : EventStage::kBefore; }
+  // The field action.json gives the event ("door", "hand") and its word for a step from stage
+  // `was` to `is` ("closed", "opens", "open"; the start: `start`, was == is == kBefore).
+  virtual const char* eventField() const = 0;
+  virtual std::string eventWord(EventStage was, EventStage is, bool start) const = 0;
+  // A word read back: the stage it says after `was` (the start: `start`), or ok false and what
+  // the task writes there (`expected`, quoted words) with a note for the message.
+  struct EventWordRead {
+    bool ok = false;
+    EventStage stage = EventStage::kBefore;
+    std::string expected;  // "\"closed\" or \"opens\""
+    std::string note;      // ", the door pulled open"
+  };
+  // By default from eventWord's three words: before, happening, after.
+  virtual EventWordRead readEventWord(EventStage was, const std::string& word, bool start) const;
+  // What the learn summary adds after a step's action name: "" or " (door opens)".
+  virtual std::string stepNote(EventStage was, EventStage is) const;
+  // The scene object the task moves (grab: the object), or -1: recorded poses say where it is.
+  virtual int movedObject() const { return -1; }
+  // Where the moved object's centre is in `state` (poses the body in data.pose and data.after).
+  virtual glm::vec3 objectAt(TaskData& /*data*/, StateIndex /*state*/, bool /*held*/) const { return glm::vec3(0.0f); }
+  // kine learn, no solution: the hint that ends the message, and a line on what the body cannot
+  // reach in `scene` (empty: none).
+  virtual std::string unsolvableHint() const = 0;
+  virtual std::string reachReason(const DoorSceneOptions& /*scene*/) const { return {}; }
+
+  // What the bake (learn/bake.cc) plays of the event. The hand's contact lasts from the touch
+  // until the event has played (the door swung open), unless the event is held (a pulled door's
+  // knob moves with the hand: the contact is the touch alone).
+  // The event has a held stage (a pulled door): the hand holds it by IK, then lets go.
+  virtual bool eventHeld() const { return false; }
+  // The scene hinge the event swings open (the door), or -1, and how far (radians).
+  virtual int eventHinge() const { return -1; }
+  virtual float eventHingeRadians() const { return 0.0f; }
+  // Held events: where the hand holds (the knob's centre, the door closed), the task's grip
+  // from it, and one frame held (DoorTask::holdFrame).
+  virtual glm::vec3 heldPoint() const { return glm::vec3(0.0f); }
+  virtual glm::vec3 heldGrip() const { return glm::vec3(0.0f); }
+  virtual float holdFrame(Pose& /*pose*/, CollisionState& /*cs*/, const glm::vec3& /*grip*/, float /*hold*/, float previous,
+                          float /*fixed*/ = -1.0f) const {
+    return previous;
+  }
+  // A moved object's offset when held, from world body boxes that are up to date.
+  virtual glm::vec3 carriedOffset(const CollisionState& /*state*/) const { return glm::vec3(0.0f); }
+  // Whether a baked frame collides: `cs` with the body boxes up to date (and the hinge angle
+  // set); the task updates the scene's boxes, places a moved object (`object_offset`) and
+  // queries its rules for `contact`; `what` names the first contact ("Bip01 R Forearm / door").
+  virtual bool bakedFrameCollides(CollisionState& cs, const BakeContact& contact, const glm::vec3& object_offset,
+                                  std::string& what) const = 0;
 
   const TaskOptions& options() const { return options_; }
   const Skeleton& skeleton() const { return skeleton_; }
@@ -235,6 +299,8 @@ class Task {
     float upper[3], middle, hand[3];
   };
   void placeArms(Pose& pose, const Angles& acting, const Angles* other, const glm::vec3& root) const;
+  // The IK grid point of an IK state (palm_dim_ >= 0).
+  int palmGridPoint(StateIndex state) const;
 
   // Per arm (acting, other), per joint of its chain (upper, middle, end), per body box: how far
   // the box's points can be from the joint (0 for a box not below it).

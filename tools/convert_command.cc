@@ -18,7 +18,7 @@
 #include <optional>
 #include <thread>
 
-#include "formats/action_json.h"
+#include "formats/action_task.h"
 #include "formats/atomic_file.h"
 #include "formats/bvh.h"
 #include "formats/fbx.h"
@@ -109,10 +109,10 @@ struct Source {
 Source loadSource(const std::string& path, const ConvertArgs& a) {
   const std::string kind = inputKind(path);
   if (kind == "action") {
-    auto action = std::make_shared<formats::LoadedAction>(formats::readActionJson(path));
+    auto action = std::make_shared<formats::LoadedAction>(formats::loadAction(path));
     learn::BakeOptions bake;
     bake.fps = a.fps > 0 ? static_cast<float>(a.fps) : 30.0f;
-    MotionClip clip = learn::bakeRecorded(*action->task, action->recorded, bake, nullptr);
+    MotionClip clip = learn::bakeRecorded(*action->task, action->file.recorded, bake, nullptr);
     return {action->task->skeleton(), std::move(clip), action, {}};
   }
   RigOptions rigOptions = a.rig;
@@ -210,7 +210,7 @@ std::string convertOne(const std::string& in, const std::string& out, const std:
     // A learned action keeps its Biped (biped.createNew); any other rig becomes named nodes.
     const bool biped = src.action && names != NameProfile::kCharacterStudio;
     o.mode = biped ? formats::MaxScriptMode::kBiped : formats::MaxScriptMode::kNodes;
-    if (src.action) o.biped = src.action->character;
+    if (src.action) o.biped = src.action->file.character;
     o.title = "kine convert " + fs::path(in).filename().string();
     formats::writeFileAtomically(out, formats::writeMaxScript(named, clip, biped ? scene : nullptr, o));
   } else if (format == "fbx") {

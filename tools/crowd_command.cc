@@ -17,7 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "formats/action_json.h"
+#include "formats/action_task.h"
 #include "formats/atomic_file.h"
 #include "formats/crowd_gltf.h"
 #include "formats/crowd_maxscript.h"
@@ -191,6 +191,282 @@ bool sameSkeleton(const Skeleton& a, const Skeleton& b) {
   return true;
 }
 
+// Each variant of a character from the user's glTF rigs retargeted onto its rig (read once, as
+// kine retarget reads a target), with its hand on the knob and its feet planted, as
+// `kine retarget ACTION --to RIG --contacts` does: the glTF shows the rig, the MAXScript the Biped.
+void retargetOntoRigs(const CrowdArgs& args, const std::vector<LibraryEntry>& entries, const std::vector<std::size_t>& order, std::size_t used,
+                      const std::map<std::string, LibraryRig>& libraryRigs, const std::vector<formats::LoadedAction>& actions,
+                      const std::vector<MotionClip>& clips, const std::vector<learn::BakeReport>& bakeReports,
+                      std::map<std::string, std::unique_ptr<formats::CrowdRig>>& rigOf, std::vector<MotionClip>& rigClips,
+                      std::vector<std::string>& contactMisses) {
+  const CrowdArgs* a = &args;
+  for (std::size_t k = 0; k < used; ++k) {
+    const LibraryEntry& e = entries[order[k]];
+    const auto found = libraryRigs.find(e.character);
+    if (found == libraryRigs.end()) continue;
+    const std::string rigPath = a->library + "/" + found->second.file;
+    auto known = rigOf.find(e.character);
+    if (known == rigOf.end()) {
+      if (sha256Hex(formats::detail::readText(rigPath)) != found->second.sha256) {
+        throw formats::InputError(rigPath + ": expected the bytes library.json records (sha256 " + found->second.sha256 +
+                                  "), found others (changed after kine batch merge?)");
+      }
+      std::unique_ptr<formats::CrowdRig> read;
+      if (formats::gltfCharacterHasMesh(rigPath)) {
+        RigOptions rigOptions;
+        rigOptions.skin = found->second.skin;
+        Rig r = loadRig(rigPath, false, rigOptions);
+        read = std::make_unique<formats::CrowdRig>();
+        read->file = rigPath;
+        read->character.skeleton = std::move(r.skeleton);
+        read->character.clip = std::move(r.clip);
+        read->character.joint_nodes = std::move(r.joint_nodes);
+      } else {
+        // Bones alone: nothing of the rig to show, so the Biped's boxes stand in for it.
+        std::cerr << "kine crowd: " << rigPath << " has no mesh: " << e.character << " is in the glTF as the Biped its jobs learned on\n";
+      }
+      known = rigOf.emplace(e.character, std::move(read)).first;
+    }
+    if (!known->second) continue;
+    formats::CrowdRig* rig = known->second.get();
+    const Skeleton& source = actions[k].task->skeleton();
+    const RoleMap sourceRoles = mapRoles(source), rigRoles = mapRoles(rig->character.skeleton);
+    try {
+      requireBodyRoles(rig->character.skeleton, rigRoles);
+    } catch (const std::invalid_argument& error) {
+      throw formats::InputError(rigPath + ": the character " + error.what());
+    }
+    const ContactOptions contacts = knobContacts(actions[k], clips[k], bakeReports[k]);
+    RetargetOptions options;
+    options.motion_joint = rootMotionJoint(rig->character.skeleton, rigRoles, &rig->character.clip);
+    options.contacts = &contacts;
+    RetargetReport report;
+    rigClips[k] = retargetClip(source, sourceRoles, clips[k], rig->character.skeleton, rigRoles, options, &report);
+    for (const ContactResult& c : report.contacts) {
+      const float promise = c.foot ? 0.01f : 0.02f;
+      if (c.max_error_m <= promise) continue;
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "%s: its %s misses its contact by %.3f m (promise %.2f m) over frames %d-%d on %s", e.label().c_str(),
+                    c.foot ? "foot" : "hand", c.max_error_m, promise, c.first_frame, c.last_frame, found->second.file.c_str());
+      contactMisses.push_back(buf);
+    }
+  }
+}
+
+// The glTF outputs (with their .bin), then the MAXScript, streamed one table at a time.
+void writeCrowd(const std::vector<std::pair<std::string, std::string>>& outputs, const std::vector<formats::CrowdMember>& crowd, int n) {
+  std::vector<formats::FileContents> files;
+  std::string maxScriptOut;
+  for (const auto& [out, format] : outputs) {
+    if (format == "ms") {
+      maxScriptOut = out;  // streamed below, one table at a time
+      continue;
+    }
+    formats::GltfWriteOptions o;
+    o.binary = format == "glb";
+    o.generator = std::string("kine ") + KINE_VERSION;
+    const std::string target = formats::resolveOutputPath(out);
+    const formats::GltfBytes bytes = formats::crowdGltfBytes(crowd, target, o);
+    if (!o.binary) files.push_back({(std::filesystem::path(target).parent_path() / bytes.bin_name).string(), bytes.bin});
+    files.push_back({out, bytes.main});
+  }
+  if (files.size() == 1) formats::writeFileAtomically(files[0].path, files[0].contents);  // a device is written through
+  else if (!files.empty()) formats::writeFilesAtomically(files);
+  files.clear();
+  if (!maxScriptOut.empty()) {
+    const std::string title = "kine crowd of " + std::to_string(n) + " characters";
+    formats::writeFileAtomically(maxScriptOut, [&](std::ostream& out) { formats::writeCrowdMaxScript(out, crowd, title); });
+  }
+}
+
+// What the crowd takes, known before it is made: the memory to build it and each file's size,
+// all under --max-memory (3ds Max reads a script whole, an engine a GLB), so a crowd too large
+// is refused with its figures rather than met by std::bad_alloc halfway through. Returns the
+// memory estimate.
+std::uint64_t checkCrowdMemory(const std::vector<std::pair<std::string, std::string>>& outputs, const std::vector<formats::CrowdMember>& crowd,
+                               bool gltf, bool ms, std::uint64_t maxMemory) {
+  const int n = static_cast<int>(crowd.size());
+  const auto megabytes = [](std::uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MB"; };
+  const std::uint64_t memory = formats::estimateCrowdMemoryBytes(crowd, gltf, ms);
+  std::string sizes;
+  std::uint64_t largest = memory;
+  bool tooLargeGlb = false;
+  for (const auto& [out, format] : outputs) {
+    const std::uint64_t estimate = format == "ms" ? formats::estimateCrowdMaxScriptBytes(crowd) : formats::estimateCrowdGltfBytes(crowd);
+    sizes += ", " + out + " about " + megabytes(estimate);
+    largest = std::max(largest, estimate);
+    tooLargeGlb = tooLargeGlb || (format == "glb" && estimate >= kGlbLimitBytes);
+  }
+  const std::string figures = "an estimated " + megabytes(memory) + " of memory" + sizes + " (" + std::to_string(n) + " characters, " +
+                              std::to_string(crowd.size() ? formats::crowdFrameCount(crowd) : 0) + " frames)";
+  const std::string smaller = ": fewer characters (-n), a lower --fps or a smaller --max-offset";
+  if (largest > maxMemory) {
+    throw std::invalid_argument("--max-memory: expected a crowd within " + megabytes(maxMemory) + ", got " + figures + smaller + ", or a larger --max-memory");
+  }
+  if (tooLargeGlb) throw std::invalid_argument("-o: expected a GLB under 4096 MB (its header's length is 32 bits), got " + figures + smaller + ", or a .gltf");
+  return memory;
+}
+
+// What was placed where, the files' sizes, and notes.
+void printCrowd(const CrowdArgs& args, const std::vector<LibraryEntry>& entries, const std::vector<std::size_t>& order,
+                const formats::CrowdLayout& layout, bool scenes, const std::vector<std::pair<std::string, std::string>>& outputs,
+                const std::vector<formats::CrowdMember>& crowd, std::uint64_t memory, std::uint64_t maxMemory,
+                const std::vector<std::string>& contactMisses, const std::vector<std::string>& collisions) {
+  const CrowdArgs* a = &args;
+  const int n = a->count;
+  const std::size_t used = std::min<std::size_t>(static_cast<std::size_t>(n), order.size());
+  const auto megabytes = [](std::uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MB"; };
+  const int frames = formats::crowdFrameCount(crowd);
+  std::cout << "kine crowd: " << n << " characters (" << used << " different variants of " << entries.size() << " in " << a->library << "), "
+            << a->layout << " " << (layout.column_spacing == layout.row_spacing || a->layout == "line" ? number2(layout.column_spacing)
+                                                                                                                : number2(layout.column_spacing) + " x " + number2(layout.row_spacing))
+            << " m apart" << (scenes ? ", each with its own door" : "") << ", " << frames << " frames at " << a->fps << " fps ("
+            << number2((frames - 1) / static_cast<double>(a->fps)) << " s):";
+  for (const auto& [out, format] : outputs) std::cout << " " << out;
+  std::cout << "\n";
+  for (int k = 0; k < n; ++k) {
+    const formats::CrowdMember& m = crowd[k];
+    std::cout << "  " << m.root_name << ": " << m.label << " at (" << number2(m.place.x) << ", " << number2(m.place.z) << "), from "
+              << number2(m.offset_frames / static_cast<double>(a->fps)) << " s" << (m.rig ? ", in the glTF as " + m.rig->file : "") << "\n";
+  }
+  // What was written, and per character: a crowd's files grow by a small constant per character.
+  std::cout << "kine crowd: sizes:";
+  for (const auto& [out, format] : outputs) {
+    std::error_code error;
+    std::uint64_t bytes = 0;
+    for (const std::string& f : filesWritten(out, format)) bytes += std::filesystem::is_regular_file(f, error) ? std::filesystem::file_size(f, error) : 0;
+    if (error || bytes == 0) continue;  // a device (/dev/stdout) has no size
+    char buf[96];
+    std::snprintf(buf, sizeof buf, " %s %.1f MB (%.1f KB per character)", out.c_str(), bytes / 1048576.0, bytes / 1024.0 / n);
+    std::cout << buf;
+  }
+  std::cout << "; memory estimated " << megabytes(memory) << " of --max-memory " << megabytes(maxMemory) << "\n";
+  if (static_cast<std::size_t>(n) > order.size()) {
+    std::cerr << "kine crowd: " << n << " characters but " << order.size() << " variants in the library: characters " << order.size() + 1 << " to "
+              << n << " repeat the variants of characters 1 to " << n - order.size() << " in turn (each at its own place and offset)\n";
+  }
+  for (const std::string& miss : contactMisses) std::cerr << "kine crowd: note: " << miss << ", which the shot shows\n";
+  // A variant's baked contact with its own scene: kine export of that variant reports it (exit 1).
+  for (const std::string& c : collisions) {
+    std::cerr << "kine crowd: note: " << c << " in its own scene" << (scenes ? ", which the shot shows" : " (not part of the crowd)") << "\n";
+  }
+}
+
+// kine crowd: read, bake, place, write, say.
+int runCrowd(const CrowdArgs& args) {
+  const CrowdArgs* a = &args;
+  // Every check and every read before the first byte is written.
+  const std::uint64_t maxMemory = parseMemorySize(a->max_memory);
+  std::vector<std::pair<std::string, std::string>> outputs;  // path, format
+  std::vector<std::string> written;
+  bool gltf = false, ms = false;
+  for (const std::string& out : a->outs) {
+    const std::string format = checkOutputFormat("-o", out, "", kCrowdFormats);
+    if (format == "ms" ? ms : gltf) throw std::invalid_argument("-o: expected at most one glTF and one MAXScript output, got '" + out + "' as well");
+    (format == "ms" ? ms : gltf) = true;
+    outputs.push_back({out, format});
+    for (const std::string& f : filesWritten(out, format)) written.push_back(f);
+  }
+  const std::vector<LibraryEntry> entries = readLibrary(a->library, a->action);
+  const std::map<std::string, LibraryRig> libraryRigs = readLibraryRigs(a->library);
+  std::vector<std::string> inputs = {a->library + "/" + kLibraryIndexName};
+  for (const LibraryEntry& e : entries) inputs.push_back(a->library + "/" + e.file);
+  for (const auto& [character, rig] : libraryRigs) inputs.push_back(a->library + "/" + rig.file);
+  checkOutputsAreNotInputs("-o", written, inputs);
+
+  const std::vector<std::size_t> order = interleaved(entries);
+  const int n = a->count;
+  const std::size_t used = std::min<std::size_t>(static_cast<std::size_t>(n), order.size());
+  // Each entry used is read, checked against the bytes the index recorded, and baked once.
+  std::map<std::size_t, std::size_t> loadedOf;
+  std::vector<formats::LoadedAction> actions;
+  std::vector<MotionClip> clips;
+  std::vector<std::string> collisions;
+  std::vector<learn::BakeReport> bakeReports;
+  actions.reserve(used);
+  clips.reserve(used);
+  learn::BakeOptions bake;
+  bake.fps = a->fps;
+  for (std::size_t k = 0; k < used; ++k) {
+    const LibraryEntry& e = entries[order[k]];
+    const std::string path = a->library + "/" + e.file;
+    const std::string bytes = formats::detail::readText(path);
+    if (sha256Hex(bytes) != e.sha256) {
+      throw formats::InputError(path + ": expected the bytes library.json records (sha256 " + e.sha256 + "), found others (changed after kine batch merge?)");
+    }
+    actions.push_back(formats::loadAction(path));
+    learn::BakeReport& report = bakeReports.emplace_back();
+    clips.push_back(learn::bakeRecorded(*actions.back().task, actions.back().file.recorded, bake, &report));
+    if (report.first_collision_frame >= 0) collisions.push_back(e.label() + ": collision at frame " + std::to_string(report.first_collision_frame));
+    loadedOf[order[k]] = k;
+  }
+
+  // Characters from the user's glTF rigs: each read once (as kine retarget reads a target), and
+  // each variant of it retargeted onto it with its hand on the knob and its feet planted, as
+  // `kine retarget ACTION --to RIG --contacts` does: the glTF shows the rig, the MAXScript the Biped.
+  std::map<std::string, std::unique_ptr<formats::CrowdRig>> rigOf;
+  std::vector<MotionClip> rigClips(used);
+  std::vector<std::string> contactMisses;
+  if (gltf) retargetOntoRigs(*a, entries, order, used, libraryRigs, actions, clips, bakeReports, rigOf, rigClips, contactMisses);
+
+  // One skeleton per character: its variants point at its first one (one mesh in the glTF).
+  std::vector<const Skeleton*> skeletonOf(actions.size());
+  std::map<std::string, const Skeleton*> characterSkeleton;
+  for (std::size_t k = 0; k < used; ++k) {
+    const Skeleton& own = actions[k].task->skeleton();
+    const auto [it, first] = characterSkeleton.emplace(entries[order[k]].character, &own);
+    skeletonOf[k] = !first && sameSkeleton(*it->second, own) ? it->second : &own;
+  }
+
+  // Variants, scenes, places and offsets. The offsets are whole frames, from the seed alone.
+  // With scenes, neighbours stand at least --spacing apart and far enough that their scenes
+  // (at every door angle) and their bodies (at every frame) keep apart.
+  std::vector<formats::CrowdMember> crowd;
+  std::vector<formats::CrowdFootprint> variantFootprint(used);
+  for (int k = 0; k < n; ++k) {
+    const std::size_t slot = static_cast<std::size_t>(k) % order.size();
+    const std::size_t loaded = loadedOf.at(order[slot]);
+    formats::CrowdMember m;
+    m.skeleton = skeletonOf[loaded];
+    m.clip = &clips[loaded];
+    m.biped = actions[loaded].file.character;
+    m.label = entries[order[slot]].label();
+    m.root_name = crowdRootName(m.skeleton->name(0), k + 1);
+    const auto rig = rigOf.find(entries[order[slot]].character);
+    if (rig != rigOf.end() && rig->second) {
+      m.rig = rig->second.get();
+      m.rig_clip = &rigClips[loaded];
+    }
+    const Scene& scene = actions[loaded].task->world().scene();
+    if (!a->no_scene && !scene.objects.empty()) m.scene = &scene;
+    if (static_cast<std::size_t>(k) < used && m.scene) variantFootprint[loaded] = formats::crowdFootprint(m);
+    crowd.push_back(m);
+  }
+  const bool scenes = std::any_of(crowd.begin(), crowd.end(), [](const formats::CrowdMember& m) { return m.scene != nullptr; });
+  std::vector<formats::CrowdFootprint> footprints;
+  for (int k = 0; k < n; ++k) {
+    if (scenes) footprints.push_back(variantFootprint[loadedOf.at(order[static_cast<std::size_t>(k) % order.size()])]);
+    else footprints.push_back({});  // --no-scene: --spacing apart, as given
+  }
+  const formats::CrowdLayout layout = formats::crowdLayout(footprints, a->layout, a->spacing);
+  std::mt19937_64 rng(a->seed);
+  const int maxOffset = static_cast<int>(std::lround(a->max_offset * a->fps));
+  for (int k = 0; k < n; ++k) {
+    crowd[k].place = layout.places[k];
+    crowd[k].offset_frames = maxOffset > 0 ? static_cast<int>(rng() % static_cast<std::uint64_t>(maxOffset + 1)) : 0;
+  }
+  // The timeline starts when the first character does.
+  int firstOffset = crowd.front().offset_frames;
+  for (const formats::CrowdMember& m : crowd) firstOffset = std::min(firstOffset, m.offset_frames);
+  for (formats::CrowdMember& m : crowd) m.offset_frames -= firstOffset;
+
+  const std::uint64_t memory = checkCrowdMemory(outputs, crowd, gltf, ms, maxMemory);
+  writeCrowd(outputs, crowd, n);
+
+  printCrowd(*a, entries, order, layout, scenes, outputs, crowd, memory, maxMemory, contactMisses, collisions);
+  return kExitOk;
+}
+
 }  // namespace
 
 Runner addCrowdCommand(CLI::App& app) {
@@ -214,242 +490,7 @@ Runner addCrowdCommand(CLI::App& app) {
                   "Refuse (exit 2, nothing written) a crowd whose estimated memory to build, or any of whose files, is larger: "
                   "bytes with K, M, G or T (powers of 1024), e.g. 500M")
       ->capture_default_str();
-  return [a]() {
-    // Every check and every read before the first byte is written.
-    const std::uint64_t maxMemory = parseMemorySize(a->max_memory);
-    std::vector<std::pair<std::string, std::string>> outputs;  // path, format
-    std::vector<std::string> written;
-    bool gltf = false, ms = false;
-    for (const std::string& out : a->outs) {
-      const std::string format = checkOutputFormat("-o", out, "", kCrowdFormats);
-      if (format == "ms" ? ms : gltf) throw std::invalid_argument("-o: expected at most one glTF and one MAXScript output, got '" + out + "' as well");
-      (format == "ms" ? ms : gltf) = true;
-      outputs.push_back({out, format});
-      for (const std::string& f : filesWritten(out, format)) written.push_back(f);
-    }
-    const std::vector<LibraryEntry> entries = readLibrary(a->library, a->action);
-    const std::map<std::string, LibraryRig> libraryRigs = readLibraryRigs(a->library);
-    std::vector<std::string> inputs = {a->library + "/" + kLibraryIndexName};
-    for (const LibraryEntry& e : entries) inputs.push_back(a->library + "/" + e.file);
-    for (const auto& [character, rig] : libraryRigs) inputs.push_back(a->library + "/" + rig.file);
-    checkOutputsAreNotInputs("-o", written, inputs);
-
-    const std::vector<std::size_t> order = interleaved(entries);
-    const int n = a->count;
-    const std::size_t used = std::min<std::size_t>(static_cast<std::size_t>(n), order.size());
-    // Each entry used is read, checked against the bytes the index recorded, and baked once.
-    std::map<std::size_t, std::size_t> loadedOf;
-    std::vector<formats::LoadedAction> actions;
-    std::vector<MotionClip> clips;
-    std::vector<std::string> collisions;
-    std::vector<learn::BakeReport> bakeReports;
-    actions.reserve(used);
-    clips.reserve(used);
-    learn::BakeOptions bake;
-    bake.fps = a->fps;
-    for (std::size_t k = 0; k < used; ++k) {
-      const LibraryEntry& e = entries[order[k]];
-      const std::string path = a->library + "/" + e.file;
-      const std::string bytes = formats::detail::readText(path);
-      if (sha256Hex(bytes) != e.sha256) {
-        throw formats::InputError(path + ": expected the bytes library.json records (sha256 " + e.sha256 + "), found others (changed after kine batch merge?)");
-      }
-      actions.push_back(formats::readActionJson(path));
-      learn::BakeReport& report = bakeReports.emplace_back();
-      clips.push_back(learn::bakeRecorded(*actions.back().task, actions.back().recorded, bake, &report));
-      if (report.first_collision_frame >= 0) collisions.push_back(e.label() + ": collision at frame " + std::to_string(report.first_collision_frame));
-      loadedOf[order[k]] = k;
-    }
-
-    // Characters from the user's glTF rigs: each read once (as kine retarget reads a target), and
-    // each variant of it retargeted onto it with its hand on the knob and its feet planted, as
-    // `kine retarget ACTION --to RIG --contacts` does: the glTF shows the rig, the MAXScript the Biped.
-    std::map<std::string, std::unique_ptr<formats::CrowdRig>> rigOf;
-    std::vector<MotionClip> rigClips(used);
-    std::vector<std::string> contactMisses;
-    for (std::size_t k = 0; k < used && gltf; ++k) {
-      const LibraryEntry& e = entries[order[k]];
-      const auto found = libraryRigs.find(e.character);
-      if (found == libraryRigs.end()) continue;
-      const std::string rigPath = a->library + "/" + found->second.file;
-      auto known = rigOf.find(e.character);
-      if (known == rigOf.end()) {
-        if (sha256Hex(formats::detail::readText(rigPath)) != found->second.sha256) {
-          throw formats::InputError(rigPath + ": expected the bytes library.json records (sha256 " + found->second.sha256 +
-                                    "), found others (changed after kine batch merge?)");
-        }
-        std::unique_ptr<formats::CrowdRig> read;
-        if (formats::gltfCharacterHasMesh(rigPath)) {
-          RigOptions rigOptions;
-          rigOptions.skin = found->second.skin;
-          Rig r = loadRig(rigPath, false, rigOptions);
-          read = std::make_unique<formats::CrowdRig>();
-          read->file = rigPath;
-          read->character.skeleton = std::move(r.skeleton);
-          read->character.clip = std::move(r.clip);
-          read->character.joint_nodes = std::move(r.joint_nodes);
-        } else {
-          // Bones alone: nothing of the rig to show, so the Biped's boxes stand in for it.
-          std::cerr << "kine crowd: " << rigPath << " has no mesh: " << e.character << " is in the glTF as the Biped its jobs learned on\n";
-        }
-        known = rigOf.emplace(e.character, std::move(read)).first;
-      }
-      if (!known->second) continue;
-      formats::CrowdRig* rig = known->second.get();
-      const Skeleton& source = actions[k].task->skeleton();
-      const RoleMap sourceRoles = mapRoles(source), rigRoles = mapRoles(rig->character.skeleton);
-      try {
-        requireBodyRoles(rig->character.skeleton, rigRoles);
-      } catch (const std::invalid_argument& error) {
-        throw formats::InputError(rigPath + ": the character " + error.what());
-      }
-      const ContactOptions contacts = knobContacts(actions[k], clips[k], bakeReports[k]);
-      RetargetOptions options;
-      options.motion_joint = rootMotionJoint(rig->character.skeleton, rigRoles, &rig->character.clip);
-      options.contacts = &contacts;
-      RetargetReport report;
-      rigClips[k] = retargetClip(source, sourceRoles, clips[k], rig->character.skeleton, rigRoles, options, &report);
-      for (const ContactResult& c : report.contacts) {
-        const float promise = c.foot ? 0.01f : 0.02f;
-        if (c.max_error_m <= promise) continue;
-        char buf[200];
-        std::snprintf(buf, sizeof buf, "%s: its %s misses its contact by %.3f m (promise %.2f m) over frames %d-%d on %s", e.label().c_str(),
-                      c.foot ? "foot" : "hand", c.max_error_m, promise, c.first_frame, c.last_frame, found->second.file.c_str());
-        contactMisses.push_back(buf);
-      }
-    }
-
-    // One skeleton per character: its variants point at its first one (one mesh in the glTF).
-    std::vector<const Skeleton*> skeletonOf(actions.size());
-    std::map<std::string, const Skeleton*> characterSkeleton;
-    for (std::size_t k = 0; k < used; ++k) {
-      const Skeleton& own = actions[k].task->skeleton();
-      const auto [it, first] = characterSkeleton.emplace(entries[order[k]].character, &own);
-      skeletonOf[k] = !first && sameSkeleton(*it->second, own) ? it->second : &own;
-    }
-
-    // Variants, scenes, places and offsets. The offsets are whole frames, from the seed alone.
-    // With scenes, neighbours stand at least --spacing apart and far enough that their scenes
-    // (at every door angle) and their bodies (at every frame) keep apart.
-    std::vector<formats::CrowdMember> crowd;
-    std::vector<formats::CrowdFootprint> variantFootprint(used);
-    for (int k = 0; k < n; ++k) {
-      const std::size_t slot = static_cast<std::size_t>(k) % order.size();
-      const std::size_t loaded = loadedOf.at(order[slot]);
-      formats::CrowdMember m;
-      m.skeleton = skeletonOf[loaded];
-      m.clip = &clips[loaded];
-      m.biped = actions[loaded].character;
-      m.label = entries[order[slot]].label();
-      m.root_name = crowdRootName(m.skeleton->name(0), k + 1);
-      const auto rig = rigOf.find(entries[order[slot]].character);
-      if (rig != rigOf.end() && rig->second) {
-        m.rig = rig->second.get();
-        m.rig_clip = &rigClips[loaded];
-      }
-      const Scene& scene = actions[loaded].task->world().scene();
-      if (!a->no_scene && !scene.objects.empty()) m.scene = &scene;
-      if (static_cast<std::size_t>(k) < used && m.scene) variantFootprint[loaded] = formats::crowdFootprint(m);
-      crowd.push_back(m);
-    }
-    const bool scenes = std::any_of(crowd.begin(), crowd.end(), [](const formats::CrowdMember& m) { return m.scene != nullptr; });
-    std::vector<formats::CrowdFootprint> footprints;
-    for (int k = 0; k < n; ++k) {
-      if (scenes) footprints.push_back(variantFootprint[loadedOf.at(order[static_cast<std::size_t>(k) % order.size()])]);
-      else footprints.push_back({});  // --no-scene: --spacing apart, as given
-    }
-    const formats::CrowdLayout layout = formats::crowdLayout(footprints, a->layout, a->spacing);
-    std::mt19937_64 rng(a->seed);
-    const int maxOffset = static_cast<int>(std::lround(a->max_offset * a->fps));
-    for (int k = 0; k < n; ++k) {
-      crowd[k].place = layout.places[k];
-      crowd[k].offset_frames = maxOffset > 0 ? static_cast<int>(rng() % static_cast<std::uint64_t>(maxOffset + 1)) : 0;
-    }
-    // The timeline starts when the first character does.
-    int firstOffset = crowd.front().offset_frames;
-    for (const formats::CrowdMember& m : crowd) firstOffset = std::min(firstOffset, m.offset_frames);
-    for (formats::CrowdMember& m : crowd) m.offset_frames -= firstOffset;
-
-    // What the crowd takes, known before it is made: the memory to build it and each file's
-    // size, all under --max-memory (3ds Max reads a script whole, an engine a GLB), so a crowd
-    // too large is refused with its figures rather than met by std::bad_alloc halfway through.
-    const auto megabytes = [](std::uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MB"; };
-    const std::uint64_t memory = formats::estimateCrowdMemoryBytes(crowd, gltf, ms);
-    std::string sizes;
-    std::uint64_t largest = memory;
-    bool tooLargeGlb = false;
-    for (const auto& [out, format] : outputs) {
-      const std::uint64_t estimate = format == "ms" ? formats::estimateCrowdMaxScriptBytes(crowd) : formats::estimateCrowdGltfBytes(crowd);
-      sizes += ", " + out + " about " + megabytes(estimate);
-      largest = std::max(largest, estimate);
-      tooLargeGlb = tooLargeGlb || (format == "glb" && estimate >= kGlbLimitBytes);
-    }
-    const std::string figures = "an estimated " + megabytes(memory) + " of memory" + sizes + " (" + std::to_string(n) + " characters, " +
-                                std::to_string(crowd.size() ? formats::crowdFrameCount(crowd) : 0) + " frames)";
-    const std::string smaller = ": fewer characters (-n), a lower --fps or a smaller --max-offset";
-    if (largest > maxMemory) {
-      throw std::invalid_argument("--max-memory: expected a crowd within " + megabytes(maxMemory) + ", got " + figures + smaller + ", or a larger --max-memory");
-    }
-    if (tooLargeGlb) throw std::invalid_argument("-o: expected a GLB under 4096 MB (its header's length is 32 bits), got " + figures + smaller + ", or a .gltf");
-    std::vector<formats::FileContents> files;
-    std::string maxScriptOut;
-    for (const auto& [out, format] : outputs) {
-      if (format == "ms") {
-        maxScriptOut = out;  // streamed below, one table at a time
-        continue;
-      }
-      formats::GltfWriteOptions o;
-      o.binary = format == "glb";
-      o.generator = std::string("kine ") + KINE_VERSION;
-      const std::string target = formats::resolveOutputPath(out);
-      const formats::GltfBytes bytes = formats::crowdGltfBytes(crowd, target, o);
-      if (!o.binary) files.push_back({(std::filesystem::path(target).parent_path() / bytes.bin_name).string(), bytes.bin});
-      files.push_back({out, bytes.main});
-    }
-    if (files.size() == 1) formats::writeFileAtomically(files[0].path, files[0].contents);  // a device is written through
-    else if (!files.empty()) formats::writeFilesAtomically(files);
-    files.clear();
-    if (!maxScriptOut.empty()) {
-      const std::string title = "kine crowd of " + std::to_string(n) + " characters";
-      formats::writeFileAtomically(maxScriptOut, [&](std::ostream& out) { formats::writeCrowdMaxScript(out, crowd, title); });
-    }
-
-    const int frames = formats::crowdFrameCount(crowd);
-    std::cout << "kine crowd: " << n << " characters (" << used << " different variants of " << entries.size() << " in " << a->library << "), "
-              << a->layout << " " << (layout.column_spacing == layout.row_spacing || a->layout == "line" ? number2(layout.column_spacing)
-                                                                                                                  : number2(layout.column_spacing) + " x " + number2(layout.row_spacing))
-              << " m apart" << (scenes ? ", each with its own door" : "") << ", " << frames << " frames at " << a->fps << " fps ("
-              << number2((frames - 1) / static_cast<double>(a->fps)) << " s):";
-    for (const auto& [out, format] : outputs) std::cout << " " << out;
-    std::cout << "\n";
-    for (int k = 0; k < n; ++k) {
-      const formats::CrowdMember& m = crowd[k];
-      std::cout << "  " << m.root_name << ": " << m.label << " at (" << number2(m.place.x) << ", " << number2(m.place.z) << "), from "
-                << number2(m.offset_frames / static_cast<double>(a->fps)) << " s" << (m.rig ? ", in the glTF as " + m.rig->file : "") << "\n";
-    }
-    // What was written, and per character: a crowd's files grow by a small constant per character.
-    std::cout << "kine crowd: sizes:";
-    for (const auto& [out, format] : outputs) {
-      std::error_code error;
-      std::uint64_t bytes = 0;
-      for (const std::string& f : filesWritten(out, format)) bytes += std::filesystem::is_regular_file(f, error) ? std::filesystem::file_size(f, error) : 0;
-      if (error || bytes == 0) continue;  // a device (/dev/stdout) has no size
-      char buf[96];
-      std::snprintf(buf, sizeof buf, " %s %.1f MB (%.1f KB per character)", out.c_str(), bytes / 1048576.0, bytes / 1024.0 / n);
-      std::cout << buf;
-    }
-    std::cout << "; memory estimated " << megabytes(memory) << " of --max-memory " << megabytes(maxMemory) << "\n";
-    if (static_cast<std::size_t>(n) > order.size()) {
-      std::cerr << "kine crowd: " << n << " characters but " << order.size() << " variants in the library: characters " << order.size() + 1 << " to "
-                << n << " repeat the variants of characters 1 to " << n - order.size() << " in turn (each at its own place and offset)\n";
-    }
-    for (const std::string& miss : contactMisses) std::cerr << "kine crowd: note: " << miss << ", which the shot shows\n";
-    // A variant's baked contact with its own scene: kine export of that variant reports it (exit 1).
-    for (const std::string& c : collisions) {
-      std::cerr << "kine crowd: note: " << c << " in its own scene" << (scenes ? ", which the shot shows" : " (not part of the crowd)") << "\n";
-    }
-    return kExitOk;
-  };
+  return [a]() { return runCrowd(*a); };
 }
 
 }  // namespace kine::cli

@@ -6,7 +6,7 @@
 #include <iostream>
 #include <memory>
 
-#include "formats/action_json.h"
+#include "formats/action_task.h"
 #include "formats/atomic_file.h"
 #include "formats/bvh.h"
 #include "formats/gltf.h"
@@ -56,11 +56,11 @@ void refuseNonAction(const std::string& path) {
 }  // namespace
 
 MotionClip inRoom(const formats::LoadedAction& a, const MotionClip& clip) {
-  const Placement start = startPlacement(a.scene);
+  const Placement start = startPlacement(a.file.scene);
   return start.identity() ? clip : placeClip(a.task->skeleton(), clip, start.rotation(), start.position);
 }
 
-Scene roomScene(const formats::LoadedAction& a) { return placed(a.task->world().scene(), startPlacement(a.scene)); }
+Scene roomScene(const formats::LoadedAction& a) { return placed(a.task->world().scene(), startPlacement(a.file.scene)); }
 
 std::string exportAction(const formats::LoadedAction& a, const std::string& format, const std::string& out, float fps,
                          const std::string& names, const std::string& units, const std::string& order) {
@@ -68,7 +68,7 @@ std::string exportAction(const formats::LoadedAction& a, const std::string& form
   bake.fps = fps;
   learn::BakeReport report;
   const Skeleton& skeleton = a.task->skeleton();
-  const MotionClip clip = inRoom(a, learn::bakeRecorded(*a.task, a.recorded, bake, &report));
+  const MotionClip clip = inRoom(a, learn::bakeRecorded(*a.task, a.file.recorded, bake, &report));
   const Scene room = roomScene(a);
   if (format == "bvh") {
     formats::BvhWriteOptions o;
@@ -85,8 +85,8 @@ std::string exportAction(const formats::LoadedAction& a, const std::string& form
   } else if (format == "ms") {
     formats::MaxScriptOptions o;
     o.mode = formats::MaxScriptMode::kBiped;
-    o.biped = a.character;
-    o.title = std::string("kine ") + learn::controlName(a.task_options.control) + " " + learn::taskKindName(a.task->kind()) + " action";
+    o.biped = a.file.character;
+    o.title = std::string("kine ") + learn::controlName(a.file.options.control) + " " + learn::taskKindName(a.task->kind()) + " action";
     formats::writeFileAtomically(out, formats::writeMaxScript(skeleton, clip, &room, o));
   } else {
     throw std::invalid_argument("--format: expected bvh, gltf, glb or ms, got '" + format + "'");
@@ -106,7 +106,7 @@ std::string exportOntoCharacter(const formats::LoadedAction& a, const std::strin
   learn::BakeOptions bake;
   bake.fps = fps;
   learn::BakeReport report;
-  const MotionClip clip = learn::bakeRecorded(*a.task, a.recorded, bake, &report);
+  const MotionClip clip = learn::bakeRecorded(*a.task, a.file.recorded, bake, &report);
   const Skeleton& biped = a.task->skeleton();
   RigOptions metric = rigOptions;
   metric.gltf_units = true;  // measured and moved in metres, written back in its own units
@@ -179,7 +179,7 @@ Runner addExportCommand(CLI::App& app) {
     const std::string characterBin = onto ? a->character.substr(0, a->character.find_last_of('.')) + ".bin" : std::string();
     checkOutputsAreNotInputs("-o", filesWritten(a->out, format), {a->action, a->character, characterBin});
     refuseNonAction(a->action);
-    const formats::LoadedAction action = formats::readActionJson(a->action);
+    const formats::LoadedAction action = formats::loadAction(a->action);
     formats::CharacterAnimationOptions options;
     options.name = !a->replace.empty() ? a->replace : !a->name.empty() ? a->name : "open door";
     options.replace = !a->replace.empty();

@@ -4,7 +4,7 @@
 
 #include <iostream>
 
-#include "formats/action_json.h"
+#include "formats/action_task.h"
 #include "formats/atomic_file.h"
 #include "formats/options_json.h"
 #include "kine/biped.h"
@@ -115,7 +115,7 @@ Runner addDemoCommand(CLI::App& app) {
     const int status = runLearnJob(*job);
     if (status != kExitOk) return status;
     // Every format written so far, from the action file just written (as a user would).
-    const formats::LoadedAction action = formats::readActionJson(job->out + "/action.json");
+    const formats::LoadedAction action = formats::loadAction(job->out + "/action.json");
     for (const char* format : {"bvh", "glb", "gltf", "ms"}) {
       const std::string path = job->out + "/door." + format;
       const std::string summary = exportAction(action, format, path, 30.0f, "biped", "cm", "ZXY");

@@ -14,7 +14,8 @@
 #include "formats/input_error.h"
 #include "formats/interrupt_cleanup.h"
 #include "learn/bake.h"
-#include "learn/door_task.h"
+#include "learn/make_task.h"
+#include "learn/recorded.h"
 #include "tools/commands.h"
 #include "tools/output_path.h"
 #include "tools/progress_line.h"
@@ -42,15 +43,7 @@ std::string actionList(const learn::Task& task, const learn::Solution& sol) {
   for (std::size_t k = 0; k < sol.actions.size(); ++k) {
     if (!out.empty()) out += ", ";
     out += task.action(sol.actions[k]).name;
-    const auto* door = dynamic_cast<const learn::DoorTask*>(&task);
-    if (door && door->pulled()) {
-      // Pulled open: the touch takes hold of the door, a later move lets go of it.
-      const int was = door->doorLevel(sol.states[k]), is = door->doorLevel(sol.states[k + 1]);
-      if (was == 0 && is == 1) out += " (takes hold of the door)";
-      if (was < 2 && is == 2) out += was == 0 ? " (door opens, let go of)" : " (lets go, the door swings open)";
-    } else if (sol.event[k + 1] && !sol.event[k]) {
-      out += " (" + task.eventName() + ")";
-    }
+    out += task.stepNote(task.eventStage(sol.states[k], sol.event[k] != 0), task.eventStage(sol.states[k + 1], sol.event[k + 1] != 0));
   }
   return out;
 }
@@ -60,6 +53,98 @@ std::string taskTitle(const learn::Task& task) {
   char lift[32];
   std::snprintf(lift, sizeof lift, "%.0f cm", task.options().lift_m * 100.0);
   return "Learning to grab the " + task.options().object + " and lift it " + lift;
+}
+// The job's task; a scene the character cannot start in (or without the object to grab) is
+// the scene file's mistake: said with the file.
+std::unique_ptr<learn::Task> makeJobTask(const LearnJob& job, const Skeleton& skeleton, const learn::TaskOptions& taskOptions,
+                                         const DoorSceneOptions& scene) {
+  try {
+    return learn::makeTask(taskOptions.kind, skeleton, taskOptions, scene);
+  } catch (const std::invalid_argument& e) {
+    // A scene the character cannot start in (or without the object to grab) is the scene
+    // file's mistake: say which file.
+    const std::string what = e.what();
+    const bool sceneMistake = what.rfind("door scene", 0) == 0 || what.rfind("scene", 0) == 0 || what.rfind("grab task: expected an obstacle", 0) == 0 ||
+                              what.rfind("grab task: '", 0) == 0;
+    if (sceneMistake) throw formats::InputError((job.scene_file.empty() ? std::string("the default scene (scenes/door.json)") : job.scene_file) + ": " + what);
+    throw;
+  }
+}
+
+// --json: the summary object.
+void printJsonSummary(const learn::Task& task, const learn::TaskOptions& taskOptions, const DoorSceneOptions& scene,
+                      const learn::BodyGrid& grid, const std::vector<learn::TrainingResult>& results, const std::vector<std::string>& files,
+                      int shortestLength) {
+  const learn::TrainingResult& main = results.front();
+  nlohmann::ordered_json s;
+  s["task"] = learn::taskKindName(task.kind());
+  s["control"] = learn::controlName(taskOptions.control);
+  s["seed"] = main.seed;
+  s["solved"] = main.solved;
+  s["states"] = task.stateCount();
+  if (task.kind() == learn::TaskKind::kDoor) {
+    s["grid"] = {{"step_degrees", taskOptions.step_degrees},
+                 {"walk_step_cm", taskOptions.walk_step_m * 100.0f},
+                 {"palm_step_cm", taskOptions.palm_step_m * 100.0f},
+                 {"wall_distance", scene.wall_distance},
+                 {"scaled", grid.scaled}};
+  }
+  s["actions_per_state"] = task.actionCount();
+  s["epochs_to_solution"] = main.solved ? nlohmann::ordered_json(main.epochs_to_solution) : nlohmann::ordered_json(nullptr);
+  s["epochs_run"] = main.epochs_run;
+  s["solution_length"] = main.solved ? nlohmann::ordered_json(main.solution_length) : nlohmann::ordered_json(nullptr);
+  s["shortest_possible"] = shortestLength > 0 ? nlohmann::ordered_json(shortestLength) : nlohmann::ordered_json(nullptr);
+  s["wall_seconds"] = main.wall_seconds;
+  s["states_visited"] = main.states_visited;
+  s["q_table"] = {{"kind", main.q_sparse ? "sparse" : "dense"}, {"rows", main.q_rows}, {"bytes", main.q_bytes}};
+  s["memo"] = {{"kind", main.memo_sparse ? "sparse" : "dense"}, {"bytes", main.memo_bytes}};
+  nlohmann::ordered_json variants = nlohmann::ordered_json::array();
+  for (std::size_t v = 0; v < results.size(); ++v) {
+    variants.push_back({{"file", files[v]},
+                        {"seed", results[v].seed},
+                        {"solved", results[v].solved},
+                        {"solution_length", results[v].solution_length},
+                        {"epochs_to_solution", results[v].epochs_to_solution},
+                        {"edit_distance_to_first", learn::editDistance(results[v].solution.actions, main.solution.actions)}});
+  }
+  s["variants"] = variants;
+  s["files"] = files;
+  std::cout << s.dump(2) << "\n";
+}
+
+// The summary lines on stdout.
+void printSummary(const LearnJob& job, const learn::Task& task, const learn::TaskOptions& taskOptions, const learn::BodyGrid& grid,
+                  const learn::ShortestSearch& search, const std::vector<learn::TrainingResult>& results, const std::vector<std::string>& files,
+                  int shortestLength) {
+  const learn::TrainingResult& main = results.front();
+  std::ostringstream out;
+  out << job.label << ": " << (task.kind() == learn::TaskKind::kGrab ? "grab task, " : "") << learn::controlName(taskOptions.control)
+      << " control, seed " << main.seed << ": ";
+  if (main.solved) {
+    out << "solved in " << main.epochs_to_solution << " epochs (" << secondsText(main.wall_seconds) << " s), "
+        << main.solution_length << " actions";
+    if (shortestLength > 0) out << " (shortest possible " << shortestLength << ")";
+    if (search.result == learn::SearchResult::kUnknown) out << " (shortest possible unknown)";
+  } else {
+    out << "not solved in " << main.epochs_run << " epochs (" << secondsText(main.wall_seconds) << " s)";
+  }
+  out << "\n";
+  for (const std::string& line : grid.scaled) out << "  grid for this body: " << line << "\n";
+  out << "  states " << task.stateCount() << ", actions per state " << task.actionCount() << ", states visited "
+      << main.states_visited << "\n";
+  out << "  " << (main.solved ? "actions: " : "best attempt: ") << actionList(task, main.solution) << "\n";
+  for (std::size_t v = 1; v < results.size(); ++v) {
+    out << "  variant " << v + 1 << " (seed " << results[v].seed << "): " << results[v].solution_length
+        << " actions, edit distance " << learn::editDistance(results[v].solution.actions, main.solution.actions)
+        << " from the first: " << actionList(task, results[v].solution) << "\n";
+  }
+  if (static_cast<int>(results.size()) < job.variants) {
+    out << "  found " << results.size() << " distinct solutions of the " << job.variants << " asked for\n";
+  }
+  out << "  wrote";
+  for (std::size_t k = 0; k < files.size(); ++k) out << (k ? ", " : " ") << files[k];
+  out << "\n";
+  std::cout << out.str();
 }
 }  // namespace
 
@@ -175,19 +260,7 @@ int runLearnJob(const LearnJob& job) {
   }
   taskOptions = grid.task;
   const DoorSceneOptions& scene = grid.scene;
-  std::unique_ptr<learn::Task> built;
-  try {
-    if (taskOptions.kind == learn::TaskKind::kGrab) built = std::make_unique<learn::GrabTask>(skeleton, taskOptions, scene);
-    else built = std::make_unique<learn::DoorTask>(skeleton, taskOptions, scene);
-  } catch (const std::invalid_argument& e) {
-    // A scene the character cannot start in (or without the object to grab) is the scene
-    // file's mistake: say which file.
-    const std::string what = e.what();
-    const bool sceneMistake = what.rfind("door scene", 0) == 0 || what.rfind("scene", 0) == 0 || what.rfind("grab task: expected an obstacle", 0) == 0 ||
-                              what.rfind("grab task: '", 0) == 0;
-    if (sceneMistake) throw formats::InputError((job.scene_file.empty() ? std::string("the default scene (scenes/door.json)") : job.scene_file) + ": " + what);
-    throw;
-  }
+  const std::unique_ptr<learn::Task> built = makeJobTask(job, skeleton, taskOptions, scene);
   const learn::Task& task = *built;
   // The breadth-first search over every state first: a goal no sequence of actions reaches is
   // said at once, not after every epoch has run. A space too large for it (two arms) gives up
@@ -202,17 +275,11 @@ int runLearnJob(const LearnJob& job) {
   }
   if (search.result == learn::SearchResult::kNone) {
     if (job.quiet) return 1;
-    const auto* door = dynamic_cast<const learn::DoorTask*>(&task);
-    const bool pulled = door && door->pulled();
     for (const std::string& line : grid.scaled) std::cerr << job.label << ": grid for this body: " << line << "\n";
     std::cerr << job.label << ": unsolvable: no sequence of at most 64 of these actions reaches the goal for this body in this scene "
-              << "(breadth-first search over its " << task.stateCount() << " states); nothing learned or written. "
-              << (pulled ? "The door swings toward the character: the hand must hold its knob from where the body is clear of its swing "
-                           "(the paper's Biped pulls open a 0.9 m door with its knob at 1.1 m; docs/scene-file.md says why others fail)\n"
-                  : task.kind() == learn::TaskKind::kDoor ? "Try another --control, or a --scene with the knob within reach and the way through the door clear\n"
-                                                          : "Try another --control, or a --scene with the " + task.options().object +
-                                                                " within reach and room above it to lift it\n");
-    if (door) std::cerr << job.label << ": " << learn::reachReason(skeleton, taskOptions, scene, door->knobPosition()) << "\n";
+              << "(breadth-first search over its " << task.stateCount() << " states); nothing learned or written. " << task.unsolvableHint()
+              << "\n";
+    if (const std::string why = task.reachReason(scene); !why.empty()) std::cerr << job.label << ": " << why << "\n";
     return 1;
   }
   OutputsMade made;
@@ -241,10 +308,10 @@ int runLearnJob(const LearnJob& job) {
   for (std::size_t v = 0; v < results.size(); ++v) {
     learn::TrainingOptions seeded = job.training;
     seeded.seed = results[v].seed;
-    formats::ActionRecord record{&task, &job.character, &scene, &seeded, &results[v], static_cast<int>(v) + 1, shortestLength};
+    const formats::ActionFile file = formats::actionFileOf(task, job.character, scene, seeded, results[v], static_cast<int>(v) + 1, shortestLength);
     const std::string name = actionFileName(v);
     made.file(job.out + "/" + name);
-    formats::writeFileAtomically(job.out + "/" + name, formats::actionToJson(record).dump(2) + "\n");
+    formats::writeFileAtomically(job.out + "/" + name, formats::actionToJson(file).dump(2) + "\n");
     files.push_back(job.out + "/" + name);
   }
   made.file(job.out + "/curve.csv");
@@ -263,69 +330,9 @@ int runLearnJob(const LearnJob& job) {
   if (job.quiet) {
     return main.solved ? 0 : 1;
   } else if (job.json) {
-    nlohmann::ordered_json s;
-    s["task"] = learn::taskKindName(task.kind());
-    s["control"] = learn::controlName(taskOptions.control);
-    s["seed"] = main.seed;
-    s["solved"] = main.solved;
-    s["states"] = task.stateCount();
-    if (task.kind() == learn::TaskKind::kDoor) {
-      s["grid"] = {{"step_degrees", taskOptions.step_degrees},
-                   {"walk_step_cm", taskOptions.walk_step_m * 100.0f},
-                   {"palm_step_cm", taskOptions.palm_step_m * 100.0f},
-                   {"wall_distance", scene.wall_distance},
-                   {"scaled", grid.scaled}};
-    }
-    s["actions_per_state"] = task.actionCount();
-    s["epochs_to_solution"] = main.solved ? nlohmann::ordered_json(main.epochs_to_solution) : nlohmann::ordered_json(nullptr);
-    s["epochs_run"] = main.epochs_run;
-    s["solution_length"] = main.solved ? nlohmann::ordered_json(main.solution_length) : nlohmann::ordered_json(nullptr);
-    s["shortest_possible"] = shortestLength > 0 ? nlohmann::ordered_json(shortestLength) : nlohmann::ordered_json(nullptr);
-    s["wall_seconds"] = main.wall_seconds;
-    s["states_visited"] = main.states_visited;
-    s["q_table"] = {{"kind", main.q_sparse ? "sparse" : "dense"}, {"rows", main.q_rows}, {"bytes", main.q_bytes}};
-    s["memo"] = {{"kind", main.memo_sparse ? "sparse" : "dense"}, {"bytes", main.memo_bytes}};
-    nlohmann::ordered_json variants = nlohmann::ordered_json::array();
-    for (std::size_t v = 0; v < results.size(); ++v) {
-      variants.push_back({{"file", files[v]},
-                          {"seed", results[v].seed},
-                          {"solved", results[v].solved},
-                          {"solution_length", results[v].solution_length},
-                          {"epochs_to_solution", results[v].epochs_to_solution},
-                          {"edit_distance_to_first", learn::editDistance(results[v].solution.actions, main.solution.actions)}});
-    }
-    s["variants"] = variants;
-    s["files"] = files;
-    std::cout << s.dump(2) << "\n";
+    printJsonSummary(task, taskOptions, scene, grid, results, files, shortestLength);
   } else {
-    std::ostringstream out;
-    out << job.label << ": " << (task.kind() == learn::TaskKind::kGrab ? "grab task, " : "") << learn::controlName(taskOptions.control)
-        << " control, seed " << main.seed << ": ";
-    if (main.solved) {
-      out << "solved in " << main.epochs_to_solution << " epochs (" << secondsText(main.wall_seconds) << " s), "
-          << main.solution_length << " actions";
-      if (shortestLength > 0) out << " (shortest possible " << shortestLength << ")";
-      if (search.result == learn::SearchResult::kUnknown) out << " (shortest possible unknown)";
-    } else {
-      out << "not solved in " << main.epochs_run << " epochs (" << secondsText(main.wall_seconds) << " s)";
-    }
-    out << "\n";
-    for (const std::string& line : grid.scaled) out << "  grid for this body: " << line << "\n";
-    out << "  states " << task.stateCount() << ", actions per state " << task.actionCount() << ", states visited "
-        << main.states_visited << "\n";
-    out << "  " << (main.solved ? "actions: " : "best attempt: ") << actionList(task, main.solution) << "\n";
-    for (std::size_t v = 1; v < results.size(); ++v) {
-      out << "  variant " << v + 1 << " (seed " << results[v].seed << "): " << results[v].solution_length
-          << " actions, edit distance " << learn::editDistance(results[v].solution.actions, main.solution.actions)
-          << " from the first: " << actionList(task, results[v].solution) << "\n";
-    }
-    if (static_cast<int>(results.size()) < job.variants) {
-      out << "  found " << results.size() << " distinct solutions of the " << job.variants << " asked for\n";
-    }
-    out << "  wrote";
-    for (std::size_t k = 0; k < files.size(); ++k) out << (k ? ", " : " ") << files[k];
-    out << "\n";
-    std::cout << out.str();
+    printSummary(job, task, taskOptions, grid, search, results, files, shortestLength);
   }
   if (!main.solved && mainFound) {
     std::cerr << job.label << ": the solution found bakes with a collision (said above), so it is not counted; wrote it, marked unsolved, to "

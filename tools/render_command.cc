@@ -12,7 +12,7 @@
 
 #include <glm/gtc/quaternion.hpp>
 
-#include "formats/action_json.h"
+#include "formats/action_task.h"
 #include "formats/atomic_file.h"
 #include "formats/gltf_pose.h"
 #include "formats/render.h"
@@ -100,9 +100,9 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
   RenderResult result;
   const bool action = endsWith(input, ".json");
   if (action) {
-    const formats::LoadedAction a = formats::readActionJson(input);
+    const formats::LoadedAction a = formats::loadAction(input);
     learn::BakeReport report;
-    const MotionClip clip = learn::bakeRecorded(*a.task, a.recorded, {}, &report);
+    const MotionClip clip = learn::bakeRecorded(*a.task, a.file.recorded, {}, &report);
     const Skeleton& s = a.task->skeleton();
     const Scene& scene = a.task->world().scene();
     const int knob = scene.findObject("knob"), door = scene.findObject("door");
@@ -121,7 +121,7 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
       wayLo = glm::min(wayLo, clip.translation(f, 0));
       wayHi = glm::max(wayHi, clip.translation(f, 0));
     }
-    const float reach = a.character.height;
+    const float reach = a.file.character.height;
     auto nearTheWay = [&](const Obb& box) {
       for (int k = 0; k < 3; k += 2) {
         float extent = 0;
@@ -132,7 +132,7 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
     };
     // The hand of the arm that opens the door, in its own colour.
     const RoleMap roles = mapRoles(s);
-    const int hand = roles.joint(Role::kHand, a.task_options.arm);
+    const int hand = roles.joint(Role::kHand, a.file.options.arm);
     for (int f : chosen) {
       poseAtFrame(s, clip, f, pose);
       formats::RenderFrame rf;
@@ -158,7 +158,7 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
                   target ? formats::RenderRole::kTarget : formats::RenderRole::kScenery, rf.triangles, i);
       }
       const float degrees = hinge >= 0 ? glm::degrees(angles[hinge]) : 0.0f;
-      if (const std::optional<Obb> goal = inCharacterFrame(a.scene).goal) {
+      if (const std::optional<Obb> goal = inCharacterFrame(a.file.scene).goal) {
         // The goal region's outline on the floor (drawn, as everything here, in the character's frame).
         const Obb& g = *goal;
         formats::RenderMark region;
@@ -175,7 +175,7 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
       if (f == report.touch_frame) {
         rf.note = a.task->kind() == learn::TaskKind::kGrab ? "grasp" : "touch";
         rf.highlight = true;
-        const int touched = a.task->kind() == learn::TaskKind::kGrab ? scene.findObject(a.task_options.object) : knob;
+        const int touched = a.task->kind() == learn::TaskKind::kGrab ? scene.findObject(a.file.options.object) : knob;
         if (touched >= 0) {
           rf.marks.push_back({{}, worldBox(scene, touched, angles, offsets).center, a.task->kind() == learn::TaskKind::kGrab ? "grasp" : "touch",
                               {0.85f, 0.15f, 0.1f}});
@@ -206,8 +206,8 @@ RenderResult renderFile(const std::string& input, const RenderRequest& request) 
     }
     o.heading = {0, 0, 1};
     o.floor_y = 0;
-    o.size_hint = a.character.height;
-    o.title = std::string("kine: ") + learn::controlName(a.task_options.control) + " " + learn::taskKindName(a.task->kind()) + " action";
+    o.size_hint = a.file.character.height;
+    o.title = std::string("kine: ") + learn::controlName(a.file.options.control) + " " + learn::taskKindName(a.task->kind()) + " action";
     result.touch_frame = report.touch_frame;
   } else {
     RigOptions rigOptions = request.rig;

@@ -9,7 +9,7 @@
 #include <memory>
 #include <system_error>
 
-#include "formats/action_json.h"
+#include "formats/action_task.h"
 #include "formats/atomic_file.h"
 #include "formats/detail/input_file.h"
 #include "formats/gltf.h"
@@ -45,11 +45,11 @@ std::string frameSummary(int frames, double fps) {
 // The learned action baked (as kine export does) into an in-memory GLB with its door scene,
 // and its learning curve when kine learn's curve.csv lies beside it.
 view::PageInput actionPage(const std::string& path, float fps, view::Curve& curve) {
-  const formats::LoadedAction a = formats::readActionJson(path);
+  const formats::LoadedAction a = formats::loadAction(path);
   learn::BakeOptions bake;
   bake.fps = fps;
   learn::BakeReport report;
-  const MotionClip clip = learn::bakeRecorded(*a.task, a.recorded, bake, &report);
+  const MotionClip clip = learn::bakeRecorded(*a.task, a.file.recorded, bake, &report);
   formats::GltfWriteOptions o;
   o.binary = true;
   o.generator = std::string("kine ") + KINE_VERSION;
@@ -59,11 +59,11 @@ view::PageInput actionPage(const std::string& path, float fps, view::Curve& curv
   page.fps = fps;
   page.touch_frame = report.touch_frame;
   page.door_open_frame = report.door_open_frame;
-  page.summary = std::string(learn::controlName(a.task_options.control)) + " control, seed " + std::to_string(a.seed) + ", " +
-                 std::to_string(a.recorded.actions.size()) + " actions" + (a.solved ? "" : " (not solved)") + "; " +
+  page.summary = std::string(learn::controlName(a.file.options.control)) + " control, seed " + std::to_string(a.file.learning.seed) + ", " +
+                 std::to_string(a.file.recorded.actions.size()) + " actions" + (a.file.solved ? "" : " (not solved)") + "; " +
                  frameSummary(report.frames, fps);
   if (report.touch_frame >= 0) {
-    page.summary += (a.task->kind() == learn::TaskKind::kGrab ? "; closes the hand on the " + a.task_options.object + " at frame "
+    page.summary += (a.task->kind() == learn::TaskKind::kGrab ? "; closes the hand on the " + a.file.options.object + " at frame "
                                                               : std::string("; touches the knob at frame ")) +
                     std::to_string(report.touch_frame);
   }

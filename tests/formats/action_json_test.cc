@@ -10,7 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include "formats/action_task.h"
 #include "formats/input_error.h"
+#include "learn/door_task.h"
 
 namespace kine::formats {
 namespace {
@@ -28,7 +30,7 @@ struct Learned {
   learn::TrainingOptions training;
   learn::DoorTask task;
   learn::TrainingResult result = learn::train(task, training);
-  nlohmann::ordered_json json() const { return actionToJson({&task, &character, &scene, &training, &result, 1, 5}); }
+  nlohmann::ordered_json json() const { return actionToJson(actionFileOf(task, character, scene, training, result, 1, 5)); }
 };
 
 TEST(ActionJson, CarriesTheContractFields) {
@@ -100,7 +102,7 @@ std::string writeFile(const std::string& name, const std::string& text) {
 
 std::string readError(const std::string& path) {
   try {
-    readActionJson(path);
+    loadAction(path);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -112,17 +114,17 @@ TEST(ActionJson, ReadsBackWhatEachControlWrote) {
     const Learned l(control);
     ASSERT_TRUE(l.result.solved) << learn::controlName(control);
     const std::string path = writeFile(std::string("roundtrip-") + learn::controlName(control) + ".json", l.json().dump(2));
-    const LoadedAction a = readActionJson(path);
-    EXPECT_EQ(a.version, kActionFormatVersion);
-    EXPECT_EQ(a.task_options.control, control);
-    EXPECT_EQ(a.recorded.actions, l.result.solution.actions) << learn::controlName(control);
-    EXPECT_TRUE(a.recorded.reaches_goal);
-    EXPECT_EQ(a.seed, 1u);
+    const LoadedAction a = loadAction(path);
+    EXPECT_EQ(a.file.version, kActionFormatVersion);
+    EXPECT_EQ(a.file.options.control, control);
+    EXPECT_EQ(a.file.recorded.actions, l.result.solution.actions) << learn::controlName(control);
+    EXPECT_TRUE(a.file.recorded.reaches_goal);
+    EXPECT_EQ(a.file.learning.seed, 1u);
     // Every recorded value reads back to the float the task computed, to the bit.
     const learn::RecordedAction want = learn::recordSolution(l.task, l.result.solution);
-    ASSERT_EQ(a.recorded.poses.size(), want.poses.size());
+    ASSERT_EQ(a.file.recorded.poses.size(), want.poses.size());
     for (std::size_t k = 0; k < want.poses.size(); ++k) {
-      const learn::RecordedPose &got = a.recorded.poses[k], &truth = want.poses[k];
+      const learn::RecordedPose &got = a.file.recorded.poses[k], &truth = want.poses[k];
       EXPECT_EQ(got.event, truth.event) << k;
       for (int c = 0; c < 3; ++c) EXPECT_EQ(got.root[c], truth.root[c]) << k;
       ASSERT_EQ(got.joints.size(), truth.joints.size());
@@ -132,9 +134,9 @@ TEST(ActionJson, ReadsBackWhatEachControlWrote) {
         for (int d = 0; d < t.count; ++d) EXPECT_EQ(g->radians[d], t.radians[d]) << learn::controlName(control) << " pose " << k;
       }
     }
-    ASSERT_EQ(a.recorded.fixed.size(), 1u);
-    EXPECT_EQ(a.recorded.fixed[0].radians[0], want.fixed[0].radians[0]);
-    EXPECT_TRUE(learn::verifyRecorded(*a.task, a.recorded).ok);
+    ASSERT_EQ(a.file.recorded.fixed.size(), 1u);
+    EXPECT_EQ(a.file.recorded.fixed[0].radians[0], want.fixed[0].radians[0]);
+    EXPECT_TRUE(learn::verifyRecorded(*a.task, a.file.recorded).ok);
   }
 }
 
@@ -163,17 +165,17 @@ std::string first(const Learned& l) { return l.task.action(l.result.solution.act
 
 TEST(ActionJson, AnEditedPoseIsReadAsWrittenAndVerifyingSaysWhereItDiffers) {
   const Learned l;
-  const LoadedAction unedited = readActionJson(writeFile("verify-unedited.json", l.json().dump(2)));
-  EXPECT_TRUE(learn::verifyRecorded(*unedited.task, unedited.recorded).ok);
+  const LoadedAction unedited = loadAction(writeFile("verify-unedited.json", l.json().dump(2)));
+  EXPECT_TRUE(learn::verifyRecorded(*unedited.task, unedited.file.recorded).ok);
 
   nlohmann::ordered_json j = l.json();
   j["actions"][0]["joints"]["Bip01 R Forearm"]["flexion"] = 40;
-  const LoadedAction edited = readActionJson(writeFile("verify-edited.json", j.dump(2)));
-  const std::vector<learn::JointAngles>& joints = edited.recorded.poses[1].joints;
+  const LoadedAction edited = loadAction(writeFile("verify-edited.json", j.dump(2)));
+  const std::vector<learn::JointAngles>& joints = edited.file.recorded.poses[1].joints;
   const auto forearm = std::find_if(joints.begin(), joints.end(), [&](const learn::JointAngles& a) { return a.joint == l.task.arm().middle; });
   ASSERT_NE(forearm, joints.end());
   EXPECT_FLOAT_EQ(forearm->radians[0], 40.0f * 3.14159265f / 180.0f);  // what gets baked
-  const learn::Verification v = learn::verifyRecorded(*edited.task, edited.recorded);
+  const learn::Verification v = learn::verifyRecorded(*edited.task, edited.file.recorded);
   EXPECT_FALSE(v.ok);
   EXPECT_EQ(v.step, 1);
   EXPECT_NE(v.why.find("Bip01 R Forearm flexion is 40 degrees; the task simulates 0"), std::string::npos) << v.why;
@@ -181,36 +183,36 @@ TEST(ActionJson, AnEditedPoseIsReadAsWrittenAndVerifyingSaysWhereItDiffers) {
   // An illegal move is read (the poses are what they are); verifying says it is illegal.
   nlohmann::ordered_json illegal = l.json();
   illegal["actions"][0]["name"] = "arm down";
-  const LoadedAction down = readActionJson(writeFile("verify-illegal.json", illegal.dump(2)));
-  const learn::Verification d = learn::verifyRecorded(*down.task, down.recorded);
+  const LoadedAction down = loadAction(writeFile("verify-illegal.json", illegal.dump(2)));
+  const learn::Verification d = learn::verifyRecorded(*down.task, down.file.recorded);
   EXPECT_FALSE(d.ok);
   EXPECT_NE(d.why.find("action 1 'arm down' is not a legal move"), std::string::npos) << d.why;
 
   // A root moved, the hanging arm lifted, the goal claimed where the actions stop short.
   nlohmann::ordered_json moved = l.json();
   moved["actions"][1]["root"][2] = 5;
-  const LoadedAction m = readActionJson(writeFile("verify-root.json", moved.dump(2)));
+  const LoadedAction m = loadAction(writeFile("verify-root.json", moved.dump(2)));
   const std::string second = moved["actions"][1]["name"];
-  EXPECT_NE(learn::verifyRecorded(*m.task, m.recorded).why.find("after action 2 '" + second + "': the root is at"), std::string::npos);
+  EXPECT_NE(learn::verifyRecorded(*m.task, m.file.recorded).why.find("after action 2 '" + second + "': the root is at"), std::string::npos);
   nlohmann::ordered_json fixed = l.json();
   fixed["fixed_joints"]["Bip01 L UpperArm"]["abduction"] = 0;
-  const LoadedAction f = readActionJson(writeFile("verify-fixed.json", fixed.dump(2)));
-  EXPECT_NE(learn::verifyRecorded(*f.task, f.recorded).why.find("in the fixed joints: Bip01 L UpperArm abduction is 0 degrees; the task holds it at -90"),
+  const LoadedAction f = loadAction(writeFile("verify-fixed.json", fixed.dump(2)));
+  EXPECT_NE(learn::verifyRecorded(*f.task, f.file.recorded).why.find("in the fixed joints: Bip01 L UpperArm abduction is 0 degrees; the task holds it at -90"),
             std::string::npos)
-      << learn::verifyRecorded(*f.task, f.recorded).why;
+      << learn::verifyRecorded(*f.task, f.file.recorded).why;
   // A joint the task does not move, turned: read (and baked), and verifying says so.
   nlohmann::ordered_json head = l.json();
   head["start"]["joints"]["Bip01 Head"] = {{"flexion", 0}, {"lateral_bend", 0}, {"twist", 0}};
   for (auto& a : head["actions"]) a["joints"]["Bip01 Head"] = {{"flexion", 0}, {"lateral_bend", 0}, {"twist", 30}};
-  const LoadedAction hd = readActionJson(writeFile("verify-head.json", head.dump(2)));
-  EXPECT_NE(learn::verifyRecorded(*hd.task, hd.recorded).why.find("after action 1 '" + first(l) + "': Bip01 Head twist is 30 degrees; the task does not move it (0)"),
+  const LoadedAction hd = loadAction(writeFile("verify-head.json", head.dump(2)));
+  EXPECT_NE(learn::verifyRecorded(*hd.task, hd.file.recorded).why.find("after action 1 '" + first(l) + "': Bip01 Head twist is 30 degrees; the task does not move it (0)"),
             std::string::npos)
-      << learn::verifyRecorded(*hd.task, hd.recorded).why;
+      << learn::verifyRecorded(*hd.task, hd.file.recorded).why;
   nlohmann::ordered_json shorter = l.json();
   shorter["actions"].erase(shorter["actions"].size() - 1);
-  const LoadedAction sh = readActionJson(writeFile("verify-short.json", shorter.dump(2)));
-  EXPECT_NE(learn::verifyRecorded(*sh.task, sh.recorded).why.find("the re-simulated actions end before it"), std::string::npos)
-      << learn::verifyRecorded(*sh.task, sh.recorded).why;
+  const LoadedAction sh = loadAction(writeFile("verify-short.json", shorter.dump(2)));
+  EXPECT_NE(learn::verifyRecorded(*sh.task, sh.file.recorded).why.find("the re-simulated actions end before it"), std::string::npos)
+      << learn::verifyRecorded(*sh.task, sh.file.recorded).why;
 }
 
 // A malformed action.json: the learned file edited at one place. The edit writes "@@" where the
@@ -375,6 +377,68 @@ TEST(ActionJson, TheSameFileUnchangedReadsBack) {
   // The table above edits this file; unedited, it must read (else every case proves nothing).
   const Learned l;
   EXPECT_EQ(readError(writeFile("unedited-action.json", l.json().dump(2))), "no error");
+}
+
+}  // namespace
+}  // namespace kine::formats
+
+namespace kine::formats {
+namespace {
+
+// The value written, read back and written again gives the same bytes: every field the writer
+// serialises is one the reader returns.
+TEST(ActionFile, RoundTripsAsAValue) {
+  for (const learn::Control control : {learn::Control::kFk, learn::Control::kIk}) {
+    const Learned l(control);
+    const ActionFile written = actionFileOf(l.task, l.character, l.scene, l.training, l.result, 1, 5);
+    const std::string text = actionToJson(written).dump(2);
+    const std::string path = writeFile(std::string("value-") + learn::controlName(control) + ".json", text);
+    const ActionFile read = readActionFile(path);
+    EXPECT_FALSE(read.resimulate);
+    EXPECT_EQ(read.version, kActionFormatVersion);
+    EXPECT_EQ(read.action_names, written.action_names);
+    EXPECT_EQ(read.event_words, written.event_words);
+    EXPECT_EQ(read.event_field, "door");
+    EXPECT_EQ(read.recorded.actions, written.recorded.actions);
+    EXPECT_EQ(read.stats.states, written.stats.states);
+    EXPECT_EQ(read.stats.shortest_possible, 5);
+    EXPECT_EQ(read.knob, written.knob);
+    EXPECT_EQ(actionToJson(read).dump(2), text) << learn::controlName(control);
+  }
+}
+
+// The reader makes no task: the loader makes it from the value's options, the task kine learn
+// made (the same states and actions).
+TEST(ActionFile, TheLoaderMakesTheTaskTheOptionsDescribe) {
+  const Learned l;
+  const LoadedAction a = loadAction(writeFile("value-task.json", l.json().dump(2)));
+  ASSERT_NE(a.task, nullptr);
+  EXPECT_EQ(a.task->kind(), learn::TaskKind::kDoor);
+  EXPECT_EQ(a.task->stateCount(), l.task.stateCount());
+  EXPECT_EQ(a.task->actionCount(), l.task.actionCount());
+  for (std::size_t k = 0; k < a.file.recorded.actions.size(); ++k) {
+    EXPECT_EQ(a.task->action(a.file.recorded.actions[k]).name, a.file.action_names[k]);
+  }
+}
+
+// A version-1 file is read as a value marked to be re-simulated; the loader replays it on the
+// task and keeps the simulation's poses.
+TEST(ActionFile, AVersionOneFileIsMarkedAndReplayedByTheLoader) {
+  const Learned l;
+  nlohmann::ordered_json j = l.json();
+  j["version"] = 1;
+  const std::string path = writeFile("value-v1.json", j.dump(2));
+  const ActionFile read = readActionFile(path);
+  EXPECT_TRUE(read.resimulate);
+  EXPECT_EQ(read.version, 1);
+  EXPECT_TRUE(read.recorded.poses.empty());
+  EXPECT_EQ(read.recorded.actions, l.result.solution.actions);
+  const LoadedAction a = loadAction(path);
+  EXPECT_FALSE(a.file.resimulate);
+  const learn::RecordedAction want = learn::recordSolution(l.task, l.result.solution);
+  ASSERT_EQ(a.file.recorded.poses.size(), want.poses.size());
+  for (std::size_t k = 0; k < want.poses.size(); ++k) EXPECT_EQ(a.file.recorded.poses[k].root, want.poses[k].root) << k;
+  EXPECT_TRUE(learn::verifyRecorded(*a.task, a.file.recorded).ok);
 }
 
 }  // namespace

@@ -17,7 +17,7 @@
 
 #include <gtest/gtest.h>
 
-#include "formats/action_json.h"
+#include "formats/action_task.h"
 #include "formats/bvh.h"
 #include "formats/gltf.h"
 #include "formats/input_error.h"
@@ -72,7 +72,7 @@ void readWith(const RegressCase& c) {
   } else if (c.reader == "gltf") {
     (void)readGltf(path);  // .glb or .gltf by the file's extension, as the CLI does
   } else if (c.reader == "action_json") {
-    (void)readActionJson(path);
+    (void)loadAction(path);
   } else if (c.reader == "character_json") {
     (void)readBipedJson(path);
   } else if (c.reader == "scene_json") {
