@@ -23,7 +23,9 @@ add_executable(learn_tests
   learn/door_task_two_arms_test.cc
   learn/pulled_door_test.cc
   learn/grab_task_test.cc
+  learn/make_task_test.cc
   learn/q_table_test.cc
+  learn/recorded_test.cc
   learn/state_memo_test.cc
   learn/state_space_test.cc
   learn/trainer_test.cc
