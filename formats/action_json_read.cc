@@ -548,6 +548,12 @@ void checkVersion1(const std::string& path, const learn::Task& task, const learn
   }
   file.recorded = std::move(simulated);
   file.resimulate = false;
+  // The words the task gives the simulation's events, as a version-2 file has them.
+  const std::vector<learn::RecordedPose>& poses = file.recorded.poses;
+  file.event_words.assign(1, task.eventWord(learn::EventStage::kBefore, learn::EventStage::kBefore, true));
+  for (std::size_t k = 1; k < poses.size(); ++k) {
+    file.event_words.push_back(task.eventWord(learn::eventStage(poses[k - 1]), learn::eventStage(poses[k]), false));
+  }
 }
 
 }  // namespace kine::formats

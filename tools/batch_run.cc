@@ -311,6 +311,108 @@ std::vector<std::size_t> selectJobs(const BatchPlan& plan, const BatchRunOptions
   return selected;
 }
 
+// The progress line: jobs finished of those to run, failed and running.
+void showProgress(ProgressLine& progress, std::size_t reported, std::size_t total, std::chrono::steady_clock::time_point start, std::size_t failed,
+                  int running) {
+  ProgressState s;
+  s.label = "kine batch run";
+  s.unit = "jobs finished";
+  s.done = static_cast<long long>(reported);
+  s.total = static_cast<long long>(total);
+  s.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  s.details = std::to_string(failed) + " failed, " + std::to_string(running) + " running";
+  progress.show(s);
+}
+
+// A run's figures: what was solved and skipped, the heap peaks of the jobs run, the process's
+// peak, the rate.
+struct RunSummary {
+  std::size_t solved = 0, skipped = 0;
+  std::vector<std::int64_t> heaps;  // sorted
+  std::int64_t rss = 0;
+  double wall = 0.0, perMinute = 0.0;
+};
+
+RunSummary summarise(const std::vector<Outcome>& outcomes, std::size_t ran, double wall) {
+  RunSummary r;
+  r.wall = wall;
+  for (const Outcome& o : outcomes) {
+    r.solved += o.result == "solved";
+    r.skipped += o.skipped;
+    if (!o.skipped) r.heaps.push_back(o.heap_bytes);
+  }
+  std::sort(r.heaps.begin(), r.heaps.end());
+  r.rss = processPeakRssBytes();
+  r.perMinute = ran == 0 || wall <= 0 ? 0.0 : static_cast<double>(ran) / wall * 60.0;
+  return r;
+}
+
+// --json: the run's summary object.
+void printRunJson(const BatchPlan& plan, const std::vector<std::size_t>& selected, const std::vector<std::size_t>& todo,
+                  const std::vector<Outcome>& outcomes, int workers, const RunSummary& summary) {
+  const std::size_t solved = summary.solved, skipped = summary.skipped;
+  const double wall = summary.wall, perMinute = summary.perMinute;
+  const std::int64_t rss = summary.rss;
+  nlohmann::ordered_json s;
+  s["jobs"] = selected.size();
+  s["ran"] = todo.size();
+  s["skipped"] = skipped;
+  s["solved"] = solved;
+  s["failed"] = selected.size() - solved;
+  s["workers"] = todo.empty() ? 0 : workers;
+  s["wall_seconds"] = wall;
+  s["jobs_per_minute"] = perMinute;
+  s["process_peak_rss_bytes"] = rss;
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const Outcome& o : outcomes) {
+    const BatchJob& job = plan.jobs[o.job];
+    nlohmann::ordered_json j;
+    j["index"] = job.index;
+    j["name"] = jobName(plan, job);
+    j["seed"] = job.seed;
+    j["out"] = job.out;
+    j["result"] = o.result;
+    j["skipped"] = o.skipped;
+    j["solution_length"] = o.solution_length;
+    if (!o.skipped) {
+      j["wall_seconds"] = o.wall_seconds;
+      j["heap_peak_bytes"] = o.heap_bytes;
+    }
+    if (!o.message.empty()) j["message"] = o.message;
+    list.push_back(j);
+  }
+  s["results"] = list;
+  std::cout << s.dump(2) << "\n";
+}
+
+// The run's summary lines on stdout.
+void printRun(const std::string& dir, const BatchPlan& plan, const std::vector<std::size_t>& selected, const std::vector<std::size_t>& todo,
+              const std::vector<Outcome>& outcomes, int workers, const RunSummary& summary) {
+  const std::size_t solved = summary.solved, skipped = summary.skipped;
+  const double wall = summary.wall, perMinute = summary.perMinute;
+  const std::int64_t rss = summary.rss;
+  const std::vector<std::int64_t>& heaps = summary.heaps;
+  std::ostringstream out;
+  out << "kine batch run: " << selected.size() << " of " << plan.jobs.size() << " jobs in " << dir << ": " << solved << " solved, "
+      << selected.size() - solved << " failed";
+  if (skipped > 0) out << " (" << skipped << " done before with the same inputs, skipped)";
+  out << "\n";
+  if (!todo.empty()) {
+    char rate[160];
+    std::snprintf(rate, sizeof rate, "  ran %zu on %d worker%s in %s (%.0f jobs per minute)", todo.size(), workers, workers == 1 ? "" : "s",
+                  seconds(wall).c_str(), perMinute);
+    out << rate << "\n";
+    if (!heaps.empty()) {
+      out << "  memory: heap peak per job " << megabytes(heaps[heaps.size() / 2]) << " median, " << megabytes(heaps.back())
+          << " max; process peak resident " << megabytes(rss) << "\n";
+    }
+  }
+  for (const Outcome& o : outcomes) {
+    if (o.result != "solved") out << "  failed: " << describe(plan, o) << "\n";
+  }
+  std::cout << out.str();
+}
+
 }  // namespace
 
 int availableCpus() {
@@ -419,86 +521,20 @@ int runBatch(const std::string& dir, const BatchRunOptions& options) {
       }
       outcomes.push_back(std::move(o));
     }
-    if (progress.enabled()) {
-      ProgressState s;
-      s.label = "kine batch run";
-      s.unit = "jobs finished";
-      s.done = static_cast<long long>(reported);
-      s.total = static_cast<long long>(todo.size());
-      s.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      s.details = std::to_string(failed) + " failed, " + std::to_string(now) + " running";
-      progress.show(s);
-    }
+    if (progress.enabled()) showProgress(progress, reported, todo.size(), start, failed, now);
   }
   for (std::thread& t : pool) t.join();
   progress.clear();
 
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::sort(outcomes.begin(), outcomes.end(), [](const Outcome& a, const Outcome& b) { return a.job < b.job; });
-  std::vector<std::int64_t> heaps;
-  std::size_t solved = 0, skipped = 0;
-  for (const Outcome& o : outcomes) {
-    solved += o.result == "solved";
-    skipped += o.skipped;
-    if (!o.skipped) heaps.push_back(o.heap_bytes);
-  }
-  std::sort(heaps.begin(), heaps.end());
-  const std::int64_t rss = processPeakRssBytes();
-  const double perMinute = todo.empty() || wall <= 0 ? 0.0 : static_cast<double>(todo.size()) / wall * 60.0;
-
+  const RunSummary summary = summarise(outcomes, todo.size(), wall);
   if (options.json) {
-    nlohmann::ordered_json s;
-    s["jobs"] = selected.size();
-    s["ran"] = todo.size();
-    s["skipped"] = skipped;
-    s["solved"] = solved;
-    s["failed"] = selected.size() - solved;
-    s["workers"] = todo.empty() ? 0 : workers;
-    s["wall_seconds"] = wall;
-    s["jobs_per_minute"] = perMinute;
-    s["process_peak_rss_bytes"] = rss;
-    nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const Outcome& o : outcomes) {
-      const BatchJob& job = plan.jobs[o.job];
-      nlohmann::ordered_json j;
-      j["index"] = job.index;
-      j["name"] = jobName(plan, job);
-      j["seed"] = job.seed;
-      j["out"] = job.out;
-      j["result"] = o.result;
-      j["skipped"] = o.skipped;
-      j["solution_length"] = o.solution_length;
-      if (!o.skipped) {
-        j["wall_seconds"] = o.wall_seconds;
-        j["heap_peak_bytes"] = o.heap_bytes;
-      }
-      if (!o.message.empty()) j["message"] = o.message;
-      list.push_back(j);
-    }
-    s["results"] = list;
-    std::cout << s.dump(2) << "\n";
+    printRunJson(plan, selected, todo, outcomes, workers, summary);
   } else {
-    std::ostringstream out;
-    out << "kine batch run: " << selected.size() << " of " << plan.jobs.size() << " jobs in " << dir << ": " << solved << " solved, "
-        << selected.size() - solved << " failed";
-    if (skipped > 0) out << " (" << skipped << " done before with the same inputs, skipped)";
-    out << "\n";
-    if (!todo.empty()) {
-      char rate[160];
-      std::snprintf(rate, sizeof rate, "  ran %zu on %d worker%s in %s (%.0f jobs per minute)", todo.size(), workers, workers == 1 ? "" : "s",
-                    seconds(wall).c_str(), perMinute);
-      out << rate << "\n";
-      if (!heaps.empty()) {
-        out << "  memory: heap peak per job " << megabytes(heaps[heaps.size() / 2]) << " median, " << megabytes(heaps.back())
-            << " max; process peak resident " << megabytes(rss) << "\n";
-      }
-    }
-    for (const Outcome& o : outcomes) {
-      if (o.result != "solved") out << "  failed: " << describe(plan, o) << "\n";
-    }
-    std::cout << out.str();
+    printRun(dir, plan, selected, todo, outcomes, workers, summary);
   }
-  return solved == selected.size() ? 0 : 1;
+  return summary.solved == selected.size() ? 0 : 1;
 }
 
 std::vector<BatchJobState> batchJobStates(const std::string& dir, const BatchPlan& plan) {

@@ -439,6 +439,8 @@ TEST(ActionFile, AVersionOneFileIsMarkedAndReplayedByTheLoader) {
   ASSERT_EQ(a.file.recorded.poses.size(), want.poses.size());
   for (std::size_t k = 0; k < want.poses.size(); ++k) EXPECT_EQ(a.file.recorded.poses[k].root, want.poses[k].root) << k;
   EXPECT_TRUE(learn::verifyRecorded(*a.task, a.file.recorded).ok);
+  // Replayed, it is a whole value: written again, it is the version-2 file of the same action.
+  EXPECT_EQ(actionToJson(a.file).dump(2), l.json().dump(2));
 }
 
 }  // namespace
