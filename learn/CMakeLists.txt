@@ -4,6 +4,7 @@ add_library(kine_learn
   door_scene.cc
   door_task.cc
   grab_task.cc
+  make_task.cc
   perform.cc
   task.cc
   exploration.cc

@@ -11,7 +11,7 @@
 #include <memory>
 #include <optional>
 
-#include "formats/action_json.h"
+#include "formats/action_task.h"
 #include "formats/atomic_file.h"
 #include "formats/gltf_pose.h"
 #include "kine/fk.h"
@@ -53,9 +53,9 @@ struct RenderArgs {
 // offsets, the goal, the touch and the door's swing; sets the options' framing and title.
 std::vector<render::Frame> actionFrames(const std::string& input, int frameCount, render::FilmstripOptions& o, RenderResult& result) {
   std::vector<render::Frame> frames;
-  const formats::LoadedAction a = formats::readActionJson(input);
+    const formats::LoadedAction a = formats::loadAction(input);
   learn::BakeReport report;
-  const MotionClip clip = learn::bakeRecorded(*a.task, a.recorded, {}, &report);
+    const MotionClip clip = learn::bakeRecorded(*a.task, a.file.recorded, {}, &report);
   const Skeleton& s = a.task->skeleton();
   const Scene& scene = a.task->world().scene();
   const int knob = scene.findObject("knob"), door = scene.findObject("door");
@@ -69,12 +69,12 @@ std::vector<render::Frame> actionFrames(const std::string& input, int frameCount
   std::vector<glm::vec3> offsets(scene.movers.size(), glm::vec3(0.0f));
   // The user's obstacles near the character's way (within its height of where its root goes)
   // are framed with it; those further away are scenery, drawn but not fitted.
-  const float reach = a.character.height;
+    const float reach = a.file.character.height;
   const bool doorTask = a.task->kind() == learn::TaskKind::kDoor;
   const std::vector<bool> framed = render::framedObjects(scene, clip, doorTask, reach);
   // The hand of the arm that opens the door, in its own colour.
   const RoleMap roles = mapRoles(s);
-  const int hand = roles.joint(Role::kHand, a.task_options.arm);
+    const int hand = roles.joint(Role::kHand, a.file.options.arm);
   for (int f : chosen) {
     poseAtFrame(s, clip, f, pose);
     render::Frame rf;
@@ -86,11 +86,11 @@ std::vector<render::Frame> actionFrames(const std::string& input, int frameCount
     render::appendSceneTriangles(scene, angles, offsets, framed, rf.triangles);
     const float degrees = hinge >= 0 ? glm::degrees(angles[hinge]) : 0.0f;
     // The goal region's outline on the floor (drawn, as everything here, in the character's frame).
-    if (const std::optional<Obb> goal = learn::inCharacterFrame(a.scene).goal) rf.marks.push_back(render::goalOutline(*goal));
+    if (const std::optional<Obb> goal = learn::inCharacterFrame(a.file.scene).goal) rf.marks.push_back(render::goalOutline(*goal));
     if (f == report.touch_frame) {
       rf.note = a.task->kind() == learn::TaskKind::kGrab ? "grasp" : "touch";
       rf.highlight = true;
-      const int touched = a.task->kind() == learn::TaskKind::kGrab ? scene.findObject(a.task_options.object) : knob;
+        const int touched = a.task->kind() == learn::TaskKind::kGrab ? scene.findObject(a.file.options.object) : knob;
       if (touched >= 0) {
         rf.marks.push_back({{}, worldBox(scene, touched, angles, offsets).center, a.task->kind() == learn::TaskKind::kGrab ? "grasp" : "touch",
                             {0.85f, 0.15f, 0.1f}});
@@ -106,8 +106,8 @@ std::vector<render::Frame> actionFrames(const std::string& input, int frameCount
   }
   o.heading = {0, 0, 1};
   o.floor_y = 0;
-  o.size_hint = a.character.height;
-  o.title = std::string("kine: ") + learn::controlName(a.task_options.control) + " " + learn::taskKindName(a.task->kind()) + " action";
+    o.size_hint = a.file.character.height;
+    o.title = std::string("kine: ") + learn::controlName(a.file.options.control) + " " + learn::taskKindName(a.task->kind()) + " action";
   result.touch_frame = report.touch_frame;
   return frames;
 }
