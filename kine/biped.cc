@@ -85,6 +85,95 @@ void validate(const BipedOptions& o) {
   }
 }
 
+namespace {
+// One arm (side 0 left, +X; 1 right, -X) under the last spine link: clavicle, upper arm,
+// forearm, hand and fingers. Palms face down (-Y) in the T-pose, thumbs forward (+Z).
+void addArm(Builder& b, const BipedOptions& o, int side, int lastSpine) {
+  const float H = o.height;
+  const BipedProportions& P = o.proportions;
+  const std::string& root = o.root_name;
+  const glm::vec3 X(1, 0, 0), Y(0, 1, 0), Z(0, 0, 1);
+  const float shoulderY = P.shoulder_height * H;
+  const float s = side == 0 ? 1.0f : -1.0f;
+  const std::string prefix = root + (side == 0 ? " L " : " R ");
+  const float clavX = 0.02f * H, shoulderX = 0.5f * P.shoulder_width * H;
+  const float elbowX = shoulderX + P.upper_arm * H, wristX = elbowX + P.forearm * H;
+  const int clavicle = b.add(prefix + "Clavicle", lastSpine, {s * clavX, shoulderY, 0},
+                             {dof("elevation", s * Z, -10, 30), dof("protraction", -s * Y, -15, 25)});
+  b.box(clavicle, {s * clavX, shoulderY - 0.015f * H, -0.015f * H}, {s * shoulderX, shoulderY + 0.015f * H, 0.015f * H});
+  const int upper = b.add(prefix + "UpperArm", clavicle, {s * shoulderX, shoulderY, 0},
+                          {dof("abduction", s * Z, -90, 90), dof("flexion", -s * Y, -90, 180),
+                           dof("twist", s * X, -90, 90)});
+  b.box(upper, {s * shoulderX, shoulderY - 0.025f * H, -0.025f * H}, {s * elbowX, shoulderY + 0.025f * H, 0.025f * H});
+  const int fore = b.add(prefix + "Forearm", upper, {s * elbowX, shoulderY, 0}, {dof("flexion", -s * Y, 0, 150)});
+  b.box(fore, {s * elbowX, shoulderY - 0.02f * H, -0.02f * H}, {s * wristX, shoulderY + 0.02f * H, 0.02f * H});
+  const int hand = b.add(prefix + "Hand", fore, {s * wristX, shoulderY, 0},
+                         {dof("flexion", -s * Z, -70, 80), dof("deviation", -s * Y, -30, 20),
+                          dof("twist", s * X, -80, 80)});
+  const float palm = 0.05f * H, handWidth = 0.055f * H, handTip = wristX + P.hand * H;
+  b.box(hand, {s * wristX, shoulderY - 0.01f * H, -0.5f * handWidth},
+        {s * (o.fingers > 0 ? wristX + palm : handTip), shoulderY + 0.01f * H, 0.5f * handWidth});
+  for (int f = 0; f < o.fingers; ++f) {
+    // The thumb (Finger0) sits forward and nearer the wrist once there are other fingers.
+    const bool thumb = f == 0 && o.fingers > 1;
+    const int others = thumb ? o.fingers - 1 : o.fingers;
+    const int slot = thumb ? 0 : (o.fingers > 1 ? f - 1 : 0);
+    const float z = thumb ? 0.5f * handWidth
+                          : (others > 1 ? 0.5f * handWidth * (1.0f - 2.0f * static_cast<float>(slot) / static_cast<float>(others - 1)) * 0.8f : 0.0f);
+    const float baseX = thumb ? wristX + 0.02f * H : wristX + palm;
+    const float length = thumb ? 0.04f * H : handTip - baseX;
+    const float width = thumb ? 0.018f * H : std::min(0.018f * H, handWidth / static_cast<float>(others));
+    const float linkLength = length / static_cast<float>(o.finger_links);
+    int p = hand;
+    for (int k = 0; k < o.finger_links; ++k) {
+      const float x = baseX + static_cast<float>(k) * linkLength;
+      const std::string name = prefix + "Finger" + std::to_string(f) + (k == 0 ? "" : std::to_string(k));
+      p = b.add(name, p, {s * x, shoulderY, z}, {dof("flexion", -s * Z, 0, 90)});
+      b.box(p, {s * x, shoulderY - 0.0075f * H, z - 0.5f * width}, {s * (x + linkLength), shoulderY + 0.0075f * H, z + 0.5f * width});
+    }
+    b.add(prefix + "Finger" + std::to_string(f) + "Nub", p, {s * (baseX + length), shoulderY, z});
+  }
+}
+
+// One leg (side 0 left, 1 right) hanging under the pelvis at its hip joint: thigh, calf, foot, toes.
+void addLeg(Builder& b, const BipedOptions& o, int side, int pelvis) {
+  const float H = o.height;
+  const BipedProportions& P = o.proportions;
+  const std::string& root = o.root_name;
+  const glm::vec3 X(1, 0, 0), Y(0, 1, 0), Z(0, 0, 1);
+  const float hipY = P.hip_height * H;
+  const float s = side == 0 ? 1.0f : -1.0f;
+  const std::string prefix = root + (side == 0 ? " L " : " R ");
+  const float x = s * 0.5f * P.hip_width * H;
+  const float kneeY = P.knee_height * H, ankleY = P.ankle_height * H;
+  const int thigh = b.add(prefix + "Thigh", pelvis, {x, hipY, 0},
+                          {dof("flexion", -X, -30, 120), dof("abduction", s * Z, -30, 45),
+                           dof("internal_rotation", -s * Y, -45, 45)});
+  b.box(thigh, {x - 0.045f * H, kneeY, -0.045f * H}, {x + 0.045f * H, hipY, 0.045f * H});
+  const int calf = b.add(prefix + "Calf", thigh, {x, kneeY, 0}, {dof("flexion", X, 0, 150)});
+  b.box(calf, {x - 0.03f * H, ankleY, -0.03f * H}, {x + 0.03f * H, kneeY, 0.03f * H});
+  const int foot = b.add(prefix + "Foot", calf, {x, ankleY, 0},
+                         {dof("dorsiflexion", -X, -50, 20), dof("inversion", -s * Z, -20, 30)});
+  const float heelZ = -0.23f * P.foot_length * H, ballZ = 0.56f * P.foot_length * H, tipZ = 0.77f * P.foot_length * H;
+  const float footWidth = 0.055f * H, toeY = 0.01f * H;
+  b.box(foot, {x - 0.5f * footWidth, 0, heelZ}, {x + 0.5f * footWidth, ankleY + 0.01f * H, o.toes > 0 ? ballZ : tipZ});
+  for (int t = 0; t < o.toes; ++t) {
+    const float width = footWidth / static_cast<float>(o.toes);
+    // Toe0 is the big toe, on the inside of the foot.
+    const float tx = x - s * (0.5f * footWidth - (static_cast<float>(t) + 0.5f) * width);
+    const float linkLength = (tipZ - ballZ) / static_cast<float>(o.toe_links);
+    int p = foot;
+    for (int k = 0; k < o.toe_links; ++k) {
+      const float z = ballZ + static_cast<float>(k) * linkLength;
+      const std::string name = prefix + "Toe" + std::to_string(t) + (k == 0 ? "" : std::to_string(k));
+      p = b.add(name, p, {tx, toeY, z}, {dof("flexion", X, -60, 40)});
+      b.box(p, {tx - 0.5f * width, 0, z}, {tx + 0.5f * width, 2 * toeY, z + linkLength});
+    }
+    b.add(prefix + "Toe" + std::to_string(t) + "Nub", p, {tx, toeY, tipZ});
+  }
+}
+}  // namespace
+
 RawSkeleton bipedDescription(const BipedOptions& o) {
   validate(o);
   const float H = o.height;
@@ -133,81 +222,9 @@ RawSkeleton bipedDescription(const BipedOptions& o) {
   b.box(head, {-0.045f * H, chinY, -0.055f * H}, {0.045f * H, H, 0.055f * H});
   b.add(root + " HeadNub", head, {0, H, 0});
 
-  // Arms, left (+X) then right (-X). Palms face down (-Y) in the T-pose, thumbs forward (+Z).
-  for (int side = 0; side < 2; ++side) {
-    const float s = side == 0 ? 1.0f : -1.0f;
-    const std::string prefix = root + (side == 0 ? " L " : " R ");
-    const float clavX = 0.02f * H, shoulderX = 0.5f * P.shoulder_width * H;
-    const float elbowX = shoulderX + P.upper_arm * H, wristX = elbowX + P.forearm * H;
-    const int clavicle = b.add(prefix + "Clavicle", lastSpine, {s * clavX, shoulderY, 0},
-                               {dof("elevation", s * Z, -10, 30), dof("protraction", -s * Y, -15, 25)});
-    b.box(clavicle, {s * clavX, shoulderY - 0.015f * H, -0.015f * H}, {s * shoulderX, shoulderY + 0.015f * H, 0.015f * H});
-    const int upper = b.add(prefix + "UpperArm", clavicle, {s * shoulderX, shoulderY, 0},
-                            {dof("abduction", s * Z, -90, 90), dof("flexion", -s * Y, -90, 180),
-                             dof("twist", s * X, -90, 90)});
-    b.box(upper, {s * shoulderX, shoulderY - 0.025f * H, -0.025f * H}, {s * elbowX, shoulderY + 0.025f * H, 0.025f * H});
-    const int fore = b.add(prefix + "Forearm", upper, {s * elbowX, shoulderY, 0}, {dof("flexion", -s * Y, 0, 150)});
-    b.box(fore, {s * elbowX, shoulderY - 0.02f * H, -0.02f * H}, {s * wristX, shoulderY + 0.02f * H, 0.02f * H});
-    const int hand = b.add(prefix + "Hand", fore, {s * wristX, shoulderY, 0},
-                           {dof("flexion", -s * Z, -70, 80), dof("deviation", -s * Y, -30, 20),
-                            dof("twist", s * X, -80, 80)});
-    const float palm = 0.05f * H, handWidth = 0.055f * H, handTip = wristX + P.hand * H;
-    b.box(hand, {s * wristX, shoulderY - 0.01f * H, -0.5f * handWidth},
-          {s * (o.fingers > 0 ? wristX + palm : handTip), shoulderY + 0.01f * H, 0.5f * handWidth});
-    for (int f = 0; f < o.fingers; ++f) {
-      // The thumb (Finger0) sits forward and nearer the wrist once there are other fingers.
-      const bool thumb = f == 0 && o.fingers > 1;
-      const int others = thumb ? o.fingers - 1 : o.fingers;
-      const int slot = thumb ? 0 : (o.fingers > 1 ? f - 1 : 0);
-      const float z = thumb ? 0.5f * handWidth
-                            : (others > 1 ? 0.5f * handWidth * (1.0f - 2.0f * static_cast<float>(slot) / static_cast<float>(others - 1)) * 0.8f : 0.0f);
-      const float baseX = thumb ? wristX + 0.02f * H : wristX + palm;
-      const float length = thumb ? 0.04f * H : handTip - baseX;
-      const float width = thumb ? 0.018f * H : std::min(0.018f * H, handWidth / static_cast<float>(others));
-      const float linkLength = length / static_cast<float>(o.finger_links);
-      int p = hand;
-      for (int k = 0; k < o.finger_links; ++k) {
-        const float x = baseX + static_cast<float>(k) * linkLength;
-        const std::string name = prefix + "Finger" + std::to_string(f) + (k == 0 ? "" : std::to_string(k));
-        p = b.add(name, p, {s * x, shoulderY, z}, {dof("flexion", -s * Z, 0, 90)});
-        b.box(p, {s * x, shoulderY - 0.0075f * H, z - 0.5f * width}, {s * (x + linkLength), shoulderY + 0.0075f * H, z + 0.5f * width});
-      }
-      b.add(prefix + "Finger" + std::to_string(f) + "Nub", p, {s * (baseX + length), shoulderY, z});
-    }
-  }
-
-  // Legs, left then right. Thighs hang under the pelvis at the hip joints.
-  for (int side = 0; side < 2; ++side) {
-    const float s = side == 0 ? 1.0f : -1.0f;
-    const std::string prefix = root + (side == 0 ? " L " : " R ");
-    const float x = s * 0.5f * P.hip_width * H;
-    const float kneeY = P.knee_height * H, ankleY = P.ankle_height * H;
-    const int thigh = b.add(prefix + "Thigh", pelvis, {x, hipY, 0},
-                            {dof("flexion", -X, -30, 120), dof("abduction", s * Z, -30, 45),
-                             dof("internal_rotation", -s * Y, -45, 45)});
-    b.box(thigh, {x - 0.045f * H, kneeY, -0.045f * H}, {x + 0.045f * H, hipY, 0.045f * H});
-    const int calf = b.add(prefix + "Calf", thigh, {x, kneeY, 0}, {dof("flexion", X, 0, 150)});
-    b.box(calf, {x - 0.03f * H, ankleY, -0.03f * H}, {x + 0.03f * H, kneeY, 0.03f * H});
-    const int foot = b.add(prefix + "Foot", calf, {x, ankleY, 0},
-                           {dof("dorsiflexion", -X, -50, 20), dof("inversion", -s * Z, -20, 30)});
-    const float heelZ = -0.23f * P.foot_length * H, ballZ = 0.56f * P.foot_length * H, tipZ = 0.77f * P.foot_length * H;
-    const float footWidth = 0.055f * H, toeY = 0.01f * H;
-    b.box(foot, {x - 0.5f * footWidth, 0, heelZ}, {x + 0.5f * footWidth, ankleY + 0.01f * H, o.toes > 0 ? ballZ : tipZ});
-    for (int t = 0; t < o.toes; ++t) {
-      const float width = footWidth / static_cast<float>(o.toes);
-      // Toe0 is the big toe, on the inside of the foot.
-      const float tx = x - s * (0.5f * footWidth - (static_cast<float>(t) + 0.5f) * width);
-      const float linkLength = (tipZ - ballZ) / static_cast<float>(o.toe_links);
-      int p = foot;
-      for (int k = 0; k < o.toe_links; ++k) {
-        const float z = ballZ + static_cast<float>(k) * linkLength;
-        const std::string name = prefix + "Toe" + std::to_string(t) + (k == 0 ? "" : std::to_string(k));
-        p = b.add(name, p, {tx, toeY, z}, {dof("flexion", X, -60, 40)});
-        b.box(p, {tx - 0.5f * width, 0, z}, {tx + 0.5f * width, 2 * toeY, z + linkLength});
-      }
-      b.add(prefix + "Toe" + std::to_string(t) + "Nub", p, {tx, toeY, tipZ});
-    }
-  }
+  // Arms, left (+X) then right (-X); legs, left then right.
+  for (int side = 0; side < 2; ++side) addArm(b, o, side, lastSpine);
+  for (int side = 0; side < 2; ++side) addLeg(b, o, side, pelvis);
   return b.take();
 }
 

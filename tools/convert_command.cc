@@ -272,6 +272,43 @@ std::vector<std::string> batchInputs(const std::string& in) {
   return files;
 }
 
+// Per input, whether its every output file is newer than it (a rerun keeps those); false for
+// an input already refused (`errors`) or whose times cannot be read.
+std::vector<bool> upToDateOutputs(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs,
+                                  const std::vector<std::string>& errors, const std::string& format) {
+  std::vector<bool> upToDate(inputs.size(), false);
+  std::error_code ec;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    if (!errors[k].empty()) continue;
+    const fs::file_time_type input = fs::last_write_time(inputs[k], ec);
+    if (ec) continue;
+    bool newer = true;
+    for (const std::string& f : filesWritten(outputs[k], format)) {
+      const fs::file_time_type output = fs::last_write_time(f, ec);
+      newer = newer && !ec && output > input;
+    }
+    upToDate[k] = newer;
+  }
+  return upToDate;
+}
+
+// Guesses: each different one once, with how many files it was made for.
+void printNotes(const std::vector<std::string>& inputs, const std::vector<std::vector<std::string>>& notes) {
+  std::map<std::string, std::pair<std::string, int>> noteFirst;
+  std::vector<std::string> noteOrder;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    for (const std::string& n : notes[k]) {
+      auto [it, fresh] = noteFirst.emplace(n, std::make_pair(inputs[k], 0));
+      if (fresh) noteOrder.push_back(n);
+      ++it->second.second;
+    }
+  }
+  for (const std::string& n : noteOrder) {
+    const auto& [first, count] = noteFirst[n];
+    std::cerr << first << ": " << n << (count > 1 ? " (and " + std::to_string(count - 1) + " more files alike)" : "") << "\n";
+  }
+}
+
 int convertMany(const ConvertArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   if (a.format.empty()) throw std::invalid_argument("--format: expected bvh, gltf, glb, ms or fbx for a folder of outputs, got none");
@@ -316,22 +353,8 @@ int convertMany(const ConvertArgs& a) {
 
   // A rerun (after Ctrl-C, or with files added) redoes only what is out of date, as make
   // does: an output whose every file is newer than its input is kept, unless --force.
-  std::vector<bool> upToDate(inputs.size(), false);
-  std::size_t skipped = 0;
-  if (!a.force) {
-    for (std::size_t k = 0; k < inputs.size(); ++k) {
-      if (!errors[k].empty()) continue;
-      const fs::file_time_type input = fs::last_write_time(inputs[k], ec);
-      if (ec) continue;
-      bool newer = true;
-      for (const std::string& f : filesWritten(outputs[k], a.format)) {
-        const fs::file_time_type output = fs::last_write_time(f, ec);
-        newer = newer && !ec && output > input;
-      }
-      upToDate[k] = newer;
-      skipped += newer;
-    }
-  }
+  const std::vector<bool> upToDate = a.force ? std::vector<bool>(inputs.size(), false) : upToDateOutputs(inputs, outputs, errors, a.format);
+  const std::size_t skipped = static_cast<std::size_t>(std::count(upToDate.begin(), upToDate.end(), true));
 
   std::vector<std::vector<std::string>> notes(inputs.size());
   std::atomic<std::size_t> next{0}, done{0};
@@ -369,20 +392,7 @@ int convertMany(const ConvertArgs& a) {
   for (std::thread& t : pool) t.join();
   progress.clear();
 
-  // Guesses: each different one once, with how many files it was made for.
-  std::map<std::string, std::pair<std::string, int>> noteFirst;
-  std::vector<std::string> noteOrder;
-  for (std::size_t k = 0; k < inputs.size(); ++k) {
-    for (const std::string& n : notes[k]) {
-      auto [it, fresh] = noteFirst.emplace(n, std::make_pair(inputs[k], 0));
-      if (fresh) noteOrder.push_back(n);
-      ++it->second.second;
-    }
-  }
-  for (const std::string& n : noteOrder) {
-    const auto& [first, count] = noteFirst[n];
-    std::cerr << first << ": " << n << (count > 1 ? " (and " + std::to_string(count - 1) + " more files alike)" : "") << "\n";
-  }
+  printNotes(inputs, notes);
   std::size_t failed = 0;
   for (const std::string& e : errors) {
     if (e.empty()) continue;

@@ -237,102 +237,51 @@ void inferByStructure(const Skeleton& s, RoleMap& m) {
 // else its parent: a head-top end). Along each arm the hand is the first joint that branches
 // into several fingers (else the leaf), the forearm and upper arm above it, and a joint between
 // the chest and the upper arm the clavicle.
-void inferByShape(const Skeleton& s, RoleMap& m) {
-  const int n = s.jointCount();
-  if (n < 10) return;
-  const Pose rest(s);
-  const auto at = [&](int j) { return rest.world[j].translation; };
-  const auto pathUp = [&](int from, int to) {  // from (inclusive) up to `to` (exclusive), or empty if `to` is no ancestor
-    std::vector<int> path;
-    for (int j = from; j >= 0 && j != to; j = s.parent(j)) path.push_back(j);
-    if (to >= 0 && (path.empty() || s.parent(path.back()) != to)) return std::vector<int>{};
-    std::reverse(path.begin(), path.end());
-    return path;
-  };
-  const auto commonAncestor = [&](int a, int b) {
-    for (int p = a; p >= 0; p = s.parent(p)) {
-      for (int q = b; q >= 0; q = s.parent(q)) {
-        if (p == q) return p;
-      }
-    }
-    return -1;
-  };
-  std::vector<int> leaves;
-  float lo = at(0).y, hi = at(0).y;
-  for (int j = 0; j < n; ++j) {
-    if (s.children(j).empty()) leaves.push_back(j);
-    lo = std::min(lo, at(j).y);
-    hi = std::max(hi, at(j).y);
-  }
-  const float size = hi - lo;
-  if (!(size > 0) || leaves.size() < 5) return;
-  // Feet: the lowest leaf, then the lowest on another leg: whose chain meets the first's high
-  // above the floor (at the hips), not at a foot (a second toe), whichever way the rig faces.
-  std::vector<int> byHeight = leaves;
-  std::stable_sort(byHeight.begin(), byHeight.end(), [&](int a, int b) { return at(a).y < at(b).y; });
-  const int foot1 = byHeight[0];
-  int foot2 = -1;
-  const auto flat = [](glm::vec3 v) { return glm::vec3(v.x, 0.0f, v.z); };
-  for (std::size_t k = 1; k < byHeight.size() && foot2 < 0; ++k) {
-    const int c = byHeight[k];
-    const int meet = commonAncestor(foot1, c);
-    if (at(c).y < lo + 0.25f * size && meet >= 0 && at(meet).y >= lo + 0.3f * size && glm::length(flat(at(c) - at(foot1))) > 1e-3f * size) foot2 = c;
-  }
-  if (foot2 < 0) return;
-  const int hips = commonAncestor(foot1, foot2);
-  if (hips < 0 || at(hips).y < lo + 0.3f * size) return;
-  // Down a leg (its joints below the hips), the foot's index, or -1.
-  const auto footIndex = [&](const std::vector<int>& leg) {
-    int foot = -1;
-    for (std::size_t k = 0; k < leg.size(); ++k) {
-      const glm::vec3 d = at(leg[k]) - at(s.parent(leg[k]));
-      if (std::fabs(d.y) >= std::hypot(d.x, d.z)) foot = static_cast<int>(k);
-    }
-    return foot;
-  };
-  // Facing from the feet: ankle to toe tip, over both legs.
-  glm::vec3 ahead(0.0f);
-  for (const int leaf : {foot1, foot2}) {
-    const std::vector<int> leg = pathUp(leaf, hips);
-    const int foot = footIndex(leg);
-    if (foot >= 0 && foot + 1 < static_cast<int>(leg.size())) ahead += flat(at(leaf) - at(leg[foot]));
-  }
-  const glm::vec3 forward = glm::length(ahead) > 1e-4f * size ? glm::normalize(ahead) : glm::vec3(0, 0, 1);
-  const glm::vec3 leftward(forward.z, 0.0f, -forward.x);  // up x forward
-  const auto outLeft = [&](int j) { return glm::dot(at(j) - at(hips), leftward); };
-  const int leftLeg = outLeft(foot1) > outLeft(foot2) ? foot1 : foot2, rightLeg = leftLeg == foot1 ? foot2 : foot1;
-  // Hands: above the hips, outside the legs' chains, farthest out on each side.
-  std::vector<bool> inLeg(n, false);
-  for (int leaf : {foot1, foot2}) {
-    for (int j : pathUp(leaf, hips)) inLeg[j] = true;
-  }
-  int leftHand = -1, rightHand = -1;
-  for (int c : leaves) {
-    if (inLeg[c] || at(c).y < at(hips).y) continue;
-    bool under = false;
-    for (int p = c; p >= 0 && !under; p = s.parent(p)) under = p == hips;
-    if (!under && hips != 0) continue;
-    const float dx = outLeft(c);
-    if (dx > 0 && (leftHand < 0 || dx > outLeft(leftHand))) leftHand = c;
-    if (dx < 0 && (rightHand < 0 || dx < outLeft(rightHand))) rightHand = c;
-  }
-  if (leftHand < 0 || rightHand < 0) return;
-  const int chest = commonAncestor(leftHand, rightHand);
-  const std::vector<int> spine = pathUp(chest, hips);
-  if (chest < 0 || chest == hips || spine.empty()) return;
-  // Head: the highest leaf under the chest outside the arms.
-  const std::vector<int> leftArm = pathUp(leftHand, chest), rightArm = pathUp(rightHand, chest);
-  std::vector<bool> inArm(n, false);
-  for (const auto* arm : {&leftArm, &rightArm}) {
-    for (int j : *arm) inArm[j] = true;
-  }
-  int top = -1;
-  for (int c : leaves) {
-    if (inArm[c] || inLeg[c] || pathUp(c, chest).empty()) continue;
-    if (top < 0 || at(c).y > at(top).y) top = c;
-  }
-  const std::vector<int> neckAndHead = top >= 0 ? pathUp(top, chest) : std::vector<int>{};
+// From `from` (inclusive) up to `to` (exclusive), or empty if `to` is no ancestor.
+std::vector<int> pathUp(const Skeleton& s, int from, int to) {
+  std::vector<int> path;
+  for (int j = from; j >= 0 && j != to; j = s.parent(j)) path.push_back(j);
+  if (to >= 0 && (path.empty() || s.parent(path.back()) != to)) return std::vector<int>{};
+  std::reverse(path.begin(), path.end());
+  return path;
+}
 
+int commonAncestor(const Skeleton& s, int a, int b) {
+  for (int p = a; p >= 0; p = s.parent(p)) {
+    for (int q = b; q >= 0; q = s.parent(q)) {
+      if (p == q) return p;
+    }
+  }
+  return -1;
+}
+
+// Down a leg (its joints below the hips), the foot's index, or -1.
+int footIndex(const Pose& rest, const Skeleton& s, const std::vector<int>& leg) {
+  int foot = -1;
+  for (std::size_t k = 0; k < leg.size(); ++k) {
+    const glm::vec3 d = rest.world[leg[k]].translation - rest.world[s.parent(leg[k])].translation;
+    if (std::fabs(d.y) >= std::hypot(d.x, d.z)) foot = static_cast<int>(k);
+  }
+  return foot;
+}
+
+// The body inferByShape found: the hips, the spine's links, the neck and head, the two feet
+// (leaves) and the two arms' chains from the chest.
+struct ShapeBody {
+  int hips = -1;
+  std::vector<int> spine, neck_and_head;
+  int left_leg = -1, right_leg = -1;
+  std::vector<int> left_arm, right_arm;
+};
+
+// Gives the body's joints their roles (none that a name gave already).
+void giveShapeRoles(const Skeleton& s, const Pose& rest, const ShapeBody& body, RoleMap& m) {
+  const int hips = body.hips;
+  const std::vector<int>& spine = body.spine;
+  const std::vector<int>& neckAndHead = body.neck_and_head;
+  const int leftLeg = body.left_leg, rightLeg = body.right_leg;
+  const std::vector<int>& leftArm = body.left_arm;
+  const std::vector<int>& rightArm = body.right_arm;
   auto give = [&](int j, RoleKey k) {
     if (j < 0 || m.role_of_joint[j] || m.joint(k) >= 0) return;
     m.role_of_joint[j] = k;
@@ -347,8 +296,8 @@ void inferByShape(const Skeleton& s, RoleMap& m) {
     give(neckAndHead[head], {Role::kHead});
   }
   for (const Side side : {Side::kLeft, Side::kRight}) {
-    const std::vector<int> leg = pathUp(side == Side::kLeft ? leftLeg : rightLeg, hips);
-    const int foot = footIndex(leg);
+    const std::vector<int> leg = pathUp(s, side == Side::kLeft ? leftLeg : rightLeg, hips);
+    const int foot = footIndex(rest, s, leg);
     if (foot >= 2) {
       give(leg[foot], {Role::kFoot, side});
       give(leg[foot - 1], {Role::kCalf, side});
@@ -370,6 +319,80 @@ void inferByShape(const Skeleton& s, RoleMap& m) {
       if (hand >= 3) give(arm[hand - 3], {Role::kClavicle, side});
     }
   }
+}
+
+void inferByShape(const Skeleton& s, RoleMap& m) {
+  const int n = s.jointCount();
+  if (n < 10) return;
+  const Pose rest(s);
+  const auto at = [&](int j) { return rest.world[j].translation; };
+  std::vector<int> leaves;
+  float lo = at(0).y, hi = at(0).y;
+  for (int j = 0; j < n; ++j) {
+    if (s.children(j).empty()) leaves.push_back(j);
+    lo = std::min(lo, at(j).y);
+    hi = std::max(hi, at(j).y);
+  }
+  const float size = hi - lo;
+  if (!(size > 0) || leaves.size() < 5) return;
+  // Feet: the lowest leaf, then the lowest on another leg: whose chain meets the first's high
+  // above the floor (at the hips), not at a foot (a second toe), whichever way the rig faces.
+  std::vector<int> byHeight = leaves;
+  std::stable_sort(byHeight.begin(), byHeight.end(), [&](int a, int b) { return at(a).y < at(b).y; });
+  const int foot1 = byHeight[0];
+  int foot2 = -1;
+  const auto flat = [](glm::vec3 v) { return glm::vec3(v.x, 0.0f, v.z); };
+  for (std::size_t k = 1; k < byHeight.size() && foot2 < 0; ++k) {
+    const int c = byHeight[k];
+    const int meet = commonAncestor(s, foot1, c);
+    if (at(c).y < lo + 0.25f * size && meet >= 0 && at(meet).y >= lo + 0.3f * size && glm::length(flat(at(c) - at(foot1))) > 1e-3f * size) foot2 = c;
+  }
+  if (foot2 < 0) return;
+  const int hips = commonAncestor(s, foot1, foot2);
+  if (hips < 0 || at(hips).y < lo + 0.3f * size) return;
+  // Facing from the feet: ankle to toe tip, over both legs.
+  glm::vec3 ahead(0.0f);
+  for (const int leaf : {foot1, foot2}) {
+    const std::vector<int> leg = pathUp(s, leaf, hips);
+    const int foot = footIndex(rest, s, leg);
+    if (foot >= 0 && foot + 1 < static_cast<int>(leg.size())) ahead += flat(at(leaf) - at(leg[foot]));
+  }
+  const glm::vec3 forward = glm::length(ahead) > 1e-4f * size ? glm::normalize(ahead) : glm::vec3(0, 0, 1);
+  const glm::vec3 leftward(forward.z, 0.0f, -forward.x);  // up x forward
+  const auto outLeft = [&](int j) { return glm::dot(at(j) - at(hips), leftward); };
+  const int leftLeg = outLeft(foot1) > outLeft(foot2) ? foot1 : foot2, rightLeg = leftLeg == foot1 ? foot2 : foot1;
+  // Hands: above the hips, outside the legs' chains, farthest out on each side.
+  std::vector<bool> inLeg(n, false);
+  for (int leaf : {foot1, foot2}) {
+    for (int j : pathUp(s, leaf, hips)) inLeg[j] = true;
+  }
+  int leftHand = -1, rightHand = -1;
+  for (int c : leaves) {
+    if (inLeg[c] || at(c).y < at(hips).y) continue;
+    bool under = false;
+    for (int p = c; p >= 0 && !under; p = s.parent(p)) under = p == hips;
+    if (!under && hips != 0) continue;
+    const float dx = outLeft(c);
+    if (dx > 0 && (leftHand < 0 || dx > outLeft(leftHand))) leftHand = c;
+    if (dx < 0 && (rightHand < 0 || dx < outLeft(rightHand))) rightHand = c;
+  }
+  if (leftHand < 0 || rightHand < 0) return;
+  const int chest = commonAncestor(s, leftHand, rightHand);
+  const std::vector<int> spine = pathUp(s, chest, hips);
+  if (chest < 0 || chest == hips || spine.empty()) return;
+  // Head: the highest leaf under the chest outside the arms.
+  const std::vector<int> leftArm = pathUp(s, leftHand, chest), rightArm = pathUp(s, rightHand, chest);
+  std::vector<bool> inArm(n, false);
+  for (const auto* arm : {&leftArm, &rightArm}) {
+    for (int j : *arm) inArm[j] = true;
+  }
+  int top = -1;
+  for (int c : leaves) {
+    if (inArm[c] || inLeg[c] || pathUp(s, c, chest).empty()) continue;
+    if (top < 0 || at(c).y > at(top).y) top = c;
+  }
+  const std::vector<int> neckAndHead = top >= 0 ? pathUp(s, top, chest) : std::vector<int>{};
+  giveShapeRoles(s, rest, {hips, spine, neckAndHead, leftLeg, rightLeg, leftArm, rightArm}, m);
 }
 
 }  // namespace
