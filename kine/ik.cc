@@ -187,27 +187,11 @@ void jointAngles(const Skeleton& s, const Pose& pose, int joint, float* radians)
   for (std::size_t k = 0; k < s.dofs(joint).size() && k < 3; ++k) radians[k] = static_cast<float>(a[k]);
 }
 
-IkResult solveTwoBoneIk(const Skeleton& s, Pose& pose, const TwoBoneChain& chain, const glm::vec3& target_f,
-                        const glm::vec3& pole_f, const IkOptions& options) {
-  forwardKinematics(s, pose);
-  const std::span<const Dof> upperDofs = s.dofs(chain.upper);
-  const Dof& hinge = s.dofs(chain.middle)[0];
-  const int nu = static_cast<int>(upperDofs.size());
-  const int parent = s.parent(chain.upper);
-
-  ChainGeometry c;
-  c.parent_rotation = parent >= 0 ? toD(pose.world[parent].rotation) : dquat(1, 0, 0, 0);
-  c.shoulder = toD(pose.world[chain.upper].translation);
-  const dquat restM = toD(s.restRotation(chain.middle));
-  c.o_f = toD(s.restOffset(chain.middle));
-  c.g = restM * toD(s.restOffset(chain.end));
-  c.h = glm::normalize(restM * toD(hinge.axis));
-  const double lo = hinge.min_radians, hi = hinge.max_radians;
-  const dvec3 target = toD(target_f);
-
-  // 1. Hinge angle from the distance: |o_f + R(h, t) g|^2 = d^2 reduces to
-  //    (A - C) cos t + B sin t = K.
-  const double d = glm::length(target - c.shoulder);
+namespace {
+// Step 1 of solveTwoBoneIk: the hinge angle within [lo, hi] that puts the end joint at
+// distance d from the upper joint. |o_f + R(h, t) g|^2 = d^2 reduces to
+// (A - C) cos t + B sin t = K; of its roots, the limits and the extremes, the closest.
+double hingeForDistance(const ChainGeometry& c, double lo, double hi, double d) {
   const double A = glm::dot(c.o_f, c.g), B = glm::dot(c.o_f, glm::cross(c.h, c.g));
   const double C = glm::dot(c.o_f, c.h) * glm::dot(c.g, c.h);
   const double K = 0.5 * (d * d - glm::dot(c.o_f, c.o_f) - glm::dot(c.g, c.g)) - C;
@@ -236,6 +220,74 @@ IkResult solveTwoBoneIk(const Skeleton& s, Pose& pose, const TwoBoneChain& chain
       theta = t;
     }
   }
+  return theta;
+}
+
+// Step 3 of solveTwoBoneIk: a bounded damped least-squares search of the angles (the upper
+// joint's, then the hinge's, within their limits) from `angles`, toward the target.
+void searchWithinLimits(const Skeleton& s, const TwoBoneChain& chain, const ChainGeometry& c, std::span<const Dof> upperDofs, double lo,
+                        double hi, const dvec3& target, const IkOptions& options, double (&angles)[4]) {
+  const int nu = static_cast<int>(upperDofs.size());
+  Eigen::Matrix<double, 3, 4> J;
+  double trial[4];
+  double lambda = 1e-3;
+  dvec3 end = endWorld(s, chain, c, angles, &J);
+  double err = glm::length(target - end);
+  const int nv = nu + 1;
+  for (int it = 0; it < options.max_iterations && err > 1e-10; ++it) {
+    const dvec3 e = target - end;
+    // Columns of DOFs pinned at a limit and pushed outward do not move.
+    Eigen::Matrix<double, 3, 4> Ja = J;
+    const Eigen::Vector3d ev(e.x, e.y, e.z);
+    for (int k = 0; k < nv; ++k) {
+      const double lo_k = k < nu ? upperDofs[k].min_radians : lo;
+      const double hi_k = k < nu ? upperDofs[k].max_radians : hi;
+      const double push = Ja.col(k).dot(ev);
+      if ((angles[k] <= lo_k && push < 0) || (angles[k] >= hi_k && push > 0)) Ja.col(k).setZero();
+    }
+    const Eigen::Matrix3d JJt = Ja * Ja.transpose() + lambda * lambda * Eigen::Matrix3d::Identity();
+    const Eigen::Vector4d step = Ja.transpose() * JJt.ldlt().solve(ev);
+    for (int k = 0; k < 4; ++k) trial[k] = k < nv ? angles[k] + step[k] : 0.0;
+    clampToLimits(upperDofs, trial);
+    trial[nu] = std::clamp(trial[nu], lo, hi);
+    Eigen::Matrix<double, 3, 4> Jt;
+    const dvec3 endT = endWorld(s, chain, c, trial, &Jt);
+    const double errT = glm::length(target - endT);
+    if (errT < err) {
+      std::copy(trial, trial + 4, angles);
+      end = endT;
+      J = Jt;
+      err = errT;
+      lambda = std::max(lambda * 0.3, 1e-9);
+    } else {
+      lambda *= 10.0;
+      if (lambda > 1e3) break;
+    }
+  }
+}
+}  // namespace
+
+IkResult solveTwoBoneIk(const Skeleton& s, Pose& pose, const TwoBoneChain& chain, const glm::vec3& target_f,
+                        const glm::vec3& pole_f, const IkOptions& options) {
+  forwardKinematics(s, pose);
+  const std::span<const Dof> upperDofs = s.dofs(chain.upper);
+  const Dof& hinge = s.dofs(chain.middle)[0];
+  const int nu = static_cast<int>(upperDofs.size());
+  const int parent = s.parent(chain.upper);
+
+  ChainGeometry c;
+  c.parent_rotation = parent >= 0 ? toD(pose.world[parent].rotation) : dquat(1, 0, 0, 0);
+  c.shoulder = toD(pose.world[chain.upper].translation);
+  const dquat restM = toD(s.restRotation(chain.middle));
+  c.o_f = toD(s.restOffset(chain.middle));
+  c.g = restM * toD(s.restOffset(chain.end));
+  c.h = glm::normalize(restM * toD(hinge.axis));
+  const double lo = hinge.min_radians, hi = hinge.max_radians;
+  const dvec3 target = toD(target_f);
+
+  // 1. Hinge angle from the distance (hingeForDistance).
+  const double d = glm::length(target - c.shoulder);
+  const double theta = hingeForDistance(c, lo, hi, d);
 
   // 2. Upper joint: turn its frame so that the end points at the target and the middle
   //    joint swings toward the pole. Basis e in the upper frame maps onto basis f in the world.
@@ -286,44 +338,7 @@ IkResult solveTwoBoneIk(const Skeleton& s, Pose& pose, const TwoBoneChain& chain
   dvec3 end = endWorld(s, chain, c, angles, nullptr);
   const dvec3 analyticEnd = c.shoulder + upperWorld * endInUpper(c, theta);
   const bool exact = insideLimits && glm::length(end - analyticEnd) < 1e-9;
-  if (!exact) {
-    Eigen::Matrix<double, 3, 4> J;
-    double trial[4];
-    double lambda = 1e-3;
-    end = endWorld(s, chain, c, angles, &J);
-    double err = glm::length(target - end);
-    const int nv = nu + 1;
-    for (int it = 0; it < options.max_iterations && err > 1e-10; ++it) {
-      const dvec3 e = target - end;
-      // Columns of DOFs pinned at a limit and pushed outward do not move.
-      Eigen::Matrix<double, 3, 4> Ja = J;
-      const Eigen::Vector3d ev(e.x, e.y, e.z);
-      for (int k = 0; k < nv; ++k) {
-        const double lo_k = k < nu ? upperDofs[k].min_radians : lo;
-        const double hi_k = k < nu ? upperDofs[k].max_radians : hi;
-        const double push = Ja.col(k).dot(ev);
-        if ((angles[k] <= lo_k && push < 0) || (angles[k] >= hi_k && push > 0)) Ja.col(k).setZero();
-      }
-      const Eigen::Matrix3d JJt = Ja * Ja.transpose() + lambda * lambda * Eigen::Matrix3d::Identity();
-      const Eigen::Vector4d step = Ja.transpose() * JJt.ldlt().solve(ev);
-      for (int k = 0; k < 4; ++k) trial[k] = k < nv ? angles[k] + step[k] : 0.0;
-      clampToLimits(upperDofs, trial);
-      trial[nu] = std::clamp(trial[nu], lo, hi);
-      Eigen::Matrix<double, 3, 4> Jt;
-      const dvec3 endT = endWorld(s, chain, c, trial, &Jt);
-      const double errT = glm::length(target - endT);
-      if (errT < err) {
-        std::copy(trial, trial + 4, angles);
-        end = endT;
-        J = Jt;
-        err = errT;
-        lambda = std::max(lambda * 0.3, 1e-9);
-      } else {
-        lambda *= 10.0;
-        if (lambda > 1e3) break;
-      }
-    }
-  }
+  if (!exact) searchWithinLimits(s, chain, c, upperDofs, lo, hi, target, options, angles);
 
   float upperF[3] = {0, 0, 0};
   for (int k = 0; k < nu; ++k) upperF[k] = static_cast<float>(angles[k]);

@@ -224,6 +224,38 @@ float legLength(const Skeleton& s, const RoleMap& roles) {
   return legs > 0 ? sum / static_cast<float>(legs) : 0.0f;
 }
 
+namespace {
+// Source joint for each target joint (`source_of`, -1 for none) and the rest alignment A (world,
+// `align`), the source's rest turned by `yaw`; returns how many target joints are mapped.
+int mapJoints(const Skeleton& trg, const RoleMap& trgRoles, const Pose& trgRest, const RoleMap& srcRoles, const Pose& srcRest,
+              const glm::quat& yaw, std::vector<int>& sourceOf, std::vector<glm::quat>& align) {
+  const int srcSpines = srcRoles.chainLength(Role::kSpine), trgSpines = trgRoles.chainLength(Role::kSpine);
+  const int srcNecks = srcRoles.chainLength(Role::kNeck), trgNecks = trgRoles.chainLength(Role::kNeck);
+  int mapped = 0;
+  for (int j = 0; j < trg.jointCount(); ++j) {
+    if (!trgRoles.role_of_joint[j]) continue;
+    RoleKey k = *trgRoles.role_of_joint[j];
+    RoleKey sk = k;
+    // Chains of different lengths: map by position along the chain.
+    if (k.role == Role::kSpine && trgSpines > 0) sk.index = std::min(srcSpines - 1, k.index * srcSpines / trgSpines);
+    if (k.role == Role::kNeck && trgNecks > 0) sk.index = srcNecks > 0 ? std::min(srcNecks - 1, k.index * srcNecks / trgNecks) : -1;
+    const int s = sk.index >= 0 ? srcRoles.joint(sk) : -1;
+    if (s < 0) continue;
+    sourceOf[j] = s;
+    ++mapped;
+    const RoleKey next = nextRole(k, trgRoles);
+    const RoleKey srcNext = nextRole(sk, srcRoles);
+    const int tj = trgRoles.joint(next), sj = srcRoles.joint(srcNext);
+    if (tj >= 0 && sj >= 0 && !(next == k)) {
+      const glm::vec3 dt = trgRest.world[tj].translation - trgRest.world[j].translation;
+      const glm::vec3 ds = yaw * (srcRest.world[sj].translation - srcRest.world[s].translation);
+      if (glm::length(dt) > 1e-6f && glm::length(ds) > 1e-6f) align[j] = between(glm::normalize(dt), glm::normalize(ds));
+    }
+  }
+  return mapped;
+}
+}  // namespace
+
 MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const MotionClip& clip, const Skeleton& trg,
                         const RoleMap& trgRoles, const RetargetOptions& options, RetargetReport* report) {
   if (clip.jointCount() != src.jointCount() || clip.frameCount() < 1) {
@@ -255,29 +287,7 @@ MotionClip retargetClip(const Skeleton& src, const RoleMap& srcRoles, const Moti
   const int n = trg.jointCount();
   std::vector<int> sourceOf(n, -1);
   std::vector<glm::quat> align(n, glm::quat(1, 0, 0, 0));
-  const int srcSpines = srcRoles.chainLength(Role::kSpine), trgSpines = trgRoles.chainLength(Role::kSpine);
-  const int srcNecks = srcRoles.chainLength(Role::kNeck), trgNecks = trgRoles.chainLength(Role::kNeck);
-  int mapped = 0;
-  for (int j = 0; j < n; ++j) {
-    if (!trgRoles.role_of_joint[j]) continue;
-    RoleKey k = *trgRoles.role_of_joint[j];
-    RoleKey sk = k;
-    // Chains of different lengths: map by position along the chain.
-    if (k.role == Role::kSpine && trgSpines > 0) sk.index = std::min(srcSpines - 1, k.index * srcSpines / trgSpines);
-    if (k.role == Role::kNeck && trgNecks > 0) sk.index = srcNecks > 0 ? std::min(srcNecks - 1, k.index * srcNecks / trgNecks) : -1;
-    const int s = sk.index >= 0 ? srcRoles.joint(sk) : -1;
-    if (s < 0) continue;
-    sourceOf[j] = s;
-    ++mapped;
-    const RoleKey next = nextRole(k, trgRoles);
-    const RoleKey srcNext = nextRole(sk, srcRoles);
-    const int tj = trgRoles.joint(next), sj = srcRoles.joint(srcNext);
-    if (tj >= 0 && sj >= 0 && !(next == k)) {
-      const glm::vec3 dt = trgRest.world[tj].translation - trgRest.world[j].translation;
-      const glm::vec3 ds = yaw * (srcRest.world[sj].translation - srcRest.world[s].translation);
-      if (glm::length(dt) > 1e-6f && glm::length(ds) > 1e-6f) align[j] = between(glm::normalize(dt), glm::normalize(ds));
-    }
-  }
+  const int mapped = mapJoints(trg, trgRoles, trgRest, srcRoles, srcRest, yaw, sourceOf, align);
 
   // Root motion: the source hips' world position, scaled by the leg lengths about the origin on
   // the ground plane, and above the floor in height. The source's floor is the lowest any joint
